@@ -1,0 +1,336 @@
+//! Moving AI MAPF benchmark files (Stern et al. 2019): `.map` grids and `.scen` scenarios.
+//!
+//! The one idea: a scenario names agents by line, so "the first `k` agents of a scenario" is
+//! an instance; its width and height must match the map's. The scenario's last column is an
+//! 8-connected optimal length and is deliberately ignored: our motion is 4-connected.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use super::error::FormatError;
+use crate::model::grid::MAX_SIDE;
+use crate::model::{Grid, Instance};
+
+/// Whether a Moving AI map character is free (`.` `G` `S`), blocked (`@` `O` `T` `W`), or
+/// unknown (`None`).
+pub fn map_char_is_free(c: char) -> Option<bool> {
+    match c {
+        '.' | 'G' | 'S' => Some(true),
+        '@' | 'O' | 'T' | 'W' => Some(false),
+        _ => None,
+    }
+}
+
+/// Builds a grid from rows of map characters; `row_line(i)` gives the location of row `i`
+/// for error messages. Shared by `.map` files and the instance JSON's `map` array.
+pub(crate) fn grid_from_rows<'a>(
+    rows: &[&'a str],
+    mut err: impl FnMut(usize, Option<usize>, String) -> FormatError,
+) -> Result<Grid, FormatError> {
+    let Some(first) = rows.first() else {
+        return Err(err(0, None, "the map has no rows".into()));
+    };
+    let width = first.chars().count();
+    if width == 0 {
+        return Err(err(0, None, "the map's rows are empty".into()));
+    }
+    if width > MAX_SIDE as usize || rows.len() > MAX_SIDE as usize {
+        return Err(err(
+            0,
+            None,
+            format!("the map is larger than {MAX_SIDE} cells on a side"),
+        ));
+    }
+    let mut free = Vec::with_capacity(width * rows.len());
+    for (i, row) in rows.iter().enumerate() {
+        let n = row.chars().count();
+        if n != width {
+            return Err(err(
+                i,
+                None,
+                format!("ragged map: this row has {n} characters, the first has {width}"),
+            ));
+        }
+        for (j, c) in row.chars().enumerate() {
+            match map_char_is_free(c) {
+                Some(f) => free.push(f),
+                None => {
+                    return Err(err(
+                        i,
+                        Some(j),
+                        format!("unknown map character {c:?} (free: . G S, blocked: @ O T W)"),
+                    ));
+                }
+            }
+        }
+    }
+    let w = width as u32;
+    Ok(Grid::new(w, rows.len() as u32, |x, y| {
+        free[(y * w + x) as usize]
+    }))
+}
+
+/// Reads a Moving AI `.map` file's text: `type`, `height H`, `width W`, `map`, then H rows.
+pub fn parse_map(text: &str, source: &str) -> Result<Grid, FormatError> {
+    let lines: Vec<&str> = text.lines().map(|l| l.trim_end_matches('\r')).collect();
+    let mut height = None;
+    let mut width = None;
+    let mut i = 0;
+    while i < lines.len() {
+        let line = lines[i].trim();
+        i += 1;
+        if line.is_empty() {
+            continue;
+        }
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("type") => {}
+            Some(key @ ("height" | "width")) => {
+                let n: u32 = words
+                    .next()
+                    .and_then(|w| w.parse().ok())
+                    .filter(|&n| n > 0)
+                    .ok_or_else(|| {
+                        FormatError::line(
+                            source,
+                            i,
+                            format!("`{key}` needs a positive whole number"),
+                        )
+                    })?;
+                if key == "height" {
+                    height = Some(n);
+                } else {
+                    width = Some(n);
+                }
+            }
+            Some("map") => break,
+            _ => {
+                return Err(FormatError::line(
+                    source,
+                    i,
+                    format!(
+                        "expected a `type`, `height`, `width` or `map` header line, found {line:?}"
+                    ),
+                ));
+            }
+        }
+    }
+    let (Some(h), Some(w)) = (height, width) else {
+        return Err(FormatError::whole(
+            source,
+            "missing `height` or `width` header before `map`",
+        ));
+    };
+    let first_row = i;
+    let rows: Vec<&str> = lines[first_row..]
+        .iter()
+        .copied()
+        .filter(|l| !l.is_empty())
+        .collect();
+    if rows.len() != h as usize {
+        return Err(FormatError::whole(
+            source,
+            format!(
+                "the header says height {h} but the map has {} rows",
+                rows.len()
+            ),
+        ));
+    }
+    let grid = grid_from_rows(&rows, |r, c, m| FormatError {
+        input: source.to_owned(),
+        location: crate::format::error::Location::Line(first_row + r + 1, c.map(|c| c + 1)),
+        message: m,
+    })?;
+    if grid.width() != w {
+        return Err(FormatError::whole(
+            source,
+            format!(
+                "the header says width {w} but the rows have {} characters",
+                grid.width()
+            ),
+        ));
+    }
+    Ok(grid)
+}
+
+/// One agent of a `.scen` file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenAgent {
+    /// The line it came from (1-based).
+    pub line: usize,
+    /// The map file it names.
+    pub map: String,
+    /// The map width it states.
+    pub width: u32,
+    /// The map height it states.
+    pub height: u32,
+    /// `[x, y]` of the start.
+    pub start: [i64; 2],
+    /// `[x, y]` of the goal.
+    pub goal: [i64; 2],
+}
+
+/// Reads a `.scen` file's text: an optional `version` line, then one agent per line
+/// (`bucket map width height sx sy gx gy optimal`).
+pub fn parse_scen(text: &str, source: &str) -> Result<Vec<ScenAgent>, FormatError> {
+    let mut out = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.is_empty() || (i == 0 && line.starts_with("version")) {
+            continue;
+        }
+        let f: Vec<&str> = line.split('\t').map(str::trim).collect();
+        let f: Vec<&str> = if f.len() >= 8 {
+            f
+        } else {
+            line.split_whitespace().collect()
+        };
+        if f.len() < 8 {
+            return Err(FormatError::line(
+                source,
+                i + 1,
+                format!(
+                    "expected 9 columns (bucket map width height sx sy gx gy optimal), found {}",
+                    f.len()
+                ),
+            ));
+        }
+        let num = |k: usize, what: &str| -> Result<i64, FormatError> {
+            f[k].parse::<i64>().map_err(|_| {
+                FormatError::line(
+                    source,
+                    i + 1,
+                    format!("{what}: `{}` is not a whole number", f[k]),
+                )
+            })
+        };
+        let width = num(2, "width")?;
+        let height = num(3, "height")?;
+        if width <= 0 || height <= 0 || width > MAX_SIDE as i64 || height > MAX_SIDE as i64 {
+            return Err(FormatError::line(
+                source,
+                i + 1,
+                "width and height must be positive",
+            ));
+        }
+        out.push(ScenAgent {
+            line: i + 1,
+            map: f[1].to_owned(),
+            width: width as u32,
+            height: height as u32,
+            start: [num(4, "start x")?, num(5, "start y")?],
+            goal: [num(6, "goal x")?, num(7, "goal y")?],
+        });
+    }
+    Ok(out)
+}
+
+/// Reads a file to a string, naming it in the error.
+pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| FormatError::whole(path.display().to_string(), format!("cannot read: {e}")))
+}
+
+/// Loads a Moving AI `.map` file.
+pub fn load_map(path: &Path) -> Result<Grid, FormatError> {
+    parse_map(&read_text(path)?, &path.display().to_string())
+}
+
+/// The instance made of the first `agents` agents of a scenario on a map, named
+/// `<scen stem>-k<agents>`.
+pub fn load_scenario(
+    map_path: &Path,
+    scen_path: &Path,
+    agents: usize,
+    separation: f64,
+) -> Result<Instance, FormatError> {
+    let grid = Arc::new(load_map(map_path)?);
+    let scen_name = scen_path.display().to_string();
+    let all = parse_scen(&read_text(scen_path)?, &scen_name)?;
+    if agents == 0 {
+        return Err(FormatError::whole(
+            &scen_name,
+            "--agents must be at least 1",
+        ));
+    }
+    if agents > all.len() {
+        return Err(FormatError::whole(
+            &scen_name,
+            format!(
+                "asks for {agents} agents but the scenario has only {}",
+                all.len()
+            ),
+        ));
+    }
+    let chosen = &all[..agents];
+    for a in chosen {
+        if a.width != grid.width() || a.height != grid.height() {
+            return Err(FormatError::line(
+                &scen_name,
+                a.line,
+                format!(
+                    "names a {}×{} map but {} is {}×{}",
+                    a.width,
+                    a.height,
+                    map_path.display(),
+                    grid.width(),
+                    grid.height()
+                ),
+            ));
+        }
+    }
+    let coords: Vec<([i64; 2], [i64; 2])> = chosen.iter().map(|a| (a.start, a.goal)).collect();
+    let stem = scen_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Instance::from_coords(format!("{stem}-k{agents}"), grid, &coords, separation).map_err(|e| {
+        let line = match &e {
+            crate::model::InstanceError::OutsideMap { agent, .. }
+            | crate::model::InstanceError::Blocked { agent, .. } => Some(chosen[*agent].line),
+            crate::model::InstanceError::TooClose { second, .. } => Some(chosen[*second].line),
+            _ => None,
+        };
+        match line {
+            Some(l) => FormatError::line(&scen_name, l, e.to_string()),
+            None => FormatError::whole(&scen_name, e.to_string()),
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_a_map_with_every_character() {
+        let g = parse_map("type octile\nheight 2\nwidth 4\nmap\n.GS@\nOTW.\n", "m").unwrap();
+        assert_eq!((g.width(), g.height()), (4, 2));
+        assert_eq!(g.free_cells().len(), 4);
+        assert!(!g.is_free(g.cell_at(1, 1).unwrap()), "T is blocked");
+    }
+
+    #[test]
+    fn map_errors_name_the_line() {
+        let e = parse_map("type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n", "m.map").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.map:6:2: unknown map character 'x' (free: . G S, blocked: @ O T W)"
+        );
+        let e = parse_map("type octile\nheight 2\nwidth 3\nmap\n...\n..\n", "m.map").unwrap_err();
+        assert!(e.to_string().starts_with("m.map:6: ragged map"), "{e}");
+        let e = parse_map("type octile\nheight 3\nwidth 3\nmap\n...\n...\n", "m.map").unwrap_err();
+        assert!(
+            e.to_string().contains("height 3 but the map has 2 rows"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn reads_scen_lines() {
+        let s = "version 1\n0\tm.map\t32\t32\t20\t5\t22\t3\t2.83\n";
+        let a = parse_scen(s, "s").unwrap();
+        assert_eq!(a.len(), 1);
+        assert_eq!((a[0].start, a[0].goal, a[0].line), ([20, 5], [22, 3], 2));
+    }
+}

@@ -1,0 +1,140 @@
+//! The result line of SPEC §7: one JSON object per solve, written by every front end.
+//!
+//! The one idea: one struct, serialised the same way everywhere, and read back by the
+//! validator, `--resume` and the report. Absent values are `null`, never a made-up number.
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+/// How a solve ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// A valid plan is in `paths`.
+    Solved,
+    /// No plan was found within the limits.
+    Timeout,
+    /// Proved to have no plan.
+    Infeasible,
+    /// Bad input or an internal failure; `error` says what.
+    Error,
+}
+
+impl Status {
+    /// The status as written in result lines.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Solved => "solved",
+            Status::Timeout => "timeout",
+            Status::Infeasible => "infeasible",
+            Status::Error => "error",
+        }
+    }
+}
+
+/// One result line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolveResult {
+    /// The input line's `id`, echoed when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<Value>,
+    /// The instance's name.
+    pub name: String,
+    /// The solver configuration's label (job files), when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// The solver's name.
+    pub algorithm: String,
+    /// How the solve ended.
+    pub status: Status,
+    /// True only when the returned cost is proved optimal.
+    pub optimal: bool,
+    /// The paper's cost of the returned plan.
+    pub cost: Option<u64>,
+    /// Its classic sum of costs.
+    pub soc: Option<u64>,
+    /// Its makespan.
+    pub makespan: Option<u64>,
+    /// SPEC §3's lower bound (`null` when infeasible or unreadable).
+    pub lower_bound: Option<u64>,
+    /// The cost of the first plan found.
+    pub first_cost: Option<u64>,
+    /// When the first plan was found, ms since the solve began.
+    pub first_solution_ms: Option<f64>,
+    /// When the returned plan was found.
+    pub best_solution_ms: Option<f64>,
+    /// The whole solve's time.
+    pub time_ms: f64,
+    /// The plan: per agent, its cells `[x, y]` per second.
+    pub paths: Option<Vec<Vec<[i64; 2]>>>,
+    /// Every improvement `[ms, cost]`, cost strictly falling.
+    pub trace: Vec<(f64, u64)>,
+    /// The master seed.
+    pub seed: u64,
+    /// Number of agents of the instance.
+    #[serde(default)]
+    pub num_agents: Option<usize>,
+    /// Width of the instance's grid.
+    #[serde(default)]
+    pub width: Option<u32>,
+    /// Height of the instance's grid.
+    #[serde(default)]
+    pub height: Option<u32>,
+    /// The solver's settings and counters.
+    pub stats: Map<String, Value>,
+    /// What went wrong, for `status: "error"`.
+    pub error: Option<String>,
+}
+
+impl SolveResult {
+    /// An empty result (status `timeout`, nothing found yet) for `name` solved by `algorithm`.
+    pub fn new(name: &str, algorithm: &str, seed: u64) -> SolveResult {
+        SolveResult {
+            id: None,
+            name: name.to_owned(),
+            label: None,
+            algorithm: algorithm.to_owned(),
+            status: Status::Timeout,
+            optimal: false,
+            cost: None,
+            soc: None,
+            makespan: None,
+            lower_bound: None,
+            first_cost: None,
+            first_solution_ms: None,
+            best_solution_ms: None,
+            time_ms: 0.0,
+            paths: None,
+            trace: Vec::new(),
+            seed,
+            num_agents: None,
+            width: None,
+            height: None,
+            stats: Map::new(),
+            error: None,
+        }
+    }
+
+    /// An error result: the input could not be solved at all.
+    pub fn error(
+        name: &str,
+        algorithm: &str,
+        seed: u64,
+        message: impl Into<String>,
+    ) -> SolveResult {
+        let mut r = SolveResult::new(name, algorithm, seed);
+        r.status = Status::Error;
+        r.error = Some(message.into());
+        r
+    }
+
+    /// The line as compact JSON (no trailing newline).
+    pub fn to_json_line(&self) -> String {
+        serde_json::to_string(self).expect("a result always serialises")
+    }
+
+    /// Reads a result line.
+    pub fn from_json_line(line: &str) -> Result<SolveResult, serde_json::Error> {
+        serde_json::from_str(line)
+    }
+}

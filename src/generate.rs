@@ -1,0 +1,190 @@
+//! The paper's instance generator (SPEC §5): random obstacles, random starts and goals.
+//!
+//! The one idea: an instance is a pure function of the master seed and its coordinates in
+//! the set (grid size, number of agents, index), through [`crate::rng::rng_for`]. So the set
+//! can be generated in any order, on any number of threads or machines, and every instance is
+//! byte-identical everywhere; adding instances to a cell never changes the ones before.
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+
+use crate::model::{Cell, Grid, Instance};
+use crate::rng::{Rng, below, rng_for};
+
+/// What to generate. [`SetSpec::paper`] is the paper's set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SetSpec {
+    /// Square grid sides.
+    pub sizes: Vec<u32>,
+    /// Numbers of agents.
+    pub agents: Vec<usize>,
+    /// Instances per (size, agents) combination.
+    pub per_cell: usize,
+    /// The master seed.
+    pub seed: u64,
+    /// The share of cells that are obstacles (`round(fraction · width · height)` of them).
+    pub obstacles: f64,
+    /// The separation written into every instance.
+    pub separation: f64,
+}
+
+impl SetSpec {
+    /// The paper's set: sizes 10–90, 1–10 agents, `per_cell` instances each (120 in the
+    /// paper), 10 % obstacles, separation 0.8.
+    pub fn paper(per_cell: usize, seed: u64) -> SetSpec {
+        SetSpec {
+            sizes: vec![10, 30, 50, 70, 90],
+            agents: (1..=10).collect(),
+            per_cell,
+            seed,
+            obstacles: 0.1,
+            separation: 0.8,
+        }
+    }
+
+    /// Every instance's coordinates `(size, agents, index)`, in the set's canonical order.
+    pub fn coordinates(&self) -> Vec<(u32, usize, usize)> {
+        let mut out = Vec::new();
+        for &s in &self.sizes {
+            for &n in &self.agents {
+                for i in 0..self.per_cell {
+                    out.push((s, n, i));
+                }
+            }
+        }
+        out
+    }
+
+    /// Generates the whole set in canonical order, in parallel on the current rayon pool.
+    pub fn generate(&self) -> Result<Vec<Instance>, GenerateError> {
+        self.coordinates()
+            .into_par_iter()
+            .map(|(s, n, i)| paper_instance(s, n, i, self))
+            .collect()
+    }
+}
+
+/// Why an instance could not be generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    /// Parameters that cannot give an instance.
+    #[error("{0}")]
+    Impossible(String),
+}
+
+/// The name of the instance at these coordinates: `paper-30x30-n05-017`.
+pub fn instance_name(size: u32, agents: usize, index: usize) -> String {
+    format!("paper-{size}x{size}-n{agents:02}-{index:03}")
+}
+
+/// How many redraws of one agent's start and goal before giving up.
+const MAX_DRAWS: usize = 100_000;
+
+/// Generates the instance at `(size, agents, index)` of the set `spec`.
+pub fn paper_instance(
+    size: u32,
+    agents: usize,
+    index: usize,
+    spec: &SetSpec,
+) -> Result<Instance, GenerateError> {
+    if size == 0 || size > crate::model::grid::MAX_SIDE {
+        return Err(GenerateError::Impossible(format!(
+            "grid size {size} is out of range"
+        )));
+    }
+    if !(0.0..1.0).contains(&spec.obstacles) {
+        return Err(GenerateError::Impossible(format!(
+            "obstacle share {} must be in [0, 1)",
+            spec.obstacles
+        )));
+    }
+    let name = instance_name(size, agents, index);
+    let mut rng = rng_for(
+        spec.seed,
+        &[size as u64, size as u64, agents as u64, index as u64],
+    );
+    let len = size as usize * size as usize;
+    let blocked_count = (spec.obstacles * len as f64).round() as usize;
+    // Partial Fisher–Yates: the first `blocked_count` entries become a uniform random subset.
+    let mut cells: Vec<u32> = (0..len as u32).collect();
+    for k in 0..blocked_count {
+        let j = k + below(&mut rng, (len - k) as u64) as usize;
+        cells.swap(k, j);
+    }
+    let mut blocked = vec![false; len];
+    for &c in &cells[..blocked_count] {
+        blocked[c as usize] = true;
+    }
+    let grid = Arc::new(Grid::new(size, size, |x, y| {
+        !blocked[(y * size + x) as usize]
+    }));
+    let component = components(&grid);
+    let free = grid.free_cells();
+    if free.len() < agents {
+        return Err(GenerateError::Impossible(format!(
+            "{name}: {agents} agents but {} free cells",
+            free.len()
+        )));
+    }
+    let mut starts: Vec<Cell> = Vec::with_capacity(agents);
+    let mut goals: Vec<Cell> = Vec::with_capacity(agents);
+    for a in 0..agents {
+        let (s, g) = draw_agent(&mut rng, free, &component, &starts, &goals).ok_or_else(|| {
+            GenerateError::Impossible(format!("{name}: no start and goal found for agent {a}"))
+        })?;
+        starts.push(s);
+        goals.push(g);
+    }
+    let agent_list = starts
+        .into_iter()
+        .zip(goals)
+        .map(|(start, goal)| crate::model::Agent { start, goal })
+        .collect();
+    Instance::new(name.clone(), grid, agent_list, spec.separation)
+        .map_err(|e| GenerateError::Impossible(format!("{name}: {e}")))
+}
+
+fn draw_agent(
+    rng: &mut Rng,
+    free: &[Cell],
+    component: &[u32],
+    starts: &[Cell],
+    goals: &[Cell],
+) -> Option<(Cell, Cell)> {
+    for _ in 0..MAX_DRAWS {
+        let s = free[below(rng, free.len() as u64) as usize];
+        let g = free[below(rng, free.len() as u64) as usize];
+        if !starts.contains(&s)
+            && !goals.contains(&g)
+            && component[s.index()] == component[g.index()]
+        {
+            return Some((s, g));
+        }
+    }
+    None
+}
+
+/// Labels the connected components of the free cells (blocked cells get `u32::MAX`).
+fn components(grid: &Grid) -> Vec<u32> {
+    let mut label = vec![u32::MAX; grid.len()];
+    let mut stack = Vec::new();
+    let mut next = 0;
+    for &c in grid.free_cells() {
+        if label[c.index()] != u32::MAX {
+            continue;
+        }
+        label[c.index()] = next;
+        stack.push(c);
+        while let Some(u) = stack.pop() {
+            for v in grid.neighbors(u) {
+                if label[v.index()] == u32::MAX {
+                    label[v.index()] = next;
+                    stack.push(v);
+                }
+            }
+        }
+        next += 1;
+    }
+    label
+}

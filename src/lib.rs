@@ -1,0 +1,74 @@
+//! # marrt — cooperative pathfinding with Multi-agent RRT\* and its baselines
+//!
+//! `marrt` finds collision-free, separated paths for a team of agents on a grid, each from
+//! its start to its destination, at the lowest total cost. Its core is MA-RRT\* (Čáp, Novák,
+//! Vokřínek, Pěchouček, AAMAS 2013) — RRT\* run in the joint state space of all agents — with
+//! its informed-sampling variant and the paper's baselines, built to solve thousands of
+//! instances fast, reproducibly and in parallel.
+//!
+//! ## The design, in the order a reader needs it
+//!
+//! - [`model`] — the problem's own concepts, exactly as `SPEC.md` defines them: a [`Grid`] of
+//!   compact [`Cell`] ids, an [`Instance`] (agents' starts and goals, the separation), a
+//!   [`Plan`] and its [`Metrics`], the one [`SeparationRule`], the per-agent
+//!   [`DistanceTable`]s, the [`validate`] function that checks any plan from scratch, and the
+//!   [`Problem`] that bundles an instance with every table derived from it once.
+//! - [`format`] — reading and writing instance JSON, Moving AI `.map`/`.scen` files, and result
+//!   lines; every error names the file, the line or field, and what is wrong.
+//! - [`solver`] — the [`Solver`] trait, its [`Settings`], and the [`Run`] a solver reports
+//!   into; [`solve`] turns any solver's search into a checked result line.
+//! - [`solvers`] — the implementations, one module each, and the registry by name.
+//! - [`generate`] — the paper's seeded instance generator.
+//!
+//! ## Example
+//!
+//! Load an instance, check a plan with the validator, and read its metrics:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use marrt::{Grid, Instance, Plan, Problem, validate};
+//!
+//! let grid = Arc::new(Grid::new(3, 2, |_, _| true));
+//! // Two agents swap ends of a 3×2 room.
+//! let instance = Instance::from_coords("swap", grid, &[([0, 0], [2, 0]), ([2, 0], [0, 0])], 0.8)?;
+//! let problem = Problem::new(instance);
+//! assert_eq!(problem.lower_bound(), Some(4));
+//!
+//! let cell = |x, y| problem.grid().cell_at(x, y).unwrap();
+//! // Agent 1 steps down to the lower row to let agent 0 pass.
+//! let plan = Plan::new(vec![
+//!     vec![cell(0, 0), cell(1, 0), cell(2, 0), cell(2, 0)],
+//!     vec![cell(2, 0), cell(2, 1), cell(1, 1), cell(0, 1), cell(0, 0)],
+//! ]);
+//! // Agent 0 enters (2,0) at t=2 while agent 1 left it at t=1: they are a full step apart.
+//! let m = validate(problem.instance(), &plan)?;
+//! assert_eq!((m.cost, m.soc, m.makespan), (6, 6, 4));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![deny(missing_docs)]
+
+pub mod format;
+pub mod generate;
+pub mod model;
+pub mod rng;
+pub mod solver;
+pub mod solvers;
+pub mod units;
+
+pub use format::{FormatError, SolveResult, Status, load_instance, load_scenario};
+pub use model::{
+    Agent, Cell, DistanceTable, Grid, Instance, InstanceError, Metrics, Move, Plan, PlanError,
+    Problem, SeparationRule, validate, validate_coords,
+};
+pub use solver::{Objective, Param, Proof, Run, Settings, SolveError, Solver, solve};
+
+/// Solves `problem` with the solver registered as `algorithm`: the library's one-call entry.
+pub fn solve_by_name(
+    problem: &Problem,
+    algorithm: &str,
+    settings: &Settings,
+) -> Result<SolveResult, SolveError> {
+    let solver = solvers::find(algorithm)?;
+    Ok(solve(problem, solver, settings))
+}

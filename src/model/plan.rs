@@ -1,0 +1,148 @@
+//! A joint plan — one path per agent — and the three metrics of SPEC §3.
+//!
+//! The one idea: a path is just its cells, one per second; the moves are implied by
+//! consecutive cells, an agent stays on its goal after its last cell, and every metric is a
+//! pure function of the cells and the goals, so it is the same whichever solver made the plan
+//! and however far a path is padded with goal waits.
+
+use super::grid::Cell;
+use super::instance::Instance;
+
+/// One path per agent, in the instance's agent order. `paths[i][t]` is agent `i`'s cell at
+/// time `t`; past the end of its path an agent is on its last cell.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Plan {
+    /// The agents' paths.
+    pub paths: Vec<Vec<Cell>>,
+}
+
+/// The three numbers reported for every solution (SPEC §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Metrics {
+    /// The paper's cost: the total time agents spend outside their destinations (every step
+    /// costs 1 except a wait on one's own goal). The metric every solver minimises.
+    pub cost: u64,
+    /// Classic sum of costs: for each agent the time from which it stays on its goal for
+    /// good, summed.
+    pub soc: u64,
+    /// The time at which the last agent arrives for good.
+    pub makespan: u64,
+}
+
+impl Plan {
+    /// A plan from its paths.
+    pub fn new(paths: Vec<Vec<Cell>>) -> Plan {
+        Plan { paths }
+    }
+
+    /// Builds a plan from a sequence of joint states (`states[t][i]` is agent `i`'s cell at
+    /// time `t`), the form joint-space solvers produce.
+    pub fn from_joint_states<S: AsRef<[Cell]>>(states: &[S]) -> Plan {
+        let n = states.first().map_or(0, |s| s.as_ref().len());
+        let paths = (0..n)
+            .map(|i| states.iter().map(|s| s.as_ref()[i]).collect())
+            .collect();
+        Plan { paths }
+    }
+
+    /// Number of agents.
+    pub fn num_agents(&self) -> usize {
+        self.paths.len()
+    }
+
+    /// The common horizon `T = max T_i` of the paths as given.
+    pub fn horizon(&self) -> usize {
+        self.paths
+            .iter()
+            .map(|p| p.len().saturating_sub(1))
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// Agent `i`'s cell at time `t`, padding with its last cell. The path must not be empty.
+    #[inline]
+    pub fn at(&self, i: usize, t: usize) -> Cell {
+        let p = &self.paths[i];
+        p[t.min(p.len() - 1)]
+    }
+
+    /// Removes the goal waits at the end of every path (they change no metric).
+    pub fn trim(&mut self) {
+        for p in &mut self.paths {
+            while p.len() >= 2 && p[p.len() - 1] == p[p.len() - 2] {
+                p.pop();
+            }
+        }
+    }
+
+    /// The paper's cost of the plan for the given goals (SPEC §3).
+    pub fn cost(&self, goals: &[Cell]) -> u64 {
+        self.paths
+            .iter()
+            .zip(goals)
+            .map(|(p, &g)| path_cost(p, g))
+            .sum()
+    }
+
+    /// All three metrics for `instance`. Assumes the plan has one non-empty path per agent
+    /// ending on its goal (see [`crate::validate`] to check that).
+    pub fn metrics(&self, instance: &Instance) -> Metrics {
+        let mut m = Metrics {
+            cost: 0,
+            soc: 0,
+            makespan: 0,
+        };
+        for (p, a) in self.paths.iter().zip(instance.agents()) {
+            m.cost += path_cost(p, a.goal);
+            let arrival = arrival_time(p, a.goal);
+            m.soc += arrival;
+            m.makespan = m.makespan.max(arrival);
+        }
+        m
+    }
+}
+
+/// One agent's share of the paper's cost: each step costs 1 except a wait on its goal.
+pub fn path_cost(path: &[Cell], goal: Cell) -> u64 {
+    path.windows(2)
+        .filter(|w| !(w[0] == goal && w[1] == goal))
+        .count() as u64
+}
+
+/// The first time from which the agent stays on `goal` for good (its share of `soc`).
+pub fn arrival_time(path: &[Cell], goal: Cell) -> u64 {
+    match path.iter().rposition(|&c| c != goal) {
+        Some(t) => t as u64 + 1,
+        None => 0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn leaving_the_goal_costs_but_waiting_on_it_does_not() {
+        let g = Cell(5);
+        // Arrive at t=2, wait twice (free), step off and back (2), wait.
+        let p = [Cell(3), Cell(4), g, g, g, Cell(6), g, g];
+        assert_eq!(path_cost(&p, g), 4);
+        assert_eq!(arrival_time(&p, g), 6);
+        // Waiting elsewhere costs.
+        assert_eq!(path_cost(&[Cell(1), Cell(1), g], g), 2);
+        assert_eq!(arrival_time(&[g], g), 0);
+        assert_eq!(path_cost(&[g], g), 0);
+    }
+
+    #[test]
+    fn joint_states_transpose_into_paths() {
+        let s = [[Cell(0), Cell(9)], [Cell(1), Cell(8)]];
+        let plan = Plan::from_joint_states(&s);
+        assert_eq!(
+            plan.paths,
+            vec![vec![Cell(0), Cell(1)], vec![Cell(9), Cell(8)]]
+        );
+        assert_eq!(plan.at(1, 7), Cell(8));
+        assert_eq!(plan.horizon(), 1);
+    }
+}

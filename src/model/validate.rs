@@ -1,0 +1,218 @@
+//! The validator: does a joint plan solve an instance under SPEC §1–2, and what does it cost?
+//!
+//! The one idea: check a plan from its raw coordinates, trusting nothing a solver computed.
+//! Every path is checked for its start, its goal, free cells and primitive steps, and every
+//! pair of agents at every second is checked with the separation formula itself
+//! ([`conflicts_exact`] on the segment coordinates), not with the solvers' tabulated rule, so
+//! a fault in the table cannot hide a fault in a plan. The metrics are then recomputed.
+
+use super::grid::Cell;
+use super::instance::Instance;
+use super::plan::{Metrics, Plan};
+use super::separation::{conflicts_exact, min_distance_sq};
+
+/// The first thing wrong with a plan. Agents are 0-based; `t` is the time in seconds.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// Not one path per agent.
+    #[error("the plan has {got} paths for {expected} agents")]
+    AgentCount {
+        /// Paths in the plan.
+        got: usize,
+        /// Agents in the instance.
+        expected: usize,
+    },
+    /// A path with no cells.
+    #[error("agent {agent}: the path is empty")]
+    EmptyPath {
+        /// The agent.
+        agent: usize,
+    },
+    /// A path does not begin at the agent's start.
+    #[error("agent {agent}: the path starts at {got:?}, not at the start {expected:?}")]
+    WrongStart {
+        /// The agent.
+        agent: usize,
+        /// The first cell of the path.
+        got: [i64; 2],
+        /// The agent's start.
+        expected: [i64; 2],
+    },
+    /// A path does not end at the agent's goal.
+    #[error("agent {agent}: the path ends at {got:?}, not at the goal {expected:?}")]
+    WrongGoal {
+        /// The agent.
+        agent: usize,
+        /// The last cell of the path.
+        got: [i64; 2],
+        /// The agent's goal.
+        expected: [i64; 2],
+    },
+    /// A cell outside the map or on an obstacle.
+    #[error("agent {agent}, t={t}: {cell:?} is {what}")]
+    BadCell {
+        /// The agent.
+        agent: usize,
+        /// The time.
+        t: usize,
+        /// The cell.
+        cell: [i64; 2],
+        /// `outside the map` or `a blocked cell`.
+        what: &'static str,
+    },
+    /// Two consecutive cells that are neither equal nor 4-adjacent.
+    #[error("agent {agent}, t={t}: {from:?} -> {to:?} is not a wait or a unit step")]
+    BadStep {
+        /// The agent.
+        agent: usize,
+        /// The time of the step's start.
+        t: usize,
+        /// The cell at `t`.
+        from: [i64; 2],
+        /// The cell at `t + 1`.
+        to: [i64; 2],
+    },
+    /// Two agents break the separation during the step from `t` to `t + 1`.
+    #[error(
+        "agents {first} and {second} come {distance:.3} apart between t={t} and t={} (separation {separation})",
+        t + 1
+    )]
+    Conflict {
+        /// The lower-numbered agent.
+        first: usize,
+        /// The higher-numbered agent.
+        second: usize,
+        /// The step's start time.
+        t: usize,
+        /// Their smallest distance in the step.
+        distance: f64,
+        /// The separation required.
+        separation: f64,
+    },
+}
+
+/// Checks a plan given as raw `[x, y]` coordinates (as read from a result line) and returns
+/// its metrics.
+pub fn validate_coords(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<Metrics, PlanError> {
+    let grid = instance.grid();
+    if paths.len() != instance.num_agents() {
+        return Err(PlanError::AgentCount {
+            got: paths.len(),
+            expected: instance.num_agents(),
+        });
+    }
+    let xy = |c: Cell| {
+        let (x, y) = grid.xy(c);
+        [x as i64, y as i64]
+    };
+    let mut cells = Vec::with_capacity(paths.len());
+    for (i, (path, agent)) in paths.iter().zip(instance.agents()).enumerate() {
+        let (Some(&first), Some(&last)) = (path.first(), path.last()) else {
+            return Err(PlanError::EmptyPath { agent: i });
+        };
+        if first != xy(agent.start) {
+            return Err(PlanError::WrongStart {
+                agent: i,
+                got: first,
+                expected: xy(agent.start),
+            });
+        }
+        if last != xy(agent.goal) {
+            return Err(PlanError::WrongGoal {
+                agent: i,
+                got: last,
+                expected: xy(agent.goal),
+            });
+        }
+        let mut out = Vec::with_capacity(path.len());
+        for (t, &p) in path.iter().enumerate() {
+            let Some(c) = grid.cell_at(p[0], p[1]) else {
+                return Err(PlanError::BadCell {
+                    agent: i,
+                    t,
+                    cell: p,
+                    what: "outside the map",
+                });
+            };
+            if !grid.is_free(c) {
+                return Err(PlanError::BadCell {
+                    agent: i,
+                    t,
+                    cell: p,
+                    what: "a blocked cell",
+                });
+            }
+            if t > 0 {
+                let q = path[t - 1];
+                if (p[0] - q[0]).abs() + (p[1] - q[1]).abs() > 1 {
+                    return Err(PlanError::BadStep {
+                        agent: i,
+                        t: t - 1,
+                        from: q,
+                        to: p,
+                    });
+                }
+            }
+            out.push(c);
+        }
+        cells.push(out);
+    }
+    let plan = Plan::new(cells);
+    check_separation(instance, paths)?;
+    Ok(plan.metrics(instance))
+}
+
+/// Checks a plan of cells and returns its metrics.
+pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> {
+    let grid = instance.grid();
+    let coords: Vec<Vec<[i64; 2]>> = plan
+        .paths
+        .iter()
+        .map(|p| {
+            p.iter()
+                .map(|&c| {
+                    if c.index() < grid.len() {
+                        let (x, y) = grid.xy(c);
+                        [x as i64, y as i64]
+                    } else {
+                        [-1, -1]
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    validate_coords(instance, &coords)
+}
+
+fn check_separation(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<(), PlanError> {
+    let separation = instance.separation();
+    let sep_sq = separation * separation;
+    let horizon = paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
+    let at = |p: &Vec<[i64; 2]>, t: usize| p[t.min(p.len() - 1)];
+    // A horizon of 0 still has one instant to check: everyone standing at the start.
+    for t in 0..horizon.max(1) {
+        for j in 0..paths.len() {
+            for i in 0..j {
+                let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
+                let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
+                let r = (a0[0] - b0[0], a0[1] - b0[1]);
+                let v = (
+                    (a1[0] - a0[0]) - (b1[0] - b0[0]),
+                    (a1[1] - a0[1]) - (b1[1] - b0[1]),
+                );
+                if conflicts_exact(r, v, sep_sq) {
+                    let f = |p: [i64; 2]| [p[0] as f64, p[1] as f64];
+                    let distance = min_distance_sq(f(a0), f(a1), f(b0), f(b1)).sqrt();
+                    return Err(PlanError::Conflict {
+                        first: i,
+                        second: j,
+                        t,
+                        distance,
+                        separation,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
