@@ -1,0 +1,61 @@
+//! Shared helpers of the integration tests: the brute-force oracle and small random instances.
+
+#![allow(dead_code)]
+
+pub mod oracle;
+
+use std::sync::Arc;
+
+use marrt::rng::{below, rng_for};
+use marrt::{Agent, Grid, Instance};
+
+/// A small random instance: `w × h` grid with about `obstacles` of its cells blocked, `n`
+/// agents with distinct starts and distinct goals (not necessarily reachable: some instances
+/// are infeasible on purpose), separation `sep`. Deterministic in `seed`.
+pub fn random_instance(seed: u64, w: u32, h: u32, n: usize, obstacles: f64, sep: f64) -> Instance {
+    let mut rng = rng_for(seed, &[w as u64, h as u64, n as u64]);
+    let len = (w * h) as usize;
+    let blocked: Vec<bool> = (0..len)
+        .map(|_| marrt::rng::chance(&mut rng, obstacles))
+        .collect();
+    let grid = Arc::new(Grid::new(w, h, |x, y| !blocked[(y * w + x) as usize]));
+    loop {
+        let free = grid.free_cells();
+        assert!(free.len() >= 2 * n, "grid too blocked");
+        let mut agents: Vec<Agent> = Vec::new();
+        for _ in 0..n {
+            loop {
+                let s = free[below(&mut rng, free.len() as u64) as usize];
+                let g = free[below(&mut rng, free.len() as u64) as usize];
+                if agents.iter().all(|a| a.start != s && a.goal != g) {
+                    agents.push(Agent { start: s, goal: g });
+                    break;
+                }
+            }
+        }
+        // Starts or goals adjacent at a separation >= 1 are not allowed; draw again.
+        if let Ok(inst) = Instance::new(
+            format!("rand-{w}x{h}-n{n}-s{seed}"),
+            grid.clone(),
+            agents,
+            sep,
+        ) {
+            return inst;
+        }
+    }
+}
+
+/// The standard small benchmark of the test suite: `count` instances of sizes 5–12 with 1–4
+/// agents, separations 0.5 and 0.8 alternating, 15 % obstacles.
+pub fn small_instances(count: usize, seed: u64) -> Vec<Instance> {
+    (0..count)
+        .map(|k| {
+            let mut rng = rng_for(seed, &[k as u64]);
+            let w = 5 + below(&mut rng, 8) as u32;
+            let h = 5 + below(&mut rng, 8) as u32;
+            let n = 1 + below(&mut rng, 4) as usize;
+            let sep = if k % 2 == 0 { 0.5 } else { 0.8 };
+            random_instance(seed.wrapping_mul(1_000_003) + k as u64, w, h, n, 0.15, sep)
+        })
+        .collect()
+}
