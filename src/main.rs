@@ -1,6 +1,11 @@
 //! The `marrt` command line: a thin layer over the library (see `src/cli/`).
 
-fn main() {
-    eprintln!("marrt: the command line is being built");
-    std::process::exit(2);
+mod cli;
+
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
 }

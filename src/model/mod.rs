@@ -18,4 +18,4 @@ pub use instance::{Agent, DEFAULT_SEPARATION, Instance, InstanceError};
 pub use plan::{Metrics, Plan};
 pub use problem::Problem;
 pub use separation::SeparationRule;
-pub use validate::{PlanError, validate, validate_coords};
+pub use validate::{PlanError, separation_violation, validate, validate_coords};

@@ -158,7 +158,9 @@ pub fn validate_coords(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<M
         cells.push(out);
     }
     let plan = Plan::new(cells);
-    check_separation(instance, paths)?;
+    if let Some(e) = separation_violation(paths, instance.separation()) {
+        return Err(e);
+    }
     Ok(plan.metrics(instance))
 }
 
@@ -184,8 +186,9 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
     validate_coords(instance, &coords)
 }
 
-fn check_separation(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<(), PlanError> {
-    let separation = instance.separation();
+/// The first pair of agents and second at which raw paths (each non-empty, agents resting on
+/// their last cell) come not more than `separation` apart, in order of time, then agents.
+pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<PlanError> {
     let sep_sq = separation * separation;
     let horizon = paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
     let at = |p: &Vec<[i64; 2]>, t: usize| p[t.min(p.len() - 1)];
@@ -203,7 +206,7 @@ fn check_separation(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<(), 
                 if conflicts_exact(r, v, sep_sq) {
                     let f = |p: [i64; 2]| [p[0] as f64, p[1] as f64];
                     let distance = min_distance_sq(f(a0), f(a1), f(b0), f(b1)).sqrt();
-                    return Err(PlanError::Conflict {
+                    return Some(PlanError::Conflict {
                         first: i,
                         second: j,
                         t,
@@ -214,5 +217,5 @@ fn check_separation(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<(), 
             }
         }
     }
-    Ok(())
+    None
 }

@@ -1,0 +1,142 @@
+//! Arguments shared by the subcommands: which instances, and the solver settings.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+use clap::Args;
+
+use marrt::format::FormatError;
+use marrt::{Instance, Objective, Settings};
+
+/// Where instances come from: files, or one Moving AI scenario.
+#[derive(Args, Debug, Clone)]
+pub struct InstanceArgs {
+    /// Instance files (`.json`, SPEC §4).
+    #[arg(value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// A Moving AI `.map` file (with --scen and --agents).
+    #[arg(long, value_name = "M.map", requires_all = ["scen", "agents"])]
+    pub map: Option<PathBuf>,
+    /// A Moving AI `.scen` file: its first --agents agents form the instance.
+    #[arg(long, value_name = "S.scen", requires_all = ["map", "agents"])]
+    pub scen: Option<PathBuf>,
+    /// How many agents of the scenario, from its first line.
+    #[arg(long, value_name = "K", requires_all = ["map", "scen"])]
+    pub agents: Option<usize>,
+    /// Override every instance's separation (Moving AI files have none: the default is 0.8;
+    /// the classic MAPF rule of vertex and swap conflicts is 0.5).
+    #[arg(long, value_name = "D", value_parser = parse_separation, allow_hyphen_values = true)]
+    pub separation: Option<f64>,
+}
+
+impl InstanceArgs {
+    /// Loads every named instance, in order; an unreadable one is an error naming its file.
+    pub fn load(&self) -> Vec<Result<Instance, FormatError>> {
+        let mut out: Vec<Result<Instance, FormatError>> =
+            self.files.iter().map(|f| marrt::load_instance(f, self.separation)).collect();
+        if let (Some(map), Some(scen), Some(k)) = (&self.map, &self.scen, self.agents) {
+            let sep = self.separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
+            out.push(marrt::load_scenario(map, scen, k, sep));
+        }
+        out
+    }
+
+    /// Whether any instance was named.
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty() && self.map.is_none()
+    }
+}
+
+/// Parses a separation: a positive finite number.
+pub fn parse_separation(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(d) if d.is_finite() && d > 0.0 => Ok(d),
+        _ => Err(format!("`{text}` is not a positive finite number")),
+    }
+}
+
+/// Parses a duration (`5s`, `250ms`, `1.5`).
+pub fn parse_duration(text: &str) -> Result<Duration, String> {
+    marrt::units::parse_duration(text)
+}
+
+/// The solver settings every solving subcommand takes.
+#[derive(Args, Debug, Clone)]
+pub struct SolverArgs {
+    /// The algorithm (see the list in `marrt solve --help`).
+    #[arg(short, long, default_value = "ismarrt")]
+    pub algorithm: String,
+    /// Wall-clock limit per solve: `5s`, `250ms` or seconds (`1.5`).
+    #[arg(long, default_value = "5s", value_parser = parse_duration)]
+    pub time_limit: Duration,
+    /// Master seed of every random choice.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Independent restarts of a randomised solver (run in parallel, best returned).
+    #[arg(long, default_value_t = 1)]
+    pub restarts: usize,
+    /// Threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Stop after this many iterations or expansions.
+    #[arg(long)]
+    pub max_iterations: Option<u64>,
+    /// Stop when the search holds this many nodes (a memory cap).
+    #[arg(long)]
+    pub max_nodes: Option<u64>,
+    /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs).
+    #[arg(long, default_value = "cost", value_parser = parse_objective)]
+    pub objective: Objective,
+    /// An algorithm parameter `NAME=VALUE` (repeatable; `--param help` lists them).
+    #[arg(short = 'P', long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
+}
+
+fn parse_objective(text: &str) -> Result<Objective, String> {
+    match text {
+        "cost" => Ok(Objective::Cost),
+        "soc" => Ok(Objective::Soc),
+        _ => Err(format!("`{text}`: the objective is `cost` or `soc`")),
+    }
+}
+
+impl SolverArgs {
+    /// The library settings these arguments describe.
+    pub fn settings(&self) -> anyhow::Result<Settings> {
+        let mut s = Settings {
+            time_limit: self.time_limit,
+            seed: self.seed,
+            max_iterations: self.max_iterations,
+            max_nodes: self.max_nodes,
+            restarts: self.restarts.max(1),
+            threads: self.threads,
+            objective: self.objective,
+            ..Settings::default()
+        };
+        for p in &self.params {
+            let Some((k, v)) = p.split_once('=') else {
+                bail!("--param `{p}`: write NAME=VALUE");
+            };
+            s.params.insert(k.trim().to_owned(), v.trim().to_owned());
+        }
+        let solver = marrt::solvers::find(&self.algorithm).context("--algorithm")?;
+        marrt::solver::check_settings(solver, &s)?;
+        Ok(s)
+    }
+}
+
+/// A subcommand whose arguments are not defined yet.
+#[derive(Args, Debug, Clone)]
+pub struct Unbuilt {
+    /// Arguments (not read yet).
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+    pub rest: Vec<String>,
+}
+
+/// Says that a subcommand is not built yet and exits 2.
+pub fn unbuilt(name: &str) -> anyhow::Result<ExitCode> {
+    eprintln!("marrt {name}: not built yet in this version");
+    Ok(ExitCode::from(2))
+}

@@ -1,0 +1,110 @@
+//! `marrt gen`: write the paper's instance set (SPEC §5), or a variant, as files or JSON lines.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use clap::Args;
+
+use marrt::format::{instance_to_json_line, instance_to_json_pretty};
+use marrt::generate::SetSpec;
+
+/// Arguments of `marrt gen`.
+#[derive(Args, Debug)]
+pub struct GenArgs {
+    /// The paper's set: sizes 10,30,50,70,90 × 1..10 agents, 10 % obstacles, separation 0.8
+    /// (the defaults of the options below; they override it).
+    #[arg(long)]
+    pub paper: bool,
+    /// Instances per (size, agents) combination (120 in the paper).
+    #[arg(long, default_value_t = 120)]
+    pub per_cell: usize,
+    /// Master seed: the same arguments give byte-identical files everywhere.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Square grid sides, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "10,30,50,70,90")]
+    pub sizes: Vec<u32>,
+    /// Numbers of agents, comma-separated, or a range `1..10`.
+    #[arg(long, default_value = "1..10", value_parser = parse_agents)]
+    pub agents: AgentCounts,
+    /// Share of cells that are obstacles.
+    #[arg(long, default_value_t = 0.1)]
+    pub obstacles: f64,
+    /// Separation written into every instance.
+    #[arg(long, default_value_t = 0.8, value_parser = super::args::parse_separation)]
+    pub separation: f64,
+    /// Output directory: one file per instance, `paper-30x30-n05-017.json`.
+    #[arg(long, value_name = "DIR", required_unless_present = "jsonl")]
+    pub out: Option<PathBuf>,
+    /// Write the set to stdout as JSON lines instead (for `marrt stream`).
+    #[arg(long, conflicts_with = "out")]
+    pub jsonl: bool,
+    /// Threads (0 = all cores); the output does not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// A list of agent counts.
+#[derive(Clone, Debug)]
+pub struct AgentCounts(pub Vec<usize>);
+
+fn parse_agents(text: &str) -> Result<AgentCounts, String> {
+    let bad = || format!("`{text}`: write agent counts as 1,2,5 or a range 1..10");
+    if let Some((a, b)) = text.split_once("..") {
+        let a: usize = a.trim().parse().map_err(|_| bad())?;
+        let b: usize = b.trim().trim_start_matches('=').parse().map_err(|_| bad())?;
+        if a == 0 || b < a {
+            return Err(bad());
+        }
+        return Ok(AgentCounts((a..=b).collect()));
+    }
+    let v: Vec<usize> = text
+        .split(',')
+        .map(|s| s.trim().parse().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    if v.contains(&0) {
+        return Err(bad());
+    }
+    Ok(AgentCounts(v))
+}
+
+/// Generates the set (in parallel; each instance depends only on its coordinates) and writes it.
+pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
+    if args.per_cell == 0 {
+        bail!("--per-cell must be at least 1");
+    }
+    if !(0.0..1.0).contains(&args.obstacles) {
+        bail!("--obstacles {} must be in [0, 1)", args.obstacles);
+    }
+    let spec = SetSpec {
+        sizes: args.sizes.clone(),
+        agents: args.agents.0.clone(),
+        per_cell: args.per_cell,
+        seed: args.seed,
+        obstacles: args.obstacles,
+        separation: args.separation,
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
+    let set = pool.install(|| spec.generate())?;
+    if args.jsonl {
+        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+        for inst in &set {
+            if writeln!(out, "{}", instance_to_json_line(inst)).is_err() {
+                return Ok(ExitCode::SUCCESS);
+            }
+        }
+        let _ = out.flush();
+        return Ok(ExitCode::SUCCESS);
+    }
+    let dir = args.out.expect("clap requires --out without --jsonl");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    for inst in &set {
+        let path = dir.join(format!("{}.json", inst.name()));
+        std::fs::write(&path, instance_to_json_pretty(inst))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    eprintln!("marrt gen: wrote {} instances to {}", set.len(), dir.display());
+    Ok(ExitCode::SUCCESS)
+}

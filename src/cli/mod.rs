@@ -1,0 +1,82 @@
+//! The command line: clap definitions and one module per subcommand.
+//!
+//! The one idea: the binary is a thin layer. Every subcommand parses its arguments into the
+//! library's types ([`marrt::Settings`], instances) and calls the library; what it adds is
+//! only the edge's concerns — files, exit codes, messages a person reads.
+
+pub mod args;
+pub mod generate;
+pub mod solve;
+pub mod validate;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// marrt — cooperative pathfinding with Multi-agent RRT* and its baselines.
+///
+/// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
+/// cost (SPEC.md). Results are JSON lines, one per solve.
+#[derive(Parser, Debug)]
+#[command(name = "marrt", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Solve instance files (or a Moving AI scenario) and print one result line each.
+    #[command(after_help = "Examples:\n  marrt solve data/examples/swap.json --algorithm ja\n  \
+        marrt solve --map data/movingai/random-32-32-20/random-32-32-20.map \\\n    \
+        --scen data/movingai/random-32-32-20/random-32-32-20-even-1.scen --agents 5 \\\n    \
+        --separation 0.5 --algorithm ismarrt --time-limit 1s")]
+    Solve(solve::SolveArgs),
+    /// Solve instances read as JSON lines on stdin; results in input order on stdout.
+    #[command(after_help = "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt")]
+    Stream(args::Unbuilt),
+    /// Solve every instance file under directories into a JSON-lines file, resumably.
+    #[command(after_help = "Example:\n  marrt batch instances/ --out results.jsonl --resume")]
+    Batch(args::Unbuilt),
+    /// Run an experiment job file: instance sources × solver configurations.
+    #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
+    Run(args::Unbuilt),
+    /// Generate the paper's instance set (SPEC §5) or a variant of it.
+    #[command(after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
+        marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/")]
+    Gen(generate::GenArgs),
+    /// Check result lines against an instance: paths, separation and reported costs.
+    #[command(after_help = "Examples:\n  marrt validate instance.json results.jsonl\n  \
+        marrt validate instances/ results.jsonl   (matches each line to its instance by name)")]
+    Validate(validate::ValidateArgs),
+    /// Re-run the paper's experiment and write its report.
+    #[command(after_help = "Example:\n  marrt experiment --scale quick --out experiment/")]
+    Experiment(args::Unbuilt),
+    /// Write the report (tables and figures) from result files.
+    #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
+    Report(args::Unbuilt),
+}
+
+/// Runs the command line and returns the process's exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Solve(a) => solve::run(a),
+        Command::Gen(a) => generate::run(a),
+        Command::Validate(a) => validate::run(a),
+        Command::Stream(_) => args::unbuilt("stream"),
+        Command::Batch(_) => args::unbuilt("batch"),
+        Command::Run(_) => args::unbuilt("run"),
+        Command::Experiment(_) => args::unbuilt("experiment"),
+        Command::Report(_) => args::unbuilt("report"),
+    };
+    match outcome {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("marrt: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
