@@ -10,7 +10,10 @@ fn marrt(args: &[&str], dir: &Path) -> (i32, String) {
         .current_dir(dir)
         .output()
         .expect("the binary runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 const MAP_4X3: &str = r#"["....", ".@..", "...."]"#;
@@ -24,40 +27,128 @@ fn every_bad_instance_file_is_named_and_explained() {
     let ok_agents = r#"[{"start": [0, 0], "goal": [3, 2]}]"#;
     // (case, file content, what the message must contain)
     let cases: Vec<(&str, String, &str)> = vec![
-        ("json syntax", "{\"map\": [\"..\"],\n  \"agents\": [}".into(), "bad.json:2:"),
+        (
+            "json syntax",
+            "{\"map\": [\"..\"],\n  \"agents\": [}".into(),
+            "bad.json:2:",
+        ),
         ("not an object", "[1, 2]".into(), "must be a JSON object"),
-        ("ragged map", instance(r#"["....", "...", "...."]"#, ok_agents, ""), "map[1]: ragged map"),
-        ("unknown map char", instance(r#"["....", ".x..", "...."]"#, ok_agents, ""), "map[1], column 1: unknown map character 'x'"),
-        ("empty map", instance("[]", ok_agents, ""), "the map has no rows"),
-        ("no agents", instance(MAP_4X3, "[]", ""), "the instance has no agents"),
-        ("start outside", instance(MAP_4X3, r#"[{"start": [4, 0], "goal": [0, 0]}]"#, ""), "agents[0].start: [4, 0] is outside the 4×3 map"),
-        ("goal outside", instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [0, -1]}]"#, ""), "agents[0].goal: [0, -1] is outside"),
-        ("start blocked", instance(MAP_4X3, r#"[{"start": [1, 1], "goal": [0, 0]}]"#, ""), "agents[0].start: [1, 1] is a blocked cell"),
-        ("goal blocked", instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [1, 1]}]"#, ""), "agents[0].goal: [1, 1] is a blocked cell"),
+        (
+            "ragged map",
+            instance(r#"["....", "...", "...."]"#, ok_agents, ""),
+            "map[1]: ragged map",
+        ),
+        (
+            "unknown map char",
+            instance(r#"["....", ".x..", "...."]"#, ok_agents, ""),
+            "map[1], column 1: unknown map character 'x'",
+        ),
+        (
+            "empty map",
+            instance("[]", ok_agents, ""),
+            "the map has no rows",
+        ),
+        (
+            "no agents",
+            instance(MAP_4X3, "[]", ""),
+            "the instance has no agents",
+        ),
+        (
+            "start outside",
+            instance(MAP_4X3, r#"[{"start": [4, 0], "goal": [0, 0]}]"#, ""),
+            "agents[0].start: [4, 0] is outside the 4×3 map",
+        ),
+        (
+            "goal outside",
+            instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [0, -1]}]"#, ""),
+            "agents[0].goal: [0, -1] is outside",
+        ),
+        (
+            "start blocked",
+            instance(MAP_4X3, r#"[{"start": [1, 1], "goal": [0, 0]}]"#, ""),
+            "agents[0].start: [1, 1] is a blocked cell",
+        ),
+        (
+            "goal blocked",
+            instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [1, 1]}]"#, ""),
+            "agents[0].goal: [1, 1] is a blocked cell",
+        ),
         (
             "two starts on one cell",
-            instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}, {"start": [0, 0], "goal": [2, 2]}]"#, ""),
+            instance(
+                MAP_4X3,
+                r#"[{"start": [0, 0], "goal": [3, 2]}, {"start": [0, 0], "goal": [2, 2]}]"#,
+                "",
+            ),
             "agents[0].start and agents[1].start are not more than the separation 0.8 apart",
         ),
         (
             "two goals adjacent at separation 1",
-            instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}, {"start": [2, 0], "goal": [2, 2]}]"#, r#", "separation": 1.0"#),
+            instance(
+                MAP_4X3,
+                r#"[{"start": [0, 0], "goal": [3, 2]}, {"start": [2, 0], "goal": [2, 2]}]"#,
+                r#", "separation": 1.0"#,
+            ),
             "agents[0].goal and agents[1].goal are not more than the separation 1 apart",
         ),
-        ("zero separation", instance(MAP_4X3, ok_agents, r#", "separation": 0"#), "separation must be a positive finite number"),
-        ("negative separation", instance(MAP_4X3, ok_agents, r#", "separation": -0.5"#), "separation must be a positive finite number"),
-        ("text separation", instance(MAP_4X3, ok_agents, r#", "separation": "wide""#), "separation: must be a number"),
-        ("unknown field", instance(MAP_4X3, ok_agents, r#", "colour": "red""#), "colour: unknown field"),
-        ("unknown agent field", instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2], "speed": 2}]"#, ""), "agents[0].speed: unknown field"),
-        ("fractional coordinate", instance(MAP_4X3, r#"[{"start": [0.5, 0], "goal": [3, 2]}]"#, ""), "agents[0].start: coordinates must be whole numbers"),
-        ("missing goal", instance(MAP_4X3, r#"[{"start": [0, 0]}]"#, ""), "agents[0].goal: missing"),
+        (
+            "zero separation",
+            instance(MAP_4X3, ok_agents, r#", "separation": 0"#),
+            "separation must be a positive finite number",
+        ),
+        (
+            "negative separation",
+            instance(MAP_4X3, ok_agents, r#", "separation": -0.5"#),
+            "separation must be a positive finite number",
+        ),
+        (
+            "text separation",
+            instance(MAP_4X3, ok_agents, r#", "separation": "wide""#),
+            "separation: must be a number",
+        ),
+        (
+            "unknown field",
+            instance(MAP_4X3, ok_agents, r#", "colour": "red""#),
+            "colour: unknown field",
+        ),
+        (
+            "unknown agent field",
+            instance(
+                MAP_4X3,
+                r#"[{"start": [0, 0], "goal": [3, 2], "speed": 2}]"#,
+                "",
+            ),
+            "agents[0].speed: unknown field",
+        ),
+        (
+            "fractional coordinate",
+            instance(MAP_4X3, r#"[{"start": [0.5, 0], "goal": [3, 2]}]"#, ""),
+            "agents[0].start: coordinates must be whole numbers",
+        ),
+        (
+            "missing goal",
+            instance(MAP_4X3, r#"[{"start": [0, 0]}]"#, ""),
+            "agents[0].goal: missing",
+        ),
         ("missing map", r#"{"agents": []}"#.into(), "missing `map`"),
-        ("missing map file", r#"{"map_file": "nowhere.map", "agents": []}"#.into(), "nowhere.map: cannot read"),
+        (
+            "missing map file",
+            r#"{"map_file": "nowhere.map", "agents": []}"#.into(),
+            "nowhere.map: cannot read",
+        ),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (case, content, want) in cases {
         std::fs::write(dir.path().join("bad.json"), &content).unwrap();
-        let (code, err) = marrt(&["solve", "bad.json", "--algorithm", marrt::solvers::names().first().copied().unwrap_or("ja")], dir.path());
+        let (code, err) = marrt(
+            &[
+                "solve",
+                "bad.json",
+                "--algorithm",
+                marrt::solvers::names().first().copied().unwrap_or("ja"),
+            ],
+            dir.path(),
+        );
         // Loading happens before solving: an unknown algorithm would be reported first, so
         // check the instance through `validate`, which needs no solver.
         let (vcode, verr) = marrt(&["validate", "bad.json", "bad.json"], dir.path());
@@ -65,7 +156,10 @@ fn every_bad_instance_file_is_named_and_explained() {
             assert!(c != 0 && c != 101, "{case}: exit {c}, stderr {e}");
             assert!(!e.contains("panicked"), "{case}: {e}");
         }
-        assert!(verr.contains("bad.json") && verr.contains(want), "{case}: expected {want:?} in {verr:?}");
+        assert!(
+            verr.contains("bad.json") && verr.contains(want),
+            "{case}: expected {want:?} in {verr:?}"
+        );
     }
 }
 
@@ -73,14 +167,35 @@ fn every_bad_instance_file_is_named_and_explained() {
 fn bad_moving_ai_inputs_are_named() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
-    std::fs::write(p.join("m.map"), "type octile\nheight 2\nwidth 3\nmap\n...\n...\n").unwrap();
-    std::fs::write(p.join("s.scen"), "version 1\n0\tm.map\t3\t2\t0\t0\t2\t1\t2\n0\tm.map\t3\t2\t2\t0\t0\t1\t2\n").unwrap();
-    std::fs::write(p.join("wrong.scen"), "version 1\n0\tm.map\t32\t32\t0\t0\t2\t1\t2\n").unwrap();
+    std::fs::write(
+        p.join("m.map"),
+        "type octile\nheight 2\nwidth 3\nmap\n...\n...\n",
+    )
+    .unwrap();
+    std::fs::write(
+        p.join("s.scen"),
+        "version 1\n0\tm.map\t3\t2\t0\t0\t2\t1\t2\n0\tm.map\t3\t2\t2\t0\t0\t1\t2\n",
+    )
+    .unwrap();
+    std::fs::write(
+        p.join("wrong.scen"),
+        "version 1\n0\tm.map\t32\t32\t0\t0\t2\t1\t2\n",
+    )
+    .unwrap();
     std::fs::write(p.join("r.jsonl"), "").unwrap();
     let cases = [
-        (vec!["--scen", "s.scen", "--agents", "3"], "s.scen: asks for 3 agents but the scenario has only 2"),
-        (vec!["--scen", "s.scen", "--agents", "0"], "--agents must be at least 1"),
-        (vec!["--scen", "wrong.scen", "--agents", "1"], "wrong.scen:2: names a 32×32 map but m.map is 3×2"),
+        (
+            vec!["--scen", "s.scen", "--agents", "3"],
+            "s.scen: asks for 3 agents but the scenario has only 2",
+        ),
+        (
+            vec!["--scen", "s.scen", "--agents", "0"],
+            "--agents must be at least 1",
+        ),
+        (
+            vec!["--scen", "wrong.scen", "--agents", "1"],
+            "wrong.scen:2: names a 32×32 map but m.map is 3×2",
+        ),
     ];
     for (extra, want) in cases {
         let mut args = vec!["validate", "r.jsonl", "--map", "m.map"];
@@ -89,7 +204,12 @@ fn bad_moving_ai_inputs_are_named() {
         assert!(code != 0 && code != 101, "{want}: exit {code}");
         assert!(err.contains(want), "expected {want:?} in {err:?}");
     }
-    let (code, err) = marrt(&["validate", "r.jsonl", "--map", "nope.map", "--scen", "s.scen", "--agents", "1"], p);
+    let (code, err) = marrt(
+        &[
+            "validate", "r.jsonl", "--map", "nope.map", "--scen", "s.scen", "--agents", "1",
+        ],
+        p,
+    );
     assert!(code == 1 && err.contains("nope.map: cannot read"), "{err}");
 }
 
@@ -97,11 +217,24 @@ fn bad_moving_ai_inputs_are_named() {
 fn bad_flags_are_usage_errors() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
-    std::fs::write(p.join("i.json"), instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}]"#, "")).unwrap();
+    std::fs::write(
+        p.join("i.json"),
+        instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}]"#, ""),
+    )
+    .unwrap();
     for (args, want) in [
-        (vec!["solve", "i.json", "--time-limit", "fast"], "not a duration"),
-        (vec!["solve", "i.json", "--separation", "-1"], "not a positive finite number"),
-        (vec!["solve", "i.json", "--algorithm", "nonesuch"], "unknown algorithm `nonesuch`"),
+        (
+            vec!["solve", "i.json", "--time-limit", "fast"],
+            "not a duration",
+        ),
+        (
+            vec!["solve", "i.json", "--separation", "-1"],
+            "not a positive finite number",
+        ),
+        (
+            vec!["solve", "i.json", "--algorithm", "nonesuch"],
+            "unknown algorithm `nonesuch`",
+        ),
         (vec!["gen", "--agents", "0", "--out", "x"], "agent counts"),
     ] {
         let (code, err) = marrt(&args, p);

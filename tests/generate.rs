@@ -22,7 +22,10 @@ fn read_all(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         .unwrap()
         .map(|e| {
             let p = e.unwrap().path();
-            (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap())
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
         })
         .collect()
 }
@@ -39,10 +42,18 @@ fn reachable(rows: &[&str], s: (usize, usize), g: (usize, usize)) -> bool {
             return true;
         }
         let mut next = vec![];
-        if x > 0 { next.push((x - 1, y)); }
-        if y > 0 { next.push((x, y - 1)); }
-        if x + 1 < w { next.push((x + 1, y)); }
-        if y + 1 < h { next.push((x, y + 1)); }
+        if x > 0 {
+            next.push((x - 1, y));
+        }
+        if y > 0 {
+            next.push((x, y - 1));
+        }
+        if x + 1 < w {
+            next.push((x + 1, y));
+        }
+        if y + 1 < h {
+            next.push((x, y + 1));
+        }
         for (nx, ny) in next {
             if free(nx, ny) && !seen[ny * w + nx] {
                 seen[ny * w + nx] = true;
@@ -65,19 +76,42 @@ fn the_paper_set_is_what_spec_says_and_reproducible() {
 
     for (name, bytes) in &files {
         let v: Value = serde_json::from_slice(bytes).unwrap();
-        let rows: Vec<&str> = v["map"].as_array().unwrap().iter().map(|r| r.as_str().unwrap()).collect();
+        let rows: Vec<&str> = v["map"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_str().unwrap())
+            .collect();
         let (h, w) = (rows.len(), rows[0].len());
         assert_eq!(h, w, "{name}: square");
         assert!([10, 30, 50, 70, 90].contains(&w));
         let n = v["agents"].as_array().unwrap().len();
-        assert_eq!(name, &format!("paper-{w}x{w}-n{n:02}-{}.json", &name[name.len() - 8..name.len() - 5]));
-        let blocked: usize = rows.iter().map(|r| r.bytes().filter(|&c| c == b'@').count()).sum();
-        assert_eq!(blocked, (0.1 * (w * h) as f64).round() as usize, "{name}: obstacle count");
+        assert_eq!(
+            name,
+            &format!(
+                "paper-{w}x{w}-n{n:02}-{}.json",
+                &name[name.len() - 8..name.len() - 5]
+            )
+        );
+        let blocked: usize = rows
+            .iter()
+            .map(|r| r.bytes().filter(|&c| c == b'@').count())
+            .sum();
+        assert_eq!(
+            blocked,
+            (0.1 * (w * h) as f64).round() as usize,
+            "{name}: obstacle count"
+        );
         assert_eq!(v["separation"].as_f64(), Some(0.8));
         let mut starts = HashSet::new();
         let mut goals = HashSet::new();
         for a in v["agents"].as_array().unwrap() {
-            let p = |k: &str| (a[k][0].as_u64().unwrap() as usize, a[k][1].as_u64().unwrap() as usize);
+            let p = |k: &str| {
+                (
+                    a[k][0].as_u64().unwrap() as usize,
+                    a[k][1].as_u64().unwrap() as usize,
+                )
+            };
             let (s, g) = (p("start"), p("goal"));
             assert!(starts.insert(s), "{name}: distinct starts");
             assert!(goals.insert(g), "{name}: distinct goals");
@@ -94,7 +128,18 @@ fn other_seeds_give_other_instances_and_more_per_cell_keeps_the_first() {
     let b = tempfile::tempdir().unwrap();
     let run = |dir: &Path, seed: &str, per_cell: &str| {
         let ok = Command::new(env!("CARGO_BIN_EXE_marrt"))
-            .args(["gen", "--sizes", "10", "--agents", "3", "--per-cell", per_cell, "--seed", seed, "--out"])
+            .args([
+                "gen",
+                "--sizes",
+                "10",
+                "--agents",
+                "3",
+                "--per-cell",
+                per_cell,
+                "--seed",
+                seed,
+                "--out",
+            ])
             .arg(dir)
             .status()
             .unwrap()

@@ -58,8 +58,20 @@ fn step(a0: [i64; 2], a1: [i64; 2], b0: [i64; 2], b1: [i64; 2]) -> Vec<Vec<[i64;
 fn the_five_named_cases_follow_spec_at_each_separation() {
     // (name, paths, conflict at 0.5, at 0.8, at 1.0)
     let cases = [
-        ("vertex: both enter one cell", step([0, 1], [1, 1], [2, 1], [1, 1]), true, true, true),
-        ("swap", step([0, 1], [1, 1], [1, 1], [0, 1]), true, true, true),
+        (
+            "vertex: both enter one cell",
+            step([0, 1], [1, 1], [2, 1], [1, 1]),
+            true,
+            true,
+            true,
+        ),
+        (
+            "swap",
+            step([0, 1], [1, 1], [1, 1], [0, 1]),
+            true,
+            true,
+            true,
+        ),
         (
             "right angle: a enters the cell b leaves sideways",
             step([1, 2], [1, 1], [1, 1], [2, 1]),
@@ -67,10 +79,34 @@ fn the_five_named_cases_follow_spec_at_each_separation() {
             true,
             true,
         ),
-        ("straight following at distance 1", step([0, 1], [1, 1], [1, 1], [2, 1]), false, false, true),
-        ("parallel passing on adjacent rows", step([0, 0], [1, 0], [1, 1], [0, 1]), false, false, true),
-        ("waiting side by side", step([0, 0], [0, 0], [1, 0], [1, 0]), false, false, true),
-        ("diagonal neighbours waiting", step([0, 0], [0, 0], [1, 1], [1, 1]), false, false, false),
+        (
+            "straight following at distance 1",
+            step([0, 1], [1, 1], [1, 1], [2, 1]),
+            false,
+            false,
+            true,
+        ),
+        (
+            "parallel passing on adjacent rows",
+            step([0, 0], [1, 0], [1, 1], [0, 1]),
+            false,
+            false,
+            true,
+        ),
+        (
+            "waiting side by side",
+            step([0, 0], [0, 0], [1, 0], [1, 0]),
+            false,
+            false,
+            true,
+        ),
+        (
+            "diagonal neighbours waiting",
+            step([0, 0], [0, 0], [1, 1], [1, 1]),
+            false,
+            false,
+            false,
+        ),
     ];
     for (name, paths, c05, c08, c10) in cases {
         for (sep, want) in [(0.5, c05), (0.8, c08), (1.0, c10)] {
@@ -83,7 +119,8 @@ fn the_five_named_cases_follow_spec_at_each_separation() {
 #[test]
 fn right_angle_closest_approach_is_one_over_root_two() {
     let paths = step([1, 2], [1, 1], [1, 1], [2, 1]);
-    let Some(marrt::PlanError::Conflict { distance, t, .. }) = separation_violation(&paths, 0.8) else {
+    let Some(marrt::PlanError::Conflict { distance, t, .. }) = separation_violation(&paths, 0.8)
+    else {
         panic!("expected a conflict");
     };
     assert_eq!(t, 0);

@@ -14,7 +14,10 @@ fn validate(lines: &[String]) -> (i32, String) {
         .arg(Path::new(&results))
         .output()
         .unwrap();
-    (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap())
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+    )
 }
 
 fn line(paths: &str, cost: u64, status: &str) -> String {
@@ -36,7 +39,10 @@ const CLASH: &str = "[[[0,0],[1,0],[2,0],[3,0]], [[3,0],[2,0],[1,0],[0,0]]]";
 fn a_valid_plan_is_accepted_with_its_metrics() {
     let (code, out) = validate(&[line(GOOD, 10, "solved")]);
     assert_eq!(code, 0, "{out}");
-    assert!(out.contains("line 1: swap (hand): valid (cost 10, soc 10, makespan 7)"), "{out}");
+    assert!(
+        out.contains("line 1: swap (hand): valid (cost 10, soc 10, makespan 7)"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -44,26 +50,52 @@ fn each_fault_gets_its_own_verdict_and_a_failing_exit() {
     let cases = [
         (line(GOOD, 9, "solved"), "reports cost 9, the paths give 10"),
         (line(CLASH, 6, "solved"), "agents 0 and 1 come"),
-        (line("[[[1,0],[2,0],[3,0]], [[3,0],[0,0]]]", 3, "solved"), "agent 0: the path starts at [1, 0]"),
-        (line("[[[0,0],[1,0],[2,0]], [[3,0]]]", 3, "solved"), "agent 0: the path ends at [2, 0]"),
-        (line("[[[0,0],[0,1],[1,1],[2,1],[2,0],[3,0]], [[3,0]]]", 3, "solved"), "t=2: [1, 1] is a blocked cell"),
-        (line("[[[0,0],[2,0],[3,0]], [[3,0]]]", 3, "solved"), "is not a wait or a unit step"),
-        (line("[[[0,0],[1,0],[2,0],[3,0]]]", 3, "solved"), "the plan has 1 paths for 2 agents"),
+        (
+            line("[[[1,0],[2,0],[3,0]], [[3,0],[0,0]]]", 3, "solved"),
+            "agent 0: the path starts at [1, 0]",
+        ),
+        (
+            line("[[[0,0],[1,0],[2,0]], [[3,0]]]", 3, "solved"),
+            "agent 0: the path ends at [2, 0]",
+        ),
+        (
+            line(
+                "[[[0,0],[0,1],[1,1],[2,1],[2,0],[3,0]], [[3,0]]]",
+                3,
+                "solved",
+            ),
+            "t=2: [1, 1] is a blocked cell",
+        ),
+        (
+            line("[[[0,0],[2,0],[3,0]], [[3,0]]]", 3, "solved"),
+            "is not a wait or a unit step",
+        ),
+        (
+            line("[[[0,0],[1,0],[2,0],[3,0]]]", 3, "solved"),
+            "the plan has 1 paths for 2 agents",
+        ),
         (line("null", 3, "solved"), "status solved but no paths"),
         ("{not json".to_string(), "not a result line"),
-        (line(GOOD, 10, "solved").replace("\"swap\"", "\"other\""), "the line is for `other`"),
+        (
+            line(GOOD, 10, "solved").replace("\"swap\"", "\"other\""),
+            "the line is for `other`",
+        ),
     ];
     for (bad, want) in &cases {
         let (code, out) = validate(&[line(GOOD, 10, "solved"), bad.clone()]);
         assert_eq!(code, 1, "{want}: {out}");
         assert!(out.contains("line 1: swap (hand): valid"), "{out}");
-        assert!(out.contains("line 2: INVALID") && out.contains(want), "expected {want:?} in {out}");
+        assert!(
+            out.contains("line 2: INVALID") && out.contains(want),
+            "expected {want:?} in {out}"
+        );
     }
 }
 
 #[test]
 fn a_line_without_a_plan_has_nothing_to_check() {
-    let (code, out) = validate(&[line("null", 0, "timeout").replace("\"cost\": 0", "\"cost\": null")]);
+    let (code, out) =
+        validate(&[line("null", 0, "timeout").replace("\"cost\": 0", "\"cost\": null")]);
     assert_eq!(code, 0, "{out}");
     assert!(out.contains("no plan to check (status timeout)"));
 }

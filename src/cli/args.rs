@@ -34,8 +34,11 @@ pub struct InstanceArgs {
 impl InstanceArgs {
     /// Loads every named instance, in order; an unreadable one is an error naming its file.
     pub fn load(&self) -> Vec<Result<Instance, FormatError>> {
-        let mut out: Vec<Result<Instance, FormatError>> =
-            self.files.iter().map(|f| marrt::load_instance(f, self.separation)).collect();
+        let mut out: Vec<Result<Instance, FormatError>> = self
+            .files
+            .iter()
+            .map(|f| marrt::load_instance(f, self.separation))
+            .collect();
         if let (Some(map), Some(scen), Some(k)) = (&self.map, &self.scen, self.agents) {
             let sep = self.separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
             out.push(marrt::load_scenario(map, scen, k, sep));

@@ -54,7 +54,11 @@ fn parse_agents(text: &str) -> Result<AgentCounts, String> {
     let bad = || format!("`{text}`: write agent counts as 1,2,5 or a range 1..10");
     if let Some((a, b)) = text.split_once("..") {
         let a: usize = a.trim().parse().map_err(|_| bad())?;
-        let b: usize = b.trim().trim_start_matches('=').parse().map_err(|_| bad())?;
+        let b: usize = b
+            .trim()
+            .trim_start_matches('=')
+            .parse()
+            .map_err(|_| bad())?;
         if a == 0 || b < a {
             return Err(bad());
         }
@@ -86,7 +90,9 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         obstacles: args.obstacles,
         separation: args.separation,
     };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build()?;
     let set = pool.install(|| spec.generate())?;
     if args.jsonl {
         let mut out = std::io::BufWriter::new(std::io::stdout().lock());
@@ -105,6 +111,10 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         std::fs::write(&path, instance_to_json_pretty(inst))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    eprintln!("marrt gen: wrote {} instances to {}", set.len(), dir.display());
+    eprintln!(
+        "marrt gen: wrote {} instances to {}",
+        set.len(),
+        dir.display()
+    );
     Ok(ExitCode::SUCCESS)
 }

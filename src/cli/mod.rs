@@ -29,13 +29,17 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Solve instance files (or a Moving AI scenario) and print one result line each.
-    #[command(after_help = "Examples:\n  marrt solve data/examples/swap.json --algorithm ja\n  \
+    #[command(
+        after_help = "Examples:\n  marrt solve data/examples/swap.json --algorithm ja\n  \
         marrt solve --map data/movingai/random-32-32-20/random-32-32-20.map \\\n    \
         --scen data/movingai/random-32-32-20/random-32-32-20-even-1.scen --agents 5 \\\n    \
-        --separation 0.5 --algorithm ismarrt --time-limit 1s")]
+        --separation 0.5 --algorithm ismarrt --time-limit 1s"
+    )]
     Solve(solve::SolveArgs),
     /// Solve instances read as JSON lines on stdin; results in input order on stdout.
-    #[command(after_help = "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt")]
+    #[command(
+        after_help = "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt"
+    )]
     Stream(args::Unbuilt),
     /// Solve every instance file under directories into a JSON-lines file, resumably.
     #[command(after_help = "Example:\n  marrt batch instances/ --out results.jsonl --resume")]
@@ -44,12 +48,16 @@ pub enum Command {
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
     Run(args::Unbuilt),
     /// Generate the paper's instance set (SPEC §5) or a variant of it.
-    #[command(after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
-        marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/")]
+    #[command(
+        after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
+        marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"
+    )]
     Gen(generate::GenArgs),
     /// Check result lines against an instance: paths, separation and reported costs.
-    #[command(after_help = "Examples:\n  marrt validate instance.json results.jsonl\n  \
-        marrt validate instances/ results.jsonl   (matches each line to its instance by name)")]
+    #[command(
+        after_help = "Examples:\n  marrt validate instance.json results.jsonl\n  \
+        marrt validate instances/ results.jsonl   (matches each line to its instance by name)"
+    )]
     Validate(validate::ValidateArgs),
     /// Re-run the paper's experiment and write its report.
     #[command(after_help = "Example:\n  marrt experiment --scale quick --out experiment/")]

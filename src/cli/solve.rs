@@ -45,7 +45,10 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     for inst in instances {
         let result = marrt::solve(&Problem::new(inst), solver, &settings);
         let mut out = stdout.lock();
-        if writeln!(out, "{}", result.to_json_line()).and_then(|_| out.flush()).is_err() {
+        if writeln!(out, "{}", result.to_json_line())
+            .and_then(|_| out.flush())
+            .is_err()
+        {
             // A closed stdout (`| head`) ends the command quietly.
             return Ok(ExitCode::SUCCESS);
         }

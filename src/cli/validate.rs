@@ -69,7 +69,9 @@ fn instance_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).map_err(|e| FormatError::whole(d.display().to_string(), e.to_string()))? {
+        for e in std::fs::read_dir(&d)
+            .map_err(|e| FormatError::whole(d.display().to_string(), e.to_string()))?
+        {
             let p = e?.path();
             if p.is_dir() {
                 stack.push(p);
@@ -88,7 +90,12 @@ fn check_line(line: &str, instances: &Instances) -> Result<String, String> {
     let inst = match instances.by_name.get(&r.name) {
         Some(i) => i,
         None => match &instances.single {
-            Some(s) => return Err(format!("the line is for `{}`, the instance is `{s}`", r.name)),
+            Some(s) => {
+                return Err(format!(
+                    "the line is for `{}`, the instance is `{s}`",
+                    r.name
+                ));
+            }
             None => return Err(format!("no instance named `{}`", r.name)),
         },
     };
@@ -97,34 +104,58 @@ fn check_line(line: &str, instances: &Instances) -> Result<String, String> {
         (Status::Solved, None) => Err(format!("{head}: status solved but no paths")),
         (Status::Solved, Some(paths)) => {
             let m = validate_coords(inst, paths).map_err(|e| format!("{head}: {e}"))?;
-            for (field, got, want) in [("cost", r.cost, m.cost), ("soc", r.soc, m.soc), ("makespan", r.makespan, m.makespan)] {
+            for (field, got, want) in [
+                ("cost", r.cost, m.cost),
+                ("soc", r.soc, m.soc),
+                ("makespan", r.makespan, m.makespan),
+            ] {
                 if let Some(got) = got
                     && got != want
                 {
-                    return Err(format!("{head}: reports {field} {got}, the paths give {want}"));
+                    return Err(format!(
+                        "{head}: reports {field} {got}, the paths give {want}"
+                    ));
                 }
             }
             let lb = Problem::new(inst.clone()).lower_bound();
             if r.lower_bound.is_some() && r.lower_bound != lb {
-                return Err(format!("{head}: reports lower_bound {:?}, it is {lb:?}", r.lower_bound));
+                return Err(format!(
+                    "{head}: reports lower_bound {:?}, it is {lb:?}",
+                    r.lower_bound
+                ));
             }
             if lb.is_some_and(|lb| m.cost < lb) {
-                return Err(format!("{head}: cost {} is below the lower bound {lb:?}", m.cost));
+                return Err(format!(
+                    "{head}: cost {} is below the lower bound {lb:?}",
+                    m.cost
+                ));
             }
-            if r.trace.windows(2).any(|w| w[1].1 >= w[0].1 || w[1].0 < w[0].0) {
-                return Err(format!("{head}: trace is not strictly improving in time order"));
+            if r.trace
+                .windows(2)
+                .any(|w| w[1].1 >= w[0].1 || w[1].0 < w[0].0)
+            {
+                return Err(format!(
+                    "{head}: trace is not strictly improving in time order"
+                ));
             }
-            Ok(format!("{head}: valid (cost {}, soc {}, makespan {})", m.cost, m.soc, m.makespan))
+            Ok(format!(
+                "{head}: valid (cost {}, soc {}, makespan {})",
+                m.cost, m.soc, m.makespan
+            ))
         }
-        (status, _) => Ok(format!("{head}: no plan to check (status {})", status.as_str())),
+        (status, _) => Ok(format!(
+            "{head}: no plan to check (status {})",
+            status.as_str()
+        )),
     }
 }
 
 /// Prints one verdict per line; exits 0 only when every line is valid.
 pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     let (instances, results) = load_instances(&args)?;
-    let text = std::fs::read_to_string(&results)
-        .map_err(|e| FormatError::whole(results.display().to_string(), format!("cannot read: {e}")))?;
+    let text = std::fs::read_to_string(&results).map_err(|e| {
+        FormatError::whole(results.display().to_string(), format!("cannot read: {e}"))
+    })?;
     let (mut ok, mut bad) = (0usize, 0usize);
     for (i, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
@@ -142,5 +173,9 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     eprintln!("marrt validate: {ok} valid, {bad} invalid");
-    Ok(if bad == 0 && ok > 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    Ok(if bad == 0 && ok > 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }

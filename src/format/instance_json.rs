@@ -132,7 +132,8 @@ pub fn instance_from_value(value: &Value, opts: &ReadOptions) -> Result<Instance
                     "is only allowed in instance files; give `map` inline",
                 ));
             };
-            load_map(&base.join(file)).map_err(|e| FormatError::field(src, "map_file", e.to_string()))?
+            load_map(&base.join(file))
+                .map_err(|e| FormatError::field(src, "map_file", e.to_string()))?
         }
     });
     let agents = obj
