@@ -40,6 +40,10 @@ pub struct SolveResult {
     pub id: Option<Value>,
     /// The instance's name.
     pub name: String,
+    /// The task's identity in a batch (`marrt batch`, `marrt run`): what `--resume` matches
+    /// to skip work already done. Absent for `solve` and `stream`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub key: Option<String>,
     /// The solver configuration's label (job files), when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
@@ -92,6 +96,7 @@ impl SolveResult {
         SolveResult {
             id: None,
             name: name.to_owned(),
+            key: None,
             label: None,
             algorithm: algorithm.to_owned(),
             status: Status::Timeout,
