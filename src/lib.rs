@@ -19,6 +19,8 @@
 //!   into; [`solve`] turns any solver's search into a checked result line.
 //! - [`solvers`] — the implementations, one module each, and the registry by name.
 //! - [`generate`] — the paper's seeded instance generator.
+//! - [`engine`] — the batch engine behind `batch`, `run`, `stream` and `experiment`: tasks
+//!   across cores, sharding, resumable result files, progress.
 //!
 //! ## Example
 //!
@@ -48,6 +50,7 @@
 
 #![deny(missing_docs)]
 
+pub mod engine;
 pub mod format;
 pub mod generate;
 pub mod model;

@@ -1,0 +1,349 @@
+//! The batch engine: run many solves across cores, write their result lines, lose nothing.
+//!
+//! The one idea: every front end that solves more than one thing (`marrt batch`, `marrt run`,
+//! `marrt experiment`, `marrt stream`) reduces its input to a list of [`Task`]s — a lazily
+//! loaded instance [`Source`], an algorithm, [`Settings`], a label and a stable `key` — and
+//! hands them here. [`run_batch`] then does the rest once for all of them: the shard split
+//! ([`Shard`], by a fixed hash of the instance key), `--resume` (skip the keys the output
+//! already holds, cut a torn last line), parallelism ([`Parallel`]: many instances at once,
+//! or one instance's restarts at once), one whole line appended and flushed per result, and
+//! progress on stderr. What a result says depends only on its task, never on thread timing
+//! (apart from its timing fields); only the order of lines in the file does.
+//!
+//! ```no_run
+//! use marrt::Settings;
+//! use marrt::engine::{BatchOptions, Source, Task, run_batch};
+//!
+//! let settings = Settings { time_limit: std::time::Duration::from_millis(200), ..Settings::default() };
+//! let source = Source::file("instances/a.json", None);
+//! let tasks = vec![
+//!     Task::new(source.clone(), "seq", None, settings.clone()),
+//!     Task::new(source, "seq", Some("seq-seed2".into()), Settings { seed: 2, ..settings }),
+//! ];
+//! let summary = run_batch(tasks, &BatchOptions::new("results.jsonl"))?;
+//! println!("{} solved of {}", summary.solved, summary.total);
+//! # Ok::<(), marrt::engine::EngineError>(())
+//! ```
+
+mod output;
+mod progress;
+mod shard;
+mod source;
+pub mod stream;
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use parking_lot::Mutex;
+use rayon::prelude::*;
+use rustc_hash::FxHashSet;
+use serde_json::Value;
+
+pub use output::read_results;
+pub use progress::Progress;
+pub use shard::{Shard, fnv1a64};
+pub use source::Source;
+
+use crate::format::{SolveResult, Status};
+use crate::solver::Settings;
+
+/// One solve to do: an instance, a solver configuration, and the identity of the pair.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// Unique within a run and stable across runs: `--resume` skips a task whose key the
+    /// output holds. Written into the result line's `key`.
+    pub key: String,
+    /// The instance.
+    pub source: Source,
+    /// The registered solver's name.
+    pub algorithm: String,
+    /// The configuration's label (job files, experiments), copied into the result line.
+    pub label: Option<String>,
+    /// The solver settings. `threads` is set by the engine from [`Parallel`].
+    pub settings: Settings,
+    /// An `id` echoed into the result line.
+    pub id: Option<Value>,
+}
+
+impl Task {
+    /// A task with the default key `<source key>|<label, or algorithm>|seed=<seed>`.
+    pub fn new(
+        source: Source,
+        algorithm: impl Into<String>,
+        label: Option<String>,
+        settings: Settings,
+    ) -> Task {
+        let algorithm = algorithm.into();
+        let key = format!(
+            "{}|{}|seed={}",
+            source.key(),
+            label.as_deref().unwrap_or(&algorithm),
+            settings.seed
+        );
+        Task {
+            key,
+            source,
+            algorithm,
+            label,
+            settings,
+            id: None,
+        }
+    }
+}
+
+/// How to spend the threads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Parallel {
+    /// Throughput: many tasks at once, one thread each.
+    Instances,
+    /// Latency: one task at a time, all threads on its restarts (or portfolio members).
+    Restarts,
+    /// `Instances` when there are at least as many tasks as threads, else `Restarts`.
+    #[default]
+    Auto,
+}
+
+impl std::str::FromStr for Parallel {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Parallel, String> {
+        match text {
+            "instances" => Ok(Parallel::Instances),
+            "restarts" => Ok(Parallel::Restarts),
+            "auto" => Ok(Parallel::Auto),
+            _ => Err(format!(
+                "`{text}`: --parallel is instances, restarts or auto"
+            )),
+        }
+    }
+}
+
+impl Parallel {
+    /// The concrete mode for `tasks` tasks on `threads` threads.
+    pub fn resolve(self, tasks: usize, threads: usize) -> Parallel {
+        match self {
+            Parallel::Auto if tasks >= threads => Parallel::Instances,
+            Parallel::Auto => Parallel::Restarts,
+            p => p,
+        }
+    }
+}
+
+/// The number of threads `threads` means: itself, or all cores for 0.
+pub fn resolve_threads(threads: usize) -> usize {
+    if threads > 0 {
+        threads
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+}
+
+/// How to run a batch.
+#[derive(Clone, Debug)]
+pub struct BatchOptions {
+    /// The results file (JSON lines), appended to.
+    pub out: PathBuf,
+    /// Threads (0 = all cores).
+    pub threads: usize,
+    /// How to spend them.
+    pub parallel: Parallel,
+    /// Skip the tasks whose key `out` already holds. Without it an existing non-empty `out`
+    /// is an error.
+    pub resume: bool,
+    /// Run only this share of the tasks.
+    pub shard: Option<Shard>,
+    /// Progress on stderr.
+    pub progress: Progress,
+}
+
+impl BatchOptions {
+    /// All cores, `Parallel::Auto`, no resume, no shard, automatic progress.
+    pub fn new(out: impl Into<PathBuf>) -> BatchOptions {
+        BatchOptions {
+            out: out.into(),
+            threads: 0,
+            parallel: Parallel::Auto,
+            resume: false,
+            shard: None,
+            progress: Progress::Auto,
+        }
+    }
+}
+
+/// What a batch did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BatchSummary {
+    /// Tasks in this run's share.
+    pub total: usize,
+    /// Of those, already in the output (skipped by `--resume`).
+    pub skipped: usize,
+    /// Solved in this run.
+    pub solved: usize,
+    /// Ended without a plan.
+    pub timeout: usize,
+    /// Proved infeasible.
+    pub infeasible: usize,
+    /// Error lines (unreadable instance, bad settings, solver failure).
+    pub error: usize,
+    /// Whether `--resume` cut a torn last line off the output.
+    pub repaired_torn_line: bool,
+    /// Wall-clock time of the run.
+    pub elapsed: Duration,
+}
+
+/// Why a batch could not run (a bad task never stops it: it becomes an error line).
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    /// A file could not be read, created or written.
+    #[error("{}: {message}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// The output exists and `resume` is off.
+    #[error(
+        "{}: already holds results; pass --resume to finish that run, or remove the file",
+        .0.display()
+    )]
+    OutputExists(PathBuf),
+    /// A line of an existing output is not a result line.
+    #[error("{}:{line}: not a result line: {message}", path.display())]
+    BadOutput {
+        /// The file.
+        path: PathBuf,
+        /// The line (1-based).
+        line: usize,
+        /// Why.
+        message: String,
+    },
+    /// Two tasks share a key.
+    #[error("two tasks have the key `{0}` (give the configurations distinct labels)")]
+    DuplicateKey(String),
+    /// Invalid input to the engine (a bad job file, bad options).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Solves one task: loads its instance (once per source), looks up its solver, solves, and
+/// stamps the result with the task's key, label and id. Never fails: an unreadable instance
+/// or unknown algorithm is an error line naming the file or the name.
+pub fn solve_task(task: &Task) -> SolveResult {
+    let s = &task.settings;
+    let mut r = match task.source.problem() {
+        Err(msg) => SolveResult::error(task.source.fallback_name(), &task.algorithm, s.seed, msg),
+        Ok(problem) => match crate::solvers::find(&task.algorithm) {
+            Ok(solver) => crate::solve(&problem, solver, s),
+            Err(e) => SolveResult::error(
+                problem.instance().name(),
+                &task.algorithm,
+                s.seed,
+                e.to_string(),
+            ),
+        },
+    };
+    r.key = Some(task.key.clone());
+    r.label = task.label.clone();
+    r.id = task.id.clone();
+    r
+}
+
+/// Runs `tasks` on a pool of `threads` threads as `parallel` says, calling `on_result` with
+/// each result as it is done (from worker threads, in completion order). When `on_result`
+/// returns `false`, no further task is started. Tasks are started in list order.
+pub fn execute<F>(
+    tasks: Vec<Task>,
+    threads: usize,
+    parallel: Parallel,
+    on_result: F,
+) -> Result<(), EngineError>
+where
+    F: Fn(&Task, SolveResult) -> bool + Sync,
+{
+    let threads = resolve_threads(threads);
+    let mode = parallel.resolve(tasks.len(), threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| EngineError::Invalid(format!("cannot start {threads} threads: {e}")))?;
+    let stop = AtomicBool::new(false);
+    let one = |mut task: Task, solve_threads: usize| {
+        if stop.load(Ordering::Relaxed) {
+            return;
+        }
+        task.settings.threads = solve_threads;
+        let r = solve_task(&task);
+        if !on_result(&task, r) {
+            stop.store(true, Ordering::Relaxed);
+        }
+        // `task` drops here: its source's problem is freed once no later task shares it.
+    };
+    pool.install(|| match mode {
+        // `par_bridge` hands tasks out in list order, one at a time, to whichever worker is
+        // free: a killed run has done a prefix (plus the in-flight ones), and tasks sharing a
+        // source run close together while its problem is cached.
+        Parallel::Instances => tasks.into_iter().par_bridge().for_each(|t| one(t, 1)),
+        _ => tasks.into_iter().for_each(|t| one(t, threads)),
+    });
+    Ok(())
+}
+
+/// Runs a batch: the shard's tasks not yet in `opts.out`, in parallel, each result appended
+/// to `opts.out` as one flushed line (see the module docs). A killed run loses at most the
+/// tasks in flight; rerunning with `resume` finishes it with no duplicates.
+pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, EngineError> {
+    let start = Instant::now();
+    let mut keys = FxHashSet::default();
+    for t in &tasks {
+        if !keys.insert(t.key.as_str()) {
+            return Err(EngineError::DuplicateKey(t.key.clone()));
+        }
+    }
+    drop(keys);
+    let tasks: Vec<Task> = match opts.shard {
+        Some(s) => tasks
+            .into_iter()
+            .filter(|t| s.contains(t.source.key()))
+            .collect(),
+        None => tasks,
+    };
+    let total = tasks.len();
+    let (writer, done, repaired) = output::open_output(&opts.out, opts.resume)?;
+    let todo: Vec<Task> = tasks
+        .into_iter()
+        .filter(|t| !done.contains(&t.key))
+        .collect();
+    drop(done);
+    let skipped = total - todo.len();
+    let reporter = progress::Reporter::start(opts.progress, todo.len(), skipped);
+    let counts = reporter.counts.clone();
+    let failure: Mutex<Option<EngineError>> = Mutex::new(None);
+    execute(todo, opts.threads, opts.parallel, |_, r| {
+        match writer.write(&r) {
+            Ok(()) => {
+                counts.record(r.status);
+                true
+            }
+            Err(e) => {
+                failure.lock().get_or_insert(e);
+                false
+            }
+        }
+    })?;
+    reporter.finish();
+    if let Some(e) = failure.into_inner() {
+        return Err(e);
+    }
+    Ok(BatchSummary {
+        total,
+        skipped,
+        solved: counts.get(Status::Solved),
+        timeout: counts.get(Status::Timeout),
+        infeasible: counts.get(Status::Infeasible),
+        error: counts.get(Status::Error),
+        repaired_torn_line: repaired,
+        elapsed: start.elapsed(),
+    })
+}

@@ -1,0 +1,210 @@
+//! Where a task's instance comes from, loaded at most once however many tasks share it.
+//!
+//! The one idea: a [`Source`] is a cheap, cloneable handle (an `Arc`) to a loader and a
+//! once-filled cell holding the [`Problem`] built from it. Every configuration of an
+//! experiment that names the same source shares one handle, so the file is read and the
+//! distance tables are computed once; and the problem is freed when the last task holding the
+//! handle is done, so a batch of thousands of files never holds them all in memory.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
+
+use crate::generate::{SetSpec, paper_instance};
+use crate::model::{DEFAULT_SEPARATION, Instance, Problem};
+
+/// A shareable, lazily loaded instance (see the module docs).
+#[derive(Clone)]
+pub struct Source(Arc<Inner>);
+
+struct Inner {
+    key: String,
+    name: String,
+    loader: Loader,
+    problem: OnceLock<Result<Arc<Problem>, String>>,
+}
+
+#[derive(Clone)]
+enum Loader {
+    Ready(Instance),
+    File {
+        path: PathBuf,
+        separation: Option<f64>,
+    },
+    Scenario {
+        map: Option<PathBuf>,
+        scen: PathBuf,
+        agents: usize,
+        separation: Option<f64>,
+    },
+    Generated {
+        spec: Arc<SetSpec>,
+        size: u32,
+        agents: usize,
+        index: usize,
+    },
+}
+
+impl std::fmt::Debug for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Source").field("key", &self.0.key).finish()
+    }
+}
+
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string())
+}
+
+impl Source {
+    fn new(key: String, name: String, loader: Loader) -> Source {
+        Source(Arc::new(Inner {
+            key,
+            name,
+            loader,
+            problem: OnceLock::new(),
+        }))
+    }
+
+    /// An instance already in memory. Its key is its name.
+    pub fn instance(instance: Instance) -> Source {
+        let name = instance.name().to_owned();
+        Source::new(name.clone(), name, Loader::Ready(instance))
+    }
+
+    /// An instance file (`.json`, SPEC §4), read when first needed; `separation` overrides
+    /// the file's own. Its key is the path as given.
+    pub fn file(path: impl Into<PathBuf>, separation: Option<f64>) -> Source {
+        let path = path.into();
+        Source::new(
+            path.display().to_string(),
+            stem(&path),
+            Loader::File { path, separation },
+        )
+    }
+
+    /// The first `agents` agents of a Moving AI scenario. Without `map`, the map is the file
+    /// the scenario's first line names, looked up next to the scenario. The separation
+    /// defaults to 0.8. Its key is `<scen path>#k<agents>`.
+    pub fn scenario(
+        map: Option<PathBuf>,
+        scen: impl Into<PathBuf>,
+        agents: usize,
+        separation: Option<f64>,
+    ) -> Source {
+        let scen = scen.into();
+        Source::new(
+            format!("{}#k{agents}", scen.display()),
+            format!("{}-k{agents}", stem(&scen)),
+            Loader::Scenario {
+                map,
+                scen,
+                agents,
+                separation,
+            },
+        )
+    }
+
+    /// The instance at `(size, agents, index)` of a generated set, made when first needed.
+    /// Its key is its name, `paper-30x30-n05-017` (so the spec's seed should be unique in a run).
+    pub fn generated(spec: Arc<SetSpec>, size: u32, agents: usize, index: usize) -> Source {
+        let name = crate::generate::instance_name(size, agents, index);
+        Source::new(
+            name.clone(),
+            name,
+            Loader::Generated {
+                spec,
+                size,
+                agents,
+                index,
+            },
+        )
+    }
+
+    /// Every instance of a generated set, in its canonical order.
+    pub fn generated_set(spec: SetSpec) -> Vec<Source> {
+        let spec = Arc::new(spec);
+        spec.coordinates()
+            .into_iter()
+            .map(|(s, n, i)| Source::generated(spec.clone(), s, n, i))
+            .collect()
+    }
+
+    /// The same source under another key (the identity shards and default task keys use).
+    pub fn with_key(self, key: impl Into<String>) -> Source {
+        Source::new(key.into(), self.0.name.clone(), self.0.loader.clone())
+    }
+
+    /// The stable identity of the instance: shards split by it.
+    pub fn key(&self) -> &str {
+        &self.0.key
+    }
+
+    /// The name results carry when the instance cannot be loaded (a file's stem); once
+    /// loaded, results carry the instance's own name.
+    pub fn fallback_name(&self) -> &str {
+        &self.0.name
+    }
+
+    /// The problem, loaded and derived on first call (concurrent callers wait for the one
+    /// load); the error is the reader's message, naming the file and what is wrong.
+    pub fn problem(&self) -> Result<Arc<Problem>, String> {
+        self.0
+            .problem
+            .get_or_init(|| self.load().map(|i| Arc::new(Problem::new(i))))
+            .clone()
+    }
+
+    fn load(&self) -> Result<Instance, String> {
+        match &self.0.loader {
+            Loader::Ready(i) => Ok(i.clone()),
+            Loader::File { path, separation } => {
+                crate::load_instance(path, *separation).map_err(|e| e.to_string())
+            }
+            Loader::Scenario {
+                map,
+                scen,
+                agents,
+                separation,
+            } => {
+                let map = match map {
+                    Some(m) => m.clone(),
+                    None => scenario_map(scen)?,
+                };
+                crate::load_scenario(
+                    &map,
+                    scen,
+                    *agents,
+                    separation.unwrap_or(DEFAULT_SEPARATION),
+                )
+                .map_err(|e| e.to_string())
+            }
+            Loader::Generated {
+                spec,
+                size,
+                agents,
+                index,
+            } => paper_instance(*size, *agents, *index, spec).map_err(|e| e.to_string()),
+        }
+    }
+}
+
+/// The map a scenario names on its first agent line, next to the scenario file.
+fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
+    let text = std::fs::read_to_string(scen)
+        .map_err(|e| format!("{}: cannot read: {e}", scen.display()))?;
+    let agents =
+        crate::format::parse_scen(&text, &scen.display().to_string()).map_err(|e| e.to_string())?;
+    let first = agents
+        .first()
+        .ok_or_else(|| format!("{}: the scenario has no agents", scen.display()))?;
+    // The column may hold a path from the benchmark's own layout: only its file name counts.
+    let file = Path::new(&first.map).file_name().ok_or_else(|| {
+        format!(
+            "{}: no map file named on line {}",
+            scen.display(),
+            first.line
+        )
+    })?;
+    Ok(scen.parent().unwrap_or(Path::new("")).join(file))
+}

@@ -1,0 +1,1 @@
+//! JSON-lines streaming (placeholder; see `marrt stream`).
