@@ -140,3 +140,71 @@ pub fn unbuilt(name: &str) -> anyhow::Result<ExitCode> {
     eprintln!("marrt {name}: not built yet in this version");
     Ok(ExitCode::from(2))
 }
+
+/// How a multi-instance subcommand spends its threads (`--threads` sizes the pool).
+#[derive(Args, Debug, Clone)]
+pub struct ParallelArgs {
+    /// `instances`: many solves at once, one thread each (throughput); `restarts`: one solve
+    /// at a time with every thread on its restarts (latency); `auto`: instances when there
+    /// are at least as many solves as threads.
+    #[arg(long, default_value = "auto", value_parser = parse_parallel)]
+    pub parallel: marrt::engine::Parallel,
+}
+
+fn parse_parallel(text: &str) -> Result<marrt::engine::Parallel, String> {
+    text.parse()
+}
+
+/// Where a batch writes, and which part of it runs.
+#[derive(Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Skip the tasks the output already holds (and cut a torn last line): finishes a run that
+    /// was killed, with no duplicates. Without it, an existing non-empty output is an error.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only share I of N (0-based), split by a fixed hash of each instance's key: the N
+    /// shares' outputs together are one whole run (`--shard $SLURM_ARRAY_TASK_ID/N`).
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<marrt::engine::Shard>,
+    /// Progress on stderr: `auto` (redrawn on a terminal, a line every 5 s otherwise),
+    /// `plain` (a line every 5 s), `off`.
+    #[arg(long, default_value = "auto", value_parser = parse_progress)]
+    pub progress: marrt::engine::Progress,
+}
+
+fn parse_shard(text: &str) -> Result<marrt::engine::Shard, String> {
+    text.parse()
+}
+
+fn parse_progress(text: &str) -> Result<marrt::engine::Progress, String> {
+    match text {
+        "auto" => Ok(marrt::engine::Progress::Auto),
+        "plain" => Ok(marrt::engine::Progress::Plain),
+        "off" => Ok(marrt::engine::Progress::Off),
+        _ => Err(format!("`{text}`: --progress is auto, plain or off")),
+    }
+}
+
+/// Prints a batch's summary line on stderr.
+pub fn print_summary(what: &str, out: &std::path::Path, s: &marrt::engine::BatchSummary) {
+    let skipped = if s.skipped > 0 {
+        format!(", {} already done", s.skipped)
+    } else {
+        String::new()
+    };
+    let torn = if s.repaired_torn_line {
+        " (cut a torn last line left by an interrupted run)"
+    } else {
+        ""
+    };
+    eprintln!(
+        "marrt {what}: {} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error in {:.1}s -> {}{torn}",
+        s.total,
+        s.solved,
+        s.timeout,
+        s.infeasible,
+        s.error,
+        s.elapsed.as_secs_f64(),
+        out.display()
+    );
+}

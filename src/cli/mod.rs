@@ -5,8 +5,11 @@
 //! only the edge's concerns — files, exit codes, messages a person reads.
 
 pub mod args;
+pub mod batch;
 pub mod generate;
+pub mod run;
 pub mod solve;
+pub mod stream;
 pub mod validate;
 
 use std::process::ExitCode;
@@ -36,13 +39,13 @@ pub enum Command {
     Solve(solve::SolveArgs),
     /// Solve instances read as JSON lines on stdin; results in input order on stdout.
     #[command(after_help = "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt")]
-    Stream(args::Unbuilt),
+    Stream(stream::StreamArgs),
     /// Solve every instance file under directories into a JSON-lines file, resumably.
     #[command(after_help = "Example:\n  marrt batch instances/ --out results.jsonl --resume")]
-    Batch(args::Unbuilt),
+    Batch(batch::BatchArgs),
     /// Run an experiment job file: instance sources × solver configurations.
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
-    Run(args::Unbuilt),
+    Run(run::RunArgs),
     /// Generate the paper's instance set (SPEC §5) or a variant of it.
     #[command(after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
         marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/")]
@@ -66,9 +69,9 @@ pub fn main() -> ExitCode {
         Command::Solve(a) => solve::run(a),
         Command::Gen(a) => generate::run(a),
         Command::Validate(a) => validate::run(a),
-        Command::Stream(_) => args::unbuilt("stream"),
-        Command::Batch(_) => args::unbuilt("batch"),
-        Command::Run(_) => args::unbuilt("run"),
+        Command::Stream(a) => stream::run(a),
+        Command::Batch(a) => batch::run(a),
+        Command::Run(a) => run::run(a),
         Command::Experiment(_) => args::unbuilt("experiment"),
         Command::Report(_) => args::unbuilt("report"),
     };

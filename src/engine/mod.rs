@@ -25,6 +25,7 @@
 //! # Ok::<(), marrt::engine::EngineError>(())
 //! ```
 
+pub mod job;
 mod output;
 mod progress;
 mod shard;
@@ -43,7 +44,7 @@ use serde_json::Value;
 pub use output::read_results;
 pub use progress::Progress;
 pub use shard::{Shard, fnv1a64};
-pub use source::Source;
+pub use source::{Source, sources_in_dir};
 
 use crate::format::{SolveResult, Status};
 use crate::solver::Settings;
@@ -317,7 +318,12 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         .collect();
     drop(done);
     let skipped = total - todo.len();
-    let reporter = progress::Reporter::start(opts.progress, todo.len(), skipped);
+    let mode = if todo.is_empty() {
+        Progress::Off
+    } else {
+        opts.progress
+    };
+    let reporter = progress::Reporter::start(mode, todo.len(), skipped);
     let counts = reporter.counts.clone();
     let failure: Mutex<Option<EngineError>> = Mutex::new(None);
     execute(todo, opts.threads, opts.parallel, |_, r| {

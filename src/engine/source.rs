@@ -208,3 +208,60 @@ fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
     })?;
     Ok(scen.parent().unwrap_or(Path::new("")).join(file))
 }
+
+/// Every instance file under `dir` (recursively, in sorted path order): each `.json` file,
+/// and each `.scen` file once per count in `scen_agents` (none when it is empty). Returns the
+/// sources and how many `.scen` files were passed over for want of `scen_agents`.
+///
+/// A source's key is `key_prefix/<path relative to dir>` (with `/` separators, and
+/// `#k<agents>` for scenarios), so it does not depend on the working directory or on how
+/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys.
+pub fn sources_in_dir(
+    dir: &Path,
+    key_prefix: &str,
+    scen_agents: &[usize],
+    separation: Option<f64>,
+) -> Result<(Vec<Source>, usize), String> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let entries = std::fs::read_dir(&d)
+            .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?;
+        for e in entries {
+            let p = e
+                .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?
+                .path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    let mut out = Vec::new();
+    let mut skipped = 0;
+    for p in files {
+        let rel: Vec<String> = p
+            .strip_prefix(dir)
+            .unwrap_or(&p)
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let key = format!("{key_prefix}/{}", rel.join("/"));
+        match p.extension().and_then(|x| x.to_str()) {
+            Some("json") => out.push(Source::file(p, separation).with_key(key)),
+            Some("scen") if scen_agents.is_empty() => skipped += 1,
+            Some("scen") => {
+                for &k in scen_agents {
+                    out.push(
+                        Source::scenario(None, p.clone(), k, separation)
+                            .with_key(format!("{key}#k{k}")),
+                    );
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok((out, skipped))
+}

@@ -1,1 +1,308 @@
-//! JSON-lines streaming (placeholder; see `marrt stream`).
+//! `marrt stream`: instances as JSON lines in, result lines out, in input order.
+//!
+//! The one idea: three stages joined by bounded channels — one reader, a pool of workers
+//! that parse and solve, and the caller's thread that puts results back in input order and
+//! writes each as soon as it and all before it are done. The reader must take a token before
+//! reading a line and the writer gives one back per line written, so at most `in_flight`
+//! lines are between the two however long the input is or however slow one line is: memory
+//! stays flat. A bad line is answered, never fatal.
+
+use std::collections::BTreeMap;
+use std::io::{BufRead, Write};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use crossbeam_channel::{bounded, unbounded};
+use serde_json::Value;
+
+use super::{Parallel, Source, Task, resolve_threads, solve_task};
+use crate::format::instance_json::{ReadOptions, instance_from_value};
+use crate::format::{SolveResult, Status};
+use crate::solver::Settings;
+
+/// The per-line fields a stream line may carry besides the instance's own.
+pub const LINE_FIELDS: [&str; 4] = ["id", "algorithm", "time_limit_ms", "seed"];
+
+/// How to solve a stream.
+#[derive(Clone, Debug)]
+pub struct StreamOptions {
+    /// The algorithm of lines that name none.
+    pub algorithm: String,
+    /// The settings of every line (`time_limit_ms` and `seed` of a line override them).
+    pub settings: Settings,
+    /// Overrides every instance's separation.
+    pub separation: Option<f64>,
+    /// Threads (0 = all cores).
+    pub threads: usize,
+    /// `Restarts`: one line at a time with all threads; otherwise (`Instances`, `Auto`) one
+    /// thread per line, several lines at once — the length of a stream is not known ahead.
+    pub parallel: Parallel,
+    /// Lines read but not yet written, at most (0: four per worker).
+    pub in_flight: usize,
+}
+
+impl StreamOptions {
+    /// Solve with `algorithm` and `settings`, all cores, one line per thread.
+    pub fn new(algorithm: impl Into<String>, settings: Settings) -> StreamOptions {
+        StreamOptions {
+            algorithm: algorithm.into(),
+            settings,
+            separation: None,
+            threads: 0,
+            parallel: Parallel::Auto,
+            in_flight: 0,
+        }
+    }
+}
+
+/// What a stream did.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct StreamSummary {
+    /// Result lines written.
+    pub lines: usize,
+    /// Of those, `status: "error"`.
+    pub errors: usize,
+    /// Whether it stopped early because the output was closed.
+    pub output_closed: bool,
+}
+
+/// Solves every line of `input`, writing one result line per input line to `output` in
+/// input order, each flushed when it and all before it are done. Returns at end of input
+/// once every line is written, or as soon as `output` refuses a write (a closed pipe): then
+/// the remaining work is abandoned (its threads end on their own).
+pub fn run_stream<R, W>(input: R, mut output: W, opts: &StreamOptions) -> StreamSummary
+where
+    R: BufRead + Send + 'static,
+    W: Write,
+{
+    let threads = resolve_threads(opts.threads);
+    let (workers, solve_threads) = match opts.parallel {
+        Parallel::Restarts => (1, threads),
+        _ => (threads, 1),
+    };
+    let in_flight = if opts.in_flight > 0 {
+        opts.in_flight
+    } else {
+        4 * workers
+    };
+    let (token_tx, token_rx) = bounded::<()>(in_flight);
+    for _ in 0..in_flight {
+        token_tx
+            .send(())
+            .expect("the channel has room for every token");
+    }
+    let (line_tx, line_rx) = bounded::<(usize, Result<String, String>)>(in_flight);
+    let (result_tx, result_rx) = unbounded::<(usize, SolveResult)>();
+    let closed = Arc::new(AtomicBool::new(false));
+
+    std::thread::spawn(move || read_lines(input, &token_rx, &line_tx));
+    let opts = Arc::new(opts.clone());
+    let pool = if solve_threads > 1 {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(solve_threads)
+            .build()
+            .ok()
+    } else {
+        None
+    };
+    let pool = pool.map(Arc::new);
+    for _ in 0..workers {
+        let (rx, tx, opts, closed, pool) = (
+            line_rx.clone(),
+            result_tx.clone(),
+            opts.clone(),
+            closed.clone(),
+            pool.clone(),
+        );
+        std::thread::spawn(move || {
+            for (seq, line) in rx {
+                if closed.load(Ordering::Relaxed) {
+                    return;
+                }
+                let solve = || solve_line(seq + 1, line, &opts, solve_threads);
+                let r = match &pool {
+                    Some(p) => p.install(solve),
+                    None => solve(),
+                };
+                if tx.send((seq, r)).is_err() {
+                    return;
+                }
+            }
+        });
+    }
+    drop((line_rx, result_tx));
+
+    let mut summary = StreamSummary::default();
+    let mut pending: BTreeMap<usize, SolveResult> = BTreeMap::new();
+    let mut next = 0usize;
+    for (seq, r) in result_rx {
+        pending.insert(seq, r);
+        while let Some(r) = pending.remove(&next) {
+            let mut line = r.to_json_line();
+            line.push('\n');
+            if output
+                .write_all(line.as_bytes())
+                .and_then(|_| output.flush())
+                .is_err()
+            {
+                closed.store(true, Ordering::Relaxed);
+                summary.output_closed = true;
+                return summary;
+            }
+            summary.lines += 1;
+            summary.errors += usize::from(r.status == Status::Error);
+            next += 1;
+            // The line has left: the reader may take one more.
+            let _ = token_tx.try_send(());
+        }
+    }
+    summary
+}
+
+fn read_lines<R: BufRead>(
+    mut input: R,
+    tokens: &crossbeam_channel::Receiver<()>,
+    lines: &crossbeam_channel::Sender<(usize, Result<String, String>)>,
+) {
+    let mut buf = Vec::new();
+    for seq in 0.. {
+        if tokens.recv().is_err() {
+            return;
+        }
+        buf.clear();
+        let line = match input.read_until(b'\n', &mut buf) {
+            Ok(0) => return,
+            Ok(_) => {
+                while buf.last().is_some_and(|&b| b == b'\n' || b == b'\r') {
+                    buf.pop();
+                }
+                String::from_utf8(std::mem::take(&mut buf))
+                    .map_err(|_| "the line is not valid UTF-8".to_string())
+            }
+            Err(e) => {
+                // An input that fails mid-way is answered for the line it broke on, then ends.
+                let _ = lines.send((seq, Err(format!("cannot read the line: {e}"))));
+                return;
+            }
+        };
+        if lines.send((seq, line)).is_err() {
+            return;
+        }
+    }
+}
+
+/// Parses and solves input line `line_no` (1-based); every failure is an error result.
+fn solve_line(
+    line_no: usize,
+    line: Result<String, String>,
+    opts: &StreamOptions,
+    solve_threads: usize,
+) -> SolveResult {
+    let src = format!("<stdin> line {line_no}");
+    let fail = |name: Option<&str>, algorithm: Option<&str>, seed, msg: String| {
+        let name = name.map_or_else(|| format!("line-{line_no}"), str::to_owned);
+        let mut r = SolveResult::error(&name, algorithm.unwrap_or(&opts.algorithm), seed, msg);
+        r.stats.insert("line".into(), line_no.into());
+        r
+    };
+    let seed0 = opts.settings.seed;
+    let text = match line {
+        Ok(t) => t,
+        Err(msg) => return fail(None, None, seed0, format!("{src}: {msg}")),
+    };
+    if text.trim().is_empty() {
+        return fail(
+            None,
+            None,
+            seed0,
+            format!("{src}: empty line (expected an instance object)"),
+        );
+    }
+    let value: Value = match serde_json::from_str(&text) {
+        Ok(v) => v,
+        Err(e) => {
+            let msg = e.to_string();
+            let msg = msg.split(" at line ").next().unwrap_or(&msg);
+            return fail(
+                None,
+                None,
+                seed0,
+                format!("{src}: invalid JSON at column {}: {msg}", e.column()),
+            );
+        }
+    };
+    let obj = value.as_object();
+    let id = obj.and_then(|o| o.get("id")).cloned();
+    let name = obj.and_then(|o| o.get("name")).and_then(Value::as_str);
+    let algorithm = obj.and_then(|o| o.get("algorithm")).and_then(Value::as_str);
+    let seed = obj
+        .and_then(|o| o.get("seed"))
+        .and_then(Value::as_u64)
+        .unwrap_or(seed0);
+    let with_id = |mut r: SolveResult| {
+        r.id = id.clone();
+        r
+    };
+    let settings = match line_settings(obj, opts, &src) {
+        Ok(s) => s,
+        Err(msg) => return with_id(fail(name, algorithm, seed, msg)),
+    };
+    let read = ReadOptions {
+        source: src.clone(),
+        base_dir: None,
+        default_name: format!("line-{line_no}"),
+        separation_override: opts.separation,
+        extra_fields: LINE_FIELDS.to_vec(),
+    };
+    let instance = match instance_from_value(&value, &read) {
+        Ok(i) => i,
+        Err(e) => return with_id(fail(name, algorithm, seed, e.to_string())),
+    };
+    let mut settings = settings;
+    settings.threads = solve_threads;
+    let mut task = Task::new(
+        Source::instance(instance),
+        algorithm.unwrap_or(&opts.algorithm),
+        None,
+        settings,
+    );
+    task.id = id.clone();
+    let mut r = solve_task(&task);
+    r.key = None;
+    r
+}
+
+/// The settings of one line: the stream's, with the line's `algorithm`, `time_limit_ms` and
+/// `seed` checked and applied.
+fn line_settings(
+    obj: Option<&serde_json::Map<String, Value>>,
+    opts: &StreamOptions,
+    src: &str,
+) -> Result<Settings, String> {
+    let mut s = opts.settings.clone();
+    let Some(obj) = obj else {
+        return Ok(s); // Not an object: the instance reader says so.
+    };
+    if let Some(v) = obj.get("algorithm") {
+        let name = v
+            .as_str()
+            .ok_or_else(|| format!("{src}: algorithm: must be a string"))?;
+        crate::solvers::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
+    }
+    if let Some(v) = obj.get("time_limit_ms") {
+        let ms = v
+            .as_f64()
+            .filter(|ms| ms.is_finite() && *ms >= 0.0 && *ms <= 1e12)
+            .ok_or_else(|| {
+                format!("{src}: time_limit_ms: must be a number of milliseconds >= 0, got {v}")
+            })?;
+        s.time_limit = Duration::from_secs_f64(ms / 1e3);
+    }
+    if let Some(v) = obj.get("seed") {
+        s.seed = v
+            .as_u64()
+            .ok_or_else(|| format!("{src}: seed: must be a whole number >= 0, got {v}"))?;
+    }
+    Ok(s)
+}

@@ -1,20 +1,29 @@
 //! `seq`: a trivial baseline that moves the agents one after another.
 //!
-//! The one idea: if every agent waits at its start until all agents before it (in instance
+//! The one idea: if every agent waits at its start until all agents before it (in some
 //! order) have reached their goals, and then follows one shortest path, at most one agent is
 //! ever moving. The plan is then valid whenever no moving agent passes too close to a waiting
 //! or parked one — true for starts and goals far enough from each others' paths, false in
-//! general. The plan is checked with [`crate::validate`] before it is offered; when it fails,
-//! `seq` offers nothing and the run ends as a timeout (it proves nothing either way).
+//! general. Each plan is checked with [`crate::validate`] before it is offered. The first
+//! order tried is the instance's; with `-P orderings=N` up to `N − 1` further seeded random
+//! orders are tried, keeping the cheapest valid plan. When none is valid, `seq` offers
+//! nothing and the run ends as a timeout (it proves nothing either way).
 //!
 //! It is no competitor for MA-RRT\*: it exists so that front ends, benchmarks and tests have a
-//! real, instant, deterministic solver, and as a floor every real solver must beat.
+//! real, fast, deterministic solver, and as a floor every real solver must beat.
 
 use crate::model::{Cell, Plan, Problem, validate};
-use crate::solver::{Objective, Run, Settings, SolveError, Solver};
+use crate::rng::{below, rng_for};
+use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver};
 
 /// The sequential baseline (see the module docs).
 pub struct Sequential;
+
+static PARAMS: [Param; 1] = [Param {
+    name: "orderings",
+    default: "1",
+    help: "agent orders to try: the instance's, then seeded random ones",
+}];
 
 impl Solver for Sequential {
     fn name(&self) -> &'static str {
@@ -25,36 +34,72 @@ impl Solver for Sequential {
         "trivial baseline: agents move one after another along shortest paths (may find nothing)"
     }
 
+    fn params(&self) -> &'static [Param] {
+        &PARAMS
+    }
+
     fn objectives(&self) -> &'static [Objective] {
         &[Objective::Cost, Objective::Soc]
     }
 
-    fn solve(&self, problem: &Problem, _settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        let orderings: u64 = settings.param("orderings", 1)?;
+        let limit = orderings.min(settings.max_iterations.unwrap_or(u64::MAX));
+        let n = problem.num_agents();
         let grid = problem.grid();
-        let mut paths: Vec<Vec<Cell>> = Vec::with_capacity(problem.num_agents());
-        let mut depart = 0usize;
-        for i in 0..problem.num_agents() {
-            if run.should_stop() {
-                return Ok(());
+        let mut shortest = Vec::with_capacity(n);
+        for i in 0..n {
+            match problem.distance(i).shortest_path(grid, problem.start(i)) {
+                Some(p) => shortest.push(p),
+                None => {
+                    run.prove_infeasible();
+                    return Ok(());
+                }
             }
-            let Some(shortest) = problem.distance(i).shortest_path(grid, problem.start(i)) else {
-                run.prove_infeasible();
-                return Ok(());
-            };
-            let mut path = vec![problem.start(i); depart];
-            path.extend_from_slice(&shortest);
-            depart = path.len() - 1;
-            paths.push(path);
         }
-        let plan = Plan::new(paths);
-        match validate(problem.instance(), &plan) {
-            Ok(_) => {
-                run.offer(plan);
+        let mut order: Vec<usize> = (0..n).collect();
+        let mut rejected = None;
+        let mut tried = 0u64;
+        while tried < limit && !run.should_stop() {
+            if tried > 0 {
+                // Fisher–Yates from a generator of (seed, attempt): attempt k's order is the
+                // same on every machine, whatever else ran before.
+                let mut rng = rng_for(settings.seed, &[tried]);
+                order = (0..n).collect();
+                for i in (1..n).rev() {
+                    order.swap(i, below(&mut rng, i as u64 + 1) as usize);
+                }
             }
-            Err(e) => run.set_stat("seq_rejected", e.to_string()),
+            tried += 1;
+            let plan = sequential_plan(problem, &shortest, &order);
+            match validate(problem.instance(), &plan) {
+                Ok(_) => {
+                    run.offer(plan);
+                }
+                Err(e) => rejected = rejected.or(Some(e.to_string())),
+            }
+        }
+        run.set_stat("orderings_tried", tried);
+        if run.best_cost().is_none()
+            && let Some(e) = rejected
+        {
+            run.set_stat("seq_rejected", e);
         }
         Ok(())
     }
+}
+
+/// The plan in which the agents move in `order`, each waiting until the one before arrives.
+fn sequential_plan(problem: &Problem, shortest: &[Vec<Cell>], order: &[usize]) -> Plan {
+    let mut paths = vec![Vec::new(); order.len()];
+    let mut depart = 0usize;
+    for &i in order {
+        let mut path = vec![problem.start(i); depart];
+        path.extend_from_slice(&shortest[i]);
+        depart = path.len() - 1;
+        paths[i] = path;
+    }
+    Plan::new(paths)
 }
 
 #[cfg(test)]
@@ -83,5 +128,23 @@ mod tests {
         let r = solve(&Problem::new(swap), &Sequential, &Settings::default());
         assert_eq!(r.status, Status::Timeout);
         assert!(r.stats.contains_key("seq_rejected"));
+    }
+
+    #[test]
+    fn more_orderings_never_cost_more_and_stop_at_the_limit() {
+        let grid = Arc::new(Grid::new(12, 12, |_, _| true));
+        let coords = [([0, 0], [11, 11]), ([11, 0], [0, 11]), ([5, 2], [5, 9])];
+        let inst = Instance::from_coords("x", grid, &coords, 0.5).unwrap();
+        let p = Problem::new(inst);
+        let mut s = Settings::default();
+        let one = solve(&p, &Sequential, &s);
+        s.params.insert("orderings".into(), "50".into());
+        s.max_iterations = Some(20);
+        let many = solve(&p, &Sequential, &s);
+        assert_eq!(many.stats["orderings_tried"], 20);
+        if let (Some(a), Some(b)) = (one.cost, many.cost) {
+            assert!(b <= a);
+        }
+        assert!(one.status != Status::Solved || many.status == Status::Solved);
     }
 }

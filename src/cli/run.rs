@@ -1,0 +1,51 @@
+//! `marrt run JOB.json`: run a job file's sources × configurations × seeds as one batch.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+
+use super::args::{OutputArgs, print_summary};
+use marrt::engine::job::load_job;
+use marrt::engine::{BatchOptions, Parallel, run_batch};
+
+/// Arguments of `marrt run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The job file (JSON; see `data/jobs/README.md`).
+    #[arg(value_name = "JOB.json")]
+    pub job: PathBuf,
+    /// The results file, instead of the job's `out`.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Threads, instead of the job's `threads` (0 = all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// `instances`, `restarts` or `auto`, instead of the job's `parallel`.
+    #[arg(long, value_parser = |t: &str| t.parse::<Parallel>())]
+    pub parallel: Option<Parallel>,
+    /// Resume, shard and progress.
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// Reads the job (any error in it stops here, before solving), then runs it.
+pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let job = load_job(&args.job)?;
+    let out = args
+        .out
+        .or(job.out)
+        .context("the job names no `out` file: add one, or pass --out")?;
+    let opts = BatchOptions {
+        out: out.clone(),
+        threads: args.threads.or(job.threads).unwrap_or(0),
+        parallel: args.parallel.or(job.parallel).unwrap_or_default(),
+        resume: args.output.resume,
+        shard: args.output.shard,
+        progress: args.output.progress,
+    };
+    let summary = run_batch(job.tasks, &opts)?;
+    print_summary("run", &out, &summary);
+    Ok(ExitCode::SUCCESS)
+}

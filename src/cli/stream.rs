@@ -1,0 +1,50 @@
+//! `marrt stream`: instances as JSON lines on stdin, result lines in input order on stdout.
+
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::args::{ParallelArgs, SolverArgs, parse_separation};
+use marrt::engine::stream::{StreamOptions, run_stream};
+
+/// Arguments of `marrt stream`.
+#[derive(Args, Debug)]
+pub struct StreamArgs {
+    /// The settings of every line; a line's own `algorithm`, `time_limit_ms` and `seed`
+    /// override them.
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// How to spend the threads (`auto` is `instances`: a stream's length is not known).
+    #[command(flatten)]
+    pub parallel: ParallelArgs,
+    /// Override every instance's separation.
+    #[arg(long, value_name = "D", value_parser = parse_separation)]
+    pub separation: Option<f64>,
+    /// Lines read ahead of the output, at most (0: four per thread).
+    #[arg(long, default_value_t = 0)]
+    pub in_flight: usize,
+}
+
+/// Streams stdin to stdout; a bad line is an error line, never the end of the stream.
+pub fn run(args: StreamArgs) -> anyhow::Result<ExitCode> {
+    let settings = args.solver.settings()?;
+    let mut opts = StreamOptions::new(&args.solver.algorithm, settings);
+    opts.separation = args.separation;
+    opts.threads = args.solver.threads;
+    opts.parallel = args.parallel.parallel;
+    opts.in_flight = args.in_flight;
+    let stdin = std::io::BufReader::with_capacity(1 << 16, std::io::stdin());
+    // Unbuffered by us: every line is flushed as it is written anyway.
+    let summary = run_stream(stdin, std::io::stdout().lock(), &opts);
+    if summary.output_closed {
+        // A closed stdout (`| head`) ends the stream quietly; in-flight solves are abandoned.
+        return Ok(ExitCode::SUCCESS);
+    }
+    if summary.errors > 0 {
+        eprintln!(
+            "marrt stream: {} lines, {} of them errors",
+            summary.lines, summary.errors
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,388 @@
+//! Job files (`marrt run JOB.json`): instance sources × solver configurations × seeds.
+//!
+//! The one idea: a job file is only a compact way to write a list of [`Task`]s, so it is read
+//! strictly — every unknown field is an error naming it, every configuration is checked
+//! against its solver before anything runs — and then handed to [`super::run_batch`] like
+//! any batch. Relative paths in the file are relative to the file's own directory, so a job
+//! runs the same from any working directory; and instance keys are the paths as written in
+//! the file, so `--resume` and `--shard` agree wherever the job is run from.
+//!
+//! The schema (every field but `sources` and `configs` optional):
+//!
+//! ```json
+//! {
+//!   "comment": "anything: ignored",
+//!   "out": "results.jsonl",
+//!   "sources": [
+//!     {"paper": {"per_cell": 1, "sizes": [10], "agents": [1, 2], "seed": 1,
+//!                "obstacles": 0.1, "separation": 0.8}},
+//!     {"dir": "instances/", "agents": [5, 10], "separation": 0.5},
+//!     {"files": ["a.json", "b.json"]},
+//!     {"scen": "x.scen", "map": "x.map", "agents": [5]}
+//!   ],
+//!   "configs": [
+//!     {"label": "seq-1s", "algorithm": "seq", "time_limit": "1s", "restarts": 1,
+//!      "max_iterations": 1000, "max_nodes": 1000000, "objective": "cost", "params": {}}
+//!   ],
+//!   "time_limit": "5s",
+//!   "seeds": [1, 2, 3],
+//!   "seed": 1, "repetitions": 3,
+//!   "threads": 0, "parallel": "auto"
+//! }
+//! ```
+//!
+//! `seeds` lists the seeds outright; otherwise `repetitions` runs seeds `seed`,
+//! `seed + 1`, … (defaults 1 and 1). A source's `agents` (directories: for their `.scen`
+//! files; `scen`: required) lists agent counts; its `separation` overrides its instances'.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use serde::Deserialize;
+use serde_json::Value;
+
+use super::{EngineError, Parallel, Source, Task, sources_in_dir};
+use crate::generate::SetSpec;
+use crate::solver::{Objective, Settings, check_settings};
+
+/// A job file read and expanded.
+#[derive(Clone, Debug)]
+pub struct Job {
+    /// Every task: for each source's instance, each configuration, each seed.
+    pub tasks: Vec<Task>,
+    /// The results file the job names, resolved against the job's directory.
+    pub out: Option<PathBuf>,
+    /// The threads it asks for.
+    pub threads: Option<usize>,
+    /// The parallel mode it asks for.
+    pub parallel: Option<Parallel>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JobFile {
+    #[serde(default)]
+    #[allow(dead_code)]
+    comment: Option<Value>,
+    sources: Vec<SourceSpec>,
+    configs: Vec<ConfigSpec>,
+    #[serde(default)]
+    time_limit: Option<DurationSpec>,
+    #[serde(default)]
+    seeds: Option<Vec<u64>>,
+    #[serde(default)]
+    seed: Option<u64>,
+    #[serde(default)]
+    repetitions: Option<u64>,
+    #[serde(default)]
+    out: Option<PathBuf>,
+    #[serde(default)]
+    threads: Option<usize>,
+    #[serde(default)]
+    parallel: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SourceSpec {
+    #[serde(default)]
+    #[allow(dead_code)]
+    comment: Option<Value>,
+    #[serde(default)]
+    paper: Option<PaperSpec>,
+    #[serde(default)]
+    dir: Option<PathBuf>,
+    #[serde(default)]
+    files: Option<Vec<PathBuf>>,
+    #[serde(default)]
+    scen: Option<PathBuf>,
+    #[serde(default)]
+    map: Option<PathBuf>,
+    #[serde(default)]
+    agents: Option<Vec<usize>>,
+    #[serde(default)]
+    separation: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PaperSpec {
+    #[serde(default = "one")]
+    per_cell: usize,
+    #[serde(default)]
+    sizes: Option<Vec<u32>>,
+    #[serde(default)]
+    agents: Option<Vec<usize>>,
+    #[serde(default)]
+    seed: Option<u64>,
+    #[serde(default)]
+    obstacles: Option<f64>,
+    #[serde(default)]
+    separation: Option<f64>,
+}
+
+fn one() -> usize {
+    1
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConfigSpec {
+    #[serde(default)]
+    #[allow(dead_code)]
+    comment: Option<Value>,
+    #[serde(default)]
+    label: Option<String>,
+    algorithm: String,
+    #[serde(default)]
+    time_limit: Option<DurationSpec>,
+    #[serde(default)]
+    max_iterations: Option<u64>,
+    #[serde(default)]
+    max_nodes: Option<u64>,
+    #[serde(default)]
+    restarts: Option<usize>,
+    #[serde(default)]
+    objective: Option<String>,
+    #[serde(default)]
+    params: BTreeMap<String, Value>,
+}
+
+/// `"5s"`, `"250ms"`, or a number of seconds.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum DurationSpec {
+    Seconds(f64),
+    Text(String),
+}
+
+impl DurationSpec {
+    fn get(&self, field: &str) -> Result<Duration, String> {
+        match self {
+            DurationSpec::Seconds(s) => crate::units::parse_duration(&s.to_string()),
+            DurationSpec::Text(t) => crate::units::parse_duration(t),
+        }
+        .map_err(|e| format!("{field}: {e}"))
+    }
+}
+
+/// Reads and expands a job file.
+pub fn load_job(path: &Path) -> Result<Job, EngineError> {
+    let text = std::fs::read_to_string(path).map_err(|e| EngineError::Io {
+        path: path.to_path_buf(),
+        message: format!("cannot read: {e}"),
+    })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    parse_job(&text, base).map_err(|m| EngineError::Invalid(format!("{}: {m}", path.display())))
+}
+
+/// Expands the job text `text`, whose relative paths are relative to `base`.
+pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
+    let job: JobFile = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    if job.sources.is_empty() {
+        return Err("`sources` is empty".into());
+    }
+    if job.configs.is_empty() {
+        return Err("`configs` is empty".into());
+    }
+    let seeds = match (&job.seeds, job.seed, job.repetitions) {
+        (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+            return Err("give `seeds`, or `seed` and `repetitions`, not both".into());
+        }
+        (Some(s), _, _) if s.is_empty() => return Err("`seeds` is empty".into()),
+        (Some(s), _, _) => s.clone(),
+        (None, seed, reps) => {
+            let (seed, reps) = (seed.unwrap_or(1), reps.unwrap_or(1));
+            if reps == 0 {
+                return Err("`repetitions` must be at least 1".into());
+            }
+            (seed..seed.saturating_add(reps)).collect()
+        }
+    };
+    let time_limit = match &job.time_limit {
+        Some(d) => Some(d.get("time_limit")?),
+        None => None,
+    };
+    let parallel = match &job.parallel {
+        Some(p) => Some(
+            p.parse::<Parallel>()
+                .map_err(|e| format!("parallel: {e}"))?,
+        ),
+        None => None,
+    };
+    let configs = job
+        .configs
+        .iter()
+        .enumerate()
+        .map(|(i, c)| config(c, time_limit).map_err(|e| format!("configs[{i}]: {e}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut labels = std::collections::BTreeSet::new();
+    for (label, _, _) in &configs {
+        if !labels.insert(label.as_str()) {
+            return Err(format!(
+                "two configurations have the label `{label}`: give each a distinct `label`"
+            ));
+        }
+    }
+    let mut tasks = Vec::new();
+    for (i, s) in job.sources.iter().enumerate() {
+        for source in sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))? {
+            for (label, algorithm, settings) in &configs {
+                for &seed in &seeds {
+                    let settings = Settings {
+                        seed,
+                        ..settings.clone()
+                    };
+                    tasks.push(Task::new(
+                        source.clone(),
+                        algorithm.clone(),
+                        Some(label.clone()),
+                        settings,
+                    ));
+                }
+            }
+        }
+    }
+    Ok(Job {
+        tasks,
+        out: job.out.map(|o| base.join(o)),
+        threads: job.threads,
+        parallel,
+    })
+}
+
+/// A configuration's label, algorithm and settings (seed still to set), checked against its
+/// solver.
+fn config(
+    c: &ConfigSpec,
+    default_limit: Option<Duration>,
+) -> Result<(String, String, Settings), String> {
+    let solver = crate::solvers::find(&c.algorithm).map_err(|e| format!("algorithm: {e}"))?;
+    let mut s = Settings::default();
+    if let Some(d) = c
+        .time_limit
+        .as_ref()
+        .map(|d| d.get("time_limit"))
+        .transpose()?
+    {
+        s.time_limit = d;
+    } else if let Some(d) = default_limit {
+        s.time_limit = d;
+    }
+    s.max_iterations = c.max_iterations;
+    s.max_nodes = c.max_nodes;
+    s.restarts = c.restarts.unwrap_or(1);
+    if s.restarts == 0 {
+        return Err("restarts: must be at least 1".into());
+    }
+    s.objective = match c.objective.as_deref() {
+        None | Some("cost") => Objective::Cost,
+        Some("soc") => Objective::Soc,
+        Some(o) => return Err(format!("objective: `{o}` is not `cost` or `soc`")),
+    };
+    for (k, v) in &c.params {
+        let text = match v {
+            Value::String(t) => t.clone(),
+            Value::Number(_) | Value::Bool(_) => v.to_string(),
+            _ => return Err(format!("params.{k}: must be a string, number or boolean")),
+        };
+        s.params.insert(k.clone(), text);
+    }
+    check_settings(solver, &s).map_err(|e| e.to_string())?;
+    let label = c.label.clone().unwrap_or_else(|| c.algorithm.clone());
+    Ok((label, c.algorithm.clone(), s))
+}
+
+/// The instances of one source entry.
+fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
+    let kinds = [
+        s.paper.is_some(),
+        s.dir.is_some(),
+        s.files.is_some(),
+        s.scen.is_some(),
+    ];
+    if kinds.iter().filter(|&&k| k).count() != 1 {
+        return Err("give exactly one of `paper`, `dir`, `files`, `scen`".into());
+    }
+    if s.map.is_some() && s.scen.is_none() {
+        return Err("`map` goes with `scen`".into());
+    }
+    if let Some(d) = s.separation
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(format!("separation: {d} is not a positive finite number"));
+    }
+    let agents = s.agents.clone().unwrap_or_default();
+    if agents.contains(&0) {
+        return Err("agents: counts must be at least 1".into());
+    }
+    if let Some(p) = &s.paper {
+        if s.agents.is_some() {
+            return Err("`agents` of a `paper` source goes inside `paper`".into());
+        }
+        let mut spec = SetSpec::paper(p.per_cell, p.seed.unwrap_or(1));
+        if let Some(v) = &p.sizes {
+            spec.sizes = v.clone();
+        }
+        if let Some(v) = &p.agents {
+            spec.agents = v.clone();
+        }
+        if let Some(v) = p.obstacles {
+            spec.obstacles = v;
+        }
+        if let Some(v) = s.separation.or(p.separation) {
+            spec.separation = v;
+        }
+        if spec.per_cell == 0 || spec.sizes.is_empty() || spec.agents.is_empty() {
+            return Err("paper: `per_cell`, `sizes` and `agents` must not be empty".into());
+        }
+        // Generated names are unique only within one seed; the seed keeps keys distinct
+        // when a job holds two paper sets.
+        let seed = spec.seed;
+        return Ok(Source::generated_set(spec)
+            .into_iter()
+            .map(|src| {
+                let key = format!("paper-seed{seed}/{}", src.key());
+                src.with_key(key)
+            })
+            .collect());
+    }
+    if let Some(d) = &s.dir {
+        let prefix = d.display().to_string();
+        let prefix = prefix.trim_end_matches('/');
+        let (found, _) = sources_in_dir(&base.join(d), prefix, &agents, s.separation)?;
+        if found.is_empty() {
+            return Err(format!(
+                "dir: no instance files under {}",
+                base.join(d).display()
+            ));
+        }
+        return Ok(found);
+    }
+    if let Some(files) = &s.files {
+        if s.agents.is_some() {
+            return Err("`agents` goes with `scen` or `dir`".into());
+        }
+        return Ok(files
+            .iter()
+            .map(|f| Source::file(base.join(f), s.separation).with_key(f.display().to_string()))
+            .collect());
+    }
+    let scen = s.scen.as_ref().expect("one kind is given");
+    if agents.is_empty() {
+        return Err("`scen` needs `agents`: a list of agent counts".into());
+    }
+    Ok(agents
+        .iter()
+        .map(|&k| {
+            Source::scenario(
+                s.map.as_ref().map(|m| base.join(m)),
+                base.join(scen),
+                k,
+                s.separation,
+            )
+            .with_key(format!("{}#k{k}", scen.display()))
+        })
+        .collect())
+}
