@@ -85,7 +85,9 @@ fn paper_dir(dir: &Path, sizes: &[u32], agents: &[usize], per_cell: usize) -> us
 }
 
 /// What a result says apart from timing: must not depend on threads or shards.
-fn essence(r: &SolveResult) -> (String, Status, Option<u64>, Option<Vec<Vec<[i64; 2]>>>) {
+type Essence = (String, Status, Option<u64>, Option<Vec<Vec<[i64; 2]>>>);
+
+fn essence(r: &SolveResult) -> Essence {
     (r.name.clone(), r.status, r.cost, r.paths.clone())
 }
 
