@@ -405,7 +405,11 @@ fn two_shards_together_are_the_whole_run() {
         &dir.path().join("s0.jsonl"),
         &["--shard", "0/2", "--threads", "1"],
     ));
-    let s1 = by_key(&batch(&dir.path().join("s1.jsonl"), &["--shard", "1/2"]));
+    // The other share in latency mode: one task at a time, all threads on it.
+    let s1 = by_key(&batch(
+        &dir.path().join("s1.jsonl"),
+        &["--shard", "1/2", "--threads", "2", "--parallel", "restarts"],
+    ));
     assert!(
         !s0.is_empty() && !s1.is_empty(),
         "{} + {}",
