@@ -24,6 +24,10 @@ pub struct BatchArgs {
     /// Override every instance's separation (`.scen` files default to 0.8).
     #[arg(long, value_name = "D", value_parser = parse_separation)]
     pub separation: Option<f64>,
+    /// A label for this configuration, written into every line and its key: several
+    /// configurations (or time limits) can then share one results file.
+    #[arg(long, value_name = "LABEL")]
+    pub label: Option<String>,
     /// Resume, shard and progress.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -78,7 +82,14 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     }
     let tasks: Vec<Task> = sources
         .into_iter()
-        .map(|s| Task::new(s, &args.solver.algorithm, None, settings.clone()))
+        .map(|s| {
+            Task::new(
+                s,
+                &args.solver.algorithm,
+                args.label.clone(),
+                settings.clone(),
+            )
+        })
         .collect();
     let opts = BatchOptions {
         out: args.out.clone(),
