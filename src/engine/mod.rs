@@ -10,6 +10,9 @@
 //! progress on stderr. What a result says depends only on its task, never on thread timing
 //! (apart from its timing fields); only the order of lines in the file does.
 //!
+//! [`stream`] is the same machinery for an unbounded input whose results must come out in
+//! input order; [`job`] expands a job file into tasks.
+//!
 //! ```no_run
 //! use marrt::Settings;
 //! use marrt::engine::{BatchOptions, Source, Task, run_batch};

@@ -131,6 +131,7 @@ impl Source {
     }
 
     /// The same source under another key (the identity shards and default task keys use).
+    /// A builder step: the copy starts unloaded, so call it before the problem is needed.
     pub fn with_key(self, key: impl Into<String>) -> Source {
         Source::new(key.into(), self.0.name.clone(), self.0.loader.clone())
     }
