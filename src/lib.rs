@@ -11,9 +11,9 @@
 //! - [`model`] — the problem's own concepts, exactly as `SPEC.md` defines them: a [`Grid`] of
 //!   compact [`Cell`] ids, an [`Instance`] (agents' starts and goals, the separation), a
 //!   [`Plan`] and its [`Metrics`], the one [`SeparationRule`], the per-agent
-//!   [`DistanceTable`]s, the [`validate`] function that checks any plan from scratch, and the
+//!   [`DistanceTable`]s, the [`validate()`] function that checks any plan from scratch, and the
 //!   [`Problem`] that bundles an instance with every table derived from it once.
-//! - [`format`] — reading and writing instance JSON, Moving AI `.map`/`.scen` files, and result
+//! - [`format`](mod@format) — reading and writing instance JSON, Moving AI `.map`/`.scen` files, and result
 //!   lines; every error names the file, the line or field, and what is wrong.
 //! - [`solver`] — the [`Solver`] trait, its [`Settings`], and the [`Run`] a solver reports
 //!   into; [`solve`] turns any solver's search into a checked result line.
