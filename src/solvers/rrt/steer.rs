@@ -1,0 +1,199 @@
+//! Greedy steering in the joint state space: the "local planner" of graph RRT\*.
+//!
+//! The one idea (the paper's §3): two joint states are connected when a greedy search finds
+//! a separated path between them. In each joint step every agent independently takes the
+//! free neighbour that brings it strictly closer to its own component of the target (ties by
+//! the seeded RNG), or waits once it is there; the step is kept only if every pair of agents
+//! keeps the separation. "Closer" is the true BFS distance when the component is the agent's
+//! own goal (so goal-bound moves walk shortest paths around obstacles) and Manhattan
+//! elsewhere, or Manhattan everywhere when configured. An *extension* stops at the first
+//! conflict, at the target or after `max_steps`, and keeps what it reached; a *connection*
+//! must reach its target exactly or fails. Both record the edge's moves and its cost
+//! (SPEC §3: every agent-step costs 1 except a wait on one's own goal).
+
+use crate::model::{Grid, Move, Problem, SeparationRule};
+use crate::rng::{Rng, below};
+
+/// How a greedy search ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reach {
+    /// The target itself.
+    Target,
+    /// Somewhere short of it (extension only).
+    Partial,
+    /// Nowhere: not even one step (extension), or the target was missed (connection).
+    Failed,
+}
+
+/// A greedy edge: its moves (one byte per agent per step), end state and cost.
+#[derive(Clone, Debug, Default)]
+pub struct Edge {
+    /// The moves, `n` bytes per joint step, [`Move::index`] values.
+    pub moves: Vec<u8>,
+    /// The state reached.
+    pub end: Vec<u32>,
+    /// The edge's cost.
+    pub cost: u32,
+}
+
+/// The greedy steering of one problem, with its scratch buffers.
+pub struct Steer<'a> {
+    grid: &'a Grid,
+    rule: &'a SeparationRule,
+    n: usize,
+    goals: Vec<u32>,
+    dist: Vec<&'a [u32]>,
+    true_distance: bool,
+    use_table: Vec<bool>,
+    next: Vec<u32>,
+    mv: Vec<u8>,
+    xy: Vec<(i32, i32)>,
+}
+
+impl<'a> Steer<'a> {
+    /// The steering of `problem`.
+    pub fn new(problem: &'a Problem, true_distance: bool) -> Steer<'a> {
+        let n = problem.num_agents();
+        Steer {
+            grid: problem.grid(),
+            rule: problem.rule(),
+            n,
+            goals: (0..n).map(|i| problem.goal(i).0).collect(),
+            dist: problem.distances().iter().map(|d| d.as_slice()).collect(),
+            true_distance,
+            use_table: vec![false; n],
+            next: vec![0; n],
+            mv: vec![0; n],
+            xy: vec![(0, 0); n],
+        }
+    }
+
+    /// Greedy extension from `from` towards `target`, at most `max_steps` joint steps.
+    pub fn extend(
+        &mut self,
+        from: &[u32],
+        target: &[u32],
+        max_steps: u32,
+        rng: &mut Rng,
+        edge: &mut Edge,
+    ) -> Reach {
+        self.greedy(from, target, max_steps, false, rng, edge)
+    }
+
+    /// Greedy connection from `from` to exactly `to`.
+    pub fn connect(&mut self, from: &[u32], to: &[u32], rng: &mut Rng, edge: &mut Edge) -> bool {
+        self.greedy(from, to, u32::MAX, true, rng, edge) == Reach::Target
+    }
+
+    fn greedy(
+        &mut self,
+        from: &[u32],
+        target: &[u32],
+        max_steps: u32,
+        exact: bool,
+        rng: &mut Rng,
+        edge: &mut Edge,
+    ) -> Reach {
+        let n = self.n;
+        edge.moves.clear();
+        edge.end.clear();
+        edge.end.extend_from_slice(from);
+        edge.cost = 0;
+        for i in 0..n {
+            self.use_table[i] = self.true_distance && target[i] == self.goals[i];
+        }
+        let mut steps = 0;
+        loop {
+            if edge.end == target {
+                return Reach::Target;
+            }
+            if steps == max_steps {
+                return Reach::Partial;
+            }
+            let mut moved = false;
+            for i in 0..n {
+                let c = edge.end[i];
+                let t = target[i];
+                self.mv[i] = 0;
+                self.next[i] = c;
+                if c == t {
+                    continue;
+                }
+                let table = self.dist[i];
+                let use_table = self.use_table[i];
+                let d = if use_table {
+                    table[c as usize]
+                } else {
+                    self.grid.manhattan(crate::Cell(c), crate::Cell(t))
+                };
+                let targets = self.grid.steps(crate::Cell(c));
+                let mut best = d;
+                let mut ties = 0u64;
+                for (m, &nc) in targets.iter().enumerate().skip(1) {
+                    if nc == crate::Cell::NONE {
+                        continue;
+                    }
+                    let dd = if use_table {
+                        table[nc.index()]
+                    } else {
+                        self.grid.manhattan(nc, crate::Cell(t))
+                    };
+                    if dd < best {
+                        best = dd;
+                        ties = 1;
+                        self.mv[i] = m as u8;
+                    } else if dd == best && ties > 0 {
+                        ties += 1;
+                        if below(rng, ties) == 0 {
+                            self.mv[i] = m as u8;
+                        }
+                    }
+                }
+                if ties == 0 {
+                    // Stuck behind an obstacle (Manhattan only): no exact connection.
+                    if exact {
+                        return Reach::Failed;
+                    }
+                    continue;
+                }
+                self.next[i] = targets[self.mv[i] as usize].0;
+                moved = true;
+            }
+            if !moved || self.conflicts(&edge.end) {
+                return if exact || steps == 0 {
+                    Reach::Failed
+                } else {
+                    Reach::Partial
+                };
+            }
+            for i in 0..n {
+                let free_wait = self.mv[i] == 0 && edge.end[i] == self.goals[i];
+                edge.cost += u32::from(!free_wait);
+            }
+            edge.moves.extend_from_slice(&self.mv);
+            edge.end.copy_from_slice(&self.next);
+            steps += 1;
+        }
+    }
+
+    /// Whether the joint step `cur → self.next` (moves `self.mv`) breaks the separation.
+    fn conflicts(&mut self, cur: &[u32]) -> bool {
+        let n = self.n;
+        for (i, &c) in cur.iter().enumerate() {
+            let (x, y) = self.grid.xy(crate::Cell(c));
+            self.xy[i] = (x as i32, y as i32);
+        }
+        for i in 0..n {
+            let (xi, yi) = self.xy[i];
+            let mi = Move::ALL[self.mv[i] as usize];
+            for j in i + 1..n {
+                let (xj, yj) = self.xy[j];
+                let mj = Move::ALL[self.mv[j] as usize];
+                if self.rule.conflict_moves(xi - xj, yi - yj, mi, mj) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}

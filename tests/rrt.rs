@@ -1,0 +1,272 @@
+//! MA-RRT* and isMA-RRT*: validity, optimality bounds, traces, determinism, warm starts.
+
+mod common;
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use common::oracle::{OracleObjective, optimum};
+use marrt::solvers::rrt::{self, config::Sampling};
+use marrt::{
+    Grid, Instance, Param, Plan, Problem, Run, Settings, SolveError, SolveResult, Solver, Status,
+};
+
+fn settings(iterations: u64) -> Settings {
+    Settings {
+        time_limit: Duration::from_secs(5),
+        max_iterations: Some(iterations),
+        ..Settings::default()
+    }
+}
+
+fn solve(problem: &Problem, algorithm: &str, settings: &Settings) -> SolveResult {
+    marrt::solve_by_name(problem, algorithm, settings).expect("registered")
+}
+
+/// The trace is strictly falling in cost and never going back in time, and ends at the
+/// returned cost.
+fn check_trace(r: &SolveResult) {
+    assert!(!r.trace.is_empty(), "{}: a solution has a trace", r.name);
+    for w in r.trace.windows(2) {
+        assert!(
+            w[1].1 < w[0].1,
+            "{}: trace cost must fall: {:?}",
+            r.name,
+            r.trace
+        );
+        assert!(
+            w[1].0 >= w[0].0,
+            "{}: trace time must not fall: {:?}",
+            r.name,
+            r.trace
+        );
+    }
+    assert_eq!(r.trace.last().unwrap().1, r.cost.unwrap(), "{}", r.name);
+}
+
+/// Small instances the brute-force oracle can price: one to three agents.
+fn oracle_instances() -> Vec<(Instance, Option<u64>)> {
+    common::small_instances(500, 4)
+        .into_iter()
+        .filter(|i| {
+            i.num_agents() <= 2 || (i.num_agents() == 3 && i.grid().free_cells().len() <= 36)
+        })
+        .map(|i| {
+            let opt = optimum(&i, OracleObjective::Cost, 1_000_000);
+            (i, opt)
+        })
+        .collect()
+}
+
+#[test]
+fn small_instances_are_solved_never_below_and_mostly_at_the_optimum() {
+    let cases = oracle_instances();
+    let feasible = cases.iter().filter(|c| c.1.is_some()).count();
+    assert!(feasible >= 200, "only {feasible} feasible oracle instances");
+    for algorithm in ["marrt", "ismarrt"] {
+        let mut optimal = 0;
+        for (inst, opt) in &cases {
+            let problem = Problem::new(inst.clone());
+            let r = solve(&problem, algorithm, &settings(3000));
+            match opt {
+                None => assert_ne!(r.status, Status::Solved, "{}: no plan exists", inst.name()),
+                Some(opt) => {
+                    assert_eq!(
+                        r.status,
+                        Status::Solved,
+                        "{} {algorithm}: {:?}",
+                        inst.name(),
+                        r.error
+                    );
+                    let cost = r.cost.unwrap();
+                    assert!(
+                        cost >= *opt,
+                        "{}: cost {cost} below the optimum {opt}",
+                        inst.name()
+                    );
+                    check_trace(&r);
+                    optimal += usize::from(cost == *opt);
+                }
+            }
+        }
+        let share = optimal as f64 / feasible as f64;
+        eprintln!("{algorithm}: optimal on {optimal}/{feasible} = {share:.3}");
+        assert!(
+            share >= 0.9,
+            "{algorithm}: optimal on only {optimal}/{feasible}"
+        );
+    }
+}
+
+fn paper(size: u32, agents: usize, index: usize) -> Problem {
+    let spec = marrt::generate::SetSpec::paper(4, 1);
+    Problem::new(marrt::generate::paper_instance(size, agents, index, &spec).unwrap())
+}
+
+/// Everything of a result that must not depend on timing.
+fn fingerprint(r: &SolveResult) -> String {
+    let mut stats = r.stats.clone();
+    stats.remove("iterations_per_s");
+    let costs: Vec<u64> = r.trace.iter().map(|t| t.1).collect();
+    format!(
+        "{:?} {:?} {:?} {:?} {:?} {:?}",
+        r.status, r.cost, r.paths, costs, stats, r.optimal
+    )
+}
+
+#[test]
+fn one_thread_and_an_iteration_cap_give_the_same_result_bit_for_bit() {
+    for (size, agents, algorithm) in [(30, 5, "marrt"), (30, 7, "ismarrt"), (10, 6, "ismarrt")] {
+        let problem = paper(size, agents, 0);
+        let s = Settings {
+            restarts: 3,
+            threads: 1,
+            seed: 7,
+            ..settings(1500)
+        };
+        let a = solve(&problem, algorithm, &s);
+        let b = solve(&problem, algorithm, &s);
+        assert_eq!(a.status, Status::Solved, "{:?}", a.error);
+        assert_eq!(fingerprint(&a), fingerprint(&b));
+        let other = solve(
+            &problem,
+            algorithm,
+            &Settings {
+                seed: 8,
+                ..s.clone()
+            },
+        );
+        assert_eq!(other.status, Status::Solved);
+        assert_ne!(a.stats, other.stats, "another seed, another run");
+    }
+}
+
+#[test]
+fn the_spatial_hash_changes_nothing_but_speed() {
+    for (size, agents) in [(10, 8), (30, 5), (50, 10)] {
+        let problem = paper(size, agents, 1);
+        let mut s = settings(2000);
+        let hash = solve(&problem, "ismarrt", &s);
+        s.params.insert("index".into(), "linear".into());
+        let scan = solve(&problem, "ismarrt", &s);
+        let strip = |r: &SolveResult| {
+            let mut r = r.clone();
+            r.stats.remove("index");
+            fingerprint(&r)
+        };
+        assert_eq!(strip(&hash), strip(&scan), "{size}x{size} n{agents}");
+    }
+}
+
+#[test]
+fn every_option_solves_and_validates() {
+    let problem = paper(30, 6, 2);
+    for (k, v) in [
+        ("neighbours", "radius"),
+        ("heuristic", "manhattan"),
+        ("prune", "false"),
+        ("max_steps", "3"),
+        ("p_goal", "0.3"),
+    ] {
+        for algorithm in ["marrt", "ismarrt"] {
+            let mut s = settings(4000);
+            s.params.insert(k.into(), v.into());
+            let r = solve(&problem, algorithm, &s);
+            assert_eq!(
+                r.status,
+                Status::Solved,
+                "{algorithm} {k}={v}: {:?}",
+                r.error
+            );
+            assert_eq!(r.stats[k].to_string().trim_matches('"'), v);
+            check_trace(&r);
+        }
+    }
+    let mut s = settings(10);
+    s.params.insert("neighbours".into(), "all".into());
+    let r = solve(&problem, "marrt", &s);
+    assert_eq!(r.status, Status::Error);
+    assert!(r.error.unwrap().contains("neighbours"));
+}
+
+#[test]
+fn parallel_restarts_share_one_run() {
+    let problem = paper(50, 8, 0);
+    let s = Settings {
+        restarts: 4,
+        threads: 2,
+        time_limit: Duration::from_millis(300),
+        ..Settings::default()
+    };
+    let r = solve(&problem, "ismarrt", &s);
+    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+    check_trace(&r);
+    assert_eq!(r.stats["threads"], 2);
+    assert!(r.time_ms < 400.0, "overshot the limit: {} ms", r.time_ms);
+}
+
+#[test]
+fn a_root_at_the_joint_goal_is_the_trivial_plan() {
+    let grid = Arc::new(Grid::new(4, 4, |_, _| true));
+    let inst =
+        Instance::from_coords("home", grid, &[([0, 0], [0, 0]), ([3, 3], [3, 3])], 0.8).unwrap();
+    let problem = Problem::new(inst);
+    for algorithm in ["marrt", "ismarrt"] {
+        let r = solve(&problem, algorithm, &settings(100));
+        assert_eq!(r.status, Status::Solved);
+        assert_eq!(r.cost, Some(0));
+        assert!(r.optimal);
+    }
+}
+
+/// isMA-RRT* started from a given plan: the test's way of calling `rrt::solve_from`.
+struct FromPlan(Plan);
+
+impl Solver for FromPlan {
+    fn name(&self) -> &'static str {
+        "ismarrt-from-plan"
+    }
+    fn description(&self) -> &'static str {
+        "test wrapper"
+    }
+    fn params(&self) -> &'static [Param] {
+        rrt::config::PARAMS
+    }
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        rrt::solve_from(problem, settings, run, Sampling::Informed, Some(&self.0))
+    }
+}
+
+#[test]
+fn a_warm_start_plan_is_the_first_branch_and_only_improves() {
+    let problem = paper(30, 8, 3);
+    // A poor but valid plan: a short MA-RRT* run.
+    let first = solve(&problem, "marrt", &settings(300));
+    assert_eq!(first.status, Status::Solved);
+    let grid = problem.grid();
+    let plan = Plan::new(
+        first
+            .paths
+            .as_ref()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .map(|&[x, y]| grid.cell_at(x, y).unwrap())
+                    .collect()
+            })
+            .collect(),
+    );
+    let cost = first.cost.unwrap();
+    // No iterations: the plan itself comes back.
+    let r = marrt::solve(&problem, &FromPlan(plan.clone()), &settings(0));
+    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+    assert_eq!(r.cost, Some(cost));
+    assert_eq!(r.stats["warm_start_cost"], cost);
+    // With iterations, rewiring can only make it cheaper.
+    let r = marrt::solve(&problem, &FromPlan(plan), &settings(3000));
+    assert_eq!(r.status, Status::Solved);
+    assert!(r.cost.unwrap() <= cost);
+    assert_eq!(r.first_cost, Some(cost));
+    check_trace(&r);
+}
