@@ -62,6 +62,11 @@ pub static PARAMS: &[Param] = &[
         help: "skip new vertices whose cost + heuristic cannot beat the best plan",
     },
     Param {
+        name: "stop_at_first",
+        default: "false",
+        help: "end the run at its first solution (for first-solution benchmarks)",
+    },
+    Param {
         name: "warm_start",
         default: "none",
         help: "`none`, or `incumbent`: the run's plan at the start becomes the tree's first branch",
@@ -131,6 +136,8 @@ pub struct Config {
     pub prune: bool,
     /// The warm start.
     pub warm_start: WarmStart,
+    /// Whether the run ends at its first solution.
+    pub stop_at_first: bool,
 }
 
 fn bad(name: &str, text: &str, expected: &str) -> SolveError {
@@ -201,6 +208,11 @@ impl Config {
             "false" => false,
             t => return Err(bad("prune", t, "`true` or `false`")),
         };
+        let stop_at_first = match choice(settings, "stop_at_first", "false") {
+            "true" => true,
+            "false" => false,
+            t => return Err(bad("stop_at_first", t, "`true` or `false`")),
+        };
         let warm_start = match choice(settings, "warm_start", "none") {
             "none" => WarmStart::None,
             "incumbent" => WarmStart::Incumbent,
@@ -219,6 +231,7 @@ impl Config {
             index,
             prune,
             warm_start,
+            stop_at_first,
         })
     }
 
@@ -262,6 +275,9 @@ impl Config {
             WarmStart::Incumbent => "incumbent",
         };
         m.insert("warm_start".into(), ws.into());
+        if self.stop_at_first {
+            m.insert("stop_at_first".into(), true.into());
+        }
         m
     }
 }

@@ -28,13 +28,20 @@ pub struct Index {
     best: Vec<(u32, u32)>,
 }
 
-/// The joint distance between two coordinate vectors.
+/// Coordinates are padded with zeros to a multiple of this, so that [`dist`] runs on whole
+/// SIMD-sized chunks.
+const LANES: usize = 8;
+
+/// The joint distance between two padded coordinate vectors.
 #[inline]
 fn dist(a: &[u16], b: &[u16]) -> u32 {
-    a.iter()
-        .zip(b)
-        .map(|(&p, &q)| (p as i32 - q as i32).unsigned_abs())
-        .sum()
+    let mut acc = [0u32; LANES];
+    for (ca, cb) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+        for k in 0..LANES {
+            acc[k] += ca[k].abs_diff(cb[k]) as u32;
+        }
+    }
+    acc.iter().sum()
 }
 
 impl Index {
@@ -43,10 +50,11 @@ impl Index {
         // Bucket side in projection units: N cells of sum per bucket keeps the bucket grid
         // about as fine as the map itself.
         let bucket = n.max(1) as u32;
+        let dims = (2 * n).div_ceil(LANES) * LANES;
         let bw = (n as u32 * (grid.width() - 1)) / bucket + 1;
         let bh = (n as u32 * (grid.height() - 1)) / bucket + 1;
         Index {
-            dims: 2 * n,
+            dims,
             hashed,
             xy: Vec::new(),
             proj: Vec::new(),
@@ -58,7 +66,7 @@ impl Index {
             } else {
                 Vec::new()
             },
-            q: vec![0; 2 * n],
+            q: vec![0; dims],
             best: Vec::new(),
         }
     }
@@ -226,13 +234,7 @@ impl Index {
         let axis_lb = |q: u32, i: i64| -> u32 {
             let lo = (i * b) as u32;
             let hi = lo + self.bucket - 1;
-            if q < lo {
-                lo - q
-            } else if q > hi {
-                q - hi
-            } else {
-                0
-            }
+            lo.saturating_sub(q) + q.saturating_sub(hi)
         };
         let mut bound = visit(self, (by * bw + bx) as usize);
         let mut cell = |x: i64, y: i64, ly: u32, bound: &mut u32| {

@@ -59,6 +59,8 @@ pub struct Planner<'a> {
     cand: Edge,
     best_edge: Edge,
     near: Vec<(u32, u32)>,
+    order: Vec<(u32, u32)>,
+    root: Vec<u32>,
     nn: Vec<(u32, u32)>,
     path: Vec<Cell>,
     goal_vertex: u32,
@@ -85,6 +87,8 @@ impl<'a> Planner<'a> {
             cand: Edge::default(),
             best_edge: Edge::default(),
             near: Vec::new(),
+            order: Vec::new(),
+            root: (0..n).map(|i| problem.start(i).0).collect(),
             nn: Vec::new(),
             path: Vec::new(),
             goal_vertex: NONE,
@@ -122,7 +126,7 @@ impl<'a> Planner<'a> {
         let max_nodes = settings.max_nodes.unwrap_or(u64::MAX);
         while self.counters.iterations < max_iterations {
             // A clock read every 16 iterations: an iteration costs microseconds.
-            if self.counters.iterations % 16 == 0
+            if self.counters.iterations.is_multiple_of(16)
                 && (run.should_stop() || Instant::now() >= deadline)
             {
                 break;
@@ -147,6 +151,17 @@ impl<'a> Planner<'a> {
             .sum()
     }
 
+    /// The sum of the agents' Manhattan distances from their starts: a lower bound of the
+    /// cost to come.
+    fn cost_to_come_lb(&self, state: &[u32]) -> u64 {
+        let grid = self.problem.grid();
+        state
+            .iter()
+            .zip(&self.root)
+            .map(|(&c, &s)| grid.manhattan(Cell(c), Cell(s)) as u64)
+            .sum()
+    }
+
     fn iterate(&mut self, rng: &mut Rng, run: &Run) {
         let grid = self.problem.grid();
         self.sampler.sample(rng, &mut self.sample);
@@ -165,6 +180,15 @@ impl<'a> Planner<'a> {
         self.x_new.copy_from_slice(&self.ext.end);
         if self.tree.find(&self.x_new).is_some() {
             self.counters.duplicates += 1;
+            return;
+        }
+        // A lower bound of any plan through x_new: Manhattan from the starts plus BFS to the
+        // goals. Below the incumbent or the vertex is not worth the near-set work.
+        let best = run.best_cost().unwrap_or(u64::MAX);
+        if self.cfg.prune
+            && self.cost_to_come_lb(&self.x_new) + self.cost_to_go(&self.x_new) >= best
+        {
+            self.counters.pruned += 1;
             return;
         }
         // The near set, before x_new is in the tree.
@@ -186,18 +210,28 @@ impl<'a> Planner<'a> {
                     .radius(grid, &self.x_new, r.floor() as u32, &mut self.near);
             }
         }
-        // Choose the parent: the extension itself, or a cheaper exact connection.
+        // Choose the parent: the extension itself, or a cheaper exact connection. Candidates
+        // in order of their lower bound cost(u) + D(u, x_new), so the first bound that cannot
+        // win ends the search.
         let mut parent = nearest;
         let mut cost = self.tree.cost(nearest) + self.ext.cost;
         std::mem::swap(&mut self.best_edge, &mut self.ext);
+        self.order.clear();
         for &(d, u) in &self.near {
-            if u == nearest || self.tree.cost(u) + d >= cost {
-                continue;
+            if u != nearest {
+                self.order.push((self.tree.cost(u) + d, u));
+            }
+        }
+        self.order.sort_unstable();
+        for &(lb, u) in &self.order {
+            if lb >= cost {
+                break;
             }
             self.counters.connections += 1;
+            let budget = cost - self.tree.cost(u);
             if self
                 .steer
-                .connect(self.tree.state(u), &self.x_new, rng, &mut self.cand)
+                .connect(self.tree.state(u), &self.x_new, budget, rng, &mut self.cand)
             {
                 let c = self.tree.cost(u) + self.cand.cost;
                 if c < cost {
@@ -207,7 +241,6 @@ impl<'a> Planner<'a> {
                 }
             }
         }
-        let best = run.best_cost().unwrap_or(u64::MAX);
         if self.cfg.prune && cost as u64 + self.cost_to_go(&self.x_new) >= best {
             self.counters.pruned += 1;
             return;
@@ -225,9 +258,10 @@ impl<'a> Planner<'a> {
                 continue;
             }
             self.counters.connections += 1;
+            let budget = self.tree.cost(u) - cost;
             if self
                 .steer
-                .connect(&self.x_new, self.tree.state(u), rng, &mut self.cand)
+                .connect(&self.x_new, self.tree.state(u), budget, rng, &mut self.cand)
             {
                 let c = cost + self.cand.cost;
                 if c < self.tree.cost(u) {
@@ -256,6 +290,9 @@ impl<'a> Planner<'a> {
         let plan = Plan::from_joint_states(&states);
         debug_assert_eq!(plan.cost(&self.problem.instance().goals()), c);
         run.offer(plan);
+        if self.cfg.stop_at_first {
+            run.cancel();
+        }
     }
 
     /// Inserts `plan`'s joint states, in order, as a branch from the root: each the child of

@@ -77,12 +77,20 @@ impl<'a> Steer<'a> {
         rng: &mut Rng,
         edge: &mut Edge,
     ) -> Reach {
-        self.greedy(from, target, max_steps, false, rng, edge)
+        self.greedy(from, target, max_steps, None, rng, edge)
     }
 
-    /// Greedy connection from `from` to exactly `to`.
-    pub fn connect(&mut self, from: &[u32], to: &[u32], rng: &mut Rng, edge: &mut Edge) -> bool {
-        self.greedy(from, to, u32::MAX, true, rng, edge) == Reach::Target
+    /// Greedy connection from `from` to exactly `to`, abandoned as soon as its cost so far
+    /// plus the agents' remaining distances reaches `budget` (it could not be cheaper).
+    pub fn connect(
+        &mut self,
+        from: &[u32],
+        to: &[u32],
+        budget: u32,
+        rng: &mut Rng,
+        edge: &mut Edge,
+    ) -> bool {
+        self.greedy(from, to, u32::MAX, Some(budget), rng, edge) == Reach::Target
     }
 
     fn greedy(
@@ -90,17 +98,19 @@ impl<'a> Steer<'a> {
         from: &[u32],
         target: &[u32],
         max_steps: u32,
-        exact: bool,
+        budget: Option<u32>,
         rng: &mut Rng,
         edge: &mut Edge,
     ) -> Reach {
         let n = self.n;
+        let exact = budget.is_some();
+        let budget = budget.unwrap_or(u32::MAX);
         edge.moves.clear();
         edge.end.clear();
         edge.end.extend_from_slice(from);
         edge.cost = 0;
-        for i in 0..n {
-            self.use_table[i] = self.true_distance && target[i] == self.goals[i];
+        for ((u, &t), &g) in self.use_table.iter_mut().zip(target).zip(&self.goals) {
+            *u = self.true_distance && t == g;
         }
         let mut steps = 0;
         loop {
@@ -111,6 +121,8 @@ impl<'a> Steer<'a> {
                 return Reach::Partial;
             }
             let mut moved = false;
+            // Every agent-move costs 1: cost so far + remaining distances bounds the edge.
+            let mut bound = edge.cost;
             for i in 0..n {
                 let c = edge.end[i];
                 let t = target[i];
@@ -126,6 +138,7 @@ impl<'a> Steer<'a> {
                 } else {
                     self.grid.manhattan(crate::Cell(c), crate::Cell(t))
                 };
+                bound += d;
                 let targets = self.grid.steps(crate::Cell(c));
                 let mut best = d;
                 let mut ties = 0u64;
@@ -158,6 +171,9 @@ impl<'a> Steer<'a> {
                 }
                 self.next[i] = targets[self.mv[i] as usize].0;
                 moved = true;
+            }
+            if bound >= budget {
+                return Reach::Failed;
             }
             if !moved || self.conflicts(&edge.end) {
                 return if exact || steps == 0 {
