@@ -18,7 +18,7 @@ pub static PARAMS: &[Param] = &[
     },
     Param {
         name: "max_steps",
-        default: "10",
+        default: "100",
         help: "longest greedy extension towards a sample, in joint steps",
     },
     Param {
@@ -176,7 +176,7 @@ impl Config {
     ) -> Result<Config, SolveError> {
         let p_goal = probability(settings, "p_goal", 0.1)?;
         let p_uniform = probability(settings, "p_uniform", 0.05)?;
-        let max_steps: u32 = settings.param("max_steps", 10)?;
+        let max_steps: u32 = settings.param("max_steps", 100)?;
         if max_steps == 0 {
             return Err(bad("max_steps", "0", "a positive number of steps"));
         }
