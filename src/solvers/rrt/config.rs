@@ -62,6 +62,11 @@ pub static PARAMS: &[Param] = &[
         help: "skip new vertices whose cost + heuristic cannot beat the best plan",
     },
     Param {
+        name: "reseed_after",
+        default: "1000",
+        help: "without a solution after this many iterations, start a fresh tree (budget doubling each time); 0 = never",
+    },
+    Param {
         name: "stop_at_first",
         default: "false",
         help: "end the run at its first solution (for first-solution benchmarks)",
@@ -136,6 +141,8 @@ pub struct Config {
     pub prune: bool,
     /// The warm start.
     pub warm_start: WarmStart,
+    /// Iterations without a solution before a fresh tree (doubling); 0 = never.
+    pub reseed_after: u64,
     /// Whether the run ends at its first solution.
     pub stop_at_first: bool,
 }
@@ -208,6 +215,7 @@ impl Config {
             "false" => false,
             t => return Err(bad("prune", t, "`true` or `false`")),
         };
+        let reseed_after: u64 = settings.param("reseed_after", 1000)?;
         let stop_at_first = match choice(settings, "stop_at_first", "false") {
             "true" => true,
             "false" => false,
@@ -232,6 +240,7 @@ impl Config {
             prune,
             warm_start,
             stop_at_first,
+            reseed_after,
         })
     }
 
@@ -275,6 +284,7 @@ impl Config {
             WarmStart::Incumbent => "incumbent",
         };
         m.insert("warm_start".into(), ws.into());
+        m.insert("reseed_after".into(), self.reseed_after.into());
         if self.stop_at_first {
             m.insert("stop_at_first".into(), true.into());
         }

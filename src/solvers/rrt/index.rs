@@ -32,6 +32,10 @@ pub struct Index {
 /// SIMD-sized chunks.
 const LANES: usize = 8;
 
+/// Below this many vertices the hashed index scans linearly too: the ring walk over mostly
+/// empty buckets costs more than the scan (measured with `benches/rrt.rs`, `knn_query`).
+pub const LINEAR_BELOW: usize = 256;
+
 /// The joint distance between two padded coordinate vectors.
 #[inline]
 fn dist(a: &[u16], b: &[u16]) -> u32 {
@@ -159,7 +163,7 @@ impl Index {
                 best[k - 1].0
             }
         };
-        if self.hashed {
+        if self.hashed && self.len() >= LINEAR_BELOW {
             self.rings(qp, |this, id_list_bucket| {
                 let t = bound(&best);
                 for &v in &this.buckets[id_list_bucket] {
@@ -198,7 +202,7 @@ impl Index {
         out.clear();
         let mut q = std::mem::take(&mut self.q);
         let qp = Self::load(grid, cells, &mut q);
-        if self.hashed {
+        if self.hashed && self.len() >= LINEAR_BELOW {
             self.rings(qp, |this, b| {
                 for &v in &this.buckets[b] {
                     let p = this.proj[v as usize];

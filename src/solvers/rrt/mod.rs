@@ -151,6 +151,7 @@ pub fn solve_from(
     run.set_stat("pruned", total.pruned);
     run.set_stat("connections", total.connections);
     run.set_stat("rewires", total.rewires);
+    run.set_stat("reseeds", total.reseeds);
     if total.node_cap {
         run.set_stat("node_cap_reached", true);
     }
@@ -172,5 +173,6 @@ fn add(total: &mut Counters, c: &Counters) {
     total.pruned += c.pruned;
     total.connections += c.connections;
     total.rewires += c.rewires;
+    total.reseeds += c.reseeds;
     total.node_cap |= c.node_cap;
 }

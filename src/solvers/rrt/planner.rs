@@ -39,6 +39,8 @@ pub struct Counters {
     pub connections: u64,
     /// Successful rewirings.
     pub rewires: u64,
+    /// Fresh trees started because no solution had been found (see `reseed_after`).
+    pub reseeds: u64,
     /// Whether the node cap ended the restart.
     pub node_cap: bool,
 }
@@ -106,24 +108,21 @@ impl<'a> Planner<'a> {
         deadline: Instant,
         initial: Option<&Plan>,
     ) -> Counters {
-        let mut rng = rng_for(settings.seed, &[restart]);
-        self.tree.reset();
-        self.index.reset();
-        self.goal_vertex = NONE;
-        self.offered = u64::MAX;
         self.counters = Counters::default();
-        let grid = self.problem.grid();
-        let root: Vec<u32> = (0..self.n).map(|i| self.problem.start(i).0).collect();
-        self.tree.add(&root, NONE, 0, &[]);
-        self.index.insert(grid, &root);
-        if root == self.goal {
-            self.goal_vertex = 0;
-        } else if let Some(plan) = initial {
-            self.warm_start(plan);
-        }
+        let mut rng = self.begin(restart, 0, settings, initial);
         self.offer_goal(run);
         let max_iterations = settings.max_iterations.unwrap_or(u64::MAX);
         let max_nodes = settings.max_nodes.unwrap_or(u64::MAX);
+        // Reseeding before the first solution: first-solution times are heavy-tailed (a tree
+        // can grow into a corner where greedy steps keep conflicting), and a fresh tree
+        // after a doubling budget of iterations cuts the tail. Counted in iterations, not
+        // time, so that runs stay reproducible.
+        let mut budget = match self.cfg.reseed_after {
+            0 => u64::MAX,
+            b => b,
+        };
+        let mut since = 0u64;
+        let mut attempt = 0u64;
         while self.counters.iterations < max_iterations {
             // A clock read every 16 iterations: an iteration costs microseconds.
             if self.counters.iterations.is_multiple_of(16)
@@ -135,11 +134,47 @@ impl<'a> Planner<'a> {
                 self.counters.node_cap = true;
                 break;
             }
+            if since >= budget && self.goal_vertex == NONE {
+                attempt += 1;
+                rng = self.begin(restart, attempt, settings, initial);
+                self.counters.reseeds += 1;
+                budget = budget.saturating_mul(2);
+                since = 0;
+            }
             self.counters.iterations += 1;
+            since += 1;
             self.iterate(&mut rng, run);
         }
         self.counters.tree_vertices = self.tree.len() as u64;
         self.counters
+    }
+
+    /// Empties the tree and plants the root (and the warm-start branch): attempt `attempt` of
+    /// restart `restart`, with its own random stream.
+    fn begin(
+        &mut self,
+        restart: u64,
+        attempt: u64,
+        settings: &Settings,
+        initial: Option<&Plan>,
+    ) -> Rng {
+        self.tree.reset();
+        self.index.reset();
+        self.goal_vertex = NONE;
+        self.offered = u64::MAX;
+        let grid = self.problem.grid();
+        self.tree.add(&self.root, NONE, 0, &[]);
+        self.index.insert(grid, &self.root);
+        if self.root == self.goal {
+            self.goal_vertex = 0;
+        } else if let Some(plan) = initial {
+            self.warm_start(plan);
+        }
+        if attempt == 0 {
+            rng_for(settings.seed, &[restart])
+        } else {
+            rng_for(settings.seed, &[restart, attempt])
+        }
     }
 
     /// The sum of the agents' BFS distances to their goals: a lower bound of the cost to go.
