@@ -67,19 +67,20 @@ fn iterations_marrt(b: Bencher, inst: (u32, usize, usize)) {
     run(b, "marrt", inst, &[], 1, 1);
 }
 
-/// The ablation on the 90×90 instance, one variant per arg: divide a variant's throughput by
-/// `default`'s for the ratio.
+/// The ablation on a 90×90 instance that no variant solves optimally within the iterations
+/// (so every variant runs them all), one variant per arg: divide a variant's throughput by
+/// `default`'s for the ratio. Quality ratios: `examples/rrt_ablation.rs`.
 #[divan::bench(
-    args = ["default", "manhattan", "radius", "linear", "restarts2_threads1", "restarts2_threads2"],
+    args = ["default", "manhattan", "radius", "hash", "restarts2_threads1", "restarts2_threads2"],
     sample_count = 5
 )]
 fn ablation_90x90(b: Bencher, variant: &str) {
-    let inst = (90, 10, 0);
+    let inst = (90, 10, 1);
     match variant {
         "default" => run(b, "ismarrt", inst, &[], 1, 1),
         "manhattan" => run(b, "ismarrt", inst, &[("heuristic", "manhattan")], 1, 1),
         "radius" => run(b, "ismarrt", inst, &[("neighbours", "radius")], 1, 1),
-        "linear" => run(b, "ismarrt", inst, &[("index", "linear")], 1, 1),
+        "hash" => run(b, "ismarrt", inst, &[("index", "hash")], 1, 1),
         "restarts2_threads1" => run(b, "ismarrt", inst, &[], 2, 1),
         "restarts2_threads2" => run(b, "ismarrt", inst, &[], 2, 2),
         _ => unreachable!(),
@@ -111,15 +112,24 @@ fn cloud(grid: &Grid, n: usize, size: usize) -> Vec<u32> {
     states
 }
 
-/// k-nearest (k = 2e ln n) queries on a grown cloud of `size` states, 10 agents on 90×90:
-/// the spatial hash against the linear scan, to find the crossover size.
-#[divan::bench(args = [300, 3_000, 30_000], consts = [true, false], sample_count = 5)]
-fn knn_query<const HASHED: bool>(b: Bencher, size: usize) {
+/// k-nearest (k = 2e ln n) queries on a grown cloud of `size` states of `AGENTS` agents on
+/// the 90×90 map: the spatial hash against the linear scan, to find where one beats the other.
+#[divan::bench(args = [300, 3_000, 30_000], consts = [2, 5, 10], sample_count = 5)]
+fn knn_hash<const AGENTS: usize>(b: Bencher, size: usize) {
+    knn(b, size, AGENTS, true);
+}
+
+/// The linear scan of [`knn_hash`].
+#[divan::bench(args = [300, 3_000, 30_000], consts = [2, 5, 10], sample_count = 5)]
+fn knn_linear<const AGENTS: usize>(b: Bencher, size: usize) {
+    knn(b, size, AGENTS, false);
+}
+
+fn knn(b: Bencher, size: usize, n: usize, hashed: bool) {
     let p = problem((90, 10, 0));
     let grid = p.grid();
-    let n = 10;
     let states = cloud(grid, n, size + 256);
-    let mut index = Index::new(grid, n, HASHED);
+    let mut index = Index::new(grid, n, hashed);
     for v in 0..size {
         index.insert(grid, &states[v * n..(v + 1) * n]);
     }

@@ -153,12 +153,14 @@ fn the_spatial_hash_changes_nothing_but_speed() {
     for (size, agents) in [(10, 8), (30, 5), (50, 10)] {
         let problem = paper(size, agents, 1);
         let mut s = settings(2000);
+        s.params.insert("index".into(), "hash".into());
         let hash = solve(&problem, "ismarrt", &s);
         s.params.insert("index".into(), "linear".into());
         let scan = solve(&problem, "ismarrt", &s);
         let strip = |r: &SolveResult| {
             let mut r = r.clone();
             r.stats.remove("index");
+            r.stats.remove("index_used");
             fingerprint(&r)
         };
         assert_eq!(strip(&hash), strip(&scan), "{size}x{size} n{agents}");

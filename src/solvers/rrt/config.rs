@@ -53,8 +53,8 @@ pub static PARAMS: &[Param] = &[
     },
     Param {
         name: "index",
-        default: "hash",
-        help: "neighbour index: `hash` (spatial hash) or `linear` (scan); same answers",
+        default: "auto",
+        help: "neighbour index: `hash` (spatial hash), `linear` (scan) or `auto` (hash for up to 2 agents); same answers",
     },
     Param {
         name: "prune",
@@ -90,11 +90,17 @@ pub enum Neighbours {
 /// Which neighbour index answers nearest and near queries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IndexKind {
+    /// The spatial hash for at most [`AUTO_HASH_MAX_AGENTS`] agents, else the scan: where
+    /// each was measured faster (`benches/rrt.rs`, `knn_hash` against `knn_linear`).
+    Auto,
     /// The spatial hash over the joint states' coordinate sums.
     Hash,
     /// A linear scan: the reference.
     Linear,
 }
+
+/// The most agents for which `index = auto` picks the spatial hash.
+pub const AUTO_HASH_MAX_AGENTS: usize = 2;
 
 /// What the sampler draws.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -175,6 +181,15 @@ fn auto_or_positive(settings: &Settings, name: &str, auto: f64) -> Result<f64, S
 }
 
 impl Config {
+    /// Whether the neighbour index of a problem with `n` agents is the spatial hash.
+    pub fn hashed_index(&self, n: usize) -> bool {
+        match self.index {
+            IndexKind::Auto => n <= AUTO_HASH_MAX_AGENTS,
+            IndexKind::Hash => true,
+            IndexKind::Linear => false,
+        }
+    }
+
     /// Reads the parameters of `settings` for `problem` with the given sampling.
     pub fn from_settings(
         problem: &Problem,
@@ -205,10 +220,11 @@ impl Config {
             "manhattan" => false,
             t => return Err(bad("heuristic", t, "`true` or `manhattan`")),
         };
-        let index = match choice(settings, "index", "hash") {
+        let index = match choice(settings, "index", "auto") {
+            "auto" => IndexKind::Auto,
             "hash" => IndexKind::Hash,
             "linear" => IndexKind::Linear,
-            t => return Err(bad("index", t, "`hash` or `linear`")),
+            t => return Err(bad("index", t, "`auto`, `hash` or `linear`")),
         };
         let prune = match choice(settings, "prune", "true") {
             "true" => true,
@@ -274,6 +290,7 @@ impl Config {
         };
         m.insert("heuristic".into(), h.into());
         let ix = match self.index {
+            IndexKind::Auto => "auto",
             IndexKind::Hash => "hash",
             IndexKind::Linear => "linear",
         };

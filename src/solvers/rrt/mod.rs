@@ -112,6 +112,8 @@ pub fn solve_from(
     };
     let workers = restarts.min(threads).max(1);
     run.set_stat("threads", workers);
+    let hashed = cfg.hashed_index(problem.num_agents());
+    run.set_stat("index_used", if hashed { "hash" } else { "linear" });
     let start = Instant::now();
     let worker = |w: usize| -> Counters {
         let mut planner = Planner::new(problem, &cfg, &sampler);

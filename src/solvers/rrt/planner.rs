@@ -16,7 +16,7 @@ use crate::model::{Cell, Plan, Problem};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{Run, Settings};
 
-use super::config::{Config, IndexKind, Neighbours};
+use super::config::{Config, Neighbours};
 use super::index::Index;
 use super::sampler::Sampler;
 use super::steer::{Edge, Reach, Steer};
@@ -80,7 +80,7 @@ impl<'a> Planner<'a> {
             sampler,
             n,
             tree: Tree::new(n),
-            index: Index::new(problem.grid(), n, cfg.index == IndexKind::Hash),
+            index: Index::new(problem.grid(), n, cfg.hashed_index(n)),
             steer: Steer::new(problem, cfg.true_distance),
             goal: (0..n).map(|i| problem.goal(i).0).collect(),
             sample: vec![0; n],
