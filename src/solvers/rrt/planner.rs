@@ -123,12 +123,18 @@ impl<'a> Planner<'a> {
         };
         let mut since = 0u64;
         let mut attempt = 0u64;
+        let mut checked = 0u64;
         while self.counters.iterations < max_iterations {
-            // A clock read every 16 iterations: an iteration costs microseconds.
+            // A clock read every 16 iterations, or sooner when they are slow: the work of an
+            // iteration is mostly its greedy connections (a large radius near set makes
+            // hundreds), so 64 of them also trigger a read.
             if self.counters.iterations.is_multiple_of(16)
-                && (run.should_stop() || Instant::now() >= deadline)
+                || self.counters.connections >= checked + 64
             {
-                break;
+                checked = self.counters.connections;
+                if run.should_stop() || Instant::now() >= deadline {
+                    break;
+                }
             }
             if self.tree.len() as u64 >= max_nodes {
                 self.counters.node_cap = true;
