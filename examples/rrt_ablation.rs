@@ -42,8 +42,8 @@ const VARIANTS: &[Variant] = &[
         threads: 1,
     },
     Variant {
-        name: "index=linear",
-        params: &[("index", "linear")],
+        name: "index=hash",
+        params: &[("index", "hash")],
         restarts: 1,
         threads: 1,
     },

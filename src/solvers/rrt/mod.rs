@@ -16,7 +16,12 @@
 //! `threads = T > 1` builds a local rayon pool of exactly `T` threads, so the count asked for
 //! is the count used whatever pool the caller runs in; `threads = 0` uses the caller's rayon
 //! pool (all cores by default), which is what a batch front end that already runs instances
-//! in parallel wants — no oversubscription.
+//! in parallel wants — no oversubscription. (Building a local pool costs a few tenths of a
+//! millisecond, visible in first-solution times of easy instances.)
+//!
+//! `settings.max_iterations` and `settings.max_nodes` bound each restart (each tree), not
+//! their sum. Within a restart, a tree that has found nothing after `reseed_after`
+//! iterations is replaced by a fresh one (budget doubling each time; see [`planner`]).
 
 pub mod config;
 pub mod index;
@@ -154,6 +159,7 @@ pub fn solve_from(
     run.set_stat("connections", total.connections);
     run.set_stat("rewires", total.rewires);
     run.set_stat("reseeds", total.reseeds);
+    run.set_stat("tree_bytes", total.tree_bytes);
     if total.node_cap {
         run.set_stat("node_cap_reached", true);
     }
@@ -176,5 +182,6 @@ fn add(total: &mut Counters, c: &Counters) {
     total.connections += c.connections;
     total.rewires += c.rewires;
     total.reseeds += c.reseeds;
+    total.tree_bytes = total.tree_bytes.max(c.tree_bytes);
     total.node_cap |= c.node_cap;
 }

@@ -39,6 +39,8 @@ pub struct Counters {
     pub connections: u64,
     /// Successful rewirings.
     pub rewires: u64,
+    /// Bytes held by the tree's arrays at the end (the largest over restarts when summed).
+    pub tree_bytes: u64,
     /// Fresh trees started because no solution had been found (see `reseed_after`).
     pub reseeds: u64,
     /// Whether the node cap ended the restart.
@@ -152,6 +154,7 @@ impl<'a> Planner<'a> {
             self.iterate(&mut rng, run);
         }
         self.counters.tree_vertices = self.tree.len() as u64;
+        self.counters.tree_bytes = self.tree.memory_bytes() as u64;
         self.counters
     }
 
