@@ -252,16 +252,57 @@ impl Solver for FromPlan {
     }
 }
 
+/// A portfolio in miniature: offers a plan to the run, then runs isMA-RRT* on the same run
+/// (with `warm_start=incumbent` in the settings, it starts from that plan).
+struct OfferThenIsMarrt(Plan);
+
+impl Solver for OfferThenIsMarrt {
+    fn name(&self) -> &'static str {
+        "offer-then-ismarrt"
+    }
+    fn description(&self) -> &'static str {
+        "test wrapper"
+    }
+    fn params(&self) -> &'static [Param] {
+        rrt::config::PARAMS
+    }
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        run.offer(self.0.clone());
+        rrt::solve_from(problem, settings, run, Sampling::Informed, None)
+    }
+}
+
 #[test]
 fn a_warm_start_plan_is_the_first_branch_and_only_improves() {
     let problem = paper(30, 8, 3);
     // A valid plan, probably not optimal: a short isMA-RRT* run.
     let first = solve(&problem, "ismarrt", &settings(150));
     assert_eq!(first.status, Status::Solved);
+    let plan = plan_again(&first, &problem);
+    let cost = first.cost.unwrap();
+    // No iterations: the plan itself comes back.
+    let r = marrt::solve(&problem, &FromPlan(plan.clone()), &settings(0));
+    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+    assert_eq!(r.cost, Some(cost));
+    assert_eq!(r.stats["warm_start_cost"], cost);
+    // With iterations, rewiring can only make it cheaper.
+    let r = marrt::solve(&problem, &FromPlan(plan.clone()), &settings(3000));
+    assert_eq!(r.status, Status::Solved);
+    assert!(r.cost.unwrap() <= cost);
+    assert_eq!(r.first_cost, Some(cost));
+    check_trace(&r);
+    // The incumbent of the run, when asked for.
+    let mut s = settings(0);
+    s.params.insert("warm_start".into(), "incumbent".into());
+    let r = marrt::solve(&problem, &OfferThenIsMarrt(plan), &s);
+    assert_eq!(r.stats["warm_start_cost"], cost);
+    assert_eq!(r.cost, Some(cost));
+}
+
+fn plan_again(r: &SolveResult, problem: &Problem) -> Plan {
     let grid = problem.grid();
-    let plan = Plan::new(
-        first
-            .paths
+    Plan::new(
+        r.paths
             .as_ref()
             .unwrap()
             .iter()
@@ -271,17 +312,5 @@ fn a_warm_start_plan_is_the_first_branch_and_only_improves() {
                     .collect()
             })
             .collect(),
-    );
-    let cost = first.cost.unwrap();
-    // No iterations: the plan itself comes back.
-    let r = marrt::solve(&problem, &FromPlan(plan.clone()), &settings(0));
-    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
-    assert_eq!(r.cost, Some(cost));
-    assert_eq!(r.stats["warm_start_cost"], cost);
-    // With iterations, rewiring can only make it cheaper.
-    let r = marrt::solve(&problem, &FromPlan(plan), &settings(3000));
-    assert_eq!(r.status, Status::Solved);
-    assert!(r.cost.unwrap() <= cost);
-    assert_eq!(r.first_cost, Some(cost));
-    check_trace(&r);
+    )
 }
