@@ -4,12 +4,17 @@
 //! user typed (`--algorithm ja`) and hand it to [`crate::solve`]; adding a solver is adding a
 //! module and one line to [`REGISTRY`].
 
+pub mod rrt;
 pub mod sequential;
 
 use crate::solver::{SolveError, Solver};
 
 /// Every solver, by name, in the order `--help` lists them.
-pub static REGISTRY: &[&dyn Solver] = &[&sequential::Sequential];
+pub static REGISTRY: &[&dyn Solver] = &[
+    &sequential::Sequential,
+    &rrt::Marrt,
+    &rrt::IsMarrt,
+];
 
 /// The solver called `name`.
 pub fn find(name: &str) -> Result<&'static dyn Solver, SolveError> {
