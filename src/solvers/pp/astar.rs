@@ -110,7 +110,7 @@ impl Searcher {
                 continue; // superseded by a cheaper node of the same state
             }
             self.expansions += 1;
-            if (self.expansions % STOP_CHECK == 0 && run.should_stop())
+            if (self.expansions.is_multiple_of(STOP_CHECK) && run.should_stop())
                 || self.expansions >= q.max_expansions
             {
                 return Outcome::Stopped;
