@@ -4,12 +4,13 @@
 //! user typed (`--algorithm ja`) and hand it to [`crate::solve`]; adding a solver is adding a
 //! module and one line to [`REGISTRY`].
 
+pub mod auto;
 pub mod pp;
 
 use crate::solver::{SolveError, Solver};
 
 /// Every solver, by name, in the order `--help` lists them.
-pub static REGISTRY: &[&dyn Solver] = &[&pp::Pp];
+pub static REGISTRY: &[&dyn Solver] = &[&pp::Pp, &auto::Auto];
 
 /// The solver called `name`.
 pub fn find(name: &str) -> Result<&'static dyn Solver, SolveError> {

@@ -1,0 +1,559 @@
+//! `auto`: the portfolio — prioritized planning, warm-started isMA-RRT\* and the strongest
+//! optimal solver, run together, the best plan of any of them returned.
+//!
+//! The one idea: the members are complementary — pp finds a near-optimal plan in
+//! milliseconds on sparse instances but is incomplete; isMA-RRT\*, warm-started from pp's
+//! plan, improves it anytime; an optimal search (`cbs`, else `oa`) can prove the optimum —
+//! so the portfolio needs nothing but a shared incumbent and one stop signal. Members are
+//! looked up by name in the registry at run time ([`crate::solvers::find`]); one that is not
+//! registered, or rejects the settings, is skipped and named in `stats.skipped`.
+//!
+//! ## How it runs
+//! 1. pp's first plan ([`super::pp::first_plan`]) becomes the incumbent at once, so that
+//!    `ismarrt` with `warm_start=incumbent` starts its tree from it.
+//! 2. Each member runs on its own sub-[`Run`] that shares the portfolio's cancel flag and
+//!    starts from the portfolio's incumbent. The calling thread polls the sub-runs every
+//!    millisecond: a sub-run cheaper than the portfolio is that member's find and is offered
+//!    to the portfolio tagged with the member's name (`stats.trace_by`, `stats.best_by`), and
+//!    the new incumbent is passed on to the other members' sub-runs, so every member prunes
+//!    against the best plan of all. (Improvements therefore reach the trace up to about a
+//!    millisecond late.)
+//! 3. The first member to prove optimality (its sub-run's proof, or any cost equal to the
+//!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
+//!
+//! With at least as many threads as members (`Settings::threads`, 0 = all cores) every
+//! member runs on its own scoped thread until the deadline. With fewer, members are
+//! interleaved in rounds of time slices, at most `threads` at once: each member runs for the
+//! round's slice (`slice_ms`, doubled every round) and is then stopped. A member cannot be
+//! resumed, so the next round runs it afresh with the doubled slice — for an optimal search
+//! that is iterative doubling, which at most doubles its work; an anytime member restarts
+//! from the portfolio's incumbent (pp with a new seed, so it tries new orders), losing little.
+//! A member that ends before its slice without being stopped (pp having tried every order)
+//! has nothing left to give and is not run again.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use serde_json::{Map, Value};
+
+use crate::model::Problem;
+use crate::solver::{Objective, Param, Proof, Run, Settings, SolveError, Solver, check_settings};
+
+/// The portfolio solver.
+pub struct Auto;
+
+/// How often the coordinator forwards improvements between the members' runs.
+const POLL: Duration = Duration::from_millis(1);
+
+const PARAMS: &[Param] = &[
+    Param {
+        name: "members",
+        default: "pp,ismarrt,optimal",
+        help: "comma-separated members; `optimal` is cbs if registered, else oa",
+    },
+    Param {
+        name: "slice_ms",
+        default: "0",
+        help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
+    },
+];
+
+impl Solver for Auto {
+    fn name(&self) -> &'static str {
+        "auto"
+    }
+
+    fn description(&self) -> &'static str {
+        "portfolio: pp, isMA-RRT* warm-started from pp's plan, and cbs (else oa), sharing \
+         one incumbent; the best plan of all"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        let spec: String = settings.param("members", PARAMS[0].default.to_owned())?;
+        let slice_ms: u64 = settings.param("slice_ms", 0)?;
+        let mut skipped = Map::new();
+        let members = resolve_members(&spec, settings, &mut skipped)?;
+        portfolio(problem, settings, run, &members, skipped, slice_ms)
+    }
+}
+
+/// Runs `members` as a portfolio into `run` (see the module docs); `skipped` lists the
+/// members left out and why.
+fn portfolio(
+    problem: &Problem,
+    settings: &Settings,
+    run: &Run,
+    members: &[Member],
+    skipped: Map<String, Value>,
+    slice_ms: u64,
+) -> Result<(), SolveError> {
+    run.set_stat(
+        "members",
+        members.iter().map(|m| m.solver.name()).collect::<Vec<_>>(),
+    );
+    if !skipped.is_empty() {
+        run.set_stat("skipped", skipped);
+    }
+    if members.is_empty() {
+        return Err(SolveError::Unsupported(
+            "auto: none of its members can run with these settings".into(),
+        ));
+    }
+    let mut p = Portfolio {
+        problem,
+        run,
+        best_by: None,
+        proved_by: None,
+        errors: Map::new(),
+    };
+    if let Some(pp) = members.iter().find(|m| m.solver.name() == "pp") {
+        p.warm_start(pp);
+    }
+    let workers = match settings.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        t => t,
+    };
+    run.set_stat("workers", workers.min(members.len()) as u64);
+    if run.should_stop() {
+        // pp's first plan met the lower bound.
+    } else if workers >= members.len() {
+        run.set_stat("mode", "concurrent");
+        let batch: Vec<(&Member, u64)> = members.iter().map(|m| (m, 0)).collect();
+        p.run_batch(&batch, run.deadline());
+    } else {
+        run.set_stat("mode", "sliced");
+        let limit = settings.time_limit;
+        let mut slice = match slice_ms {
+            0 => (limit / 64).max(Duration::from_millis(5)),
+            ms => Duration::from_millis(ms),
+        };
+        run.set_stat("first_slice_ms", slice.as_secs_f64() * 1e3);
+        let mut active: Vec<&Member> = members.iter().collect();
+        let mut round = 0u64;
+        'rounds: while !run.should_stop() && !active.is_empty() {
+            let mut finished = Vec::new();
+            for chunk in active.chunks(workers) {
+                let deadline = (Instant::now() + slice).min(run.deadline());
+                let batch: Vec<(&Member, u64)> = chunk.iter().map(|&m| (m, round)).collect();
+                for (k, done_early) in p.run_batch(&batch, deadline).into_iter().enumerate() {
+                    if done_early {
+                        finished.push(chunk[k].solver.name());
+                    }
+                }
+                run.add_stat("slices", chunk.len() as u64);
+                if run.should_stop() {
+                    break 'rounds;
+                }
+            }
+            active.retain(|m| !finished.contains(&m.solver.name()));
+            slice *= 2;
+            round += 1;
+        }
+    }
+    if let Some(by) = p.best_by {
+        run.set_stat("best_by", by);
+    }
+    if run.proof() == Proof::Optimal && p.proved_by.is_none() {
+        p.proved_by = Some("lower_bound");
+    }
+    if let Some(by) = p.proved_by {
+        run.set_stat("proved_by", by);
+    }
+    if !p.errors.is_empty() {
+        run.set_stat("member_errors", p.errors);
+    }
+    Ok(())
+}
+
+/// A member: the registered solver and the settings it runs with.
+struct Member {
+    solver: &'static dyn Solver,
+    settings: Settings,
+}
+
+/// The members named in `spec` that are registered and accept the settings; the others are
+/// recorded in `skipped` with the reason.
+fn resolve_members(
+    spec: &str,
+    settings: &Settings,
+    skipped: &mut Map<String, Value>,
+) -> Result<Vec<Member>, SolveError> {
+    let mut out: Vec<Member> = Vec::new();
+    for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (solver, params): (_, &[(&str, &str)]) = match name {
+            "optimal" => {
+                let found = ["cbs", "oa"]
+                    .into_iter()
+                    .find_map(|n| crate::solvers::find(n).ok());
+                match found {
+                    Some(s) => (s, &[]),
+                    None => {
+                        skipped.insert("optimal".into(), "neither cbs nor oa is registered".into());
+                        continue;
+                    }
+                }
+            }
+            "auto" => {
+                return Err(SolveError::Settings(
+                    "auto cannot be a member of itself".into(),
+                ));
+            }
+            _ => match crate::solvers::find(name) {
+                Ok(s) => (
+                    s,
+                    if name == "ismarrt" {
+                        &[("warm_start", "incumbent")]
+                    } else {
+                        &[]
+                    },
+                ),
+                Err(_) => {
+                    skipped.insert(name.into(), "not registered".into());
+                    continue;
+                }
+            },
+        };
+        if out.iter().any(|m| m.solver.name() == solver.name()) {
+            continue;
+        }
+        let mut ms = settings.clone();
+        ms.params = params
+            .iter()
+            .map(|&(k, v)| (k.to_owned(), v.to_owned()))
+            .collect();
+        // The portfolio owns the threads: one per member.
+        ms.threads = 1;
+        ms.restarts = 1;
+        match check_settings(solver, &ms) {
+            Ok(()) => out.push(Member {
+                solver,
+                settings: ms,
+            }),
+            Err(e) => {
+                skipped.insert(solver.name().into(), e.to_string().into());
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The coordinator's view of one portfolio solve.
+struct Portfolio<'a> {
+    problem: &'a Problem,
+    run: &'a Run,
+    best_by: Option<&'static str>,
+    proved_by: Option<&'static str>,
+    errors: Map<String, Value>,
+}
+
+impl Portfolio<'_> {
+    /// A sub-run of `member` ending at `deadline`, sharing the cancel flag and starting from
+    /// the incumbent. `round` varies the seed of a re-run member.
+    fn sub_run(&self, member: &Member, round: u64, deadline: Instant) -> (Run, Settings) {
+        let mut s = member.settings.clone();
+        s.time_limit = deadline.saturating_duration_since(Instant::now());
+        s.seed = s.seed.wrapping_add(round);
+        let sub = Run::new(self.problem, &s, self.run.cancel_flag().clone());
+        if let Some(plan) = self.run.best_plan()
+            && self.run.objective_of(&plan) > self.run.lower_bound()
+        {
+            sub.offer(plan);
+        }
+        (sub, s)
+    }
+
+    /// pp's first plan, on the calling thread, becomes the incumbent.
+    fn warm_start(&mut self, pp: &Member) {
+        let (sub, s) = self.sub_run(pp, 0, self.run.deadline());
+        if let Some(plan) = super::pp::first_plan(self.problem, &sub, &s)
+            && self.run.offer_tagged(plan, "pp")
+        {
+            self.best_by = Some("pp");
+            if self.run.proof() == Proof::Optimal {
+                self.proved_by = Some("pp");
+            }
+        }
+    }
+
+    /// Offers every sub-run's improvement to the portfolio and the portfolio's incumbent to
+    /// every sub-run that lacks it.
+    fn forward(&mut self, subs: &[(Run, Settings)], members: &[(&Member, u64)]) {
+        for ((sub, _), (m, _)) in subs.iter().zip(members) {
+            if let Some(c) = sub.best_cost()
+                && self.run.best_cost().is_none_or(|b| c < b)
+                && let Some(plan) = sub.best_plan()
+                && self.run.offer_tagged(plan, m.solver.name())
+            {
+                self.best_by = Some(m.solver.name());
+            }
+        }
+        // A plan at the lower bound has stopped everyone: passing it on would only make the
+        // other sub-runs claim its proof.
+        if let Some(best) = self.run.best_cost()
+            && best > self.run.lower_bound()
+        {
+            for (sub, _) in subs {
+                if sub.best_cost().is_none_or(|c| c > best)
+                    && let Some(plan) = self.run.best_plan()
+                {
+                    sub.offer(plan);
+                }
+            }
+        }
+    }
+
+    /// Runs `batch` concurrently, each member on its own thread until `deadline` (or the
+    /// shared stop), forwarding improvements. Returns, per member, whether it ended on its
+    /// own before its deadline without a proof (it has nothing more to give).
+    fn run_batch(&mut self, batch: &[(&Member, u64)], deadline: Instant) -> Vec<bool> {
+        let subs: Vec<(Run, Settings)> = batch
+            .iter()
+            .map(|&(m, round)| self.sub_run(m, round, deadline))
+            .collect();
+        let done: Vec<AtomicBool> = batch.iter().map(|_| AtomicBool::new(false)).collect();
+        let problem = self.problem;
+        let outcomes: Vec<Result<Result<(), SolveError>, String>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = batch
+                .iter()
+                .zip(&subs)
+                .zip(&done)
+                .map(|((&(m, _), (sub, s)), flag)| {
+                    scope.spawn(move || {
+                        let r = catch_unwind(AssertUnwindSafe(|| m.solver.solve(problem, s, sub)))
+                            .map_err(|p| {
+                                p.downcast_ref::<String>()
+                                    .cloned()
+                                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                                    .unwrap_or_else(|| "(no message)".into())
+                            });
+                        flag.store(true, Ordering::Release);
+                        r
+                    })
+                })
+                .collect();
+            while !done.iter().all(|d| d.load(Ordering::Acquire)) {
+                std::thread::sleep(POLL);
+                self.forward(&subs, batch);
+            }
+            handles
+                .into_iter()
+                .map(|h| {
+                    h.join()
+                        .unwrap_or_else(|_| Err("member thread panicked".into()))
+                })
+                .collect()
+        });
+        self.forward(&subs, batch);
+        let mut early = Vec::with_capacity(batch.len());
+        for (((m, _), (sub, _)), outcome) in batch.iter().zip(&subs).zip(outcomes) {
+            let name = m.solver.name();
+            let failed = match outcome {
+                Ok(Ok(())) => false,
+                Ok(Err(e)) => {
+                    self.errors.insert(name.into(), e.to_string().into());
+                    true
+                }
+                Err(panic) => {
+                    self.errors
+                        .insert(name.into(), format!("panicked: {panic}").into());
+                    true
+                }
+            };
+            match sub.proof() {
+                Proof::Optimal if self.proved_by.is_none() => {
+                    self.proved_by = Some(name);
+                    self.run.prove_optimal();
+                }
+                Proof::Infeasible if self.run.best_cost().is_none() => {
+                    self.proved_by = Some(name);
+                    self.run.prove_infeasible();
+                }
+                Proof::Infeasible => {
+                    self.errors.insert(
+                        name.into(),
+                        "claimed infeasibility although a plan is known".into(),
+                    );
+                }
+                _ => {}
+            }
+            // A failed member is not run again either.
+            early.push(failed || (!sub.should_stop() && sub.proof() == Proof::None));
+        }
+        early
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::format::result::Status;
+    use crate::model::{Grid, Instance, Plan};
+
+    /// The corridor swap that defeats pp (see [`super::super::pp`]), and its optimal plan.
+    fn corridor() -> (Problem, Plan) {
+        let g = Arc::new(Grid::new(3, 2, |x, y| y == 0 || x == 1));
+        let inst =
+            Instance::from_coords("swap", g, &[([0, 0], [2, 0]), ([2, 0], [0, 0])], 0.8).unwrap();
+        let p = Problem::new(inst);
+        let c = |x, y| p.grid().cell_at(x, y).unwrap();
+        let plan = Plan::new(vec![
+            vec![c(0, 0), c(0, 0), c(0, 0), c(1, 0), c(2, 0)],
+            vec![
+                c(2, 0),
+                c(1, 0),
+                c(1, 1),
+                c(1, 1),
+                c(1, 1),
+                c(1, 0),
+                c(0, 0),
+            ],
+        ]);
+        (p, plan)
+    }
+
+    /// A stand-in for an optimal search: needs 30 ms of its own run, then offers the
+    /// corridor's optimal plan and proves it.
+    struct SlowProver;
+
+    impl Solver for SlowProver {
+        fn name(&self) -> &'static str {
+            "slow_prover"
+        }
+        fn description(&self) -> &'static str {
+            "test member"
+        }
+        fn solve(&self, problem: &Problem, _: &Settings, run: &Run) -> Result<(), SolveError> {
+            while run.elapsed_ms() < 30.0 {
+                if run.should_stop() {
+                    return Ok(());
+                }
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            if run.should_stop() {
+                return Ok(()); // overslept past the slice's end
+            }
+            let (p, plan) = corridor();
+            assert_eq!(p.grid(), problem.grid());
+            run.offer(plan);
+            run.prove_optimal();
+            Ok(())
+        }
+    }
+
+    /// A member that always fails.
+    struct Broken;
+
+    impl Solver for Broken {
+        fn name(&self) -> &'static str {
+            "broken"
+        }
+        fn description(&self) -> &'static str {
+            "test member"
+        }
+        fn solve(&self, _: &Problem, _: &Settings, _: &Run) -> Result<(), SolveError> {
+            panic!("broken member")
+        }
+    }
+
+    static SLOW: SlowProver = SlowProver;
+    static BROKEN: Broken = Broken;
+
+    fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
+        let mut skipped = Map::new();
+        let mut m = resolve_members("pp", settings, &mut skipped).unwrap();
+        for &s in extra {
+            m.push(Member {
+                solver: s,
+                settings: settings.clone(),
+            });
+        }
+        m
+    }
+
+    /// Runs the portfolio through `solve_with_cancel`'s contract by hand: a solver wrapper.
+    struct Fixed(Vec<&'static dyn Solver>, u64);
+
+    impl Solver for Fixed {
+        fn name(&self) -> &'static str {
+            "auto"
+        }
+        fn description(&self) -> &'static str {
+            "test portfolio"
+        }
+        fn solve(
+            &self,
+            problem: &Problem,
+            settings: &Settings,
+            run: &Run,
+        ) -> Result<(), SolveError> {
+            let m = members(settings, &self.0);
+            portfolio(problem, settings, run, &m, Map::new(), self.1)
+        }
+    }
+
+    fn settings(threads: usize) -> Settings {
+        Settings {
+            time_limit: Duration::from_secs(2),
+            threads,
+            ..Settings::default()
+        }
+    }
+
+    #[test]
+    fn the_member_that_proves_stops_all_concurrently() {
+        let (p, _) = corridor();
+        let r = crate::solve(&p, &Fixed(vec![&SLOW, &BROKEN], 0), &settings(3));
+        assert_eq!(r.status, Status::Solved);
+        assert_eq!(r.cost, Some(10));
+        assert!(r.optimal);
+        assert_eq!(r.stats["mode"], "concurrent");
+        assert_eq!(r.stats["proved_by"], "slow_prover");
+        assert_eq!(r.stats["best_by"], "slow_prover");
+        assert!(
+            r.stats["member_errors"]["broken"]
+                .as_str()
+                .unwrap()
+                .contains("panicked")
+        );
+        assert!(r.time_ms < 1000.0, "stopped at the proof, not the deadline");
+    }
+
+    #[test]
+    fn one_thread_interleaves_and_reruns_with_longer_slices() {
+        let (p, _) = corridor();
+        // Slices of 5, 10, 20, 40 ms: the prover needs 30 ms, so its fourth run succeeds.
+        let r = crate::solve(&p, &Fixed(vec![&SLOW], 5), &settings(1));
+        assert_eq!(r.status, Status::Solved);
+        assert_eq!(r.cost, Some(10));
+        assert_eq!(r.stats["mode"], "sliced");
+        assert_eq!(r.stats["proved_by"], "slow_prover");
+        // pp ran once (it tried both orders and had nothing more to give), the prover at
+        // least 4 times (more if pp was slow to finish on a loaded machine).
+        assert!(r.stats["slices"].as_u64().unwrap() >= 5, "{:?}", r.stats);
+        assert_eq!(r.stats["trace_by"], serde_json::json!(["slow_prover"]));
+    }
+
+    #[test]
+    fn unknown_members_are_skipped_and_named() {
+        let mut skipped = Map::new();
+        let s = settings(1);
+        let m = resolve_members("pp,no_such_solver,optimal", &s, &mut skipped).unwrap();
+        assert_eq!(m[0].solver.name(), "pp");
+        assert_eq!(skipped["no_such_solver"], "not registered");
+        if crate::solvers::find("cbs").is_err() && crate::solvers::find("oa").is_err() {
+            assert!(skipped.contains_key("optimal"));
+        }
+        assert!(resolve_members("auto", &s, &mut skipped).is_err());
+    }
+}
