@@ -17,7 +17,7 @@
 //! agent of the best plan moved forward, seeded random permutations — each cut off as soon as
 //! its partial cost plus the remaining agents' distances reaches the best cost (branch and
 //! bound), every improvement offered to the run. It stops early when every order of a small
-//! team (at most six agents) has been tried. It never claims optimality itself: the run does,
+//! team (at most eight agents) has been tried. It never claims optimality itself: the run does,
 //! when the cost equals the lower bound.
 //!
 //! **Incomplete.** Fixing an order makes every earlier agent blind to the later ones, so pp

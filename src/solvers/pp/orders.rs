@@ -5,16 +5,19 @@
 //! derived from what the earlier ones taught. An order that failed puts its failing agent
 //! first; otherwise orders alternate between moving the most delayed agent of the best plan
 //! so far to an earlier place (weighted by its delay) and a seeded random permutation. Orders
-//! are never repeated, and when there are few enough (`n! ≤ 720`) the untried ones are
-//! enumerated in the end, so pp on small teams stops when every order has been tried.
+//! are never repeated (each tried order is remembered by a 64-bit hash, so a long run on a
+//! big team stays small), and when there are few enough (`n! ≤ 8! = 40320`) the untried ones
+//! are enumerated in the end, so pp on small teams stops when every order has been tried.
 
-use rustc_hash::FxHashSet;
+use std::hash::{Hash, Hasher};
+
+use rustc_hash::{FxHashSet, FxHasher};
 
 use crate::model::Problem;
 use crate::rng::{Rng, below, rng_for};
 
-/// Teams up to this size have all their orders tried eventually (`6! = 720`).
-const EXHAUSTIVE_AGENTS: usize = 6;
+/// Teams up to this size have all their orders tried eventually (`8! = 40320`).
+const EXHAUSTIVE_AGENTS: usize = 8;
 
 /// What the last order taught.
 pub(super) enum Feedback<'a> {
@@ -34,7 +37,8 @@ pub(super) struct Best<'a> {
 pub(super) struct Orders {
     n: usize,
     rng: Rng,
-    tried: FxHashSet<Vec<u32>>,
+    /// Hashes of the orders handed out.
+    tried: FxHashSet<u64>,
     /// `n!` when the team is small enough for every order to be tried.
     total: Option<usize>,
     /// The next permutation to consider in lexicographic enumeration.
@@ -64,7 +68,7 @@ impl Orders {
             let d = problem.distance(i as usize).get(problem.start(i as usize));
             std::cmp::Reverse(d)
         });
-        self.tried.insert(order.clone());
+        self.tried.insert(key(&order));
         order
     }
 
@@ -101,7 +105,7 @@ impl Orders {
             }
         };
         let mut redraws = 0;
-        while self.tried.contains(&candidate) {
+        while self.tried.contains(&key(&candidate)) {
             if self.total.is_some() {
                 candidate = self.next_untried()?;
                 break;
@@ -112,7 +116,7 @@ impl Orders {
             }
             candidate = self.random_order();
         }
-        self.tried.insert(candidate.clone());
+        self.tried.insert(key(&candidate));
         Some(candidate)
     }
 
@@ -158,12 +162,19 @@ impl Orders {
         while let Some(c) = self.cursor.take() {
             let mut next = c.clone();
             self.cursor = next_permutation(&mut next).then_some(next);
-            if !self.tried.contains(&c) {
+            if !self.tried.contains(&key(&c)) {
                 return Some(c);
             }
         }
         None
     }
+}
+
+/// An order's identity in the set of tried orders. (A collision would only skip one order.)
+fn key(order: &[u32]) -> u64 {
+    let mut h = FxHasher::default();
+    order.hash(&mut h);
+    h.finish()
 }
 
 /// Advances `p` to its lexicographic successor; false when `p` was the last permutation.
