@@ -152,3 +152,23 @@ fn node_cap_ends_the_run() {
     assert_eq!(r.status, Status::Timeout);
     assert!(r.time_ms < 1000.0);
 }
+
+#[test]
+fn wide_separations_keep_neighbouring_cells_apart() {
+    // At separations of 1 and more, agents on adjacent cells conflict too: the reservation
+    // must check every offset within the rule's radius. `solve` validates every plan.
+    let mut solved = 0;
+    for (k, sep) in [1.0, 1.5, 2.2].into_iter().cycle().take(18).enumerate() {
+        let inst = common::random_instance(100 + k as u64, 9, 8, 1 + k % 3, 0.1, sep);
+        let r = solve_by_name(&Problem::new(inst.clone()), "pp", &settings(1000)).unwrap();
+        assert_ne!(r.status, Status::Error, "{}: {:?}", inst.name(), r.error);
+        if r.status == Status::Solved {
+            solved += 1;
+            if inst.num_agents() <= 2 {
+                let opt = optimum(&inst, OracleObjective::Cost, 300_000).unwrap();
+                assert!(r.cost.unwrap() >= opt, "{} sep {sep}", inst.name());
+            }
+        }
+    }
+    assert!(solved >= 9, "only {solved} of 18 solved");
+}
