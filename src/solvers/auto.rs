@@ -29,7 +29,8 @@
 //! that is iterative doubling, which at most doubles its work; an anytime member restarts
 //! from the portfolio's incumbent (pp with a new seed, so it tries new orders), losing little.
 //! A member that ends before its slice without being stopped (pp having tried every order)
-//! has nothing left to give and is not run again.
+//! has nothing left to give and is not run again; once the members left fit the threads,
+//! they all run to the deadline without further turns (`stats.concurrent_from_ms`).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -140,6 +141,16 @@ fn portfolio(
         let mut active: Vec<&Member> = members.iter().collect();
         let mut round = 0u64;
         'rounds: while !run.should_stop() && !active.is_empty() {
+            if active.len() <= workers {
+                // The members left fit the threads: no more turns, all run to the end.
+                run.set_stat(
+                    "concurrent_from_ms",
+                    crate::solver::round_ms(run.elapsed_ms()),
+                );
+                let batch: Vec<(&Member, u64)> = active.iter().map(|&m| (m, round)).collect();
+                p.run_batch(&batch, run.deadline());
+                break;
+            }
             let mut finished = Vec::new();
             for chunk in active.chunks(workers) {
                 let deadline = (Instant::now() + slice).min(run.deadline());
@@ -466,7 +477,26 @@ mod tests {
         }
     }
 
+    /// An anytime member that never improves: it only uses its time.
+    struct Idler;
+
+    impl Solver for Idler {
+        fn name(&self) -> &'static str {
+            "idler"
+        }
+        fn description(&self) -> &'static str {
+            "test member"
+        }
+        fn solve(&self, _: &Problem, _: &Settings, run: &Run) -> Result<(), SolveError> {
+            while !run.should_stop() {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            Ok(())
+        }
+    }
+
     static SLOW: SlowProver = SlowProver;
+    static IDLER: Idler = Idler;
     static BROKEN: Broken = Broken;
 
     fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
@@ -533,15 +563,27 @@ mod tests {
     fn one_thread_interleaves_and_reruns_with_longer_slices() {
         let (p, _) = corridor();
         // Slices of 5, 10, 20, 40 ms: the prover needs 30 ms, so its fourth run succeeds.
-        let r = crate::solve(&p, &Fixed(vec![&SLOW], 5), &settings(1));
+        let r = crate::solve(&p, &Fixed(vec![&SLOW, &IDLER], 5), &settings(1));
         assert_eq!(r.status, Status::Solved);
         assert_eq!(r.cost, Some(10));
         assert_eq!(r.stats["mode"], "sliced");
         assert_eq!(r.stats["proved_by"], "slow_prover");
-        // pp ran once (it tried both orders and had nothing more to give), the prover at
-        // least 4 times (more if pp was slow to finish on a loaded machine).
-        assert!(r.stats["slices"].as_u64().unwrap() >= 5, "{:?}", r.stats);
+        // pp ran once (it tried both orders and had nothing more to give), the prover and
+        // the idler taking turns at least 4 times each.
+        assert!(r.stats["slices"].as_u64().unwrap() >= 8, "{:?}", r.stats);
+        assert!(!r.stats.contains_key("concurrent_from_ms"));
         assert_eq!(r.stats["trace_by"], serde_json::json!(["slow_prover"]));
+    }
+
+    #[test]
+    fn members_that_fit_the_threads_stop_taking_turns() {
+        let (p, _) = corridor();
+        // pp is done after its first slice; the prover then runs alone until it proves.
+        let r = crate::solve(&p, &Fixed(vec![&SLOW], 20), &settings(1));
+        assert_eq!(r.cost, Some(10));
+        assert_eq!(r.stats["slices"], 2, "{:?}", r.stats);
+        assert!(r.stats.contains_key("concurrent_from_ms"));
+        assert_eq!(r.stats["proved_by"], "slow_prover");
     }
 
     #[test]
