@@ -22,7 +22,11 @@
 //!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
 //!
 //! With at least as many threads as members (`Settings::threads`, 0 = all cores) every
-//! member runs on its own scoped thread until the deadline. With fewer, members are
+//! member runs on its own scoped thread until the deadline. (Scoped OS threads rather than a
+//! rayon pool: a pool with fewer threads than members would queue a member behind an anytime
+//! one that never yields, and the polling thread, asleep but for microseconds a
+//! millisecond, must not take a pool thread. Each member runs with `threads = 1` and
+//! `restarts = 1`: the portfolio owns the threads.) With fewer, members are
 //! interleaved in rounds of time slices, at most `threads` at once: each member runs for the
 //! round's slice (`slice_ms`, doubled every round) and is then stopped. A member cannot be
 //! resumed, so the next round runs it afresh with the doubled slice — for an optimal search
