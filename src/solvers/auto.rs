@@ -32,6 +32,8 @@
 //! resumed, so the next round runs it afresh with the doubled slice — for an optimal search
 //! that is iterative doubling, which at most doubles its work; an anytime member restarts
 //! from the portfolio's incumbent (pp with a new seed, so it tries new orders), losing little.
+//! The optimal search takes its turn first in every round, so that the round the deadline
+//! cuts short still gives it its longest slice.
 //! A member that ends before its slice without being stopped (pp having tried every order)
 //! has nothing left to give and is not run again; once the members left fit the threads,
 //! they all run to the deadline without further turns (`stats.concurrent_from_ms`).
@@ -143,6 +145,9 @@ fn portfolio(
         };
         run.set_stat("first_slice_ms", slice.as_secs_f64() * 1e3);
         let mut active: Vec<&Member> = members.iter().collect();
+        // The optimal search goes first in every round, so that the round the deadline cuts
+        // short still gives it its longest slice (pp's plan is the incumbent already).
+        active.sort_by_key(|m| !m.proves);
         let mut round = 0u64;
         'rounds: while !run.should_stop() && !active.is_empty() {
             if active.len() <= workers {
@@ -193,6 +198,8 @@ fn portfolio(
 struct Member {
     solver: &'static dyn Solver,
     settings: Settings,
+    /// Whether it is the optimal search (it takes its turn first in every round).
+    proves: bool,
 }
 
 /// The members named in `spec` that are registered and accept the settings; the others are
@@ -252,6 +259,7 @@ fn resolve_members(
             Ok(()) => out.push(Member {
                 solver,
                 settings: ms,
+                proves: name == "optimal",
             }),
             Err(e) => {
                 skipped.insert(solver.name().into(), e.to_string().into());
@@ -510,6 +518,7 @@ mod tests {
             m.push(Member {
                 solver: s,
                 settings: settings.clone(),
+                proves: false,
             });
         }
         m

@@ -4,16 +4,16 @@
 //! The one idea (Erdmann and Lozano-Pérez's prioritized planning, Silver's cooperative A*):
 //! fix an order of the agents; plan the first alone, reserve its path, plan the second
 //! against that reservation, and so on. Each agent's search is a space-time A*
-//! ([`astar`]) whose heuristic is the agent's BFS table, minimising its share of SPEC §3's
+//! (`astar`) whose heuristic is the agent's BFS table, minimising its share of SPEC §3's
 //! cost (a wait on its own goal is free) under the project's one separation rule — vertex,
 //! swap, the right-angle following conflict at separation 0.8, and every offset within the
 //! rule's radius, so neighbouring cells conflict too at separations of 1 or more. Agents rest
 //! on their goals forever: an agent may only finish at a time from which no earlier agent
 //! passes near its goal, and a later agent never comes near an earlier agent's goal after
-//! that agent has arrived ([`reservation`]).
+//! that agent has arrived (`reservation`).
 //!
 //! It is anytime: the first order is a fixed rule (longest distance first), then, while time
-//! remains, further orders ([`orders`]) — the agent that failed moved first, the most delayed
+//! remains, further orders (`orders`) — the agent that failed moved first, the most delayed
 //! agent of the best plan moved forward, seeded random permutations — each cut off as soon as
 //! its partial cost plus the remaining agents' distances reaches the best cost (branch and
 //! bound), every improvement offered to the run. It stops early when every order of a small
