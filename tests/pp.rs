@@ -49,7 +49,7 @@ fn plans_are_valid_and_never_beat_the_oracle() {
                 );
                 at_optimum += usize::from(cost == opt);
                 assert_eq!(r.optimal, cost == r.lower_bound.unwrap(), "{}", inst.name());
-                // Teams of at most 6 have all orders tried: the run ends well before its limit.
+                // Teams of at most 8 (here 4) have all orders tried: the run ends well before its limit.
                 assert!(r.time_ms < 1500.0, "{}: {} ms", inst.name(), r.time_ms);
             }
             Status::Infeasible => assert_eq!(opt, None, "{}", inst.name()),
