@@ -4,6 +4,8 @@
 //! user typed (`--algorithm ja`) and hand it to [`crate::solve`]; adding a solver is adding a
 //! module and one line to [`REGISTRY`].
 
+pub mod auto;
+pub mod pp;
 pub mod rrt;
 pub mod sequential;
 
@@ -14,6 +16,8 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &sequential::Sequential,
     &rrt::Marrt,
     &rrt::IsMarrt,
+    &pp::Pp,
+    &auto::Auto,
 ];
 
 /// The solver called `name`.
