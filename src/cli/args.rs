@@ -92,6 +92,10 @@ pub struct SolverArgs {
     /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs).
     #[arg(long, default_value = "cost", value_parser = parse_objective)]
     pub objective: Objective,
+    /// MA-RRT*/isMA-RRT*: the tree's first branch — `pp` (a prioritized-planning plan),
+    /// `incumbent` or `none` (the paper's algorithm). Same as `-P warm_start=…`.
+    #[arg(long, value_name = "none|pp|incumbent")]
+    pub warm_start: Option<String>,
     /// An algorithm parameter `NAME=VALUE` (repeatable; `--param help` lists them).
     #[arg(short = 'P', long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,
@@ -123,6 +127,9 @@ impl SolverArgs {
                 bail!("--param `{p}`: write NAME=VALUE");
             };
             s.params.insert(k.trim().to_owned(), v.trim().to_owned());
+        }
+        if let Some(w) = &self.warm_start {
+            s.params.insert("warm_start".to_owned(), w.clone());
         }
         let solver = marrt::solvers::find(&self.algorithm).context("--algorithm")?;
         marrt::solver::check_settings(solver, &s)?;

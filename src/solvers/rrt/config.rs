@@ -74,7 +74,7 @@ pub static PARAMS: &[Param] = &[
     Param {
         name: "warm_start",
         default: "none",
-        help: "`none`, or `incumbent`: the run's plan at the start becomes the tree's first branch",
+        help: "`none`; `pp`: a prioritized-planning plan becomes the tree's first branch; `incumbent`: the run's plan at the start does",
     },
 ];
 
@@ -118,6 +118,8 @@ pub enum WarmStart {
     None,
     /// The run's incumbent plan when the solve starts.
     Incumbent,
+    /// The first plan of prioritized planning ([`crate::solvers::pp::first_plan`]).
+    Pp,
 }
 
 /// The parsed parameters of one solve.
@@ -240,7 +242,8 @@ impl Config {
         let warm_start = match choice(settings, "warm_start", "none") {
             "none" => WarmStart::None,
             "incumbent" => WarmStart::Incumbent,
-            t => return Err(bad("warm_start", t, "`none` or `incumbent`")),
+            "pp" => WarmStart::Pp,
+            t => return Err(bad("warm_start", t, "`none`, `pp` or `incumbent`")),
         };
         Ok(Config {
             sampling,
@@ -299,6 +302,7 @@ impl Config {
         let ws = match self.warm_start {
             WarmStart::None => "none",
             WarmStart::Incumbent => "incumbent",
+            WarmStart::Pp => "pp",
         };
         m.insert("warm_start".into(), ws.into());
         m.insert("reseed_after".into(), self.reseed_after.into());

@@ -100,6 +100,14 @@ pub fn solve_from(
     }
     let incumbent = match (initial, cfg.warm_start) {
         (None, WarmStart::Incumbent) => run.best_plan(),
+        (None, WarmStart::Pp) => {
+            // The pp plan is a solution found within this solve: it is traced like any other.
+            let plan = crate::solvers::pp::first_plan(problem, run, settings);
+            if let Some(p) = &plan {
+                run.offer_tagged(p.clone(), "pp");
+            }
+            plan
+        }
         _ => None,
     };
     let initial = initial.or(incumbent.as_ref());
