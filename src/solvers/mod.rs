@@ -4,10 +4,12 @@
 //! user typed (`--algorithm ja`) and hand it to [`crate::solve`]; adding a solver is adding a
 //! module and one line to [`REGISTRY`].
 
+pub mod cbs;
+
 use crate::solver::{SolveError, Solver};
 
 /// Every solver, by name, in the order `--help` lists them.
-pub static REGISTRY: &[&dyn Solver] = &[];
+pub static REGISTRY: &[&dyn Solver] = &[&cbs::Cbs];
 
 /// The solver called `name`.
 pub fn find(name: &str) -> Result<&'static dyn Solver, SolveError> {

@@ -1,0 +1,158 @@
+//! CBS against the brute-force oracle, the lower bound and the published Moving AI optima.
+
+mod common;
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::Path;
+use std::time::Duration;
+
+use common::oracle::{OracleObjective, optimum};
+use marrt::{Instance, Objective, Problem, Settings, SolveResult, Status, solve_by_name};
+
+fn settings(objective: Objective, ms: u64) -> Settings {
+    Settings {
+        time_limit: Duration::from_millis(ms),
+        objective,
+        max_nodes: Some(20_000),
+        ..Settings::default()
+    }
+}
+
+/// CBS's result on `inst`; every result has passed the validator inside `solve`.
+fn cbs(inst: &Instance, s: &Settings) -> SolveResult {
+    let r = solve_by_name(&Problem::new(inst.clone()), "cbs", s).unwrap();
+    assert_ne!(r.status, Status::Error, "{}: {:?}", inst.name(), r.error);
+    r
+}
+
+/// The optimum CBS proves under `objective`, or `None` when it proves none.
+fn proved(r: &SolveResult, objective: Objective) -> Option<u64> {
+    (r.status == Status::Solved && r.optimal).then(|| match objective {
+        Objective::Cost => r.cost.unwrap(),
+        Objective::Soc => r.soc.unwrap(),
+    })
+}
+
+/// The oracle's optimum, or `Err` when the instance is too big for it.
+fn oracle(inst: &Instance, objective: Objective) -> Result<Option<u64>, ()> {
+    let o = match objective {
+        Objective::Cost => OracleObjective::Cost,
+        Objective::Soc => OracleObjective::Soc,
+    };
+    catch_unwind(AssertUnwindSafe(|| optimum(inst, o, 60_000))).map_err(|_| ())
+}
+
+/// Every optimal solver's answer on `inst` agrees with the oracle's `want`. JA and OA join
+/// here with one line each when they are merged.
+fn check_agrees(inst: &Instance, objective: Objective, want: Option<u64>) -> bool {
+    let r = cbs(inst, &settings(objective, 2_000));
+    match want {
+        Some(opt) => {
+            assert_eq!(
+                proved(&r, objective),
+                Some(opt),
+                "{} {objective:?}",
+                inst.name()
+            );
+            true
+        }
+        None => {
+            // No plan exists: CBS must not claim one (its tree is usually infinite here).
+            assert_ne!(r.status, Status::Solved, "{}", inst.name());
+            false
+        }
+    }
+}
+
+#[test]
+fn proves_the_oracle_optimum_on_small_instances() {
+    let prev = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let mut checked = [0usize; 2];
+    let mut multi = 0;
+    for inst in common::small_instances(120, 7) {
+        for (k, objective) in [Objective::Cost, Objective::Soc].into_iter().enumerate() {
+            let Ok(want) = oracle(&inst, objective) else {
+                continue;
+            };
+            if check_agrees(&inst, objective, want) {
+                checked[k] += 1;
+                multi += usize::from(inst.num_agents() > 1);
+            }
+        }
+    }
+    std::panic::set_hook(prev);
+    assert!(
+        checked[0] >= 40 && checked[1] >= 40 && multi >= 40,
+        "{checked:?} {multi}"
+    );
+}
+
+#[test]
+fn solutions_on_many_instances_are_valid_and_bounded() {
+    let mut solved = 0;
+    for inst in common::small_instances(240, 3) {
+        let r = cbs(&inst, &settings(Objective::Cost, 300));
+        if r.status == Status::Solved {
+            solved += 1;
+            assert!(r.cost.unwrap() >= r.lower_bound.unwrap(), "{}", inst.name());
+            assert!(
+                r.optimal,
+                "{}: small instances are proved fast",
+                inst.name()
+            );
+        }
+    }
+    assert!(solved >= 200, "{solved}");
+}
+
+#[test]
+fn reproduces_published_sums_of_costs_on_random_32_32_20() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/movingai/random-32-32-20");
+    let map = dir.join("random-32-32-20.map");
+    for (scen, want) in [
+        ("random-32-32-20-even-1.scen", [4, 11, 29, 66, 102]),
+        ("random-32-32-20-random-1.scen", [36, 52, 81, 101, 132]),
+    ] {
+        for (k, &soc) in want.iter().enumerate() {
+            let inst = marrt::load_scenario(&map, &dir.join(scen), k + 1, 0.5).unwrap();
+            let r = cbs(&inst, &settings(Objective::Soc, 5_000));
+            assert_eq!(proved(&r, Objective::Soc), Some(soc), "{scen} k={}", k + 1);
+        }
+    }
+}
+
+#[test]
+fn every_switch_keeps_the_optimum() {
+    let insts: Vec<Instance> = common::small_instances(40, 21)
+        .into_iter()
+        .filter(|i| i.num_agents() >= 3)
+        .collect();
+    for objective in [Objective::Cost, Objective::Soc] {
+        for inst in &insts {
+            let base = proved(&cbs(inst, &settings(objective, 2_000)), objective);
+            for (p, v) in [
+                ("prioritize", "false"),
+                ("bypass", "false"),
+                ("heuristic", "none"),
+                ("cat", "false"),
+            ] {
+                let mut s = settings(objective, 2_000);
+                s.params.insert(p.into(), v.into());
+                let r = cbs(inst, &s);
+                if base.is_some() && r.status == Status::Solved && r.optimal {
+                    assert_eq!(proved(&r, objective), base, "{} {p}={v}", inst.name());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn rejects_unknown_heuristic() {
+    let inst = common::small_instances(1, 1).remove(0);
+    let mut s = settings(Objective::Cost, 100);
+    s.params.insert("heuristic".into(), "wdg".into());
+    let r = solve_by_name(&Problem::new(inst), "cbs", &s).unwrap();
+    assert_eq!(r.status, Status::Error);
+}
