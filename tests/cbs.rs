@@ -2,7 +2,6 @@
 
 mod common;
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 use std::time::Duration;
 
@@ -33,19 +32,28 @@ fn proved(r: &SolveResult, objective: Objective) -> Option<u64> {
     })
 }
 
-/// The oracle's optimum, or `Err` when the instance is too big for it.
-fn oracle(inst: &Instance, objective: Objective) -> Result<Option<u64>, ()> {
+/// Whether the oracle's joint state space (free cells to the power of agents) is small
+/// enough to search in a few milliseconds.
+fn oracle_sized(inst: &Instance) -> bool {
+    (inst.grid().free_cells().len() as f64).powi(inst.num_agents() as i32) <= 50_000.0
+}
+
+/// The oracle's optimum (`None`: no plan exists).
+fn oracle(inst: &Instance, objective: Objective) -> Option<u64> {
     let o = match objective {
         Objective::Cost => OracleObjective::Cost,
         Objective::Soc => OracleObjective::Soc,
     };
-    catch_unwind(AssertUnwindSafe(|| optimum(inst, o, 60_000))).map_err(|_| ())
+    optimum(inst, o, 2_000_000)
 }
 
 /// Every optimal solver's answer on `inst` agrees with the oracle's `want`. JA and OA join
 /// here with one line each when they are merged.
 fn check_agrees(inst: &Instance, objective: Objective, want: Option<u64>) -> bool {
-    let r = cbs(inst, &settings(objective, 2_000));
+    let mut s = settings(objective, 2_000);
+    // Without a plan the tree is usually infinite: a small cap ends the run quickly.
+    s.max_nodes = Some(5_000);
+    let r = cbs(inst, &s);
     match want {
         Some(opt) => {
             assert_eq!(
@@ -66,25 +74,25 @@ fn check_agrees(inst: &Instance, objective: Objective, want: Option<u64>) -> boo
 
 #[test]
 fn proves_the_oracle_optimum_on_small_instances() {
-    let prev = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
     let mut checked = [0usize; 2];
     let mut multi = 0;
-    for inst in common::small_instances(120, 7) {
+    let mut infeasible = 0;
+    for inst in common::small_instances(300, 7)
+        .into_iter()
+        .filter(oracle_sized)
+    {
         for (k, objective) in [Objective::Cost, Objective::Soc].into_iter().enumerate() {
-            let Ok(want) = oracle(&inst, objective) else {
-                continue;
-            };
-            if check_agrees(&inst, objective, want) {
+            if check_agrees(&inst, objective, oracle(&inst, objective)) {
                 checked[k] += 1;
                 multi += usize::from(inst.num_agents() > 1);
+            } else {
+                infeasible += 1;
             }
         }
     }
-    std::panic::set_hook(prev);
     assert!(
-        checked[0] >= 40 && checked[1] >= 40 && multi >= 40,
-        "{checked:?} {multi}"
+        checked[0] >= 100 && checked[1] >= 100 && multi >= 100 && infeasible > 0,
+        "{checked:?} {multi} {infeasible}"
     );
 }
 
@@ -155,4 +163,43 @@ fn rejects_unknown_heuristic() {
     s.params.insert("heuristic".into(), "wdg".into());
     let r = solve_by_name(&Problem::new(inst), "cbs", &s).unwrap();
     assert_eq!(r.status, Status::Error);
+}
+
+#[test]
+fn proves_the_oracle_optimum_on_crowded_tiny_grids() {
+    // 3 agents on 4×4 and 5×4 grids, 4 on 4×3: nearly every plan needs agents to give way.
+    let (mut agreed, mut hard) = (0, 0);
+    for seed in 0..45u64 {
+        let (w, h, n) = [(4, 4, 3), (5, 4, 3), (4, 3, 4)][seed as usize % 3];
+        let sep = if seed % 2 == 0 { 0.5 } else { 0.8 };
+        let inst = common::random_instance(9_000 + seed, w, h, n, 0.1, sep);
+        for objective in [Objective::Cost, Objective::Soc] {
+            let want = oracle(&inst, objective);
+            if check_agrees(&inst, objective, want) {
+                agreed += 1;
+                let lb = Problem::new(inst.clone()).lower_bound().unwrap();
+                hard += usize::from(want.unwrap() > lb);
+            }
+        }
+    }
+    assert!(agreed >= 80 && hard >= 40, "{agreed} {hard}");
+}
+
+#[test]
+fn a_swap_through_a_pocket() {
+    // The oracle's hand-worked instance: . . . / @ . @ — agents swap the ends of the top row.
+    let g = std::sync::Arc::new(marrt::Grid::new(3, 2, |x, y| y == 0 || x == 1));
+    for (sep, cost, soc) in [(0.5, 7, 7), (0.8, 10, 10)] {
+        let inst = Instance::from_coords(
+            "pocket",
+            g.clone(),
+            &[([0, 0], [2, 0]), ([2, 0], [0, 0])],
+            sep,
+        )
+        .unwrap();
+        let r = cbs(&inst, &settings(Objective::Cost, 1_000));
+        assert_eq!(proved(&r, Objective::Cost), Some(cost), "sep {sep}");
+        let r = cbs(&inst, &settings(Objective::Soc, 1_000));
+        assert_eq!(proved(&r, Objective::Soc), Some(soc), "sep {sep}");
+    }
 }
