@@ -52,6 +52,16 @@ fn paper() {
             optimal += 1;
             by_agents[inst.num_agents()] += 1;
             times.push(r.time_ms);
+        } else {
+            println!(
+                "    not proved: {} {:?} cost {:?} lower bound {:?} root cost {} CT nodes {}",
+                inst.name(),
+                r.status,
+                r.cost,
+                r.lower_bound,
+                r.stats.get("root_cost").cloned().unwrap_or_default(),
+                r.stats.get("ct_generated").cloned().unwrap_or_default()
+            );
         }
         total_ms += r.time_ms;
     }

@@ -74,7 +74,7 @@ struct Counters {
 }
 
 /// The search state of one solve.
-pub struct Cbs<'a> {
+pub struct Search<'a> {
     problem: &'a Problem,
     objective: Objective,
     opts: Options,
@@ -97,10 +97,10 @@ pub enum End {
     Stopped,
 }
 
-impl<'a> Cbs<'a> {
+impl<'a> Search<'a> {
     /// A search of `problem` under `objective`.
-    pub fn new(problem: &'a Problem, objective: Objective, opts: Options) -> Cbs<'a> {
-        Cbs {
+    pub fn new(problem: &'a Problem, objective: Objective, opts: Options) -> Search<'a> {
+        Search {
             problem,
             objective,
             opts,

@@ -32,7 +32,7 @@ pub mod mdd;
 use crate::model::Problem;
 use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver};
 
-use high_level::{Cbs as Search, End, Options};
+use high_level::{End, Options, Search};
 
 /// Conflict-Based Search, registered as `cbs`.
 pub struct Cbs;
