@@ -79,8 +79,8 @@ pub struct LowLevel {
     /// Min-heap on (f, conflicts, -g, node): cheapest first, then fewest conflicts, then
     /// deepest, then oldest, so the search is deterministic.
     open: BinaryHeap<Reverse<(u32, u32, u32, u32)>>,
-    /// (time capped, cell) → best node so far.
-    seen: FxHashMap<u64, u32>,
+    /// (time capped, cell) → best node so far (`CLOSED` once expanded).
+    seen: Seen,
     /// Expansions of every call so far.
     pub expansions: u64,
 }
@@ -90,24 +90,23 @@ impl LowLevel {
     pub fn search(&mut self, q: &Query, cat: &Cat, run: &Run) -> Outcome {
         self.nodes.clear();
         self.open.clear();
-        self.seen.clear();
         let ct = q.constraints;
         // From this time on, constraints and other agents are static: time is capped.
         let cap = ct
             .free_from()
             .max(cat.horizon() as u32 + 1)
             .max(ct.finish_min());
+        self.seen.reset(q.grid.len(), cap);
         let h0 = q.dist[q.start.index()];
         self.push(q.start, 0, 0, 0, u32::MAX, h0, cap);
         let mut since_check = 0u32;
         while let Some(Reverse((_, _, _, idx))) = self.open.pop() {
             let n = self.nodes[idx as usize];
-            let key = key(n.cell, n.t.min(cap));
-            if self.seen.get(&key) != Some(&idx) {
+            let key = self.seen.key(n.cell, n.t.min(cap));
+            if self.seen.get(key) != idx {
                 continue; // superseded by a better entry for the same state
             }
-            // Mark closed by pointing the state at a sentinel.
-            self.seen.insert(key, u32::MAX);
+            self.seen.set(key, CLOSED);
             self.expansions += 1;
             since_check += 1;
             if since_check >= 512 {
@@ -139,19 +138,19 @@ impl LowLevel {
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn push(&mut self, cell: Cell, t: u32, g: u32, conflicts: u32, parent: u32, h: u32, cap: u32) {
-        let key = key(cell, t.min(cap));
+        let key = self.seen.key(cell, t.min(cap));
         let idx = self.nodes.len() as u32;
-        match self.seen.get(&key) {
-            Some(&u32::MAX) => return, // closed
-            Some(&old) => {
+        match self.seen.get(key) {
+            CLOSED => return,
+            ABSENT => {}
+            old => {
                 let o = &self.nodes[old as usize];
                 if (o.g, o.conflicts) <= (g, conflicts) {
                     return;
                 }
             }
-            None => {}
         }
-        self.seen.insert(key, idx);
+        self.seen.set(key, idx);
         self.nodes.push(Node {
             cell,
             t,
@@ -175,7 +174,66 @@ impl LowLevel {
     }
 }
 
-#[inline(always)]
-fn key(cell: Cell, t: u32) -> u64 {
-    (u64::from(t) << 32) | u64::from(cell.0)
+/// A state that has been expanded.
+const CLOSED: u32 = u32::MAX;
+/// A state never reached.
+const ABSENT: u32 = u32::MAX - 1;
+
+/// The largest dense table, in entries (8 bytes each); larger searches use a hash map.
+const DENSE_MAX: usize = 1 << 22;
+
+/// The map from a state to its best node: a dense array indexed by `t · cells + cell` whose
+/// entries count only when stamped with the current search's generation (so it is never
+/// cleared), or a hash map when the time-expanded grid is too large for an array.
+#[derive(Default)]
+struct Seen {
+    dense: Vec<(u32, u32)>,
+    generation: u32,
+    use_dense: bool,
+    cells: u64,
+    sparse: FxHashMap<u64, u32>,
+}
+
+impl Seen {
+    fn reset(&mut self, cells: usize, cap: u32) {
+        let need = cells * (cap as usize + 1);
+        self.cells = cells as u64;
+        self.use_dense = need <= DENSE_MAX;
+        if self.use_dense {
+            if self.dense.len() < need {
+                self.dense.resize(need, (0, 0));
+            }
+            self.generation = self.generation.wrapping_add(1);
+            if self.generation == 0 {
+                self.dense.iter_mut().for_each(|e| e.0 = 0);
+                self.generation = 1;
+            }
+        } else {
+            self.sparse.clear();
+        }
+    }
+
+    #[inline(always)]
+    fn key(&self, cell: Cell, t: u32) -> u64 {
+        u64::from(t) * self.cells + u64::from(cell.0)
+    }
+
+    #[inline(always)]
+    fn get(&self, key: u64) -> u32 {
+        if self.use_dense {
+            let (stamp, v) = self.dense[key as usize];
+            if stamp == self.generation { v } else { ABSENT }
+        } else {
+            self.sparse.get(&key).copied().unwrap_or(ABSENT)
+        }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, key: u64, v: u32) {
+        if self.use_dense {
+            self.dense[key as usize] = (self.generation, v);
+        } else {
+            self.sparse.insert(key, v);
+        }
+    }
 }
