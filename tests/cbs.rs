@@ -203,3 +203,33 @@ fn a_swap_through_a_pocket() {
         assert_eq!(proved(&r, Objective::Soc), Some(soc), "sep {sep}");
     }
 }
+
+#[test]
+fn stops_at_the_deadline_and_the_node_cap() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/movingai/room-32-32-4");
+    let inst = marrt::load_scenario(
+        &dir.join("room-32-32-4.map"),
+        &dir.join("room-32-32-4-even-1.scen"),
+        40,
+        0.5,
+    )
+    .unwrap();
+    // Far beyond what CBS proves in 100 ms (it proves k = 13 there, not 14).
+    let mut s = settings(Objective::Soc, 100);
+    s.max_nodes = None;
+    let r = cbs(&inst, &s);
+    assert!(!r.optimal && r.time_ms < 100.0 + 50.0, "{} ms", r.time_ms);
+    let mut s = settings(Objective::Soc, 10_000);
+    s.max_nodes = Some(40);
+    let r = cbs(&inst, &s);
+    assert!(!r.optimal && r.time_ms < 5_000.0);
+    assert!(
+        r.stats["ct_generated"].as_u64().unwrap() <= 42,
+        "{:?}",
+        r.stats
+    );
+    let mut s = settings(Objective::Soc, 10_000);
+    s.max_iterations = Some(10);
+    let r = cbs(&inst, &s);
+    assert!(!r.optimal && r.stats["ct_expanded"].as_u64().unwrap() <= 10);
+}

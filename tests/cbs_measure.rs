@@ -4,8 +4,10 @@
 //! cargo test --release --test cbs_measure -- --ignored --nocapture paper
 //! CBS_LIMIT_MS=1000 CBS_PARAMS=bypass=false cargo test --release --test cbs_measure -- --ignored --nocapture movingai
 //! ```
-//! `CBS_LIMIT_MS` sets the time limit per instance (paper: 5000, Moving AI: 1000) and
-//! `CBS_PARAMS` a comma-separated list of `name=value` solver parameters.
+//! `CBS_LIMIT_MS` sets the time limit per instance (paper: 5000, Moving AI: 1000),
+//! `CBS_PARAMS` a comma-separated list of `name=value` solver parameters, `CBS_PER_CELL` the
+//! paper set's instances per cell (4), `CBS_MAPS` the Moving AI maps and `CBS_KMAX` the
+//! largest number of agents tried on each (the sweep over k also stops at the first failure).
 
 use std::path::Path;
 use std::time::Duration;
@@ -89,9 +91,13 @@ fn movingai() {
     for map in maps.split(',') {
         let scen = dir.join(map).join(format!("{map}-even-1.scen"));
         let map_path = dir.join(map).join(format!("{map}.map"));
-        let mut best = 0;
+        let kmax: usize = std::env::var("CBS_KMAX")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(usize::MAX);
+        let (mut best, mut total_ms, mut nodes) = (0, 0.0, 0u64);
         let mut line = Vec::new();
-        for k in 1.. {
+        for k in 1..=kmax {
             let Ok(inst) = marrt::load_scenario(&map_path, &scen, k, 0.5) else {
                 break;
             };
@@ -102,6 +108,8 @@ fn movingai() {
                 break;
             }
             best = k;
+            total_ms += r.time_ms;
+            nodes += r.stats["ct_generated"].as_u64().unwrap();
             line.push(format!(
                 "k={k}: soc {} in {:.1} ms, {} CT nodes",
                 r.soc.unwrap(),
@@ -110,7 +118,8 @@ fn movingai() {
             ));
         }
         println!(
-            "{map} even-1 sep 0.5 soc limit {:?} params {:?}: largest k solved optimally = {best}",
+            "{map} even-1 sep 0.5 soc limit {:?} params {:?}: largest k solved optimally = {best} \
+             (k = 1..{best}: {total_ms:.1} ms, {nodes} CT nodes in all)",
             s.time_limit, s.params
         );
         for l in line.iter().rev().take(4).rev() {
