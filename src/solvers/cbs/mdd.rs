@@ -165,3 +165,80 @@ impl MddBuilder {
         &mut self.layers[t]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{DistanceTable, Grid, SeparationRule};
+    use crate::solver::{Run, Settings};
+    use crate::solvers::cbs::cat::Cat;
+    use crate::solvers::cbs::constraint::Constraint;
+    use crate::solvers::cbs::low_level::{LowLevel, Outcome};
+
+    /// Plans `start → goal` on an open 3×2 grid under `constraints` and builds the MDD of the
+    /// optimal cost; returns the path, its cost and the MDD.
+    fn plan(
+        start: (i64, i64),
+        goal: (i64, i64),
+        constraints: &[Constraint],
+        objective: Objective,
+    ) -> (Vec<Cell>, u32, Mdd) {
+        let grid = Grid::new(3, 2, |_, _| true);
+        let s = grid.cell_at(start.0, start.1).unwrap();
+        let g = grid.cell_at(goal.0, goal.1).unwrap();
+        let rule = SeparationRule::new(0.5);
+        let dist = DistanceTable::new(&grid, g);
+        let table = ConstraintTable::new(g, constraints);
+        let q = Query {
+            grid: &grid,
+            rule: &rule,
+            dist: dist.as_slice(),
+            start: s,
+            goal: g,
+            constraints: &table,
+            objective,
+        };
+        let inst = crate::Instance::from_coords(
+            "t",
+            std::sync::Arc::new(grid.clone()),
+            &[([start.0, start.1], [goal.0, goal.1])],
+            0.5,
+        )
+        .unwrap();
+        let problem = crate::Problem::new(inst);
+        let run = Run::new(&problem, &Settings::default(), Default::default());
+        let Outcome::Path(path, cost) = LowLevel::default().search(&q, &Cat::default(), &run)
+        else {
+            panic!("no path");
+        };
+        let mdd = MddBuilder::default().build(&q, cost);
+        (path, cost, mdd)
+    }
+
+    #[test]
+    fn a_straight_corridor_is_one_path() {
+        let (_, cost, mdd) = plan((0, 0), (2, 0), &[], Objective::Cost);
+        assert_eq!(cost, 2);
+        assert!((0..10).all(|t| mdd.singleton(t)));
+        // Two ways round a corner: the middle level has two cells.
+        let (_, cost, mdd) = plan((0, 0), (1, 1), &[], Objective::Soc);
+        assert_eq!(cost, 2);
+        assert_eq!(mdd.levels(), &[true, false, true]);
+    }
+
+    #[test]
+    fn a_later_constraint_on_the_goal_makes_the_agent_step_aside() {
+        let goal = Cell(2); // (2, 0)
+        let c = [Constraint::Vertex { cell: goal, t: 4 }];
+        // Paper cost: arrive at 2, wait for free, step aside at 4 to (1,0) or (2,1), return.
+        let (path, cost, mdd) = plan((0, 0), (2, 0), &c, Objective::Cost);
+        assert_eq!((cost, path.len()), (4, 6));
+        assert!(path[2] == goal && path[3] == goal && path[4] != goal && path[5] == goal);
+        let singles: Vec<bool> = (0..7).map(|t| mdd.singleton(t)).collect();
+        assert_eq!(singles, [true, true, true, true, false, true, true]);
+        // Sum of arrival times: the agent may arrive for good only at 5.
+        let (path, cost, _) = plan((0, 0), (2, 0), &c, Objective::Soc);
+        assert_eq!((cost, path.len()), (5, 6));
+        assert_eq!(crate::model::plan::arrival_time(&path, goal), 5);
+    }
+}
