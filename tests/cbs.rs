@@ -17,11 +17,26 @@ fn settings(objective: Objective, ms: u64) -> Settings {
     }
 }
 
-/// CBS's result on `inst`; every result has passed the validator inside `solve`.
-fn cbs(inst: &Instance, s: &Settings) -> SolveResult {
-    let r = solve_by_name(&Problem::new(inst.clone()), "cbs", s).unwrap();
-    assert_ne!(r.status, Status::Error, "{}: {:?}", inst.name(), r.error);
+/// The optimal solvers cross-checked against the oracle and each other: adding JA or OA to
+/// every agreement test is adding its name here.
+const OPTIMAL_SOLVERS: &[&str] = &["cbs"];
+
+/// `algorithm`'s result on `inst`; every result has passed the validator inside `solve`.
+fn run(algorithm: &str, inst: &Instance, s: &Settings) -> SolveResult {
+    let r = solve_by_name(&Problem::new(inst.clone()), algorithm, s).unwrap();
+    assert_ne!(
+        r.status,
+        Status::Error,
+        "{algorithm} {}: {:?}",
+        inst.name(),
+        r.error
+    );
     r
+}
+
+/// CBS's result on `inst`.
+fn cbs(inst: &Instance, s: &Settings) -> SolveResult {
+    run("cbs", inst, s)
 }
 
 /// The optimum CBS proves under `objective`, or `None` when it proves none.
@@ -47,29 +62,25 @@ fn oracle(inst: &Instance, objective: Objective) -> Option<u64> {
     optimum(inst, o, 2_000_000)
 }
 
-/// Every optimal solver's answer on `inst` agrees with the oracle's `want`. JA and OA join
-/// here with one line each when they are merged.
+/// Every solver of [`OPTIMAL_SOLVERS`] agrees with the oracle's `want` on `inst`: it proves
+/// that optimum, or, when no plan exists, claims none. Returns whether a plan exists.
 fn check_agrees(inst: &Instance, objective: Objective, want: Option<u64>) -> bool {
     let mut s = settings(objective, 2_000);
-    // Without a plan the tree is usually infinite: a small cap ends the run quickly.
+    // Without a plan CBS's tree is usually infinite: a small cap ends the run quickly.
     s.max_nodes = Some(5_000);
-    let r = cbs(inst, &s);
-    match want {
-        Some(opt) => {
-            assert_eq!(
+    for algorithm in OPTIMAL_SOLVERS {
+        let r = run(algorithm, inst, &s);
+        match want {
+            Some(opt) => assert_eq!(
                 proved(&r, objective),
                 Some(opt),
-                "{} {objective:?}",
+                "{algorithm} {} {objective:?}",
                 inst.name()
-            );
-            true
-        }
-        None => {
-            // No plan exists: CBS must not claim one (its tree is usually infinite here).
-            assert_ne!(r.status, Status::Solved, "{}", inst.name());
-            false
+            ),
+            None => assert_ne!(r.status, Status::Solved, "{algorithm} {}", inst.name()),
         }
     }
+    want.is_some()
 }
 
 #[test]
