@@ -244,3 +244,18 @@ fn stops_at_the_deadline_and_the_node_cap() {
     let r = cbs(&inst, &s);
     assert!(!r.optimal && r.stats["ct_expanded"].as_u64().unwrap() <= 10);
 }
+
+#[test]
+fn proves_the_oracle_optimum_at_larger_separations() {
+    // At 1.0 agents may not stand side by side or follow each other; at 1.5 not even
+    // diagonally. The split and the conflict-avoidance table take their general paths here.
+    let mut agreed = 0;
+    for seed in 0..24u64 {
+        let (w, h, n, sep) = [(5, 5, 2, 1.0), (6, 4, 3, 1.0), (6, 6, 2, 1.5)][seed as usize % 3];
+        let inst = common::random_instance(7_100 + seed, w, h, n, 0.1, sep);
+        for objective in [Objective::Cost, Objective::Soc] {
+            agreed += usize::from(check_agrees(&inst, objective, oracle(&inst, objective)));
+        }
+    }
+    assert!(agreed >= 30, "{agreed}");
+}
