@@ -53,7 +53,8 @@ impl Cat {
         self.len = n;
         let need = (self.horizon + 1) * cells;
         if self.occ.len() < need {
-            self.occ.resize(need, 0);
+            // The table is all zeros after `clear`: a fresh, lazily zeroed one is the same.
+            self.occ = vec![0; need.next_power_of_two()];
         }
         for k in 0..n {
             let p = &self.paths[k];

@@ -154,6 +154,10 @@ impl<'a> Search<'a> {
             .sum();
         let mut conflicts = Vec::new();
         for i in 0..k {
+            // All pairs of hundreds of long paths take milliseconds: keep the deadline.
+            if run.should_stop() {
+                return Ok(End::Stopped);
+            }
             for j in i + 1..k {
                 if let Some(c) = self.conflict_between(i, j, &root_paths) {
                     conflicts.push(c);

@@ -183,11 +183,12 @@ const ABSENT: u32 = u32::MAX - 1;
 const DENSE_MAX: usize = 1 << 22;
 
 /// The map from a state to its best node: a dense array indexed by `t · cells + cell` whose
-/// entries count only when stamped with the current search's generation (so it is never
-/// cleared), or a hash map when the time-expanded grid is too large for an array.
+/// entries (`generation << 32 | node`) count only when stamped with the current search's
+/// generation, so it is never cleared, or a hash map when the time-expanded grid is too large
+/// for an array.
 #[derive(Default)]
 struct Seen {
-    dense: Vec<(u32, u32)>,
+    dense: Vec<u64>,
     generation: u32,
     use_dense: bool,
     cells: u64,
@@ -201,11 +202,13 @@ impl Seen {
         self.use_dense = need <= DENSE_MAX;
         if self.use_dense {
             if self.dense.len() < need {
-                self.dense.resize(need, (0, 0));
+                // A fresh zeroed allocation is lazily zeroed by the system (no memset), and
+                // stamps of 0 are never current: nothing needs copying.
+                self.dense = vec![0; need.next_power_of_two().min(DENSE_MAX)];
             }
             self.generation = self.generation.wrapping_add(1);
             if self.generation == 0 {
-                self.dense.iter_mut().for_each(|e| e.0 = 0);
+                self.dense.iter_mut().for_each(|e| *e = 0);
                 self.generation = 1;
             }
         } else {
@@ -221,8 +224,12 @@ impl Seen {
     #[inline(always)]
     fn get(&self, key: u64) -> u32 {
         if self.use_dense {
-            let (stamp, v) = self.dense[key as usize];
-            if stamp == self.generation { v } else { ABSENT }
+            let e = self.dense[key as usize];
+            if (e >> 32) as u32 == self.generation {
+                e as u32
+            } else {
+                ABSENT
+            }
         } else {
             self.sparse.get(&key).copied().unwrap_or(ABSENT)
         }
@@ -231,7 +238,7 @@ impl Seen {
     #[inline(always)]
     fn set(&mut self, key: u64, v: u32) {
         if self.use_dense {
-            self.dense[key as usize] = (self.generation, v);
+            self.dense[key as usize] = (u64::from(self.generation) << 32) | u64::from(v);
         } else {
             self.sparse.insert(key, v);
         }
