@@ -5,11 +5,12 @@
 //! module and one line to [`REGISTRY`].
 
 pub mod cbs;
+pub mod sequential;
 
 use crate::solver::{SolveError, Solver};
 
 /// Every solver, by name, in the order `--help` lists them.
-pub static REGISTRY: &[&dyn Solver] = &[&cbs::Cbs];
+pub static REGISTRY: &[&dyn Solver] = &[&sequential::Sequential, &cbs::Cbs];
 
 /// The solver called `name`.
 pub fn find(name: &str) -> Result<&'static dyn Solver, SolveError> {
