@@ -5,6 +5,7 @@
 //! module and one line to [`REGISTRY`].
 
 pub mod auto;
+pub mod cbs;
 pub mod pp;
 pub mod rrt;
 pub mod sequential;
@@ -18,6 +19,7 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &rrt::IsMarrt,
     &pp::Pp,
     &auto::Auto,
+    &cbs::Cbs,
 ];
 
 /// The solver called `name`.
