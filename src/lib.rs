@@ -19,6 +19,8 @@
 //!   into; [`solve`] turns any solver's search into a checked result line.
 //! - [`solvers`] — the implementations, one module each, and the registry by name.
 //! - [`generate`] — the paper's seeded instance generator.
+//! - [`report`] — the experiment report from result lines: summary statistics, the paper's two
+//!   figures (SVG), and an animated picture of any solution.
 //!
 //! ## Example
 //!
@@ -51,6 +53,7 @@
 pub mod format;
 pub mod generate;
 pub mod model;
+pub mod report;
 pub mod rng;
 pub mod solver;
 pub mod solvers;

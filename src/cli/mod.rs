@@ -6,6 +6,8 @@
 
 pub mod args;
 pub mod generate;
+pub mod render;
+pub mod report;
 pub mod solve;
 pub mod validate;
 
@@ -64,7 +66,10 @@ pub enum Command {
     Experiment(args::Unbuilt),
     /// Write the report (tables and figures) from result files.
     #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
-    Report(args::Unbuilt),
+    Report(report::ReportArgs),
+    /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
+    #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]
+    Render(render::RenderArgs),
 }
 
 /// Runs the command line and returns the process's exit code.
@@ -78,7 +83,8 @@ pub fn main() -> ExitCode {
         Command::Batch(_) => args::unbuilt("batch"),
         Command::Run(_) => args::unbuilt("run"),
         Command::Experiment(_) => args::unbuilt("experiment"),
-        Command::Report(_) => args::unbuilt("report"),
+        Command::Report(a) => report::run(a),
+        Command::Render(a) => render::run(a),
     };
     match outcome {
         Ok(code) => code,

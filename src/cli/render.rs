@@ -1,0 +1,113 @@
+//! `marrt render`: an animated SVG of one solution — map, starts, goals, paths, moving agents.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use clap::Args;
+
+use marrt::report::{RenderOptions, read_result_files, render_svg};
+use marrt::{Status, validate_coords};
+
+/// Arguments of `marrt render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// The instance file (`.json`, SPEC §4).
+    #[arg(value_name = "INSTANCE")]
+    pub instance: PathBuf,
+    /// A result file (JSON lines); the solved line for INSTANCE is drawn.
+    #[arg(value_name = "RESULT")]
+    pub result: PathBuf,
+    /// The SVG file to write.
+    #[arg(long, value_name = "plan.svg", default_value = "plan.svg")]
+    pub out: PathBuf,
+    /// Draw the line of this algorithm (or label) when several solved the instance.
+    #[arg(short, long)]
+    pub algorithm: Option<String>,
+    /// Override the instance's separation (as the solve did).
+    #[arg(long, value_parser = super::args::parse_separation)]
+    pub separation: Option<f64>,
+    /// Seconds of animation per second of plan time.
+    #[arg(long, default_value_t = 0.5)]
+    pub seconds_per_step: f64,
+}
+
+/// Runs `marrt render`.
+pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
+    let instance = marrt::load_instance(&args.instance, args.separation)?;
+    let lines = read_result_files(std::slice::from_ref(&args.result))?;
+    let single = lines.len() == 1;
+    let candidates: Vec<_> = lines
+        .iter()
+        .filter(|r| r.name == instance.name() || single)
+        .filter(|r| {
+            args.algorithm
+                .as_ref()
+                .is_none_or(|a| r.algorithm == *a || r.label.as_ref() == Some(a))
+        })
+        .collect();
+    let Some(line) = candidates
+        .iter()
+        .find(|r| r.status == Status::Solved && r.paths.is_some())
+    else {
+        match candidates.first() {
+            Some(r) => bail!(
+                "{}: the line for `{}` ({}) has status {}: there is no plan to draw",
+                args.result.display(),
+                r.name,
+                r.algorithm,
+                r.status.as_str()
+            ),
+            None => bail!(
+                "{}: no line for instance `{}`{}",
+                args.result.display(),
+                instance.name(),
+                args.algorithm
+                    .as_ref()
+                    .map(|a| format!(" by `{a}`"))
+                    .unwrap_or_default()
+            ),
+        }
+    };
+    if line.name != instance.name() {
+        eprintln!(
+            "marrt render: note: the result is for `{}`, the instance is `{}`",
+            line.name,
+            instance.name()
+        );
+    }
+    let paths = line
+        .paths
+        .as_ref()
+        .expect("a solved line chosen above has paths");
+    // Draw an invalid plan too (that is when a picture helps most), but say so on it.
+    let warning = match validate_coords(&instance, paths) {
+        Ok(_) => None,
+        Err(e) => {
+            eprintln!("marrt render: WARNING: the plan is INVALID: {e}");
+            Some(format!("INVALID PLAN: {e}"))
+        }
+    };
+    let opts = RenderOptions {
+        seconds_per_step: args.seconds_per_step,
+        title: Some(format!(
+            "{} — {}{}, cost {}, makespan {}",
+            instance.name(),
+            line.label.as_deref().unwrap_or(&line.algorithm),
+            if line.optimal { " (optimal)" } else { "" },
+            line.cost.map_or_else(|| "?".to_owned(), |c| c.to_string()),
+            line.makespan
+                .map_or_else(|| "?".to_owned(), |c| c.to_string()),
+        )),
+        warning,
+    };
+    let svg = render_svg(&instance, paths, &opts);
+    std::fs::write(&args.out, svg)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    eprintln!(
+        "marrt render: wrote {} ({} agents)",
+        args.out.display(),
+        paths.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}
