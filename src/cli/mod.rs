@@ -5,6 +5,7 @@
 //! only the edge's concerns — files, exit codes, messages a person reads.
 
 pub mod args;
+pub mod experiment;
 pub mod generate;
 pub mod render;
 pub mod report;
@@ -63,7 +64,7 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// Re-run the paper's experiment and write its report.
     #[command(after_help = "Example:\n  marrt experiment --scale quick --out experiment/")]
-    Experiment(args::Unbuilt),
+    Experiment(experiment::ExperimentArgs),
     /// Write the report (tables and figures) from result files.
     #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
     Report(report::ReportArgs),
@@ -82,7 +83,7 @@ pub fn main() -> ExitCode {
         Command::Stream(_) => args::unbuilt("stream"),
         Command::Batch(_) => args::unbuilt("batch"),
         Command::Run(_) => args::unbuilt("run"),
-        Command::Experiment(_) => args::unbuilt("experiment"),
+        Command::Experiment(a) => experiment::run(a),
         Command::Report(a) => report::run(a),
         Command::Render(a) => render::run(a),
     };

@@ -27,9 +27,9 @@ pub struct RenderArgs {
     /// Override the instance's separation (as the solve did).
     #[arg(long, value_parser = super::args::parse_separation)]
     pub separation: Option<f64>,
-    /// Seconds of animation per second of plan time.
-    #[arg(long, default_value_t = 0.5)]
-    pub seconds_per_step: f64,
+    /// Seconds of animation per second of plan time (default 0.5, less for long plans).
+    #[arg(long)]
+    pub seconds_per_step: Option<f64>,
 }
 
 /// Runs `marrt render`.

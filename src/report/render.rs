@@ -12,35 +12,45 @@ use std::fmt::Write;
 use crate::model::Instance;
 
 /// How to draw.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderOptions {
-    /// Seconds of animation per second of plan time.
-    pub seconds_per_step: f64,
+    /// Seconds of animation per second of plan time; by default 0.5, less for long plans
+    /// so that one loop lasts at most about 30 s.
+    pub seconds_per_step: Option<f64>,
     /// A line of text above the map (the result's algorithm and cost, say).
     pub title: Option<String>,
     /// A warning shown in red above the map (an invalid plan, say).
     pub warning: Option<String>,
 }
 
-impl Default for RenderOptions {
-    fn default() -> RenderOptions {
-        RenderOptions {
-            seconds_per_step: 0.5,
-            title: None,
-            warning: None,
-        }
-    }
-}
-
 /// Agent `i`'s colour: the Okabe–Ito palette, then evenly spread hues.
 pub fn agent_colour(i: usize) -> String {
-    const PALETTE: [&str; 7] = [
-        "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000",
+    // Okabe–Ito without black, which would vanish against the obstacles.
+    const PALETTE: [&str; 6] = [
+        "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9",
     ];
     match PALETTE.get(i) {
         Some(c) => (*c).to_owned(),
-        None => format!("hsl({:.0}, 70%, 40%)", (i as f64 * 137.508) % 360.0),
+        None => hsl_hex((i as f64 * 137.508) % 360.0, 0.7, 0.4),
     }
+}
+
+/// `#rrggbb` of a hue (degrees), saturation and lightness: hex, because not every SVG
+/// renderer reads CSS `hsl()` in attributes.
+fn hsl_hex(h: f64, s: f64, l: f64) -> String {
+    let c = (1.0 - (2.0 * l - 1.0).abs()) * s;
+    let x = c * (1.0 - ((h / 60.0) % 2.0 - 1.0).abs());
+    let (r, g, b) = match (h / 60.0) as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let m = l - c / 2.0;
+    let byte = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
+    format!("#{:02X}{:02X}{:02X}", byte(r), byte(g), byte(b))
 }
 
 fn escape(text: &str) -> String {
@@ -55,9 +65,9 @@ fn escape(text: &str) -> String {
 pub fn render_svg(instance: &Instance, paths: &[Vec<[i64; 2]>], opts: &RenderOptions) -> String {
     let grid = instance.grid();
     let (w, h) = (grid.width() as f64, grid.height() as f64);
-    let cell = (720.0 / w.max(h)).clamp(6.0, 40.0);
+    let cell = (900.0 / w.max(h)).clamp(6.0, 64.0);
     let head = 56.0;
-    let foot = 30.0;
+    let foot = 44.0;
     let (width, height) = (w * cell, h * cell);
     let (doc_w, doc_h) = (width.max(420.0), height + head + foot);
     let horizon = paths
@@ -65,7 +75,10 @@ pub fn render_svg(instance: &Instance, paths: &[Vec<[i64; 2]>], opts: &RenderOpt
         .map(|p| p.len().saturating_sub(1))
         .max()
         .unwrap_or(0);
-    let spt = opts.seconds_per_step.max(0.01);
+    let spt = opts
+        .seconds_per_step
+        .unwrap_or_else(|| (30.0 / horizon.max(1) as f64).min(0.5))
+        .max(0.01);
     let hold = 1.5;
     let dur = horizon as f64 * spt + hold;
     let centre = |c: [i64; 2]| ((c[0] as f64 + 0.5) * cell, (c[1] as f64 + 0.5) * cell);
@@ -128,7 +141,7 @@ pub fn render_svg(instance: &Instance, paths: &[Vec<[i64; 2]>], opts: &RenderOpt
         s.push_str("</g>\n");
     }
     // Obstacles as horizontal runs: one rectangle per run keeps big maps small.
-    s.push_str("<g fill=\"#3b3b3b\">");
+    s.push_str("<g fill=\"#505050\">");
     for y in 0..grid.height() {
         let mut x = 0;
         while x < grid.width() {
@@ -186,7 +199,7 @@ pub fn render_svg(instance: &Instance, paths: &[Vec<[i64; 2]>], opts: &RenderOpt
             s,
             r#"<polyline points="{}" fill="none" stroke="{c}" stroke-opacity="0.6" stroke-width="{:.1}" stroke-linejoin="round" stroke-linecap="round"/>"#,
             pts.join(" "),
-            (cell * 0.16).max(1.0)
+            (cell * 0.22).max(2.0)
         );
     }
     for (i, path) in paths.iter().enumerate() {
@@ -224,8 +237,9 @@ pub fn render_svg(instance: &Instance, paths: &[Vec<[i64; 2]>], opts: &RenderOpt
     s.push_str("</g>\n");
     let _ = writeln!(
         s,
-        r##"<text x="4" y="{:.1}" font-size="12" fill="#444444">pale square: start · outlined square: goal · disc: agent (radius = separation / 2) · {horizon} s of plan, {spt} s of animation per second</text>"##,
-        head + height + 20.0
+        r##"<text x="4" y="{:.1}" font-size="12" fill="#444444">pale square: start · outlined square: goal · disc: agent (radius = separation / 2)</text><text x="4" y="{:.1}" font-size="12" fill="#444444">{horizon} s of plan; {spt:.3} s of animation per plan second</text>"##,
+        head + height + 18.0,
+        head + height + 34.0
     );
     s.push_str("</svg>\n");
     s

@@ -1,0 +1,229 @@
+//! `marrt experiment`: the paper's evaluation re-run — generate the set, solve it with every
+//! algorithm through the batch engine, write the report.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+
+use marrt::engine::{
+    BatchOptions, Parallel, Progress, Shard, Source, Task, read_results, run_batch,
+};
+use marrt::format::instance_to_json_pretty;
+use marrt::generate::SetSpec;
+use marrt::report::{RenderOptions, render_svg, summary::line_shape};
+use marrt::{Settings, SolveResult, Status};
+
+/// How big an experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Scale {
+    /// One instance per (size, agents) cell, 1 s each: 50 instances, a few minutes at most.
+    Quick,
+    /// The paper's: 120 per cell (6000 instances), 5 s each.
+    Paper,
+}
+
+impl Scale {
+    /// Instances per cell and the time limit of each solve.
+    fn defaults(self) -> (usize, Duration) {
+        match self {
+            Scale::Quick => (QUICK_PER_CELL, QUICK_LIMIT),
+            Scale::Paper => (120, Duration::from_secs(5)),
+        }
+    }
+}
+
+/// The quick scale: every (size, agents) cell of the paper once. Its worst case — every solve
+/// running to its limit — is 50 × 4 × 1 s / 2 threads = 100 s on 2 cores.
+const QUICK_PER_CELL: usize = 1;
+const QUICK_LIMIT: Duration = Duration::from_secs(1);
+
+/// Arguments of `marrt experiment`.
+#[derive(Args, Debug)]
+pub struct ExperimentArgs {
+    /// `quick` (50 instances, 1 s each) or `paper` (6000 instances, 5 s each).
+    #[arg(long, value_enum, default_value = "quick")]
+    pub scale: Scale,
+    /// Instances per (grid size, agents) cell, overriding the scale's.
+    #[arg(long)]
+    pub per_cell: Option<usize>,
+    /// Time limit per solve, overriding the scale's (`5s`, `250ms`).
+    #[arg(long, value_parser = super::args::parse_duration)]
+    pub time_limit: Option<Duration>,
+    /// Algorithms, comma-separated (registered names, see `marrt solve --help`).
+    #[arg(long, value_delimiter = ',', default_value = "ja,oa,marrt,ismarrt")]
+    pub algorithms: Vec<String>,
+    /// Square grid sides, comma-separated (default: the paper's 10,30,50,70,90).
+    #[arg(long, value_delimiter = ',')]
+    pub sizes: Option<Vec<u32>>,
+    /// Numbers of agents, comma-separated (default: the paper's 1 to 10).
+    #[arg(long, value_delimiter = ',')]
+    pub agents: Option<Vec<usize>>,
+    /// The master seed of the instance set and of every solver.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Directory for results.jsonl and the report.
+    #[arg(long, value_name = "DIR", default_value = "experiment")]
+    pub out: PathBuf,
+    /// Threads (0 = all cores); each solve runs on one.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Finish an interrupted run: skip the solves DIR/results.jsonl already holds.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only share `i/n` of the instances (to split a run across machines; then
+    /// `marrt report` over all the shards' results files).
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<Shard>,
+    /// No progress line on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs `marrt experiment`.
+pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+    let (per_cell, limit) = args.scale.defaults();
+    let per_cell = args.per_cell.unwrap_or(per_cell);
+    let limit = args.time_limit.unwrap_or(limit);
+    if per_cell == 0 {
+        bail!("--per-cell must be at least 1");
+    }
+    if args.algorithms.is_empty() {
+        bail!("--algorithms: name at least one");
+    }
+    let missing: Vec<&str> = args
+        .algorithms
+        .iter()
+        .map(String::as_str)
+        .filter(|a| marrt::solvers::find(a).is_err())
+        .collect();
+    if !missing.is_empty() {
+        bail!(
+            "--algorithms: not registered in this build: {} (registered: {})",
+            missing.join(", "),
+            marrt::solvers::names().join(", ")
+        );
+    }
+    let mut spec = SetSpec::paper(per_cell, args.seed);
+    if let Some(s) = &args.sizes {
+        spec.sizes = s.clone();
+    }
+    if let Some(a) = &args.agents {
+        spec.agents = a.clone();
+    }
+    let sources = Source::generated_set(spec.clone());
+    let settings = Settings {
+        time_limit: limit,
+        seed: args.seed,
+        threads: 1,
+        ..Settings::default()
+    };
+    // Instance-major order: a killed run has whole instances done, and each generated
+    // instance is built once for all algorithms while it is cached.
+    let mut tasks = Vec::with_capacity(sources.len() * args.algorithms.len());
+    for src in &sources {
+        for alg in &args.algorithms {
+            tasks.push(Task::new(src.clone(), alg.clone(), None, settings.clone()));
+        }
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let results_path = args.out.join("results.jsonl");
+    let threads = marrt::engine::resolve_threads(args.threads);
+    let share = args.shard.map_or(1.0, |s| 1.0 / s.count as f64);
+    eprintln!(
+        "marrt experiment: {} instances × {} algorithms = {} solves{}, {} s each, {threads} threads \
+         (at most about {:.0} s)",
+        sources.len(),
+        args.algorithms.len(),
+        tasks.len(),
+        args.shard
+            .map(|s| format!(" (shard {s}: about {:.0})", tasks.len() as f64 * share))
+            .unwrap_or_default(),
+        limit.as_secs_f64(),
+        tasks.len() as f64 * share * limit.as_secs_f64() / threads as f64,
+    );
+    let opts = BatchOptions {
+        out: results_path.clone(),
+        threads: args.threads,
+        parallel: Parallel::Instances,
+        resume: args.resume,
+        shard: args.shard,
+        progress: if args.quiet {
+            Progress::Off
+        } else {
+            Progress::Auto
+        },
+    };
+    let batch = run_batch(tasks, &opts)?;
+    eprintln!(
+        "marrt experiment: {} solves in {:.1} s ({} skipped as already done): {} solved, {} timeout, {} infeasible, {} error",
+        batch.total - batch.skipped,
+        batch.elapsed.as_secs_f64(),
+        batch.skipped,
+        batch.solved,
+        batch.timeout,
+        batch.infeasible,
+        batch.error
+    );
+    let results = read_results(&results_path)?;
+    super::report::write_and_print(&results, &args.out, None)?;
+    if let Some(line) = example(&results) {
+        write_example(line, &sources, &args.out)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The most interesting solved line to draw: the most agents, then the largest grid; among
+/// equals the last algorithm of the list (the paper's strongest comes last).
+fn example(results: &[SolveResult]) -> Option<&SolveResult> {
+    results
+        .iter()
+        .filter(|r| r.status == Status::Solved && r.paths.is_some())
+        .max_by_key(|r| {
+            let (size, agents) = line_shape(r);
+            (
+                agents.unwrap_or(0),
+                size.map_or(0, |(w, h)| w as u64 * h as u64),
+            )
+        })
+}
+
+fn write_example(
+    line: &SolveResult,
+    sources: &[Source],
+    dir: &std::path::Path,
+) -> anyhow::Result<()> {
+    let Some(src) = sources.iter().find(|s| s.key() == line.name) else {
+        return Ok(());
+    };
+    let problem = src.problem().map_err(anyhow::Error::msg)?;
+    let instance = problem.instance();
+    let opts = RenderOptions {
+        title: Some(format!(
+            "{} — {}, cost {}",
+            line.name,
+            line.label.as_deref().unwrap_or(&line.algorithm),
+            line.cost.unwrap_or(0)
+        )),
+        ..RenderOptions::default()
+    };
+    let paths = line.paths.as_ref().expect("filtered on paths");
+    let (inst_path, svg_path) = (
+        dir.join("example-instance.json"),
+        dir.join("example-plan.svg"),
+    );
+    std::fs::write(&inst_path, instance_to_json_pretty(instance))
+        .with_context(|| format!("cannot write {}", inst_path.display()))?;
+    std::fs::write(&svg_path, render_svg(instance, paths, &opts))
+        .with_context(|| format!("cannot write {}", svg_path.display()))?;
+    eprintln!(
+        "marrt experiment: drew {} ({}) in {} (open it in a browser: it moves)",
+        line.name,
+        line.algorithm,
+        svg_path.display()
+    );
+    Ok(())
+}
