@@ -5,11 +5,14 @@
 //! only the edge's concerns — files, exit codes, messages a person reads.
 
 pub mod args;
+pub mod batch;
 pub mod experiment;
 pub mod generate;
 pub mod render;
 pub mod report;
+pub mod run;
 pub mod solve;
+pub mod stream;
 pub mod validate;
 
 use std::process::ExitCode;
@@ -43,13 +46,13 @@ pub enum Command {
     #[command(
         after_help = "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt"
     )]
-    Stream(args::Unbuilt),
+    Stream(stream::StreamArgs),
     /// Solve every instance file under directories into a JSON-lines file, resumably.
     #[command(after_help = "Example:\n  marrt batch instances/ --out results.jsonl --resume")]
-    Batch(args::Unbuilt),
+    Batch(batch::BatchArgs),
     /// Run an experiment job file: instance sources × solver configurations.
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
-    Run(args::Unbuilt),
+    Run(run::RunArgs),
     /// Generate the paper's instance set (SPEC §5) or a variant of it.
     #[command(
         after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
@@ -80,9 +83,9 @@ pub fn main() -> ExitCode {
         Command::Solve(a) => solve::run(a),
         Command::Gen(a) => generate::run(a),
         Command::Validate(a) => validate::run(a),
-        Command::Stream(_) => args::unbuilt("stream"),
-        Command::Batch(_) => args::unbuilt("batch"),
-        Command::Run(_) => args::unbuilt("run"),
+        Command::Stream(a) => stream::run(a),
+        Command::Batch(a) => batch::run(a),
+        Command::Run(a) => run::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Report(a) => report::run(a),
         Command::Render(a) => render::run(a),
