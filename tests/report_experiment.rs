@@ -32,7 +32,8 @@ const TINY: &[&str] = &[
     "2",
     "--seed",
     "7",
-    "--quiet",
+    "--progress",
+    "off",
     "--out",
     "exp",
 ];

@@ -8,9 +8,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 
-use marrt::engine::{
-    BatchOptions, Parallel, Progress, Shard, Source, Task, read_results, run_batch,
-};
+use marrt::engine::{BatchOptions, Parallel, Source, Task, read_results, run_batch};
 use marrt::format::instance_to_json_pretty;
 use marrt::generate::SetSpec;
 use marrt::report::{RenderOptions, render_svg, summary::line_shape};
@@ -70,16 +68,10 @@ pub struct ExperimentArgs {
     /// Threads (0 = all cores); each solve runs on one.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Finish an interrupted run: skip the solves DIR/results.jsonl already holds.
-    #[arg(long)]
-    pub resume: bool,
-    /// Run only share `i/n` of the instances (to split a run across machines; then
-    /// `marrt report` over all the shards' results files).
-    #[arg(long, value_name = "i/n")]
-    pub shard: Option<Shard>,
-    /// No progress line on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    /// `--resume` (finish an interrupted run), `--shard i/n` (split a run across machines,
+    /// then `marrt report` over all the shards' results files), `--progress`.
+    #[command(flatten)]
+    pub output: super::args::OutputArgs,
 }
 
 /// Runs `marrt experiment`.
@@ -132,14 +124,15 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let results_path = args.out.join("results.jsonl");
     let threads = marrt::engine::resolve_threads(args.threads);
-    let share = args.shard.map_or(1.0, |s| 1.0 / s.count as f64);
+    let share = args.output.shard.map_or(1.0, |s| 1.0 / s.count as f64);
     eprintln!(
         "marrt experiment: {} instances × {} algorithms = {} solves{}, {} s each, {threads} threads \
          (at most about {:.0} s)",
         sources.len(),
         args.algorithms.len(),
         tasks.len(),
-        args.shard
+        args.output
+            .shard
             .map(|s| format!(" (shard {s}: about {:.0})", tasks.len() as f64 * share))
             .unwrap_or_default(),
         limit.as_secs_f64(),
@@ -149,13 +142,9 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         out: results_path.clone(),
         threads: args.threads,
         parallel: Parallel::Instances,
-        resume: args.resume,
-        shard: args.shard,
-        progress: if args.quiet {
-            Progress::Off
-        } else {
-            Progress::Auto
-        },
+        resume: args.output.resume,
+        shard: args.output.shard,
+        progress: args.output.progress,
     };
     let batch = run_batch(tasks, &opts)?;
     eprintln!(

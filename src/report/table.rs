@@ -16,6 +16,7 @@ pub fn pct(share: f64) -> String {
 pub fn ms(v: Option<f64>) -> String {
     match v {
         None => "–".to_owned(),
+        Some(v) if v < 0.1 => format!("{v:.3}"),
         Some(v) if v < 10.0 => format!("{v:.2}"),
         Some(v) if v < 100.0 => format!("{v:.1}"),
         Some(v) => format!("{v:.0}"),
