@@ -233,7 +233,13 @@ fn draw_subopt(svg: &mut String, series: &[SuboptSeries], proved: usize) -> Draw
         ))
         .y_desc("suboptimality (%)")
         .x_labels(0)
-        .y_label_formatter(&|v| format!("{v:.1}"))
+        .y_label_formatter(&|v| {
+            if top >= 10.0 {
+                format!("{v:.0}")
+            } else {
+                format!("{v:.1}")
+            }
+        })
         .label_style(font(14))
         .axis_desc_style(font(16))
         .light_line_style(WHITE.mix(0.0))
