@@ -85,7 +85,9 @@ fn paper_dir(dir: &Path, sizes: &[u32], agents: &[usize], per_cell: usize) -> us
 }
 
 /// What a result says apart from timing: must not depend on threads or shards.
-fn essence(r: &SolveResult) -> (String, Status, Option<u64>, Option<Vec<Vec<[i64; 2]>>>) {
+type Essence = (String, Status, Option<u64>, Option<Vec<Vec<[i64; 2]>>>);
+
+fn essence(r: &SolveResult) -> Essence {
     (r.name.clone(), r.status, r.cost, r.paths.clone())
 }
 
@@ -403,7 +405,11 @@ fn two_shards_together_are_the_whole_run() {
         &dir.path().join("s0.jsonl"),
         &["--shard", "0/2", "--threads", "1"],
     ));
-    let s1 = by_key(&batch(&dir.path().join("s1.jsonl"), &["--shard", "1/2"]));
+    // The other share in latency mode: one task at a time, all threads on it.
+    let s1 = by_key(&batch(
+        &dir.path().join("s1.jsonl"),
+        &["--shard", "1/2", "--threads", "2", "--parallel", "restarts"],
+    ));
     assert!(
         !s0.is_empty() && !s1.is_empty(),
         "{} + {}",
