@@ -17,7 +17,8 @@ use marrt::{Settings, SolveResult, Status};
 /// How big an experiment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Scale {
-    /// One instance per (size, agents) cell, 1 s each: 50 instances, a few minutes at most.
+    /// One instance per (size, agents) cell, 1 s each: 50 instances, about a minute on 2
+    /// cores (100 s if every solve ran to its limit).
     Quick,
     /// The paper's: 120 per cell (6000 instances), 5 s each.
     Paper,

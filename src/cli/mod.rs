@@ -66,7 +66,11 @@ pub enum Command {
     )]
     Validate(validate::ValidateArgs),
     /// Re-run the paper's experiment and write its report.
-    #[command(after_help = "Example:\n  marrt experiment --scale quick --out experiment/")]
+    #[command(
+        after_help = "Examples:\n  marrt experiment                 (quick: 50 instances, 1 s each, into experiment/)\n  \
+        marrt experiment --scale paper --shard 0/4 --out exp-0   (machine 1 of 4)\n  \
+        marrt report exp-*/results.jsonl --out paper-report/     (then, all shards together)"
+    )]
     Experiment(experiment::ExperimentArgs),
     /// Write the report (tables and figures) from result files.
     #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
