@@ -247,18 +247,21 @@ fn optima(lines: &[&SolveResult]) -> (HashMap<String, u64>, Vec<Disagreement>) {
             claims.entry(&r.name).or_default().push((key_of(r), c));
         }
     }
+    // Every solved cost per instance, for the check below in one pass over the lines.
+    let mut plans: HashMap<&str, Vec<&SolveResult>> = HashMap::new();
+    for r in lines {
+        if r.status == Status::Solved && !r.optimal && claims.contains_key(r.name.as_str()) {
+            plans.entry(&r.name).or_default().push(r);
+        }
+    }
     let mut found = HashMap::new();
     let mut bad = Vec::new();
     for (name, mut cl) in claims {
         let first = cl[0].1;
         // A plan cheaper than a proved optimum refutes the proof (or the plan).
-        for r in lines
-            .iter()
-            .filter(|r| r.name == name && r.status == Status::Solved)
-        {
+        for r in plans.get(name).into_iter().flatten() {
             if let Some(c) = r.cost
                 && c < first
-                && !r.optimal
             {
                 cl.push((format!("{} (not optimal)", key_of(r)), c));
             }
