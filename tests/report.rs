@@ -307,3 +307,27 @@ fn render_animates_one_disc_per_agent_along_its_path() {
     }
     assert_ne!(colours[0], colours[1]);
 }
+
+#[test]
+fn mixed_time_limits_are_a_warning() {
+    let mut l = lines();
+    assert!(
+        analyse(&l, &ReportOptions::default())
+            .summary
+            .warnings
+            .is_empty()
+    );
+    // A resumed run with another --time-limit appended a line.
+    let mut other = line(D, "ja", None, None, false, 0.0);
+    other.stats.insert("time_limit_ms".into(), 5000.0.into());
+    l.push(other);
+    let s = analyse(&l, &ReportOptions::default()).summary;
+    assert_eq!(s.time_limit_ms, Some(5000.0));
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("different time limits (1000 ms, 5000 ms)")),
+        "{:?}",
+        s.warnings
+    );
+}

@@ -344,6 +344,20 @@ pub fn analyse(results: &[SolveResult], opts: &ReportOptions) -> Analysis {
 
     let (optimum, disagreements) = optima(&lines);
     let mut warnings = Vec::new();
+    // A resumed run with another --time-limit appends lines of another experiment.
+    let mut limits: Vec<f64> = lines
+        .iter()
+        .filter_map(|r| r.stats.get("time_limit_ms").and_then(|v| v.as_f64()))
+        .collect();
+    limits.sort_by(f64::total_cmp);
+    limits.dedup();
+    if limits.len() > 1 {
+        let shown: Vec<String> = limits.iter().map(|l| format!("{l} ms")).collect();
+        warnings.push(format!(
+            "the lines were run with different time limits ({}): shares and times mix them",
+            shown.join(", ")
+        ));
+    }
     for d in &disagreements {
         let claims: Vec<String> = d.claims.iter().map(|(k, c)| format!("{k}: {c}")).collect();
         warnings.push(format!(
