@@ -21,6 +21,8 @@
 //! - [`generate`] — the paper's seeded instance generator.
 //! - [`engine`] — the batch engine behind `batch`, `run`, `stream` and `experiment`: tasks
 //!   across cores, sharding, resumable result files, progress.
+//! - [`report`] — the experiment report from result lines: summary statistics, the paper's two
+//!   figures (SVG), and an animated picture of any solution.
 //!
 //! ## Example
 //!
@@ -54,6 +56,7 @@ pub mod engine;
 pub mod format;
 pub mod generate;
 pub mod model;
+pub mod report;
 pub mod rng;
 pub mod solver;
 pub mod solvers;

@@ -1,7 +1,6 @@
 //! Arguments shared by the subcommands: which instances, and the solver settings.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 use std::time::Duration;
 
 use anyhow::{Context, bail};
@@ -135,20 +134,6 @@ impl SolverArgs {
         marrt::solver::check_settings(solver, &s)?;
         Ok(s)
     }
-}
-
-/// A subcommand whose arguments are not defined yet.
-#[derive(Args, Debug, Clone)]
-pub struct Unbuilt {
-    /// Arguments (not read yet).
-    #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
-    pub rest: Vec<String>,
-}
-
-/// Says that a subcommand is not built yet and exits 2.
-pub fn unbuilt(name: &str) -> anyhow::Result<ExitCode> {
-    eprintln!("marrt {name}: not built yet in this version");
-    Ok(ExitCode::from(2))
 }
 
 /// How a multi-instance subcommand spends its threads (`--threads` sizes the pool).

@@ -6,7 +6,10 @@
 
 pub mod args;
 pub mod batch;
+pub mod experiment;
 pub mod generate;
+pub mod render;
+pub mod report;
 pub mod run;
 pub mod solve;
 pub mod stream;
@@ -63,11 +66,18 @@ pub enum Command {
     )]
     Validate(validate::ValidateArgs),
     /// Re-run the paper's experiment and write its report.
-    #[command(after_help = "Example:\n  marrt experiment --scale quick --out experiment/")]
-    Experiment(args::Unbuilt),
+    #[command(
+        after_help = "Examples:\n  marrt experiment                 (quick: 50 instances, 1 s each, into experiment/)\n  \
+        marrt experiment --scale paper --shard 0/4 --out exp-0   (machine 1 of 4)\n  \
+        marrt report exp-*/results.jsonl --out paper-report/     (then, all shards together)"
+    )]
+    Experiment(experiment::ExperimentArgs),
     /// Write the report (tables and figures) from result files.
     #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
-    Report(args::Unbuilt),
+    Report(report::ReportArgs),
+    /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
+    #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]
+    Render(render::RenderArgs),
 }
 
 /// Runs the command line and returns the process's exit code.
@@ -80,8 +90,9 @@ pub fn main() -> ExitCode {
         Command::Stream(a) => stream::run(a),
         Command::Batch(a) => batch::run(a),
         Command::Run(a) => run::run(a),
-        Command::Experiment(_) => args::unbuilt("experiment"),
-        Command::Report(_) => args::unbuilt("report"),
+        Command::Experiment(a) => experiment::run(a),
+        Command::Report(a) => report::run(a),
+        Command::Render(a) => render::run(a),
     };
     match outcome {
         Ok(code) => code,
