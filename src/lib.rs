@@ -26,7 +26,29 @@
 //!
 //! ## Example
 //!
-//! Load an instance, check a plan with the validator, and read its metrics:
+//! Load an instance, run a solver by name, and get a checked result line:
+//!
+//! ```
+//! use std::time::Duration;
+//! use marrt::{Problem, Settings, Status};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");
+//! let instance = marrt::load_instance(path.as_ref(), None)?;
+//! let problem = Problem::new(instance); // BFS tables, lower bound, separation table: once
+//! let settings = Settings { time_limit: Duration::from_secs(1), ..Settings::default() };
+//!
+//! let result = marrt::solve_by_name(&problem, "cbs", &settings)?;
+//! assert_eq!(result.status, Status::Solved);
+//! assert!(result.optimal);
+//! // Every solver's plan has passed the validator before it is returned.
+//! let capped = Settings { max_iterations: Some(2000), ..settings };
+//! let anytime = marrt::solve_by_name(&problem, "ismarrt", &capped)?;
+//! assert!(anytime.cost >= result.cost);
+//! println!("{}", result.to_json_line());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The model can be used on its own — here, checking a hand-made plan:
 //!
 //! ```
 //! use std::sync::Arc;
@@ -44,7 +66,6 @@
 //!     vec![cell(0, 0), cell(1, 0), cell(2, 0), cell(2, 0)],
 //!     vec![cell(2, 0), cell(2, 1), cell(1, 1), cell(0, 1), cell(0, 0)],
 //! ]);
-//! // Agent 0 enters (2,0) at t=2 while agent 1 left it at t=1: they are a full step apart.
 //! let m = validate(problem.instance(), &plan)?;
 //! assert_eq!((m.cost, m.soc, m.makespan), (6, 6, 4));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
