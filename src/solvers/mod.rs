@@ -14,12 +14,12 @@ use crate::solver::{SolveError, Solver};
 
 /// Every solver, by name, in the order `--help` lists them.
 pub static REGISTRY: &[&dyn Solver] = &[
-    &sequential::Sequential,
+    &cbs::Cbs,
     &rrt::Marrt,
     &rrt::IsMarrt,
     &pp::Pp,
     &auto::Auto,
-    &cbs::Cbs,
+    &sequential::Sequential,
 ];
 
 /// The solver called `name`.
