@@ -67,8 +67,8 @@ pub fn parse_duration(text: &str) -> Result<Duration, String> {
 /// The solver settings every solving subcommand takes.
 #[derive(Args, Debug, Clone)]
 pub struct SolverArgs {
-    /// The algorithm (see the list in `marrt solve --help`).
-    #[arg(short, long, default_value = "ismarrt")]
+    /// The algorithm (`marrt algorithms` lists them). `auto` runs the portfolio.
+    #[arg(short, long, default_value = "auto")]
     pub algorithm: String,
     /// Wall-clock limit per solve: `5s`, `250ms` or seconds (`1.5`).
     #[arg(long, default_value = "5s", value_parser = parse_duration)]
@@ -95,7 +95,7 @@ pub struct SolverArgs {
     /// `incumbent` or `none` (the paper's algorithm). Same as `-P warm_start=…`.
     #[arg(long, value_name = "none|pp|incumbent")]
     pub warm_start: Option<String>,
-    /// An algorithm parameter `NAME=VALUE` (repeatable; `--param help` lists them).
+    /// An algorithm parameter `NAME=VALUE` (repeatable; `marrt algorithms NAME` lists them).
     #[arg(short = 'P', long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,
 }

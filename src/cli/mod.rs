@@ -4,6 +4,7 @@
 //! library's types ([`marrt::Settings`], instances) and calls the library; what it adds is
 //! only the edge's concerns — files, exit codes, messages a person reads.
 
+pub mod algorithms;
 pub mod args;
 pub mod batch;
 pub mod experiment;
@@ -78,6 +79,9 @@ pub enum Command {
     /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
     #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]
     Render(render::RenderArgs),
+    /// List the algorithms: what each does, its objectives and its `-P` parameters.
+    #[command(after_help = "Examples:\n  marrt algorithms\n  marrt algorithms ismarrt")]
+    Algorithms(algorithms::AlgorithmsArgs),
 }
 
 /// Runs the command line and returns the process's exit code.
@@ -93,6 +97,7 @@ pub fn main() -> ExitCode {
         Command::Experiment(a) => experiment::run(a),
         Command::Report(a) => report::run(a),
         Command::Render(a) => render::run(a),
+        Command::Algorithms(a) => algorithms::run(a),
     };
     match outcome {
         Ok(code) => code,

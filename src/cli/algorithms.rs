@@ -1,0 +1,31 @@
+//! `marrt algorithms`: every registered solver, what it does, its objectives and parameters.
+
+use std::process::ExitCode;
+
+use clap::Args;
+
+/// Arguments of `marrt algorithms`.
+#[derive(Args, Debug)]
+pub struct AlgorithmsArgs {
+    /// Only this algorithm.
+    pub name: Option<String>,
+}
+
+/// Prints the registry.
+pub fn run(args: AlgorithmsArgs) -> anyhow::Result<ExitCode> {
+    let solvers: Vec<&dyn marrt::Solver> = match &args.name {
+        Some(n) => vec![marrt::solvers::find(n)?],
+        None => marrt::solvers::REGISTRY.to_vec(),
+    };
+    for s in solvers {
+        let objectives: Vec<&str> = s.objectives().iter().map(|o| o.name()).collect();
+        println!("{:<8} {}", s.name(), s.description());
+        println!("         objectives: {}", objectives.join(", "));
+        for p in s.params() {
+            let setting = format!("{}={}", p.name, p.default);
+            println!("         -P {setting:<26} {}", p.help);
+        }
+        println!();
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,67 @@
+//! The command line explains itself: every subcommand's help has an example, and
+//! `marrt algorithms` lists every registered solver with its parameters.
+
+use std::process::Command;
+
+fn marrt(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn every_subcommand_help_has_an_example() {
+    for sub in [
+        "solve",
+        "stream",
+        "batch",
+        "run",
+        "gen",
+        "validate",
+        "experiment",
+        "report",
+        "render",
+        "algorithms",
+    ] {
+        let (code, out, _) = marrt(&[sub, "--help"]);
+        assert_eq!(code, 0, "{sub}");
+        assert!(
+            out.contains("Example"),
+            "{sub} --help has no example:\n{out}"
+        );
+        assert!(
+            out.contains(&format!("marrt {sub}")),
+            "{sub}: the example uses the subcommand"
+        );
+    }
+}
+
+#[test]
+fn algorithms_lists_the_registry() {
+    let (code, out, _) = marrt(&["algorithms"]);
+    assert_eq!(code, 0);
+    for s in marrt::solvers::REGISTRY {
+        assert!(
+            out.lines().any(|l| l.starts_with(s.name())),
+            "{} missing",
+            s.name()
+        );
+        for p in s.params() {
+            assert!(
+                out.contains(&format!("-P {}={}", p.name, p.default)),
+                "{}: {}",
+                s.name(),
+                p.name
+            );
+        }
+    }
+    let (code, _, err) = marrt(&["algorithms", "nonesuch"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("unknown algorithm `nonesuch`"), "{err}");
+}
