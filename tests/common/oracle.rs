@@ -60,7 +60,7 @@ pub fn optimum(instance: &Instance, objective: OracleObjective, max_states: usiz
     let start: Vec<u32> = instance.agents().iter().map(|a| a.start.0).collect();
     let mut dist: HashMap<State, u64> = HashMap::new();
     let mut heap = BinaryHeap::new();
-    let mut push_start = |mask: u32, dist: &mut HashMap<State, u64>, heap: &mut BinaryHeap<_>| {
+    let push_start = |mask: u32, dist: &mut HashMap<State, u64>, heap: &mut BinaryHeap<_>| {
         dist.insert((start.clone(), mask), 0);
         heap.push(Reverse((0u64, start.clone(), mask)));
     };
