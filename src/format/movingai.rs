@@ -23,8 +23,8 @@ pub fn map_char_is_free(c: char) -> Option<bool> {
 
 /// Builds a grid from rows of map characters; `row_line(i)` gives the location of row `i`
 /// for error messages. Shared by `.map` files and the instance JSON's `map` array.
-pub(crate) fn grid_from_rows<'a>(
-    rows: &[&'a str],
+pub(crate) fn grid_from_rows(
+    rows: &[&str],
     mut err: impl FnMut(usize, Option<usize>, String) -> FormatError,
 ) -> Result<Grid, FormatError> {
     let Some(first) = rows.first() else {
