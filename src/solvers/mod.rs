@@ -6,8 +6,19 @@
 
 use crate::solver::{SolveError, Solver};
 
+pub mod astar;
+pub mod id;
+pub mod ja;
+pub mod oa;
+pub mod od;
+
 /// Every solver, by name, in the order `--help` lists them.
-pub static REGISTRY: &[&dyn Solver] = &[];
+pub static REGISTRY: &[&dyn Solver] = &[
+    &ja::JointAStar,
+    &od::OperatorDecomposition,
+    &id::OdId,
+    &oa::OptimalAnytime,
+];
 
 /// The solver called `name`.
 pub fn find(name: &str) -> Result<&'static dyn Solver, SolveError> {

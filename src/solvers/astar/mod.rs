@@ -1,0 +1,80 @@
+//! The joint-state A\* machinery shared by JA, OD, ID and OA.
+//!
+//! The one idea: all four baselines are the same A\* over the joint states of a *group* of
+//! agents — the whole team for JA and OD, a subset for ID and OA — differing only in how a
+//! state is expanded ([`Expansion::Joint`]: every combination of moves at once;
+//! [`Expansion::Decomposed`]: one agent's move per expansion, Standley's operator
+//! decomposition) and in what the group must respect: the other groups' fixed paths, as hard
+//! constraints or as a conflict-avoidance table ([`Context`]). The cost is SPEC §3's (a wait
+//! on one's own goal is free), the heuristic the sum of the agents' BFS distances (admissible
+//! and consistent), and the pieces are:
+//!
+//! - [`table`] — packed states in a flat arena with a deterministic hash index (closed set);
+//! - [`context`] — the other groups' paths as time-indexed move tables;
+//! - [`search`] — the search itself, its [`Budget`] (deadline, expansion and node caps) and
+//!   its outcome.
+
+pub mod context;
+pub mod search;
+pub mod table;
+
+pub use context::Context;
+pub use search::{Budget, Expansion, Found, GroupSearch, Outcome, Query};
+
+use crate::solver::{Param, Settings, SolveError};
+
+/// The node cap of one search when `settings.max_nodes` is unset: 4 million stored states,
+/// about 50–110 bytes each with the hash slots and the open list (1–10 agents), so a few
+/// hundred MB at most — enough for every search that can finish within seconds.
+pub const DEFAULT_MAX_NODES: u64 = 4_000_000;
+
+/// The node cap of each search under `settings`.
+pub fn node_cap(settings: &Settings) -> usize {
+    settings
+        .max_nodes
+        .unwrap_or(DEFAULT_MAX_NODES)
+        .min(u32::MAX as u64 / 2) as usize
+}
+
+/// The solvers of this family take no parameters beyond the common settings.
+pub const NO_PARAMS: &[Param] = &[];
+
+/// Rejects settings these solvers cannot use.
+pub fn check(settings: &Settings) -> Result<(), SolveError> {
+    if settings.max_nodes == Some(0) {
+        return Err(SolveError::Settings("max_nodes must be at least 1".into()));
+    }
+    Ok(())
+}
+
+/// Solves the whole team as one group (JA, OD): offers the optimal plan and proves it
+/// optimal, proves infeasibility when the finite joint space is exhausted, or stops.
+pub fn solve_whole(
+    problem: &crate::Problem,
+    settings: &Settings,
+    run: &crate::Run,
+    expansion: Expansion,
+) -> Result<(), SolveError> {
+    check(settings)?;
+    let agents: Vec<usize> = (0..problem.num_agents()).collect();
+    let mut search = GroupSearch::new(problem);
+    let mut budget = Budget::new(run, settings.max_iterations);
+    let query = Query {
+        agents: &agents,
+        expansion,
+        cost_cap: None,
+        node_cap: node_cap(settings),
+    };
+    let outcome = search.search(&query, &Context::default(), &mut budget);
+    budget.report();
+    match outcome {
+        Outcome::Found(found) => {
+            run.offer(crate::Plan::new(found.paths));
+            run.prove_optimal();
+        }
+        Outcome::Exhausted => run.prove_infeasible(),
+        Outcome::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+        Outcome::Stopped => {}
+    }
+    Ok(())
+}

@@ -1,0 +1,185 @@
+//! The closed set of a joint-state search: packed states in one flat arena, deduplicated by a
+//! deterministic open-addressing hash table, with one small record per state.
+//!
+//! The one idea: a state is a fixed number of `u32` words, so `n` states are one `Vec<u32>`
+//! of `n · width` words and a state's id is its index. The hash table stores only ids (linear
+//! probing over a power-of-two slot array, a fixed-seed Fx-style hash, Fibonacci indexing), and
+//! each state's 32-bit hash tag is kept beside its record so that growing the table and
+//! rejecting most mismatches never touch the arena. Nothing is allocated per state, and the
+//! same table is cleared and reused by every search of a solve.
+
+/// No state in this slot.
+const EMPTY: u32 = u32::MAX;
+
+/// What the search knows about one stored state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Node {
+    /// Cost of the best path found to it.
+    pub g: u32,
+    /// Its heuristic (sum of the agents' distances to their goals).
+    pub h: u32,
+    /// Conflicts with the conflict-avoidance table along that path (the tie-breaker).
+    pub conflicts: u32,
+    /// The time step of the state along that path (for time-indexed lookups).
+    pub t: u32,
+    /// The state it was reached from, `u32::MAX` for the root.
+    pub parent: u32,
+    /// Whether it has been expanded.
+    pub closed: bool,
+}
+
+/// Packed states with their records and a hash index over them.
+#[derive(Default)]
+pub struct StateTable {
+    width: usize,
+    words: Vec<u32>,
+    tags: Vec<u32>,
+    nodes: Vec<Node>,
+    slots: Vec<u32>,
+    /// `32 - log2(slots.len())`: the shift that turns a tag into a slot index.
+    shift: u32,
+}
+
+#[inline(always)]
+fn hash_words(words: &[u32]) -> u32 {
+    // FxHash's word step with a fixed seed, then a Fibonacci multiply whose high half is the
+    // tag: its top bits index the table, so the weak low bits of Fx never matter.
+    let mut h: u64 = 0x2545_f491_4f6c_dd1d;
+    for &w in words {
+        h = (h.rotate_left(5) ^ w as u64).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as u32
+}
+
+impl StateTable {
+    /// Empties the table for states of `width` words, keeping its allocations.
+    pub fn reset(&mut self, width: usize) {
+        self.width = width;
+        self.words.clear();
+        self.tags.clear();
+        self.nodes.clear();
+        if self.slots.len() < 1024 {
+            self.slots = vec![EMPTY; 1024];
+        } else {
+            self.slots.fill(EMPTY);
+        }
+        self.shift = 32 - self.slots.len().trailing_zeros();
+    }
+
+    /// Number of stored states.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether no state is stored.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The words of state `id`.
+    #[inline(always)]
+    pub fn state(&self, id: u32) -> &[u32] {
+        let i = id as usize * self.width;
+        &self.words[i..i + self.width]
+    }
+
+    /// The record of state `id`.
+    #[inline(always)]
+    pub fn node(&self, id: u32) -> &Node {
+        &self.nodes[id as usize]
+    }
+
+    /// The record of state `id`, for updating.
+    #[inline(always)]
+    pub fn node_mut(&mut self, id: u32) -> &mut Node {
+        &mut self.nodes[id as usize]
+    }
+
+    /// The id of `state`, inserting it with record `node` when it is new. Returns the id and
+    /// whether it was inserted.
+    #[inline]
+    pub fn find_or_insert(&mut self, state: &[u32], node: Node) -> (u32, bool) {
+        debug_assert_eq!(state.len(), self.width);
+        let tag = hash_words(state);
+        let mask = self.slots.len() - 1;
+        let mut i = (tag >> self.shift) as usize;
+        loop {
+            let id = self.slots[i];
+            if id == EMPTY {
+                break;
+            }
+            if self.tags[id as usize] == tag && self.state(id) == state {
+                return (id, false);
+            }
+            i = (i + 1) & mask;
+        }
+        let id = self.nodes.len() as u32;
+        self.slots[i] = id;
+        self.words.extend_from_slice(state);
+        self.tags.push(tag);
+        self.nodes.push(node);
+        // Keep the load at most one half: probes stay short.
+        if self.nodes.len() * 2 > self.slots.len() {
+            self.grow();
+        }
+        (id, true)
+    }
+
+    fn grow(&mut self) {
+        let len = self.slots.len() * 2;
+        self.slots.clear();
+        self.slots.resize(len, EMPTY);
+        self.shift = 32 - len.trailing_zeros();
+        let mask = len - 1;
+        for (id, &tag) in self.tags.iter().enumerate() {
+            let mut i = (tag >> self.shift) as usize;
+            while self.slots[i] != EMPTY {
+                i = (i + 1) & mask;
+            }
+            self.slots[i] = id as u32;
+        }
+    }
+
+    /// Bytes held, for the memory figures in `stats`.
+    pub fn bytes(&self) -> usize {
+        self.words.capacity() * 4
+            + self.tags.capacity() * 4
+            + self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.slots.capacity() * 4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node() -> Node {
+        Node {
+            g: 0,
+            h: 0,
+            conflicts: 0,
+            t: 0,
+            parent: u32::MAX,
+            closed: false,
+        }
+    }
+
+    #[test]
+    fn finds_what_it_stored_across_growth() {
+        let mut t = StateTable::default();
+        t.reset(3);
+        for i in 0..5000u32 {
+            let (id, new) = t.find_or_insert(&[i, i * 7, 1], node());
+            assert!(new);
+            assert_eq!(id, i);
+        }
+        for i in 0..5000u32 {
+            assert_eq!(t.find_or_insert(&[i, i * 7, 1], node()), (i, false));
+            assert_eq!(t.state(i), &[i, i * 7, 1]);
+        }
+        t.reset(2);
+        assert!(t.is_empty());
+        assert_eq!(t.find_or_insert(&[1, 2], node()), (0, true));
+    }
+}

@@ -1,0 +1,370 @@
+//! ID: Standley's independence detection over OD, and the ODID solver.
+//!
+//! The one idea: most agents of an instance never interact, so plan each one alone and only
+//! couple those that actually conflict. Each agent starts as its own group, planned
+//! optimally, ties broken towards the fewest conflicts with the others' current paths (a
+//! conflict-avoidance table). Then, until the plans are conflict-free: take the earliest
+//! conflict between two groups; the first time this pair conflicts, try to replan one group at
+//! its same cost around the other's paths (as hard constraints), then the other; failing both
+//! (or when the pair has conflicted before), merge them into one group and plan it with OD.
+//! Every group's plan then costs its own optimum, and their sum bounds the team's from below,
+//! so a conflict-free result is optimal.
+//!
+//! [`Independence`] is also OA's engine ([`super::oa`]): it takes a cap on the group size, and
+//! a pair that may not merge under the cap is resolved by replanning one group around the
+//! other at any cost instead.
+
+use rustc_hash::FxHashSet;
+
+use crate::model::{Cell, Plan, Problem};
+use crate::solver::{Param, Run, Settings, SolveError, Solver};
+
+use super::astar::{self, Budget, Context, Expansion, GroupSearch, Outcome, Query};
+
+/// One independence group: agents planned together.
+#[derive(Clone, Debug)]
+pub struct Group {
+    /// Its agents, increasing.
+    pub agents: Vec<usize>,
+    /// The cost of its current paths.
+    pub cost: u64,
+    /// Its proved optimum alone (a lower bound on its share of any plan).
+    pub lb: u64,
+    alive: bool,
+}
+
+/// How a run of [`Independence::resolve`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// The groups' paths are conflict-free.
+    Solved,
+    /// A group's whole space was exhausted without a plan: the instance has none.
+    Infeasible,
+    /// A conflict could not be resolved within the group-size cap.
+    CapTooSmall,
+    /// The deadline, a cancel or the expansion budget.
+    Stopped,
+    /// A search reached the node cap.
+    NodeLimit,
+}
+
+/// Counters of the independence detection.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct IdStats {
+    /// Groups merged.
+    pub merges: u64,
+    /// Successful replans at the same cost around another group.
+    pub same_cost_replans: u64,
+    /// Replans at any cost around another group (OA's capped phases).
+    pub avoid_replans: u64,
+    /// The largest group planned.
+    pub largest_group: usize,
+}
+
+/// The state of an independence detection: groups, their paths, the pairs tried.
+pub struct Independence<'p> {
+    problem: &'p Problem,
+    search: GroupSearch<'p>,
+    ctx: Context,
+    node_cap: usize,
+    group_of: Vec<usize>,
+    groups: Vec<Group>,
+    paths: Vec<Vec<Cell>>,
+    /// Pairs of group ids that have conflicted before.
+    tried: FxHashSet<(usize, usize)>,
+    /// What it did.
+    pub stats: IdStats,
+}
+
+impl<'p> Independence<'p> {
+    /// Singleton groups, not yet planned (see [`Independence::init`]).
+    pub fn new(problem: &'p Problem, node_cap: usize) -> Independence<'p> {
+        let n = problem.num_agents();
+        Independence {
+            problem,
+            search: GroupSearch::new(problem),
+            ctx: Context::default(),
+            node_cap,
+            group_of: (0..n).collect(),
+            groups: (0..n)
+                .map(|i| Group {
+                    agents: vec![i],
+                    cost: 0,
+                    lb: problem.distance(i).get(problem.start(i)) as u64,
+                    alive: true,
+                })
+                .collect(),
+            paths: vec![Vec::new(); n],
+            tried: FxHashSet::default(),
+            stats: IdStats::default(),
+        }
+    }
+
+    /// Plans every agent alone, in order, avoiding conflicts with those planned before it
+    /// where that costs nothing.
+    pub fn init(&mut self, budget: &mut Budget) -> Result<(), End> {
+        for i in 0..self.problem.num_agents() {
+            let planned: Vec<usize> = (0..i).collect();
+            match self.plan(i, &[], &planned, None, self.node_cap, budget) {
+                Outcome::Found(f) => self.install(i, f),
+                Outcome::Exhausted => return Err(End::Infeasible),
+                Outcome::Stopped => return Err(End::Stopped),
+                Outcome::NodeLimit => return Err(End::NodeLimit),
+            }
+        }
+        self.stats.largest_group = 1;
+        Ok(())
+    }
+
+    /// Plans group `gid` around the paths of groups `hard` (constraints), counting
+    /// conflicts with the paths of agents `soft`, within `cost_cap`.
+    fn plan(
+        &mut self,
+        gid: usize,
+        hard: &[usize],
+        soft: &[usize],
+        cost_cap: Option<u64>,
+        node_cap: usize,
+        budget: &mut Budget,
+    ) -> Outcome {
+        let paths = &self.paths;
+        let hard_agents: Vec<usize> = hard
+            .iter()
+            .flat_map(|&h| self.groups[h].agents.iter().copied())
+            .collect();
+        self.ctx
+            .set_hard(hard_agents.iter().map(|&a| paths[a].as_slice()));
+        self.ctx.set_soft(soft.iter().map(|&a| paths[a].as_slice()));
+        let query = Query {
+            agents: &self.groups[gid].agents,
+            expansion: Expansion::Decomposed,
+            cost_cap,
+            node_cap,
+        };
+        self.search.search(&query, &self.ctx, budget)
+    }
+
+    /// Every agent outside group `gid` and groups `hard`.
+    fn others(&self, gid: usize, hard: &[usize]) -> Vec<usize> {
+        (0..self.paths.len())
+            .filter(|&a| self.group_of[a] != gid && !hard.contains(&self.group_of[a]))
+            .collect()
+    }
+
+    fn install(&mut self, gid: usize, found: astar::Found) {
+        let g = &mut self.groups[gid];
+        for (j, &a) in g.agents.iter().enumerate() {
+            self.paths[a] = found.paths[j].clone();
+        }
+        g.cost = found.cost;
+    }
+
+    /// The earliest conflict between agents of two different groups, as their group ids.
+    pub fn first_conflict(&self) -> Option<(usize, usize)> {
+        let grid = self.problem.grid();
+        let rule = self.problem.rule();
+        let n = self.paths.len();
+        let horizon = self.paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
+        let at = |i: usize, t: usize| self.paths[i][t.min(self.paths[i].len() - 1)];
+        for t in 0..horizon {
+            for j in 0..n {
+                for i in 0..j {
+                    if self.group_of[i] != self.group_of[j]
+                        && rule.conflict(grid, at(i, t), at(i, t + 1), at(j, t), at(j, t + 1))
+                    {
+                        return Some((self.group_of[i], self.group_of[j]));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    fn merge(&mut self, a: usize, b: usize) -> usize {
+        let mut agents = self.groups[a].agents.clone();
+        agents.extend_from_slice(&self.groups[b].agents);
+        agents.sort_unstable();
+        let id = self.groups.len();
+        for &x in &agents {
+            self.group_of[x] = id;
+        }
+        self.groups[a].alive = false;
+        self.groups[b].alive = false;
+        self.stats.merges += 1;
+        self.stats.largest_group = self.stats.largest_group.max(agents.len());
+        self.groups.push(Group {
+            lb: self.groups[a].lb + self.groups[b].lb,
+            agents,
+            cost: 0,
+            alive: true,
+        });
+        id
+    }
+
+    /// Plans group `gid` optimally on its own (ties towards fewer conflicts) and records its
+    /// cost as its proved optimum.
+    fn plan_optimally(&mut self, gid: usize, budget: &mut Budget) -> Result<(), End> {
+        let soft = self.others(gid, &[]);
+        match self.plan(gid, &[], &soft, None, self.node_cap, budget) {
+            Outcome::Found(f) => {
+                self.groups[gid].lb = f.cost;
+                self.install(gid, f);
+                Ok(())
+            }
+            Outcome::Exhausted => Err(End::Infeasible),
+            Outcome::Stopped => Err(End::Stopped),
+            Outcome::NodeLimit => Err(End::NodeLimit),
+        }
+    }
+
+    /// Tries to replan group `x` around group `y`'s paths: at most at `cost_cap`, within
+    /// `node_cap` states. Returns whether it did; `Err` when the run must stop.
+    fn replan_around(
+        &mut self,
+        x: usize,
+        y: usize,
+        cost_cap: Option<u64>,
+        node_cap: usize,
+        budget: &mut Budget,
+    ) -> Result<bool, End> {
+        let soft = self.others(x, &[y]);
+        match self.plan(x, &[y], &soft, cost_cap, node_cap, budget) {
+            Outcome::Found(f) => {
+                self.install(x, f);
+                Ok(true)
+            }
+            Outcome::Exhausted | Outcome::NodeLimit => Ok(false),
+            Outcome::Stopped => Err(End::Stopped),
+        }
+    }
+
+    /// Resolves conflicts until none is left, merging groups of up to `cap` agents; a pair
+    /// that may not merge is resolved by replanning one around the other at any cost.
+    pub fn resolve(&mut self, cap: usize, budget: &mut Budget) -> End {
+        match self.resolve_inner(cap, budget) {
+            Ok(()) => End::Solved,
+            Err(e) => e,
+        }
+    }
+
+    fn resolve_inner(&mut self, cap: usize, budget: &mut Budget) -> Result<(), End> {
+        // Capped resolution may cycle (x avoids y, then y avoids x …): give it a budget.
+        let avoid_limit = 10 * self.paths.len() as u64 + 20;
+        let mut avoids = 0;
+        'conflicts: loop {
+            if budget.stopped() {
+                return Err(End::Stopped);
+            }
+            let Some((a, b)) = self.first_conflict() else {
+                return Ok(());
+            };
+            if self.tried.insert((a.min(b), a.max(b))) {
+                for (x, y) in [(a, b), (b, a)] {
+                    let cost = self.groups[x].cost;
+                    if self.replan_around(x, y, Some(cost), self.node_cap, budget)? {
+                        self.stats.same_cost_replans += 1;
+                        continue 'conflicts;
+                    }
+                }
+            }
+            if self.groups[a].agents.len() + self.groups[b].agents.len() <= cap {
+                let m = self.merge(a, b);
+                self.plan_optimally(m, budget)?;
+                continue;
+            }
+            avoids += 1;
+            if avoids > avoid_limit {
+                return Err(End::CapTooSmall);
+            }
+            // A bounded search: around another group's paths, the time-extended space of a
+            // group that cannot avoid them may be large, and failing is an answer here.
+            let cap_nodes = (self.node_cap / 4).max(1);
+            for (x, y) in [(a, b), (b, a)] {
+                if self.replan_around(x, y, None, cap_nodes, budget)? {
+                    self.stats.avoid_replans += 1;
+                    continue 'conflicts;
+                }
+            }
+            return Err(End::CapTooSmall);
+        }
+    }
+
+    /// Replans optimally every group whose cost exceeds its proved optimum.
+    pub fn reoptimise(&mut self, budget: &mut Budget) -> Result<(), End> {
+        for gid in 0..self.groups.len() {
+            if self.groups[gid].alive && self.groups[gid].cost > self.groups[gid].lb {
+                self.plan_optimally(gid, budget)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The current paths as a plan.
+    pub fn plan_now(&self) -> Plan {
+        Plan::new(self.paths.clone())
+    }
+
+    /// The current groups.
+    pub fn groups(&self) -> impl Iterator<Item = &Group> {
+        self.groups.iter().filter(|g| g.alive)
+    }
+
+    /// The cost of the current paths.
+    pub fn cost(&self) -> u64 {
+        self.groups().map(|g| g.cost).sum()
+    }
+
+    /// The sum of the groups' proved optima: a lower bound on the team's optimum.
+    pub fn lower_bound(&self) -> u64 {
+        self.groups().map(|g| g.lb).sum()
+    }
+
+    /// Writes the counters into the run's `stats`.
+    pub fn report(&self, run: &Run) {
+        run.set_stat("merges", self.stats.merges);
+        run.set_stat("same_cost_replans", self.stats.same_cost_replans);
+        run.set_stat("avoid_replans", self.stats.avoid_replans);
+        run.set_stat("largest_group", self.stats.largest_group as u64);
+        run.set_stat("groups", self.groups().count() as u64);
+    }
+}
+
+/// Independence detection over OD (`--algorithm odid`).
+pub struct OdId;
+
+impl Solver for OdId {
+    fn name(&self) -> &'static str {
+        "odid"
+    }
+
+    fn description(&self) -> &'static str {
+        "independence detection: plan agents apart, merge conflicting groups, OD inside (optimal)"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        astar::NO_PARAMS
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        astar::check(settings)?;
+        let mut budget = Budget::new(run, settings.max_iterations);
+        let mut id = Independence::new(problem, astar::node_cap(settings));
+        let end = match id.init(&mut budget) {
+            Ok(()) => id.resolve(usize::MAX, &mut budget),
+            Err(e) => e,
+        };
+        budget.report();
+        id.report(run);
+        match end {
+            End::Solved => {
+                debug_assert_eq!(id.cost(), id.lower_bound());
+                run.offer(id.plan_now());
+                run.prove_optimal();
+            }
+            End::Infeasible => run.prove_infeasible(),
+            End::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+            End::CapTooSmall | End::Stopped => {}
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,32 @@
+//! JA: A\* in the joint state space of all agents, the paper's first baseline.
+//!
+//! The one idea: one state is every agent's cell (with the paper's cost and static obstacles
+//! no time is needed), and one expansion generates every combination of the agents' five
+//! primitives that keeps the separation, depth-first agent by agent so that a partial joint
+//! move is dropped at its first conflict. The machinery is [`super::astar`]'s.
+
+use crate::model::Problem;
+use crate::solver::{Param, Run, Settings, SolveError, Solver};
+
+use super::astar::{self, Expansion};
+
+/// Joint-state A\* (`--algorithm ja`).
+pub struct JointAStar;
+
+impl Solver for JointAStar {
+    fn name(&self) -> &'static str {
+        "ja"
+    }
+
+    fn description(&self) -> &'static str {
+        "joint-state A* over all agents' moves at once (optimal, complete)"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        astar::NO_PARAMS
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        astar::solve_whole(problem, settings, run, Expansion::Joint)
+    }
+}

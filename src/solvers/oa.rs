@@ -1,0 +1,74 @@
+//! OA: Standley and Korf's optimal anytime algorithm (IJCAI 2011), the paper's second
+//! baseline.
+//!
+//! The one idea: independence detection is optimal because it merges every pair of groups
+//! that cannot be made independent — and merging is what makes it slow. Capping the group
+//! size turns it into a fast suboptimal planner: a pair that may not merge is resolved by
+//! replanning one group around the other's paths as hard constraints, at whatever cost
+//! (still fewest conflicts with the rest). OA runs that with the cap at 1, reports the plan,
+//! then raises the cap to 2, 3, …: each phase first replans optimally every group whose cost
+//! exceeds its proved optimum, then resolves conflicts again — pairs that conflicted before
+//! now merge when the cap allows. The sum of the groups' proved optima is a lower bound of
+//! the team's optimum, so as soon as a plan costs that sum it is optimal and OA stops; with
+//! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal.
+
+use crate::model::Problem;
+use crate::solver::{Param, Run, Settings, SolveError, Solver};
+
+use super::astar::{self, Budget};
+use super::id::{End, Independence};
+
+/// The optimal anytime algorithm (`--algorithm oa`).
+pub struct OptimalAnytime;
+
+impl Solver for OptimalAnytime {
+    fn name(&self) -> &'static str {
+        "oa"
+    }
+
+    fn description(&self) -> &'static str {
+        "Standley & Korf's optimal anytime: ID with a growing group-size cap (anytime, optimal)"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        astar::NO_PARAMS
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        astar::check(settings)?;
+        let mut budget = Budget::new(run, settings.max_iterations);
+        let mut id = Independence::new(problem, astar::node_cap(settings));
+        let n = problem.num_agents();
+        let mut cap = 1;
+        let mut end = match id.init(&mut budget) {
+            Ok(()) => End::Solved,
+            Err(e) => e,
+        };
+        while end == End::Solved || end == End::CapTooSmall {
+            end = id.resolve(cap, &mut budget);
+            run.set_stat("phases", cap as u64);
+            if end == End::Solved {
+                run.offer(id.plan_now());
+                if id.cost() == id.lower_bound() {
+                    run.prove_optimal();
+                    break;
+                }
+            }
+            if !matches!(end, End::Solved | End::CapTooSmall) || cap >= n {
+                break;
+            }
+            cap += 1;
+            if let Err(e) = id.reoptimise(&mut budget) {
+                end = e;
+            }
+        }
+        budget.report();
+        id.report(run);
+        match end {
+            End::Infeasible => run.prove_infeasible(),
+            End::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+            _ => {}
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,33 @@
+//! OD: A\* with operator decomposition (Standley 2010) over all agents.
+//!
+//! The one idea: instead of expanding a joint state into up to 5ⁿ successors, one expansion
+//! assigns the move of one agent, so the branching factor is 5; the intermediate states
+//! between two time steps remember the moves already made, so the separation of later agents
+//! against earlier ones is checked exactly, and they are never duplicates of standard states.
+//! Only successors with a low `f` are ever generated, which is the whole gain.
+
+use crate::model::Problem;
+use crate::solver::{Param, Run, Settings, SolveError, Solver};
+
+use super::astar::{self, Expansion};
+
+/// A\* with operator decomposition (`--algorithm od`).
+pub struct OperatorDecomposition;
+
+impl Solver for OperatorDecomposition {
+    fn name(&self) -> &'static str {
+        "od"
+    }
+
+    fn description(&self) -> &'static str {
+        "A* with operator decomposition, one agent's move per expansion (optimal, complete)"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        astar::NO_PARAMS
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        astar::solve_whole(problem, settings, run, Expansion::Decomposed)
+    }
+}
