@@ -30,64 +30,133 @@ fn run(inst: &Instance, algo: &str, ms: u64) -> SolveResult {
     r
 }
 
-/// The optimum every solver that finished agrees on; counts what the oracle confirmed.
+/// What the four solvers said about one instance.
+#[derive(Debug, PartialEq, Eq)]
+enum Verdict {
+    /// Every solver proved this optimum.
+    Optimal(u64),
+    /// Every solver proved there is no plan.
+    Infeasible,
+}
+
+/// Runs all four on `inst` and checks that they agree, with each other and (when `oracle`)
+/// with the brute-force oracle. Panics on any disagreement or undecided answer.
+fn verdict(inst: &Instance, oracle: bool, ms: u64) -> Verdict {
+    let results: Vec<SolveResult> = OPTIMAL.iter().map(|a| run(inst, a, ms)).collect();
+    let v = match results[0].status {
+        Status::Solved => Verdict::Optimal(results[0].cost.unwrap()),
+        Status::Infeasible => Verdict::Infeasible,
+        s => panic!("ja on {}: {s:?}", inst.name()),
+    };
+    for r in &results {
+        let got = match r.status {
+            Status::Solved => {
+                assert!(
+                    r.optimal,
+                    "{} on {} did not prove optimality",
+                    r.algorithm,
+                    inst.name()
+                );
+                // Every improvement is traced, the last one is the answer.
+                assert_eq!(r.trace.last().map(|t| t.1), r.cost);
+                assert_eq!(r.first_cost, r.trace.first().map(|t| t.1));
+                Verdict::Optimal(r.cost.unwrap())
+            }
+            Status::Infeasible => Verdict::Infeasible,
+            s => panic!("{} on {}: {s:?}", r.algorithm, inst.name()),
+        };
+        assert_eq!(
+            got,
+            v,
+            "{} on {} disagrees with ja",
+            r.algorithm,
+            inst.name()
+        );
+    }
+    if oracle {
+        let o = optimum(inst, OracleObjective::Cost, 2_000_000);
+        let expected = o.map_or(Verdict::Infeasible, Verdict::Optimal);
+        assert_eq!(v, expected, "{}: the oracle disagrees", inst.name());
+    }
+    v
+}
+
+/// Whether the oracle's joint space (free cells to the power of the agents) is small.
+fn oracle_sized(inst: &Instance) -> bool {
+    (inst.grid().free_cells().len() as u64).pow(inst.num_agents() as u32) <= 40_000
+}
+
 #[test]
 fn all_four_prove_the_same_optimum_on_small_instances() {
     let instances = common::small_instances(240, 7);
-    let (mut solved, mut infeasible, mut oracle_checked, mut undecided) = (0, 0, 0, Vec::new());
+    let (mut optimal, mut infeasible, mut checked) = (0, 0, 0);
     for inst in &instances {
-        let results: Vec<SolveResult> = OPTIMAL.iter().map(|a| run(inst, a, 1000)).collect();
-        let costs: Vec<Option<u64>> = results
-            .iter()
-            .map(|r| (r.status == Status::Solved && r.optimal).then(|| r.cost.unwrap()))
-            .collect();
-        let proved: Vec<u64> = costs.iter().flatten().copied().collect();
-        if let Some(&c) = proved.first() {
-            assert!(proved.iter().all(|&x| x == c), "{}: {costs:?}", inst.name());
-            // A solver that did not prove its answer may still have a plan: never below.
-            for r in &results {
-                if let Some(x) = r.cost {
-                    assert!(x >= c, "{} {}: {x} < optimum {c}", r.algorithm, inst.name());
-                }
-                assert_ne!(r.status, Status::Infeasible, "{}", inst.name());
-            }
-            solved += 1;
-        }
-        let infeasible_by: Vec<String> = results
-            .iter()
-            .filter(|r| r.status == Status::Infeasible)
-            .map(|r| r.algorithm.clone())
-            .collect();
-        if !infeasible_by.is_empty() {
-            assert!(proved.is_empty(), "{}", inst.name());
-            infeasible += 1;
-        }
-        if proved.len() < OPTIMAL.len() && infeasible_by.len() < OPTIMAL.len() {
-            undecided.push((inst.name().to_owned(), costs.clone(), infeasible_by.clone()));
-        }
-        // The oracle on the small ones.
-        let small = inst.grid().free_cells().len().pow(inst.num_agents() as u32) <= 200_000;
-        if small {
-            let o = optimum(inst, OracleObjective::Cost, 2_000_000);
-            match o {
-                Some(c) => assert!(
-                    proved.iter().all(|&x| x == c),
-                    "{}: oracle {c}, {costs:?}",
-                    inst.name()
-                ),
-                None => assert!(
-                    proved.is_empty(),
-                    "{}: oracle infeasible, {costs:?}",
-                    inst.name()
-                ),
-            }
-            oracle_checked += 1;
+        let oracle = oracle_sized(inst);
+        checked += oracle as usize;
+        match verdict(inst, oracle, 2000) {
+            Verdict::Optimal(_) => optimal += 1,
+            Verdict::Infeasible => infeasible += 1,
         }
     }
-    eprintln!(
-        "{} instances: {solved} proved optimal, {infeasible} proved infeasible, {oracle_checked} checked by the oracle, undecided: {undecided:?}",
-        instances.len()
+    eprintln!("{optimal} optimal, {infeasible} infeasible, {checked} checked by the oracle");
+    assert!(optimal >= 200);
+    assert!(
+        checked >= 60,
+        "only {checked} instances small enough for the oracle"
     );
-    assert!(solved >= 200);
-    assert!(oracle_checked >= 60);
+}
+
+/// A `w × h` map with about 30 % obstacles and `n` agents, or `None` when the draw leaves
+/// too little room or puts two starts or goals too close.
+fn cramped(seed: u64, w: u32, h: u32, n: usize, sep: f64) -> Option<Instance> {
+    use marrt::rng::{below, chance, rng_for};
+    let mut rng = rng_for(seed, &[0xc4a3]);
+    let blocked: Vec<bool> = (0..w * h).map(|_| chance(&mut rng, 0.3)).collect();
+    let grid = std::sync::Arc::new(marrt::Grid::new(w, h, |x, y| {
+        !blocked[(y * w + x) as usize]
+    }));
+    let free = grid.free_cells().to_vec();
+    if free.len() < n + 2 {
+        return None;
+    }
+    let mut agents = Vec::new();
+    while agents.len() < n {
+        let s = free[below(&mut rng, free.len() as u64) as usize];
+        let g = free[below(&mut rng, free.len() as u64) as usize];
+        if agents
+            .iter()
+            .all(|a: &marrt::Agent| a.start != s && a.goal != g)
+        {
+            agents.push(marrt::Agent { start: s, goal: g });
+        }
+    }
+    Instance::new(format!("cramped-{seed}"), grid, agents, sep).ok()
+}
+
+#[test]
+fn cramped_instances_are_proved_infeasible_by_exhaustion() {
+    // Tiny, crowded maps: many are infeasible although every goal is reachable alone, which
+    // JA and OD can only prove by exhausting the joint space, and ODID and OA by merging the
+    // agents that block each other and exhausting their group's space.
+    let (mut hard_infeasible, mut optimal) = (0, 0);
+    for seed in 0..120u64 {
+        let w = 3 + (seed % 3) as u32;
+        let n = 2 + (seed % 2) as usize;
+        let sep = if seed % 4 < 2 { 0.5 } else { 0.8 };
+        let Some(inst) = cramped(seed, w, 3, n, sep) else {
+            continue;
+        };
+        let trivial = Problem::new(inst.clone()).is_trivially_infeasible();
+        match verdict(&inst, true, 2000) {
+            Verdict::Infeasible if !trivial => hard_infeasible += 1,
+            Verdict::Optimal(_) => optimal += 1,
+            Verdict::Infeasible => {}
+        }
+    }
+    eprintln!("{hard_infeasible} infeasible by exhaustion, {optimal} optimal");
+    assert!(
+        hard_infeasible >= 5,
+        "only {hard_infeasible} non-trivially infeasible"
+    );
+    assert!(optimal >= 20);
 }
