@@ -94,6 +94,8 @@ pub struct Budget<'r> {
     expansions_left: u64,
     ticks: u32,
     stopped: bool,
+    /// The most a closed-set growth has cost per slot: predicts the next one's cost.
+    grow_ns_per_slot: f64,
     /// What the searches did.
     pub stats: Stats,
 }
@@ -110,6 +112,7 @@ impl<'r> Budget<'r> {
             expansions_left: max_expansions.unwrap_or(u64::MAX),
             ticks: 0,
             stopped: false,
+            grow_ns_per_slot: 2.0,
             stats: Stats::default(),
         }
     }
@@ -178,6 +181,23 @@ pub struct GroupSearch<'p> {
     post: Vec<Cell>,
     moves: Vec<u8>,
     child: Vec<u32>,
+}
+
+/// Closed sets larger than this are freed on a helper thread: returning a few hundred MB to
+/// the OS takes several milliseconds, which a run at its deadline cannot spare.
+const FREE_IN_BACKGROUND_BYTES: usize = 32 << 20;
+
+impl Drop for GroupSearch<'_> {
+    fn drop(&mut self) {
+        if self.table.bytes() + self.open.capacity() * 16 > FREE_IN_BACKGROUND_BYTES {
+            let table = std::mem::take(&mut self.table);
+            let open = std::mem::take(&mut self.open);
+            // If no thread can be started, free here after all.
+            let _ = std::thread::Builder::new()
+                .name("marrt-free".into())
+                .spawn(move || drop((table, open)));
+        }
+    }
 }
 
 /// The read-only data of one search.
@@ -351,8 +371,26 @@ impl<'p> GroupSearch<'p> {
             if self.table.len() >= query.node_cap {
                 return Outcome::NodeLimit;
             }
+            if self.table.wants_growth() && !self.grow(budget) {
+                return Outcome::Stopped;
+            }
         }
         Outcome::Exhausted
+    }
+
+    /// Grows the closed set unless that would overrun the deadline (a rehash of millions of
+    /// states takes tens of milliseconds): estimated from the last growth's cost per slot.
+    fn grow(&mut self, budget: &mut Budget) -> bool {
+        let now = std::time::Instant::now();
+        let estimate = self.table.slot_count() as f64 * 2.0 * budget.grow_ns_per_slot;
+        if now + std::time::Duration::from_nanos(estimate as u64) >= budget.run.deadline() {
+            budget.stopped = true;
+            return false;
+        }
+        self.table.grow();
+        let ns = now.elapsed().as_nanos() as f64 / self.table.slot_count() as f64;
+        budget.grow_ns_per_slot = budget.grow_ns_per_slot.max(ns);
+        true
     }
 
     /// Whether agent `k` may make move `m` from its pre-move cell, given the moves of agents
@@ -401,6 +439,11 @@ impl<'p> GroupSearch<'p> {
         dh: i64,
         budget: &mut Budget,
     ) -> bool {
+        // Every partial joint move is work, pruned or not: a JA expansion of many agents can
+        // take longer than the deadline allows.
+        if budget.tick() {
+            return true;
+        }
         if j == env.n {
             budget.stats.generated += 1;
             for i in 0..env.n {
@@ -409,7 +452,7 @@ impl<'p> GroupSearch<'p> {
             let tau = (p.tau + 1).min(env.horizon);
             self.child[env.n] = (tau as u32) << K_BITS;
             self.push(env, p, cost, conflicts, dh, p.t + 1);
-            return budget.tick();
+            return false;
         }
         for m in 0..5u8 {
             if let Some((to, c, dc, d)) = self.try_move(env, j, m, p) {

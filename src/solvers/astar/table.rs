@@ -3,13 +3,14 @@
 //!
 //! The one idea: a state is a fixed number of `u32` words, so `n` states are one `Vec<u32>`
 //! of `n · width` words and a state's id is its index. The hash table stores only ids (linear
-//! probing over a power-of-two slot array, a fixed-seed Fx-style hash, Fibonacci indexing), and
-//! each state's 32-bit hash tag is kept beside its record so that growing the table and
-//! rejecting most mismatches never touch the arena. Nothing is allocated per state, and the
-//! same table is cleared and reused by every search of a solve.
+//! probing over a power-of-two slot array, a fixed-seed Fx-style hash, Fibonacci indexing), each
+//! with the state's 32-bit hash tag, so that growing the table and rejecting most mismatches
+//! never touch the arena. Nothing is allocated per state, and the
+//! same table is cleared and reused by every search of a solve. A slot holds the tag beside
+//! the id, so a probe reads one cache line and the arena only on a tag match.
 
 /// No state in this slot.
-const EMPTY: u32 = u32::MAX;
+const EMPTY: u64 = u64::MAX;
 
 /// What the search knows about one stored state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,9 +34,9 @@ pub struct Node {
 pub struct StateTable {
     width: usize,
     words: Vec<u32>,
-    tags: Vec<u32>,
     nodes: Vec<Node>,
-    slots: Vec<u32>,
+    /// `tag << 32 | id`, or [`EMPTY`].
+    slots: Vec<u64>,
     /// `32 - log2(slots.len())`: the shift that turns a tag into a slot index.
     shift: u32,
 }
@@ -56,7 +57,6 @@ impl StateTable {
     pub fn reset(&mut self, width: usize) {
         self.width = width;
         self.words.clear();
-        self.tags.clear();
         self.nodes.clear();
         if self.slots.len() < 1024 {
             self.slots = vec![EMPTY; 1024];
@@ -105,48 +105,60 @@ impl StateTable {
         let mask = self.slots.len() - 1;
         let mut i = (tag >> self.shift) as usize;
         loop {
-            let id = self.slots[i];
-            if id == EMPTY {
+            let slot = self.slots[i];
+            if slot == EMPTY {
                 break;
             }
-            if self.tags[id as usize] == tag && self.state(id) == state {
-                return (id, false);
+            if (slot >> 32) as u32 == tag && self.state(slot as u32) == state {
+                return (slot as u32, false);
             }
             i = (i + 1) & mask;
         }
         let id = self.nodes.len() as u32;
-        self.slots[i] = id;
+        self.slots[i] = (tag as u64) << 32 | id as u64;
         self.words.extend_from_slice(state);
-        self.tags.push(tag);
         self.nodes.push(node);
-        // Keep the load at most one half: probes stay short.
-        if self.nodes.len() * 2 > self.slots.len() {
+        // A safety net: the search grows the table between expansions at half load
+        // ([`StateTable::wants_growth`]), when it can afford the time; a JA expansion with
+        // thousands of successors may still need it here.
+        if self.nodes.len() * 4 > self.slots.len() * 3 {
             self.grow();
         }
         (id, true)
     }
 
-    fn grow(&mut self) {
+    /// Whether the load exceeds one half, where probes start to lengthen.
+    #[inline]
+    pub fn wants_growth(&self) -> bool {
+        self.nodes.len() * 2 > self.slots.len()
+    }
+
+    /// Number of hash slots (growth doubles it and rehashes every state).
+    pub fn slot_count(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// Doubles the slot array and rehashes. Top-bit indexing keeps the order of the slots, so
+    /// this is one sequential pass.
+    pub fn grow(&mut self) {
         let len = self.slots.len() * 2;
-        self.slots.clear();
-        self.slots.resize(len, EMPTY);
+        let old = std::mem::replace(&mut self.slots, vec![EMPTY; len]);
         self.shift = 32 - len.trailing_zeros();
         let mask = len - 1;
-        for (id, &tag) in self.tags.iter().enumerate() {
-            let mut i = (tag >> self.shift) as usize;
+        for slot in old.into_iter().filter(|&s| s != EMPTY) {
+            let mut i = ((slot >> 32) as u32 >> self.shift) as usize;
             while self.slots[i] != EMPTY {
                 i = (i + 1) & mask;
             }
-            self.slots[i] = id as u32;
+            self.slots[i] = slot;
         }
     }
 
     /// Bytes held, for the memory figures in `stats`.
     pub fn bytes(&self) -> usize {
         self.words.capacity() * 4
-            + self.tags.capacity() * 4
             + self.nodes.capacity() * std::mem::size_of::<Node>()
-            + self.slots.capacity() * 4
+            + self.slots.capacity() * 8
     }
 }
 
