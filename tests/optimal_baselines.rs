@@ -42,6 +42,10 @@ enum Verdict {
 /// Runs all four on `inst` and checks that they agree, with each other and (when `oracle`)
 /// with the brute-force oracle. Panics on any disagreement or undecided answer.
 fn verdict(inst: &Instance, oracle: bool, ms: u64) -> Verdict {
+    verdict_and_results(inst, oracle, ms).0
+}
+
+fn verdict_and_results(inst: &Instance, oracle: bool, ms: u64) -> (Verdict, Vec<SolveResult>) {
     let results: Vec<SolveResult> = OPTIMAL.iter().map(|a| run(inst, a, ms)).collect();
     let v = match results[0].status {
         Status::Solved => Verdict::Optimal(results[0].cost.unwrap()),
@@ -78,7 +82,7 @@ fn verdict(inst: &Instance, oracle: bool, ms: u64) -> Verdict {
         let expected = o.map_or(Verdict::Infeasible, Verdict::Optimal);
         assert_eq!(v, expected, "{}: the oracle disagrees", inst.name());
     }
-    v
+    (v, results)
 }
 
 /// Whether the oracle's joint space (free cells to the power of the agents) is small.
@@ -89,16 +93,28 @@ fn oracle_sized(inst: &Instance) -> bool {
 #[test]
 fn all_four_prove_the_same_optimum_on_small_instances() {
     let instances = common::small_instances(240, 7);
-    let (mut optimal, mut infeasible, mut checked) = (0, 0, 0);
+    let (mut optimal, mut infeasible, mut checked, mut improved) = (0, 0, 0, 0);
     for inst in &instances {
         let oracle = oracle_sized(inst);
         checked += oracle as usize;
-        match verdict(inst, oracle, 2000) {
+        let (v, results) = verdict_and_results(inst, oracle, 2000);
+        match v {
             Verdict::Optimal(_) => optimal += 1,
             Verdict::Infeasible => infeasible += 1,
         }
+        // OA's trace: strictly falling costs, the first one its first solution.
+        let oa = &results[3];
+        assert!(
+            oa.trace
+                .windows(2)
+                .all(|w| w[1].1 < w[0].1 && w[1].0 >= w[0].0)
+        );
+        improved += (oa.trace.len() > 1) as usize;
     }
-    eprintln!("{optimal} optimal, {infeasible} infeasible, {checked} checked by the oracle");
+    eprintln!(
+        "{optimal} optimal, {infeasible} infeasible, {checked} checked by the oracle, \
+         OA improved on its first solution {improved} times"
+    );
     assert!(optimal >= 200);
     assert!(
         checked >= 60,

@@ -210,6 +210,7 @@ struct Env<'a> {
     horizon: usize,
     n: usize,
     move_words: usize,
+    node_cap: usize,
 }
 
 /// What is known about the state being expanded.
@@ -268,6 +269,7 @@ impl<'p> GroupSearch<'p> {
             horizon,
             n,
             move_words,
+            node_cap: query.node_cap,
         };
         self.goals.clear();
         self.goals
@@ -364,7 +366,11 @@ impl<'p> GroupSearch<'p> {
                 }
                 Expansion::Joint => {
                     if self.joint(env, 0, parent, 0, 0, 0, budget) {
-                        return Outcome::Stopped;
+                        return if self.table.len() >= env.node_cap {
+                            Outcome::NodeLimit
+                        } else {
+                            Outcome::Stopped
+                        };
                     }
                 }
             }
@@ -452,7 +458,8 @@ impl<'p> GroupSearch<'p> {
             let tau = (p.tau + 1).min(env.horizon);
             self.child[env.n] = (tau as u32) << K_BITS;
             self.push(env, p, cost, conflicts, dh, p.t + 1);
-            return false;
+            // One JA expansion may have 5ⁿ successors: the node cap holds inside it too.
+            return self.table.len() >= env.node_cap;
         }
         for m in 0..5u8 {
             if let Some((to, c, dc, d)) = self.try_move(env, j, m, p) {
