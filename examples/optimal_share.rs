@@ -33,6 +33,7 @@ fn main() {
     );
     for algo in &algos {
         let (mut solved, mut optimal, mut first_ms) = (0, 0, Vec::new());
+        let mut unsolved = Vec::new();
         let mut by_size = std::collections::BTreeMap::<u32, (usize, usize)>::new();
         for inst in &instances {
             let problem = Problem::new(inst.clone());
@@ -51,6 +52,8 @@ fn main() {
                 e.0 += 1;
                 optimal += r.optimal as usize;
                 first_ms.push(r.first_solution_ms.unwrap_or(0.0));
+            } else {
+                unsolved.push(inst.name().to_owned());
             }
         }
         first_ms.sort_by(f64::total_cmp);
@@ -68,5 +71,8 @@ fn main() {
             100.0 * solved as f64 / instances.len() as f64,
             sizes.join(" ")
         );
+        if unsolved.len() <= 12 {
+            println!("       unsolved: {}", unsolved.join(" "));
+        }
     }
 }

@@ -12,6 +12,11 @@
 /// No state in this slot.
 const EMPTY: u64 = u64::MAX;
 
+/// The initial number of slots.
+const MIN_SLOTS: usize = 1024;
+/// A table with more slots than this is replaced, not cleared, by [`StateTable::reset`].
+const RESET_SLOTS: usize = 1 << 16;
+
 /// What the search knows about one stored state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Node {
@@ -58,8 +63,10 @@ impl StateTable {
         self.width = width;
         self.words.clear();
         self.nodes.clear();
-        if self.slots.len() < 1024 {
-            self.slots = vec![EMPTY; 1024];
+        // Clearing costs a pass over the slots: after a big search, start the next (often a
+        // small one, in ID) from a modest table rather than wiping hundreds of MB.
+        if self.slots.len() < MIN_SLOTS || self.slots.len() > RESET_SLOTS {
+            self.slots = vec![EMPTY; MIN_SLOTS];
         } else {
             self.slots.fill(EMPTY);
         }
