@@ -278,14 +278,31 @@ impl<'p> Independence<'p> {
             }
             // A bounded search: around another group's paths, the time-extended space of a
             // group that cannot avoid them may be large, and failing is an answer here.
+            // Both ways are tried and the cheaper kept (then the one with fewer conflicts):
+            // the first plan's quality rests on these choices.
             let cap_nodes = (self.node_cap / 4).max(1);
+            let mut best: Option<(u64, u64, usize, astar::Found)> = None;
             for (x, y) in [(a, b), (b, a)] {
-                if self.replan_around(x, y, None, cap_nodes, budget)? {
-                    self.stats.avoid_replans += 1;
-                    continue 'conflicts;
+                let soft = self.others(x, &[y]);
+                match self.plan(x, &[y], &soft, None, cap_nodes, budget) {
+                    Outcome::Found(f) => {
+                        let increase = f.cost - self.groups[x].cost.min(f.cost);
+                        if best
+                            .as_ref()
+                            .is_none_or(|b| (increase, f.conflicts) < (b.0, b.1))
+                        {
+                            best = Some((increase, f.conflicts, x, f));
+                        }
+                    }
+                    Outcome::Exhausted | Outcome::NodeLimit => {}
+                    Outcome::Stopped => return Err(End::Stopped),
                 }
             }
-            return Err(End::CapTooSmall);
+            let Some((_, _, x, found)) = best else {
+                return Err(End::CapTooSmall);
+            };
+            self.install(x, found);
+            self.stats.avoid_replans += 1;
         }
     }
 
