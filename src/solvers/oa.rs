@@ -46,7 +46,7 @@ impl Solver for OptimalAnytime {
         };
         while end == End::Solved || end == End::CapTooSmall {
             end = id.resolve(cap, &mut budget);
-            run.set_stat("phases", cap as u64);
+            run.set_stat("group_cap", cap as u64);
             if end == End::Solved {
                 run.offer(id.plan_now());
                 if id.cost() == id.lower_bound() {
