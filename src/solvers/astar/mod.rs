@@ -9,17 +9,19 @@
 //! on one's own goal is free), the heuristic the sum of the agents' BFS distances (admissible
 //! and consistent), and the pieces are:
 //!
+//! - [`budget`] — the deadline, expansion budget and counters shared by a solve's searches;
 //! - [`table`] — packed states in a flat arena with a deterministic hash index (closed set);
 //! - [`context`] — the other groups' paths as time-indexed move tables;
-//! - [`search`] — the search itself, its [`Budget`] (deadline, expansion and node caps) and
-//!   its outcome.
+//! - [`search`] — the search itself and its outcome.
 
+pub mod budget;
 pub mod context;
 pub mod search;
 pub mod table;
 
+pub use budget::{Budget, Stats};
 pub use context::Context;
-pub use search::{Budget, Expansion, Found, GroupSearch, Outcome, Query};
+pub use search::{Expansion, Found, GroupSearch, Outcome, Query};
 
 use crate::solver::{Param, Settings, SolveError};
 
