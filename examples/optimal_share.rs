@@ -34,6 +34,7 @@ fn main() {
     for algo in &algos {
         let (mut solved, mut optimal, mut first_ms) = (0, 0, Vec::new());
         let mut unsolved = Vec::new();
+        let mut by_node_cap = 0;
         let mut by_size = std::collections::BTreeMap::<u32, (usize, usize)>::new();
         for inst in &instances {
             let problem = Problem::new(inst.clone());
@@ -55,6 +56,8 @@ fn main() {
             } else {
                 unsolved.push(inst.name().to_owned());
             }
+            by_node_cap +=
+                (r.stats.get("stopped_by").and_then(|v| v.as_str()) == Some("max_nodes")) as usize;
         }
         first_ms.sort_by(f64::total_cmp);
         let median = first_ms
@@ -66,7 +69,7 @@ fn main() {
             .map(|(s, (a, b))| format!("{s}:{a}/{b}"))
             .collect();
         println!(
-            "{algo:>5}: solved {solved}/{} ({:.0} %), proved optimal {optimal}, median first solution {median:.2} ms, by size {}",
+            "{algo:>5}: solved {solved}/{} ({:.0} %), proved optimal {optimal}, median first solution {median:.2} ms, {by_node_cap} stopped by the node cap, by size {}",
             instances.len(),
             100.0 * solved as f64 / instances.len() as f64,
             sizes.join(" ")
