@@ -35,6 +35,7 @@ fn main() {
         let (mut solved, mut optimal, mut first_ms) = (0, 0, Vec::new());
         let mut unsolved = Vec::new();
         let mut by_node_cap = 0;
+        let mut worst_overshoot_ms: f64 = 0.0;
         let mut by_size = std::collections::BTreeMap::<u32, (usize, usize)>::new();
         for inst in &instances {
             let problem = Problem::new(inst.clone());
@@ -56,6 +57,7 @@ fn main() {
             } else {
                 unsolved.push(inst.name().to_owned());
             }
+            worst_overshoot_ms = worst_overshoot_ms.max(r.time_ms - limit_ms as f64);
             by_node_cap +=
                 (r.stats.get("stopped_by").and_then(|v| v.as_str()) == Some("max_nodes")) as usize;
         }
@@ -69,7 +71,7 @@ fn main() {
             .map(|(s, (a, b))| format!("{s}:{a}/{b}"))
             .collect();
         println!(
-            "{algo:>5}: solved {solved}/{} ({:.0} %), proved optimal {optimal}, median first solution {median:.2} ms, {by_node_cap} stopped by the node cap, by size {}",
+            "{algo:>5}: solved {solved}/{} ({:.0} %), proved optimal {optimal}, median first solution {median:.2} ms, {by_node_cap} stopped by the node cap, worst overshoot {worst_overshoot_ms:.1} ms, by size {}",
             instances.len(),
             100.0 * solved as f64 / instances.len() as f64,
             sizes.join(" ")
