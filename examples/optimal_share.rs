@@ -1,7 +1,8 @@
 //! The share of the paper's instance set each optimal baseline solves within a time limit.
 //!
-//! `cargo run --release --example optimal_share -- [LIMIT_MS] [PER_CELL] [SEED] [ALGOS]`
-//! (defaults: 1000 ms, 2 instances per cell = 100 instances, seed 1, `ja,od,odid,oa`). Runs
+//! `cargo run --release --example optimal_share -- [LIMIT_MS] [PER_CELL] [SEED] [ALGOS]
+//! [MAX_NODES]` (defaults: 1000 ms, 2 instances per cell = 100 instances, seed 1,
+//! `ja,od,odid,oa`, the solvers' default node cap). Runs
 //! one solve at a time, so the figures are single-threaded; prints one line per algorithm.
 
 use std::time::Duration;
@@ -20,11 +21,13 @@ fn main() {
         .split(',')
         .map(str::to_owned)
         .collect();
+    let max_nodes: Option<u64> = args.get(4).map(|a| a.parse().expect("MAX_NODES"));
     let instances = SetSpec::paper(per_cell, seed)
         .generate()
         .expect("the paper set");
     let settings = Settings {
         time_limit: Duration::from_millis(limit_ms),
+        max_nodes,
         ..Settings::default()
     };
     println!(
