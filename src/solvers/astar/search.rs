@@ -294,15 +294,23 @@ impl<'p> GroupSearch<'p> {
     }
 
     /// Grows the closed set unless that would overrun the deadline (a rehash of millions of
-    /// states takes tens of milliseconds): estimated from the last growth's cost per slot.
+    /// states takes tens of milliseconds): estimated from the dearest growth so far per slot,
+    /// twice over, since fresh memory and cache misses make each doubling dearer per slot.
     fn grow(&mut self, budget: &mut Budget) -> bool {
         let now = std::time::Instant::now();
-        let estimate = self.table.slot_count() as f64 * 2.0 * budget.grow_ns_per_slot;
+        let estimate = self.table.slot_count() as f64 * 4.0 * budget.grow_ns_per_slot;
         if now + std::time::Duration::from_nanos(estimate as u64) >= budget.run.deadline() {
             budget.stopped = true;
             return false;
         }
         self.table.grow();
+        // The open list doubles at the same powers of two: make room, here where the deadline
+        // was accounted for, for more entries than the grown table will hold states (stale
+        // entries included; untouched capacity costs no memory).
+        let want = self.table.slot_count() / 4 * 3;
+        if self.open.capacity() < want {
+            self.open.reserve(want - self.open.len());
+        }
         let ns = now.elapsed().as_nanos() as f64 / self.table.slot_count() as f64;
         budget.grow_ns_per_slot = budget.grow_ns_per_slot.max(ns);
         true
@@ -367,8 +375,10 @@ impl<'p> GroupSearch<'p> {
             let tau = (p.tau + 1).min(env.horizon);
             self.child[env.n] = (tau as u32) << K_BITS;
             self.push(env, p, cost, conflicts, dh, p.t + 1);
-            // One JA expansion may have 5ⁿ successors: the node cap holds inside it too.
-            return self.table.len() >= env.node_cap;
+            // One JA expansion may have 5ⁿ successors: the node cap and the deadline-aware
+            // growth hold inside it too.
+            return self.table.len() >= env.node_cap
+                || (self.table.wants_growth() && !self.grow(budget));
         }
         for m in 0..5u8 {
             if let Some((to, c, dc, d)) = self.try_move(env, j, m, p) {

@@ -149,6 +149,12 @@ impl StateTable {
     /// this is one sequential pass.
     pub fn grow(&mut self) {
         let len = self.slots.len() * 2;
+        // The arena and the records would double at the same powers of two, a copy of tens
+        // of MB at an unforeseen moment: make room now for every state until the next growth.
+        let states = len / 2 + 64;
+        self.nodes.reserve(states.saturating_sub(self.nodes.len()));
+        self.words
+            .reserve((states * self.width).saturating_sub(self.words.len()));
         let old = std::mem::replace(&mut self.slots, vec![EMPTY; len]);
         self.shift = 32 - len.trailing_zeros();
         let mask = len - 1;
