@@ -4,8 +4,13 @@
 //! user typed (`--algorithm ja`) and hand it to [`crate::solve`]; adding a solver is adding a
 //! module and one line to [`REGISTRY`].
 
+pub mod astar;
 pub mod auto;
 pub mod cbs;
+pub mod id;
+pub mod ja;
+pub mod oa;
+pub mod od;
 pub mod pp;
 pub mod rrt;
 pub mod sequential;
@@ -14,6 +19,10 @@ use crate::solver::{SolveError, Solver};
 
 /// Every solver, by name, in the order `--help` lists them.
 pub static REGISTRY: &[&dyn Solver] = &[
+    &ja::JointAStar,
+    &od::OperatorDecomposition,
+    &id::OdId,
+    &oa::OptimalAnytime,
     &cbs::Cbs,
     &rrt::Marrt,
     &rrt::IsMarrt,
