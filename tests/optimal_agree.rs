@@ -30,11 +30,19 @@ fn cbs_proves_the_optimum_that_ja_proves() {
             Status::Infeasible => {
                 // CBS cannot prove infeasibility in general; it must not find a plan.
                 let cbs = solve_by_name(&p, "cbs", &s(30)).unwrap();
-                assert_ne!(cbs.status, Status::Solved, "{}: cbs found a plan ja proved impossible", cbs.name);
+                assert_ne!(
+                    cbs.status,
+                    Status::Solved,
+                    "{}: cbs found a plan ja proved impossible",
+                    cbs.name
+                );
                 infeasible += 1;
             }
             s => panic!("{}: ja ended {s:?}", ja.name),
         }
     }
-    assert!(agreed >= 200, "only {agreed} instances compared ({infeasible} infeasible)");
+    assert!(
+        agreed >= 200,
+        "only {agreed} instances compared ({infeasible} infeasible)"
+    );
 }
