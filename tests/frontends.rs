@@ -437,12 +437,12 @@ fn the_example_job_runs_and_resumes() {
     let (code, _, err) = run(c, "");
     assert_eq!(code, 0, "{err}");
     let r = marrt::engine::read_results(&out).unwrap();
-    // 2 generated + 1 example instance, 2 configurations, 2 seeds.
-    assert_eq!(r.len(), 12);
+    // 4 generated + 1 example instance, 3 configurations, 2 seeds.
+    assert_eq!(r.len(), 30);
     let keys = by_key(&r);
-    assert_eq!(keys.len(), 12);
+    assert_eq!(keys.len(), 30);
     let labels: BTreeSet<&str> = r.iter().filter_map(|r| r.label.as_deref()).collect();
-    assert_eq!(labels, BTreeSet::from(["seq", "seq-orders16"]));
+    assert_eq!(labels, BTreeSet::from(["cbs", "ismarrt-pp", "pp"]));
     assert!(r.iter().all(|r| r.status != Status::Error), "{r:?}");
     assert!(r.iter().any(|r| r.status == Status::Solved));
     assert_eq!(
@@ -461,8 +461,8 @@ fn the_example_job_runs_and_resumes() {
     c.arg(&out).current_dir(format!("{ROOT}/data/jobs"));
     let (code, _, err) = run(c, "");
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("12 already done"), "{err}");
-    assert_eq!(marrt::engine::read_results(&out).unwrap().len(), 12);
+    assert!(err.contains("30 already done"), "{err}");
+    assert_eq!(marrt::engine::read_results(&out).unwrap().len(), 30);
 }
 
 #[test]

@@ -51,7 +51,7 @@ pub struct ExperimentArgs {
     /// Time limit per solve, overriding the scale's (`5s`, `250ms`).
     #[arg(long, value_parser = super::args::parse_duration)]
     pub time_limit: Option<Duration>,
-    /// Algorithms, comma-separated (registered names, see `marrt solve --help`).
+    /// Algorithms, comma-separated (registered names, see `marrt algorithms`).
     #[arg(long, value_delimiter = ',', default_value = "ja,oa,marrt,ismarrt")]
     pub algorithms: Vec<String>,
     /// Square grid sides, comma-separated (default: the paper's 10,30,50,70,90).

@@ -311,8 +311,14 @@ impl<'p> GroupSearch<'p> {
         if self.open.capacity() < want {
             self.open.reserve(want - self.open.len());
         }
-        let ns = now.elapsed().as_nanos() as f64 / self.table.slot_count() as f64;
-        budget.grow_ns_per_slot = budget.grow_ns_per_slot.max(ns);
+        // Small growths are dominated by fixed costs (an allocator call, a page fault) that do
+        // not scale with the table: learning from them made a 1 s JA run give up after 0.1 s,
+        // predicting seconds for its next doubling. Learn only from tables large enough for
+        // the per-slot cost to be the cost.
+        if self.table.slot_count() >= 1 << 16 {
+            let ns = now.elapsed().as_nanos() as f64 / self.table.slot_count() as f64;
+            budget.grow_ns_per_slot = budget.grow_ns_per_slot.max(ns);
+        }
         true
     }
 
