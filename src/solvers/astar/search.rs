@@ -295,10 +295,11 @@ impl<'p> GroupSearch<'p> {
 
     /// Grows the closed set unless that would overrun the deadline (a rehash of millions of
     /// states takes tens of milliseconds): estimated from the dearest growth so far per slot,
-    /// twice over, since fresh memory and cache misses make each doubling dearer per slot.
+    /// four times over, since fresh memory, cache misses and a busy neighbour core make each
+    /// doubling dearer per slot (at twice over, runs overshot by up to 90 ms on a loaded box).
     fn grow(&mut self, budget: &mut Budget) -> bool {
         let now = std::time::Instant::now();
-        let estimate = self.table.slot_count() as f64 * 4.0 * budget.grow_ns_per_slot;
+        let estimate = self.table.slot_count() as f64 * 8.0 * budget.grow_ns_per_slot;
         if now + std::time::Duration::from_nanos(estimate as u64) >= budget.run.deadline() {
             budget.stopped = true;
             return false;
