@@ -116,3 +116,30 @@ fn members_parameter_is_read_and_checked() {
     let r = solve_by_name(&problem, "auto", &s).unwrap();
     assert!(r.error.unwrap().contains("slice_ms"));
 }
+
+/// CBS alone cannot prove this paper instance (a right-angle "staircase" at separation 0.8)
+/// within 5 s, OA proves it in milliseconds: the portfolio runs both optimal searches, so it
+/// proves what either can.
+#[test]
+fn the_portfolio_proves_what_either_optimal_search_can() {
+    use marrt::generate::{SetSpec, paper_instance};
+    let problem = marrt::Problem::new(paper_instance(50, 8, 3, &SetSpec::paper(4, 1)).unwrap());
+    let s = |ms| marrt::Settings {
+        time_limit: std::time::Duration::from_millis(ms),
+        threads: 1,
+        ..marrt::Settings::default()
+    };
+    let cbs = marrt::solve_by_name(&problem, "cbs", &s(300)).unwrap();
+    assert!(
+        !cbs.optimal,
+        "cbs proved it: the instance no longer shows the point"
+    );
+    let auto = marrt::solve_by_name(&problem, "auto", &s(3000)).unwrap();
+    assert!(
+        auto.optimal,
+        "auto did not prove it: {:?}",
+        auto.stats.get("proved_by")
+    );
+    assert_eq!(auto.stats["proved_by"], "oa");
+    assert!(auto.cost <= cbs.cost);
+}

@@ -3,7 +3,7 @@
 //!
 //! The one idea: the members are complementary — pp finds a near-optimal plan in
 //! milliseconds on sparse instances but is incomplete; isMA-RRT\*, warm-started from pp's
-//! plan, improves it anytime; an optimal search (`cbs`, else `oa`) can prove the optimum —
+//! plan, improves it anytime; the optimal searches (`cbs` and `oa`) can prove the optimum —
 //! so the portfolio needs nothing but a shared incumbent and one stop signal. Members are
 //! looked up by name in the registry at run time ([`crate::solvers::find`]); one that is not
 //! registered, or rejects the settings, is skipped and named in `stats.skipped`.
@@ -57,7 +57,7 @@ const PARAMS: &[Param] = &[
     Param {
         name: "members",
         default: "pp,ismarrt,optimal",
-        help: "comma-separated members; `optimal` is cbs if registered, else oa",
+        help: "comma-separated members; `optimal` is every registered optimal search (cbs and oa)",
     },
     Param {
         name: "slice_ms",
@@ -210,19 +210,21 @@ fn resolve_members(
     skipped: &mut Map<String, Value>,
 ) -> Result<Vec<Member>, SolveError> {
     let mut out: Vec<Member> = Vec::new();
+    // Each named member, with `optimal` expanded to every registered optimal search: CBS and
+    // OA fail on different instances (CBS on right-angle "staircases", OA on large interacting
+    // groups), so the portfolio proves more with both than with either.
+    let mut candidates: Vec<(&'static dyn Solver, &[(&str, &str)], bool)> = Vec::new();
     for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (solver, params): (_, &[(&str, &str)]) = match name {
+        match name {
             "optimal" => {
-                let found = ["cbs", "oa"]
+                let found: Vec<_> = ["cbs", "oa"]
                     .into_iter()
-                    .find_map(|n| crate::solvers::find(n).ok());
-                match found {
-                    Some(s) => (s, &[]),
-                    None => {
-                        skipped.insert("optimal".into(), "neither cbs nor oa is registered".into());
-                        continue;
-                    }
+                    .filter_map(|n| crate::solvers::find(n).ok())
+                    .collect();
+                if found.is_empty() {
+                    skipped.insert("optimal".into(), "neither cbs nor oa is registered".into());
                 }
+                candidates.extend(found.into_iter().map(|s| (s, &[][..], true)));
             }
             "auto" => {
                 return Err(SolveError::Settings(
@@ -230,20 +232,21 @@ fn resolve_members(
                 ));
             }
             _ => match crate::solvers::find(name) {
-                Ok(s) => (
-                    s,
-                    if name == "ismarrt" {
+                Ok(s) => {
+                    let params: &[(&str, &str)] = if name == "ismarrt" {
                         &[("warm_start", "incumbent")]
                     } else {
                         &[]
-                    },
-                ),
+                    };
+                    candidates.push((s, params, false));
+                }
                 Err(_) => {
                     skipped.insert(name.into(), "not registered".into());
-                    continue;
                 }
             },
-        };
+        }
+    }
+    for (solver, params, proves) in candidates {
         if out.iter().any(|m| m.solver.name() == solver.name()) {
             continue;
         }
@@ -259,7 +262,7 @@ fn resolve_members(
             Ok(()) => out.push(Member {
                 solver,
                 settings: ms,
-                proves: name == "optimal",
+                proves,
             }),
             Err(e) => {
                 skipped.insert(solver.name().into(), e.to_string().into());
