@@ -213,7 +213,13 @@ fn resolve_members(
     // Each named member, with `optimal` expanded to every registered optimal search: CBS and
     // OA fail on different instances (CBS on right-angle "staircases", OA on large interacting
     // groups), so the portfolio proves more with both than with either.
-    let mut candidates: Vec<(&'static dyn Solver, &[(&str, &str)], bool)> = Vec::new();
+    // (solver, its fixed parameters, whether it is an optimal search)
+    type Candidate = (
+        &'static dyn Solver,
+        &'static [(&'static str, &'static str)],
+        bool,
+    );
+    let mut candidates: Vec<Candidate> = Vec::new();
     for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         match name {
             "optimal" => {
@@ -233,7 +239,7 @@ fn resolve_members(
             }
             _ => match crate::solvers::find(name) {
                 Ok(s) => {
-                    let params: &[(&str, &str)] = if name == "ismarrt" {
+                    let params: &'static [(&'static str, &'static str)] = if name == "ismarrt" {
                         &[("warm_start", "incumbent")]
                     } else {
                         &[]
