@@ -31,16 +31,17 @@ pub struct InstanceArgs {
 }
 
 impl InstanceArgs {
-    /// Loads every named instance, in order; an unreadable one is an error naming its file.
-    pub fn load(&self) -> Vec<Result<Instance, FormatError>> {
-        let mut out: Vec<Result<Instance, FormatError>> = self
+    /// Loads every named instance, in order, with its file's `id` (echoed in results); an
+    /// unreadable one is an error naming its file.
+    pub fn load(&self) -> Vec<Result<(Instance, Option<serde_json::Value>), FormatError>> {
+        let mut out: Vec<Result<(Instance, Option<serde_json::Value>), FormatError>> = self
             .files
             .iter()
-            .map(|f| marrt::load_instance(f, self.separation))
+            .map(|f| marrt::format::load_instance_with_id(f, self.separation))
             .collect();
         if let (Some(map), Some(scen), Some(k)) = (&self.map, &self.scen, self.agents) {
             let sep = self.separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
-            out.push(marrt::load_scenario(map, scen, k, sep));
+            out.push(marrt::load_scenario(map, scen, k, sep).map(|i| (i, None)));
         }
         out
     }

@@ -36,7 +36,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let mut bad = 0;
     for (i, r) in args.instances.load().into_iter().enumerate() {
         match r {
-            Ok(inst) => {
+            Ok((inst, id)) => {
                 let mut t = Task::new(
                     Source::instance(inst),
                     &args.solver.algorithm,
@@ -45,6 +45,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
                 );
                 // The position in the command line: unique even when a file is named twice.
                 t.key = i.to_string();
+                t.id = id;
                 tasks.push(t);
             }
             Err(e) => {

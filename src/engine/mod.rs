@@ -250,7 +250,7 @@ pub fn solve_task(task: &Task) -> SolveResult {
     };
     r.key = Some(task.key.clone());
     r.label = task.label.clone();
-    r.id = task.id.clone();
+    r.id = task.id.clone().or_else(|| task.source.file_id());
     r
 }
 

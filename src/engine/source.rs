@@ -21,6 +21,8 @@ struct Inner {
     name: String,
     loader: Loader,
     problem: OnceLock<Result<Arc<Problem>, String>>,
+    /// An instance file's `id` field, known once the file is loaded; results echo it.
+    file_id: OnceLock<Option<serde_json::Value>>,
 }
 
 #[derive(Clone)]
@@ -63,6 +65,7 @@ impl Source {
             name,
             loader,
             problem: OnceLock::new(),
+            file_id: OnceLock::new(),
         }))
     }
 
@@ -147,6 +150,11 @@ impl Source {
         &self.0.name
     }
 
+    /// The `id` field of an instance file, once [`Source::problem`] has loaded it.
+    pub fn file_id(&self) -> Option<serde_json::Value> {
+        self.0.file_id.get().cloned().flatten()
+    }
+
     /// The problem, loaded and derived on first call (concurrent callers wait for the one
     /// load); the error is the reader's message, naming the file and what is wrong.
     pub fn problem(&self) -> Result<Arc<Problem>, String> {
@@ -160,7 +168,10 @@ impl Source {
         match &self.0.loader {
             Loader::Ready(i) => Ok(i.clone()),
             Loader::File { path, separation } => {
-                crate::load_instance(path, *separation).map_err(|e| e.to_string())
+                let (instance, id) = crate::format::load_instance_with_id(path, *separation)
+                    .map_err(|e| e.to_string())?;
+                let _ = self.0.file_id.set(id);
+                Ok(instance)
             }
             Loader::Scenario {
                 map,

@@ -32,11 +32,21 @@ pub struct ReadOptions {
     pub extra_fields: Vec<&'static str>,
 }
 
-/// Loads an instance file: `.json` (SPEC §4). The name defaults to the file stem.
+/// Loads an instance file: `.json` (SPEC §4). The name defaults to the file stem. An `id`
+/// field is allowed (front ends echo it: see [`load_instance_with_id`]); any other unknown
+/// field is an error.
 pub fn load_instance(
     path: &Path,
     separation_override: Option<f64>,
 ) -> Result<Instance, FormatError> {
+    load_instance_with_id(path, separation_override).map(|(instance, _)| instance)
+}
+
+/// [`load_instance`], also returning the file's `id` field, which result lines echo.
+pub fn load_instance_with_id(
+    path: &Path,
+    separation_override: Option<f64>,
+) -> Result<(Instance, Option<Value>), FormatError> {
     let text = read_text(path)?;
     let opts = ReadOptions {
         source: path.display().to_string(),
@@ -46,9 +56,12 @@ pub fn load_instance(
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default(),
         separation_override,
-        extra_fields: Vec::new(),
+        extra_fields: vec!["id"],
     };
-    parse_instance(&text, &opts)
+    let value: Value =
+        serde_json::from_str(&text).map_err(|e| json_syntax_error(&opts.source, &e))?;
+    let instance = instance_from_value(&value, &opts)?;
+    Ok((instance, value.get("id").cloned()))
 }
 
 /// Parses JSON text holding one instance object.

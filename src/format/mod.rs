@@ -10,7 +10,8 @@ pub mod result;
 
 pub use error::{FormatError, Location};
 pub use instance_json::{
-    ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance, parse_instance,
+    ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance,
+    load_instance_with_id, parse_instance,
 };
 pub use movingai::{load_map, load_scenario, parse_map, parse_scen};
 pub use result::{SolveResult, Status};
