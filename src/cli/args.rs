@@ -60,11 +60,6 @@ pub fn parse_separation(text: &str) -> Result<f64, String> {
     }
 }
 
-/// Parses a duration (`5s`, `250ms`, `1.5`).
-pub fn parse_duration(text: &str) -> Result<Duration, String> {
-    marrt::units::parse_duration(text)
-}
-
 /// The solver settings every solving subcommand takes.
 #[derive(Args, Debug, Clone)]
 pub struct SolverArgs {
@@ -72,7 +67,7 @@ pub struct SolverArgs {
     #[arg(short, long, default_value = "auto")]
     pub algorithm: String,
     /// Wall-clock limit per solve: `5s`, `250ms` or seconds (`1.5`).
-    #[arg(long, default_value = "5s", value_parser = parse_duration)]
+    #[arg(long, default_value = "5s", value_parser = marrt::units::parse_duration)]
     pub time_limit: Duration,
     /// Master seed of every random choice.
     #[arg(long, default_value_t = 1)]

@@ -49,7 +49,7 @@ pub struct ExperimentArgs {
     #[arg(long)]
     pub per_cell: Option<usize>,
     /// Time limit per solve, overriding the scale's (`5s`, `250ms`).
-    #[arg(long, value_parser = super::args::parse_duration)]
+    #[arg(long, value_parser = marrt::units::parse_duration)]
     pub time_limit: Option<Duration>,
     /// Algorithms, comma-separated (registered names, see `marrt algorithms`).
     #[arg(long, value_delimiter = ',', default_value = "ja,oa,marrt,ismarrt")]

@@ -19,7 +19,7 @@ pub struct ReportArgs {
     #[arg(long, value_name = "DIR", default_value = "report")]
     pub out: PathBuf,
     /// The time limit to mark in Figure 1 (default: the one recorded in the lines' stats).
-    #[arg(long, value_parser = super::args::parse_duration)]
+    #[arg(long, value_parser = marrt::units::parse_duration)]
     pub time_limit: Option<Duration>,
 }
 

@@ -17,7 +17,7 @@
 use rustc_hash::FxHashSet;
 
 use crate::model::{Cell, Plan, Problem};
-use crate::solver::{Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Run, Settings, SolveError, Solver};
 
 use super::astar::{self, Budget, Context, Expansion, GroupSearch, Outcome, Query};
 
@@ -356,10 +356,6 @@ impl Solver for OdId {
 
     fn description(&self) -> &'static str {
         "independence detection: plan agents apart, merge conflicting groups, OD inside (optimal)"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        astar::NO_PARAMS
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {

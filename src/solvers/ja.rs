@@ -6,7 +6,7 @@
 //! move is dropped at its first conflict. The machinery is [`super::astar`]'s.
 
 use crate::model::Problem;
-use crate::solver::{Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Run, Settings, SolveError, Solver};
 
 use super::astar::{self, Expansion};
 
@@ -20,10 +20,6 @@ impl Solver for JointAStar {
 
     fn description(&self) -> &'static str {
         "joint-state A* over all agents' moves at once (optimal, complete)"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        astar::NO_PARAMS
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {

@@ -13,7 +13,7 @@
 //! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal.
 
 use crate::model::Problem;
-use crate::solver::{Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Run, Settings, SolveError, Solver};
 
 use super::astar::{self, Budget};
 use super::id::{End, Independence};
@@ -28,10 +28,6 @@ impl Solver for OptimalAnytime {
 
     fn description(&self) -> &'static str {
         "Standley & Korf's optimal anytime: ID with a growing group-size cap (anytime, optimal)"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        astar::NO_PARAMS
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {

@@ -7,7 +7,7 @@
 //! Only successors with a low `f` are ever generated, which is the whole gain.
 
 use crate::model::Problem;
-use crate::solver::{Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Run, Settings, SolveError, Solver};
 
 use super::astar::{self, Expansion};
 
@@ -21,10 +21,6 @@ impl Solver for OperatorDecomposition {
 
     fn description(&self) -> &'static str {
         "A* with operator decomposition, one agent's move per expansion (optimal, complete)"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        astar::NO_PARAMS
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {

@@ -23,7 +23,7 @@ pub use budget::{Budget, Stats};
 pub use context::Context;
 pub use search::{Expansion, Found, GroupSearch, Outcome, Query};
 
-use crate::solver::{Param, Settings, SolveError};
+use crate::solver::{Settings, SolveError};
 
 /// The node cap of one search when `settings.max_nodes` is unset: 4 million stored states,
 /// about 50–110 bytes each with the hash slots and the open list (1–10 agents), so a few
@@ -37,9 +37,6 @@ pub fn node_cap(settings: &Settings) -> usize {
         .unwrap_or(DEFAULT_MAX_NODES)
         .min(u32::MAX as u64 / 2) as usize
 }
-
-/// The solvers of this family take no parameters beyond the common settings.
-pub const NO_PARAMS: &[Param] = &[];
 
 /// Rejects settings these solvers cannot use.
 pub fn check(settings: &Settings) -> Result<(), SolveError> {
