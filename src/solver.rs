@@ -21,27 +21,8 @@ use parking_lot::Mutex;
 use serde_json::{Map, Value};
 
 use crate::format::result::{SolveResult, Status};
+pub use crate::model::Objective;
 use crate::model::{Cell, Plan, Problem, validate};
-
-/// What a solver minimises.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum Objective {
-    /// The paper's cost (SPEC §3): time spent outside the destination.
-    #[default]
-    Cost,
-    /// The classic sum of arrival times (SPEC §3 `soc`). Only solvers that say so support it.
-    Soc,
-}
-
-impl Objective {
-    /// The objective's name on the command line and in `stats`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Objective::Cost => "cost",
-            Objective::Soc => "soc",
-        }
-    }
-}
 
 /// The settings of one solve. Algorithm-specific parameters live in `params` as text, each
 /// declared by its solver ([`Solver::params`]) and read with [`Settings::param`].
@@ -258,15 +239,7 @@ impl Run {
 
     /// The objective value of a plan under this run's objective.
     pub fn objective_of(&self, plan: &Plan) -> u64 {
-        match self.objective {
-            Objective::Cost => plan.cost(&self.goals),
-            Objective::Soc => plan
-                .paths
-                .iter()
-                .zip(&self.goals)
-                .map(|(p, &g)| crate::model::plan::arrival_time(p, g))
-                .sum(),
-        }
+        plan.objective(self.objective, &self.goals)
     }
 
     /// Offers a plan. It becomes the incumbent and is traced when it is strictly cheaper than
@@ -332,6 +305,83 @@ impl Run {
     /// A copy of the incumbent plan.
     pub fn best_plan(&self) -> Option<Plan> {
         self.state.lock().best.clone()
+    }
+}
+
+/// Work units between two clock reads of a [`StopCheck`]. A unit is one expansion, one
+/// generated successor or one sampling iteration: tens to hundreds of nanoseconds, so a
+/// search reads the clock every few tens of microseconds and overshoots its deadline by far
+/// less than a millisecond.
+pub const CHECK_EVERY: u32 = 256;
+
+/// The termination condition as one search sees it: the run's deadline and cancel flag,
+/// read once per [`CHECK_EVERY`] units of work, and the solve's iteration cap
+/// (`settings.max_iterations`: expansions for searches, iterations for samplers).
+///
+/// Every solver polls through one of these (or [`Run::should_stop`] directly between
+/// coarse steps), so "how often is the clock read" and "what does the cap count" have one
+/// answer. Once it says stop it keeps saying so.
+pub struct StopCheck<'r> {
+    run: &'r Run,
+    ticks: u32,
+    iterations_left: u64,
+    stopped: bool,
+}
+
+impl<'r> StopCheck<'r> {
+    /// A check of `run`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
+    pub fn new(run: &'r Run, max_iterations: Option<u64>) -> StopCheck<'r> {
+        StopCheck {
+            run,
+            ticks: 0,
+            iterations_left: max_iterations.unwrap_or(u64::MAX),
+            stopped: false,
+        }
+    }
+
+    /// The run being checked.
+    pub fn run(&self) -> &'r Run {
+        self.run
+    }
+
+    /// Counts one unit of work; reads the clock every [`CHECK_EVERY`] units. True: stop.
+    #[inline(always)]
+    pub fn tick(&mut self) -> bool {
+        self.ticks += 1;
+        if self.ticks >= CHECK_EVERY {
+            self.ticks = 0;
+            return self.now();
+        }
+        self.stopped
+    }
+
+    /// Counts one iteration against the cap, then [`StopCheck::tick`]s. True: stop.
+    #[inline(always)]
+    pub fn iteration(&mut self) -> bool {
+        if self.iterations_left == 0 {
+            self.stopped = true;
+            return true;
+        }
+        self.iterations_left -= 1;
+        self.tick()
+    }
+
+    /// Reads the clock and the cancel flag now. True: stop.
+    pub fn now(&mut self) -> bool {
+        if !self.stopped && self.run.should_stop() {
+            self.stopped = true;
+        }
+        self.stopped
+    }
+
+    /// Whether a stop has been seen (no clock read).
+    pub fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    /// Whether the iteration cap (not the clock) ended the search.
+    pub fn capped(&self) -> bool {
+        self.iterations_left == 0
     }
 }
 

@@ -7,6 +7,7 @@
 pub mod distance;
 pub mod grid;
 pub mod instance;
+pub mod objective;
 pub mod plan;
 pub mod problem;
 pub mod separation;
@@ -15,7 +16,8 @@ pub mod validate;
 pub use distance::DistanceTable;
 pub use grid::{Cell, Grid, Move};
 pub use instance::{Agent, DEFAULT_SEPARATION, Instance, InstanceError};
-pub use plan::{Metrics, Plan};
+pub use objective::Objective;
+pub use plan::{Metrics, Plan, cell_at, trim_final_waits};
 pub use problem::Problem;
 pub use separation::SeparationRule;
 pub use validate::{PlanError, separation_violation, validate, validate_coords};

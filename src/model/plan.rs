@@ -7,6 +7,7 @@
 
 use super::grid::Cell;
 use super::instance::Instance;
+use super::objective::Objective;
 
 /// One path per agent, in the instance's agent order. `paths[i][t]` is agent `i`'s cell at
 /// time `t`; past the end of its path an agent is on its last cell.
@@ -62,26 +63,24 @@ impl Plan {
     /// Agent `i`'s cell at time `t`, padding with its last cell. The path must not be empty.
     #[inline]
     pub fn at(&self, i: usize, t: usize) -> Cell {
-        let p = &self.paths[i];
-        p[t.min(p.len() - 1)]
+        cell_at(&self.paths[i], t)
     }
 
     /// Removes the goal waits at the end of every path (they change no metric).
     pub fn trim(&mut self) {
         for p in &mut self.paths {
-            while p.len() >= 2 && p[p.len() - 1] == p[p.len() - 2] {
-                p.pop();
-            }
+            trim_final_waits(p);
         }
     }
 
-    /// The paper's cost of the plan for the given goals (SPEC §3).
+    /// The plan's value under `objective` for the given goals.
+    pub fn objective(&self, objective: Objective, goals: &[Cell]) -> u64 {
+        objective.plan_cost(&self.paths, goals)
+    }
+
+    /// The paper's cost of the plan for the given goals.
     pub fn cost(&self, goals: &[Cell]) -> u64 {
-        self.paths
-            .iter()
-            .zip(goals)
-            .map(|(p, &g)| path_cost(p, g))
-            .sum()
+        self.objective(Objective::Cost, goals)
     }
 
     /// All three metrics for `instance`. Assumes the plan has one non-empty path per agent
@@ -93,8 +92,8 @@ impl Plan {
             makespan: 0,
         };
         for (p, a) in self.paths.iter().zip(instance.agents()) {
-            m.cost += path_cost(p, a.goal);
-            let arrival = arrival_time(p, a.goal);
+            m.cost += Objective::Cost.path_cost(p, a.goal);
+            let arrival = Objective::Soc.path_cost(p, a.goal);
             m.soc += arrival;
             m.makespan = m.makespan.max(arrival);
         }
@@ -102,19 +101,29 @@ impl Plan {
     }
 }
 
-/// One agent's share of the paper's cost: each step costs 1 except a wait on its goal.
+/// The cell of `path` at time `t`: past its end the agent rests on its last cell. The path
+/// must not be empty.
+#[inline(always)]
+pub fn cell_at(path: &[Cell], t: usize) -> Cell {
+    path[t.min(path.len() - 1)]
+}
+
+/// Removes the waits at the end of `path` (on its last cell): they change neither objective,
+/// since an agent rests on its last cell anyway.
+pub fn trim_final_waits(path: &mut Vec<Cell>) {
+    while path.len() >= 2 && path[path.len() - 1] == path[path.len() - 2] {
+        path.pop();
+    }
+}
+
+/// One agent's share of the paper's cost ([`Objective::Cost`]).
 pub fn path_cost(path: &[Cell], goal: Cell) -> u64 {
-    path.windows(2)
-        .filter(|w| !(w[0] == goal && w[1] == goal))
-        .count() as u64
+    Objective::Cost.path_cost(path, goal)
 }
 
 /// The first time from which the agent stays on `goal` for good (its share of `soc`).
 pub fn arrival_time(path: &[Cell], goal: Cell) -> u64 {
-    match path.iter().rposition(|&c| c != goal) {
-        Some(t) => t as u64 + 1,
-        None => 0,
-    }
+    Objective::Soc.path_cost(path, goal)
 }
 
 #[cfg(test)]
