@@ -73,6 +73,27 @@ pub struct Param {
     pub help: &'static str,
 }
 
+impl Param {
+    /// This parameter's value in `settings`, or its declared default when unset, parsed as a
+    /// `T`. The default is written once, in the declaration; a value that does not parse is
+    /// an error naming the parameter and saying what was expected (`T`'s own parse error),
+    /// never a silent default.
+    pub fn read<T>(&self, settings: &Settings) -> Result<T, SolveError>
+    where
+        T: std::str::FromStr,
+        T::Err: std::fmt::Display,
+    {
+        let text = settings
+            .params
+            .get(self.name)
+            .map_or(self.default, |s| s.as_str())
+            .trim();
+        text.parse().map_err(|e: T::Err| {
+            SolveError::Settings(format!("parameter `{}`: `{text}`: {e}", self.name))
+        })
+    }
+}
+
 impl Settings {
     /// Reads parameter `name` as a `T`, or its `default` when unset. A value that does not
     /// parse is an error naming the parameter, never a silent default.
