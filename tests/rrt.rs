@@ -114,6 +114,7 @@ fn paper(size: u32, agents: usize, index: usize) -> Problem {
 fn fingerprint(r: &SolveResult) -> String {
     let mut stats = r.stats.clone();
     stats.remove("iterations_per_s");
+    stats.remove("shortcut_ms");
     let costs: Vec<u64> = r.trace.iter().map(|t| t.1).collect();
     format!(
         "{:?} {:?} {:?} {:?} {:?} {:?}",
@@ -146,6 +147,92 @@ fn one_thread_and_an_iteration_cap_give_the_same_result_bit_for_bit() {
         assert_eq!(other.status, Status::Solved);
         assert_ne!(a.stats, other.stats, "another seed, another run");
     }
+}
+
+#[test]
+fn with_an_iteration_cap_the_thread_count_changes_nothing() {
+    // The example: 50x50, 8 agents, 3000 iterations, 2 restarts, seed 7 gave 321 on
+    // one thread and 315 on two before restarts shared plans only at batch boundaries.
+    for (size, agents, algorithm, restarts) in [(50, 8, "marrt", 2), (30, 7, "ismarrt", 3)] {
+        let problem = paper(size, agents, 0);
+        let run = |threads: usize| {
+            let s = Settings {
+                restarts,
+                threads,
+                seed: 7,
+                ..settings(3000)
+            };
+            let mut r = solve(&problem, algorithm, &s);
+            assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+            assert_eq!(r.stats["sharing"], "batch");
+            r.stats.remove("threads");
+            fingerprint(&r)
+        };
+        let one = run(1);
+        for threads in [2, 3, 0] {
+            assert_eq!(
+                one,
+                run(threads),
+                "{algorithm} {size}x{size}: {threads} threads"
+            );
+        }
+    }
+}
+
+/// MA-RRT* with every addition to the paper's loop off: uniform samples, no pruning, no
+/// reseeding, no shortcuts.
+fn bare(iterations: u64, seed: u64) -> Settings {
+    let mut s = Settings {
+        seed,
+        ..settings(iterations)
+    };
+    for (k, v) in [
+        ("prune", "false"),
+        ("reseed_after", "0"),
+        ("informed", "false"),
+        ("goal_rewire", "false"),
+        ("shortcut", "false"),
+    ] {
+        s.params.insert(k.into(), v.into());
+    }
+    s
+}
+
+#[test]
+fn a_tree_holding_the_whole_joint_space_reaches_the_optimum() {
+    // 5x3 with two pillars, three agents: 1716 joint states, optimum 16 (proved by OA). Before
+    // a duplicate state re-ran choose-parent and rewiring, seeds 2 and 4 stalled at 17.
+    let rows = [".....", ".@.@.", "....."];
+    let grid = Arc::new(Grid::new(5, 3, |x, y| {
+        rows[y as usize].as_bytes()[x as usize] == b'.'
+    }));
+    let inst = Instance::from_coords(
+        "pillars",
+        grid,
+        &[([0, 0], [4, 0]), ([4, 0], [0, 0]), ([2, 2], [2, 0])],
+        0.8,
+    )
+    .unwrap();
+    assert_eq!(optimum(&inst, OracleObjective::Cost, 1_000_000), Some(16));
+    let problem = Problem::new(inst);
+    for seed in 1..=6 {
+        let r = solve(&problem, "marrt", &bare(40_000, seed));
+        assert_eq!(r.cost, Some(16), "seed {seed}: {:?}", r.trace);
+        assert!(r.stats["duplicates"].as_u64().unwrap() > 0);
+    }
+    // Small oracle instances whose joint space is at most a few thousand states.
+    let mut checked = 0;
+    for (inst, opt) in oracle_instances() {
+        let free = inst.grid().free_cells().len() as u64;
+        let Some(opt) = opt else { continue };
+        if free.pow(inst.num_agents() as u32) > 2000 || inst.num_agents() < 2 {
+            continue;
+        }
+        let r = solve(&Problem::new(inst.clone()), "marrt", &bare(40_000, 1));
+        assert_eq!(r.cost, Some(opt), "{}: {:?}", inst.name(), r.trace);
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} small instances");
 }
 
 #[test]

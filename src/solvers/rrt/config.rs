@@ -1,91 +1,196 @@
-//! The planner's parameters: declared once, read from [`Settings::params`], echoed in `stats`.
+//! The planner's parameters: each declared once (name, default, help), read with
+//! [`Param::read`] into a plain [`Config`] before the search starts, and echoed in `stats`.
 //!
-//! The one idea: every knob of MA-RRT\* is a named [`Param`] with a default, parsed once
-//! into a plain [`Config`] before the search starts, so a typo is an error before any work
-//! and the result line records exactly the configuration that produced it.
+//! A typo is an error before any work, and the result line records exactly the configuration
+//! that produced it. `preset=original` replaces the defaults (never a value given explicitly)
+//! with the choices of the authors' code, see [`Preset::Original`].
+
+use std::fmt;
+use std::str::FromStr;
 
 use serde_json::{Map, Value};
 
 use crate::model::Problem;
 use crate::solver::{Param, Settings, SolveError};
 
+/// `p_goal`: probability that a sample is the joint goal.
+pub const P_GOAL: Param = Param {
+    name: "p_goal",
+    default: "0.1",
+    help: "probability that a sample is the joint goal",
+};
+/// `max_steps`: the extension length.
+pub const MAX_STEPS: Param = Param {
+    name: "max_steps",
+    default: "100",
+    help: "longest greedy extension towards a sample, in joint steps",
+};
+/// `sigma`: the noise of isMA-RRT\*'s samples.
+pub const SIGMA: Param = Param {
+    name: "sigma",
+    default: "0.5",
+    help: "ismarrt: standard deviation (cells) of the noise around the agents' own paths",
+};
+/// `p_uniform`: isMA-RRT\*'s share of uniform samples.
+pub const P_UNIFORM: Param = Param {
+    name: "p_uniform",
+    default: "0.05",
+    help: "ismarrt: probability of a uniform sample (keeps the planner complete)",
+};
+/// `neighbours`: the near-set rule.
+pub const NEIGHBOURS: Param = Param {
+    name: "neighbours",
+    default: "knn",
+    help: "near set: `knn` (k = ceil(2e ln n)) or `radius` (min(gamma (ln n/n)^(1/2N), eta)), both Karaman & Frazzoli's",
+};
+/// `gamma`: the radius rule's constant.
+pub const GAMMA: Param = Param {
+    name: "gamma",
+    default: "auto",
+    help: "radius near set: the constant gamma; `auto` = N (W + H) / 2",
+};
+/// `eta`: the radius rule's cap.
+pub const ETA: Param = Param {
+    name: "eta",
+    default: "auto",
+    help: "radius near set: the largest radius; `auto` = N * max_steps",
+};
+/// `heuristic`: the distance greedy steps towards an agent's own goal follow.
+pub const HEURISTIC: Param = Param {
+    name: "heuristic",
+    default: "bfs",
+    help: "greedy steps towards an agent's own goal follow the `bfs` distance, or `manhattan` everywhere",
+};
+/// `index`: the neighbour index.
+pub const INDEX: Param = Param {
+    name: "index",
+    default: "auto",
+    help: "neighbour index: `hash` (spatial hash), `linear` (scan) or `auto` (hash for up to 2 agents); same answers",
+};
+/// `prune`: skip vertices that cannot beat the incumbent.
+pub const PRUNE: Param = Param {
+    name: "prune",
+    default: "true",
+    help: "skip new vertices whose cost + cost-to-go cannot beat the best plan",
+};
+/// `informed`: sample only where a cheaper plan can pass, once there is a plan.
+pub const INFORMED: Param = Param {
+    name: "informed",
+    default: "true",
+    help: "once a plan exists, draw uniform samples only from joint states whose cost-to-come + cost-to-go bounds beat it",
+};
+/// `goal_rewire`: try every new or improved vertex as the joint goal's parent.
+pub const GOAL_REWIRE: Param = Param {
+    name: "goal_rewire",
+    default: "true",
+    help: "try a greedy connection from every new or improved vertex to the joint goal's vertex",
+};
+/// `shortcut`: per-agent shortcutting of each new best plan.
+pub const SHORTCUT: Param = Param {
+    name: "shortcut",
+    default: "true",
+    help: "shorten each new best plan agent by agent under the separation rule and graft it into the tree",
+};
+/// `reseed_after`: fresh trees before the first solution.
+pub const RESEED_AFTER: Param = Param {
+    name: "reseed_after",
+    default: "1000",
+    help: "without a solution after this many iterations, start a fresh tree (budget doubling each time); 0 = never",
+};
+/// `stop_at_first`: end at the first solution.
+pub const STOP_AT_FIRST: Param = Param {
+    name: "stop_at_first",
+    default: "false",
+    help: "end the run at its first solution (for first-solution benchmarks)",
+};
+/// `warm_start`: the tree's first branch.
+pub const WARM_START: Param = Param {
+    name: "warm_start",
+    default: "none",
+    help: "`none`; `pp`: a prioritized-planning plan becomes the tree's first branch; `incumbent`: the run's plan at the start does",
+};
+/// `preset`: a set of defaults.
+pub const PRESET: Param = Param {
+    name: "preset",
+    default: "default",
+    help: "`default`, or `original`: the authors' code's choices as defaults (radius near set, gamma = 1.2 W N, Manhattan steering, no reseeding, informed sampling, goal rewiring and shortcuts off)",
+};
+
 /// Every parameter of `marrt` and `ismarrt`.
 pub static PARAMS: &[Param] = &[
-    Param {
-        name: "p_goal",
-        default: "0.1",
-        help: "probability that a sample is the joint goal",
-    },
-    Param {
-        name: "max_steps",
-        default: "100",
-        help: "longest greedy extension towards a sample, in joint steps",
-    },
-    Param {
-        name: "sigma",
-        default: "0.5",
-        help: "ismarrt: standard deviation (cells) of the noise around the agents' own paths",
-    },
-    Param {
-        name: "p_uniform",
-        default: "0.05",
-        help: "ismarrt: probability of a uniform sample (keeps the planner complete)",
-    },
-    Param {
-        name: "neighbours",
-        default: "knn",
-        help: "near set: `knn` (k = ceil(2e ln n)) or `radius` (min(gamma (ln n/n)^(1/2N), eta))",
-    },
-    Param {
-        name: "gamma",
-        default: "auto",
-        help: "radius near set: the constant gamma; `auto` = N (W + H) / 2",
-    },
-    Param {
-        name: "eta",
-        default: "auto",
-        help: "radius near set: the largest radius; `auto` = N * max_steps",
-    },
-    Param {
-        name: "heuristic",
-        default: "true",
-        help: "greedy steps towards an agent's own goal follow the `true` BFS distance, or `manhattan` everywhere",
-    },
-    Param {
-        name: "index",
-        default: "auto",
-        help: "neighbour index: `hash` (spatial hash), `linear` (scan) or `auto` (hash for up to 2 agents); same answers",
-    },
-    Param {
-        name: "prune",
-        default: "true",
-        help: "skip new vertices whose cost + heuristic cannot beat the best plan",
-    },
-    Param {
-        name: "reseed_after",
-        default: "1000",
-        help: "without a solution after this many iterations, start a fresh tree (budget doubling each time); 0 = never",
-    },
-    Param {
-        name: "stop_at_first",
-        default: "false",
-        help: "end the run at its first solution (for first-solution benchmarks)",
-    },
-    Param {
-        name: "warm_start",
-        default: "none",
-        help: "`none`; `pp`: a prioritized-planning plan becomes the tree's first branch; `incumbent`: the run's plan at the start does",
-    },
+    P_GOAL,
+    MAX_STEPS,
+    SIGMA,
+    P_UNIFORM,
+    NEIGHBOURS,
+    GAMMA,
+    ETA,
+    HEURISTIC,
+    INDEX,
+    PRUNE,
+    INFORMED,
+    GOAL_REWIRE,
+    SHORTCUT,
+    RESEED_AFTER,
+    STOP_AT_FIRST,
+    WARM_START,
+    PRESET,
 ];
 
-/// How the near set of a new vertex is chosen.
+/// A text-named choice: its names are written once, in [`choices!`], for both directions.
+macro_rules! choices {
+    ($ty:ident { $($var:ident => $name:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in the order the help text lists them.
+            pub const ALL: &'static [$ty] = &[$($ty::$var),+];
+
+            /// The name used in `-P` and in `stats`.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$var => $name),+
+                }
+            }
+        }
+
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl FromStr for $ty {
+            type Err = String;
+
+            fn from_str(text: &str) -> Result<$ty, String> {
+                $ty::ALL.iter().copied().find(|v| v.name() == text).ok_or_else(|| {
+                    let names: Vec<String> =
+                        $ty::ALL.iter().map(|v| format!("`{}`", v.name())).collect();
+                    format!("expected one of {}", names.join(", "))
+                })
+            }
+        }
+    };
+}
+
+/// How the near set of a new vertex is chosen (both rules are Karaman & Frazzoli's, 2011).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Neighbours {
     /// The `⌈2e·ln n⌉` nearest vertices (k-nearest RRT\*).
     Knn,
-    /// Every vertex within `min(γ·(ln n / n)^{1/(2N)}, η)` (the paper's shrinking ball).
+    /// Every vertex within `min(γ·(ln n / n)^{1/(2N)}, η)` (the shrinking ball).
     Radius,
 }
+choices!(Neighbours { Knn => "knn", Radius => "radius" });
+
+/// The distance a greedy step towards an agent's own goal follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heuristic {
+    /// The BFS distance to the goal (shortest paths around obstacles); Manhattan elsewhere.
+    Bfs,
+    /// Manhattan everywhere (the authors' code).
+    Manhattan,
+}
+choices!(Heuristic { Bfs => "bfs", Manhattan => "manhattan" });
 
 /// Which neighbour index answers nearest and near queries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,6 +203,7 @@ pub enum IndexKind {
     /// A linear scan: the reference.
     Linear,
 }
+choices!(IndexKind { Auto => "auto", Hash => "hash", Linear => "linear" });
 
 /// The most agents for which `index = auto` picks the spatial hash.
 pub const AUTO_HASH_MAX_AGENTS: usize = 2;
@@ -110,6 +216,7 @@ pub enum Sampling {
     /// isMA-RRT\*: around the agents' own optimal paths at a common time.
     Informed,
 }
+choices!(Sampling { Uniform => "uniform", Informed => "informed" });
 
 /// Where the tree's first branch comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,12 +228,87 @@ pub enum WarmStart {
     /// The first plan of prioritized planning ([`crate::solvers::pp::first_plan`]).
     Pp,
 }
+choices!(WarmStart { None => "none", Incumbent => "incumbent", Pp => "pp" });
+
+/// A set of defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// This crate's measured defaults (README, "MA-RRT\* and isMA-RRT\*").
+    Default,
+    /// The authors' code (`github:mcapino/ma-rrts`, `MultiAgentScenarioCreator`): the radius
+    /// near set with `γ = 1.2·W·N`, `η = 1.2·W·N²`, extensions of up to `1.2·W·N` steps,
+    /// Manhattan steering, goal bias 0.1, isMA-RRT\* samples only around the agents' own paths
+    /// (σ = 0.5, no uniform share), and none of reseeding, informed sampling, goal rewiring or
+    /// shortcuts.
+    Original,
+}
+choices!(Preset { Default => "default", Original => "original" });
+
+impl Preset {
+    /// The values this preset gives `problem`'s parameters, as `-P` text.
+    fn values(self, problem: &Problem) -> Vec<(&'static str, String)> {
+        match self {
+            Preset::Default => Vec::new(),
+            Preset::Original => {
+                let n = problem.num_agents() as f64;
+                let side = 1.2 * problem.grid().width() as f64;
+                vec![
+                    (NEIGHBOURS.name, "radius".into()),
+                    (GAMMA.name, format!("{}", side * n)),
+                    (ETA.name, format!("{}", side * n * n)),
+                    (MAX_STEPS.name, format!("{}", (side * n).ceil())),
+                    (HEURISTIC.name, "manhattan".into()),
+                    (P_UNIFORM.name, "0".into()),
+                    (RESEED_AFTER.name, "0".into()),
+                    (INFORMED.name, "false".into()),
+                    (GOAL_REWIRE.name, "false".into()),
+                    (SHORTCUT.name, "false".into()),
+                ]
+            }
+        }
+    }
+}
+
+/// A probability: a number in `[0, 1]`.
+#[derive(Clone, Copy, Debug)]
+struct Probability(f64);
+
+impl FromStr for Probability {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Probability, String> {
+        match text.parse::<f64>() {
+            Ok(p) if (0.0..=1.0).contains(&p) => Ok(Probability(p)),
+            _ => Err("expected a probability in [0, 1]".into()),
+        }
+    }
+}
+
+/// `auto` or a positive number.
+#[derive(Clone, Copy, Debug)]
+struct AutoOr(Option<f64>);
+
+impl FromStr for AutoOr {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<AutoOr, String> {
+        if text == "auto" {
+            return Ok(AutoOr(None));
+        }
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(AutoOr(Some(v))),
+            _ => Err("expected `auto` or a positive number".into()),
+        }
+    }
+}
 
 /// The parsed parameters of one solve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
     /// Uniform or informed sampling.
     pub sampling: Sampling,
+    /// The preset the defaults came from.
+    pub preset: Preset,
     /// Probability of sampling the joint goal.
     pub p_goal: f64,
     /// Longest greedy extension, in joint steps.
@@ -141,45 +323,24 @@ pub struct Config {
     pub gamma: f64,
     /// The radius rule's cap.
     pub eta: f64,
-    /// Whether greedy steps towards an agent's own goal use the BFS distance.
-    pub true_distance: bool,
+    /// The distance greedy steps towards an agent's own goal follow.
+    pub heuristic: Heuristic,
     /// The neighbour index.
     pub index: IndexKind,
     /// Whether vertices that cannot beat the incumbent are skipped.
     pub prune: bool,
+    /// Whether uniform samples are drawn from the informed set once a plan exists.
+    pub informed: bool,
+    /// Whether every new or improved vertex is tried as the joint goal's parent.
+    pub goal_rewire: bool,
+    /// Whether each new best plan is shortcut agent by agent and grafted into the tree.
+    pub shortcut: bool,
     /// The warm start.
     pub warm_start: WarmStart,
     /// Iterations without a solution before a fresh tree (doubling); 0 = never.
     pub reseed_after: u64,
     /// Whether the run ends at its first solution.
     pub stop_at_first: bool,
-}
-
-fn bad(name: &str, text: &str, expected: &str) -> SolveError {
-    SolveError::Settings(format!("parameter `{name}`: `{text}` is not {expected}"))
-}
-
-fn probability(settings: &Settings, name: &str, default: f64) -> Result<f64, SolveError> {
-    let p: f64 = settings.param(name, default)?;
-    if (0.0..=1.0).contains(&p) {
-        Ok(p)
-    } else {
-        Err(bad(name, &p.to_string(), "a probability in [0, 1]"))
-    }
-}
-
-fn choice<'a>(settings: &'a Settings, name: &str, default: &'a str) -> &'a str {
-    settings.params.get(name).map_or(default, |s| s.trim())
-}
-
-fn auto_or_positive(settings: &Settings, name: &str, auto: f64) -> Result<f64, SolveError> {
-    match choice(settings, name, "auto") {
-        "auto" => Ok(auto),
-        text => match text.parse::<f64>() {
-            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-            _ => Err(bad(name, text, "`auto` or a positive number")),
-        },
-    }
 }
 
 impl Config {
@@ -198,116 +359,79 @@ impl Config {
         settings: &Settings,
         sampling: Sampling,
     ) -> Result<Config, SolveError> {
-        let p_goal = probability(settings, "p_goal", 0.1)?;
-        let p_uniform = probability(settings, "p_uniform", 0.05)?;
-        let max_steps: u32 = settings.param("max_steps", 100)?;
+        let preset: Preset = PRESET.read(settings)?;
+        let mut effective = settings.clone();
+        for (name, value) in preset.values(problem) {
+            effective.params.entry(name.into()).or_insert(value);
+        }
+        let s = &effective;
+        let max_steps: u32 = MAX_STEPS.read(s)?;
         if max_steps == 0 {
-            return Err(bad("max_steps", "0", "a positive number of steps"));
+            return Err(SolveError::Settings(
+                "parameter `max_steps`: `0`: expected a positive number of steps".into(),
+            ));
         }
-        let sigma: f64 = settings.param("sigma", 0.5)?;
+        let sigma: f64 = SIGMA.read(s)?;
         if !(sigma.is_finite() && sigma >= 0.0) {
-            return Err(bad("sigma", &sigma.to_string(), "a non-negative number"));
+            return Err(SolveError::Settings(format!(
+                "parameter `sigma`: `{sigma}`: expected a non-negative number"
+            )));
         }
-        let neighbours = match choice(settings, "neighbours", "knn") {
-            "knn" => Neighbours::Knn,
-            "radius" => Neighbours::Radius,
-            t => return Err(bad("neighbours", t, "`knn` or `radius`")),
-        };
         let n = problem.num_agents() as f64;
         let g = problem.grid();
-        let gamma = auto_or_positive(settings, "gamma", n * (g.width() + g.height()) as f64 / 2.0)?;
-        let eta = auto_or_positive(settings, "eta", n * max_steps as f64)?;
-        let true_distance = match choice(settings, "heuristic", "true") {
-            "true" => true,
-            "manhattan" => false,
-            t => return Err(bad("heuristic", t, "`true` or `manhattan`")),
-        };
-        let index = match choice(settings, "index", "auto") {
-            "auto" => IndexKind::Auto,
-            "hash" => IndexKind::Hash,
-            "linear" => IndexKind::Linear,
-            t => return Err(bad("index", t, "`auto`, `hash` or `linear`")),
-        };
-        let prune = match choice(settings, "prune", "true") {
-            "true" => true,
-            "false" => false,
-            t => return Err(bad("prune", t, "`true` or `false`")),
-        };
-        let reseed_after: u64 = settings.param("reseed_after", 1000)?;
-        let stop_at_first = match choice(settings, "stop_at_first", "false") {
-            "true" => true,
-            "false" => false,
-            t => return Err(bad("stop_at_first", t, "`true` or `false`")),
-        };
-        let warm_start = match choice(settings, "warm_start", "none") {
-            "none" => WarmStart::None,
-            "incumbent" => WarmStart::Incumbent,
-            "pp" => WarmStart::Pp,
-            t => return Err(bad("warm_start", t, "`none`, `pp` or `incumbent`")),
-        };
+        let gamma: AutoOr = GAMMA.read(s)?;
+        let eta: AutoOr = ETA.read(s)?;
         Ok(Config {
             sampling,
-            p_goal,
+            preset,
+            p_goal: P_GOAL.read::<Probability>(s)?.0,
             max_steps,
             sigma,
-            p_uniform,
-            neighbours,
-            gamma,
-            eta,
-            true_distance,
-            index,
-            prune,
-            warm_start,
-            stop_at_first,
-            reseed_after,
+            p_uniform: P_UNIFORM.read::<Probability>(s)?.0,
+            neighbours: NEIGHBOURS.read(s)?,
+            gamma: gamma.0.unwrap_or(n * (g.width() + g.height()) as f64 / 2.0),
+            eta: eta.0.unwrap_or(n * max_steps as f64),
+            heuristic: HEURISTIC.read(s)?,
+            index: INDEX.read(s)?,
+            prune: PRUNE.read(s)?,
+            informed: INFORMED.read(s)?,
+            goal_rewire: GOAL_REWIRE.read(s)?,
+            shortcut: SHORTCUT.read(s)?,
+            warm_start: WARM_START.read(s)?,
+            reseed_after: RESEED_AFTER.read(s)?,
+            stop_at_first: STOP_AT_FIRST.read(s)?,
         })
     }
 
     /// The configuration as `stats` entries, every parameter with its effective value.
     pub fn to_stats(&self) -> Map<String, Value> {
         let mut m = Map::new();
-        let sampling = match self.sampling {
-            Sampling::Uniform => "uniform",
-            Sampling::Informed => "informed",
+        let mut put = |k: &str, v: Value| {
+            m.insert(k.into(), v);
         };
-        m.insert("sampling".into(), sampling.into());
-        m.insert("p_goal".into(), self.p_goal.into());
-        m.insert("max_steps".into(), self.max_steps.into());
+        put("sampling", self.sampling.name().into());
+        put(PRESET.name, self.preset.name().into());
+        put(P_GOAL.name, self.p_goal.into());
+        put(MAX_STEPS.name, self.max_steps.into());
         if self.sampling == Sampling::Informed {
-            m.insert("sigma".into(), self.sigma.into());
-            m.insert("p_uniform".into(), self.p_uniform.into());
+            put(SIGMA.name, self.sigma.into());
+            put(P_UNIFORM.name, self.p_uniform.into());
         }
-        let nb = match self.neighbours {
-            Neighbours::Knn => "knn",
-            Neighbours::Radius => "radius",
-        };
-        m.insert("neighbours".into(), nb.into());
+        put(NEIGHBOURS.name, self.neighbours.name().into());
         if self.neighbours == Neighbours::Radius {
-            m.insert("gamma".into(), self.gamma.into());
-            m.insert("eta".into(), self.eta.into());
+            put(GAMMA.name, self.gamma.into());
+            put(ETA.name, self.eta.into());
         }
-        let h = if self.true_distance {
-            "true"
-        } else {
-            "manhattan"
-        };
-        m.insert("heuristic".into(), h.into());
-        let ix = match self.index {
-            IndexKind::Auto => "auto",
-            IndexKind::Hash => "hash",
-            IndexKind::Linear => "linear",
-        };
-        m.insert("index".into(), ix.into());
-        m.insert("prune".into(), self.prune.into());
-        let ws = match self.warm_start {
-            WarmStart::None => "none",
-            WarmStart::Incumbent => "incumbent",
-            WarmStart::Pp => "pp",
-        };
-        m.insert("warm_start".into(), ws.into());
-        m.insert("reseed_after".into(), self.reseed_after.into());
+        put(HEURISTIC.name, self.heuristic.name().into());
+        put(INDEX.name, self.index.name().into());
+        put(PRUNE.name, self.prune.into());
+        put(INFORMED.name, self.informed.into());
+        put(GOAL_REWIRE.name, self.goal_rewire.into());
+        put(SHORTCUT.name, self.shortcut.into());
+        put(WARM_START.name, self.warm_start.name().into());
+        put(RESEED_AFTER.name, self.reseed_after.into());
         if self.stop_at_first {
-            m.insert("stop_at_first".into(), true.into());
+            put(STOP_AT_FIRST.name, true.into());
         }
         m
     }

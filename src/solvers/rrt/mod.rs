@@ -1,23 +1,30 @@
 //! MA-RRT\* and isMA-RRT\* (Čáp et al., AAMAS 2013): RRT\* in the joint state space.
 //!
-//! The one idea, after OMPL's planner architecture: the algorithm is the composition of
-//! small, separately testable parts — a [`sampler`] (uniform or informed), a flat-array
-//! [`tree`], a neighbour [`index`] that answers exactly like a linear scan, the greedy
-//! [`steer`]ing that both extends and connects, and the [`planner`] loop that strings them
-//! into sample → nearest → extend → choose-parent → rewire. This module adds what is around
-//! one run: parsing the [`config`], warm starts, and parallel restarts that share the one
-//! [`Run`] (its best cost is an atomic every restart prunes against).
+//! After OMPL's planner architecture, the algorithm is the composition of small, separately
+//! testable parts — a [`sampler`] (uniform or around the agents' own paths, informed by the
+//! incumbent), a flat-array [`tree`], a neighbour [`index`] that answers exactly like a linear
+//! scan, the greedy [`steer`]ing that both extends and connects, the [`planner`] loop that
+//! strings them into sample → nearest → extend → choose-parent → rewire, and the
+//! [`shortcut`] step that shortens each new best plan. This module adds what is around one
+//! run: parsing the [`config`], warm starts, and restarts spread over threads.
 //!
 //! ## Restarts and threads
-//! `settings.restarts` independent runs, restart `r` seeded with `rng_for(seed, &[r])`, are
-//! spread over `min(restarts, threads)` workers; a worker with several restarts gives each an
-//! equal share of the time left. `threads = 1` runs them in order on the calling thread (so
-//! a solve is a pure function of instance, settings and seed when `max_iterations` ends it);
-//! `threads = T > 1` builds a local rayon pool of exactly `T` threads, so the count asked for
-//! is the count used whatever pool the caller runs in; `threads = 0` uses the caller's rayon
-//! pool (all cores by default), which is what a batch front end that already runs instances
-//! in parallel wants — no oversubscription. (Building a local pool costs a few tenths of a
-//! millisecond, visible in first-solution times of easy instances.)
+//! `settings.restarts` independent trees, restart `r` seeded with `rng_for(seed, &[r])`, are
+//! spread over `min(restarts, threads)` workers: worker `w` owns restarts `w, w + W, …` and
+//! runs them in turn, [`BATCH`] iterations at a time. Worker 0 is the calling thread, the
+//! others scoped threads spawned for the solve (no pool to build); `threads = 0` means the
+//! caller's rayon pool, which is what a batch front end that already runs instances in
+//! parallel wants — no oversubscription.
+//!
+//! How restarts share the incumbent decides whether the thread count matters:
+//! - **With an iteration cap** (`settings.max_iterations`) and more than one restart, they
+//!   share it at the batch boundaries only: every restart prunes against the best cost when
+//!   its batch began, and at the boundary their plans are offered in restart order. The result
+//!   is then the same plan for any `threads`, unless the deadline ends the run first (then how
+//!   far each restart got depends on timing). `threads = 0` runs these on one worker.
+//! - **Without a cap** (time-limited runs, never reproducible), each plan is offered the moment
+//!   it is found and every restart reads the run's best cost each iteration: no restart waits
+//!   for another.
 //!
 //! `settings.max_iterations` and `settings.max_nodes` bound each restart (each tree), not
 //! their sum. Within a restart, a tree that has found nothing after `reseed_after`
@@ -27,19 +34,25 @@ pub mod config;
 pub mod index;
 pub mod planner;
 pub mod sampler;
+pub mod shortcut;
 pub mod steer;
 pub mod tree;
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
+use parking_lot::{Condvar, Mutex};
 use rayon::prelude::*;
 
 use crate::model::{Plan, Problem, validate};
 use crate::solver::{Param, Run, Settings, SolveError, Solver};
 
 use config::{Config, Sampling, WarmStart};
-use planner::{Counters, Planner};
+use planner::{Counters, Planner, Share};
 use sampler::Sampler;
+
+/// Iterations a restart runs between two batch boundaries: where a worker switches to its next
+/// restart and, with an iteration cap, where restarts share their plans.
+pub const BATCH: u64 = 256;
 
 /// MA-RRT\*: uniform sampling.
 pub struct Marrt;
@@ -119,28 +132,59 @@ pub fn solve_from(
     }
     let sampler = Sampler::new(problem, &cfg);
     let restarts = settings.restarts.max(1);
-    let threads = match settings.threads {
+    let batched = restarts > 1 && settings.max_iterations.is_some();
+    let workers = match settings.threads {
+        0 if batched => 1,
         0 => rayon::current_num_threads(),
         t => t,
-    };
-    let workers = restarts.min(threads).max(1);
+    }
+    .min(restarts)
+    .max(1);
     run.set_stat("threads", workers);
+    run.set_stat("sharing", if batched { "batch" } else { "live" });
     let hashed = cfg.hashed_index(problem.num_agents());
     run.set_stat("index_used", if hashed { "hash" } else { "linear" });
+    let rounds = Rounds::new(restarts);
     let start = Instant::now();
     let worker = |w: usize| -> Counters {
-        let mut planner = Planner::new(problem, &cfg, &sampler);
-        let mine: Vec<usize> = (w..restarts).step_by(workers).collect();
-        let mut total = Counters::default();
-        for (j, &r) in mine.iter().enumerate() {
-            if run.should_stop() {
-                break;
+        let mut mine: Vec<(usize, Planner)> = (w..restarts)
+            .step_by(workers)
+            .map(|r| {
+                let p = Planner::new(
+                    problem,
+                    &cfg,
+                    &sampler,
+                    run,
+                    settings.seed,
+                    r as u64,
+                    settings.max_iterations,
+                    settings.max_nodes,
+                    initial,
+                );
+                (r, p)
+            })
+            .collect();
+        let mut bound = run.best_cost().unwrap_or(u64::MAX);
+        let mut deposits = Vec::new();
+        while mine.iter().any(|(_, p)| !p.done()) {
+            for (r, p) in mine.iter_mut().filter(|(_, p)| !p.done()) {
+                if batched {
+                    let mut share = Share::Batch { bound, found: None };
+                    p.batch(BATCH, &mut share);
+                    if let Share::Batch { found, .. } = share {
+                        deposits.push((*r, found, p.done()));
+                    }
+                } else {
+                    p.batch(BATCH, &mut Share::Live(run));
+                }
             }
-            // Equal shares of the time left to this worker's remaining restarts.
-            let left = run.deadline().saturating_duration_since(Instant::now());
-            let deadline = Instant::now() + left / (mine.len() - j) as u32;
-            let c = planner.run(settings, run, r as u64, deadline, initial);
-            add(&mut total, &c);
+            if batched {
+                bound = rounds.end_round(run, &mut deposits);
+            }
+        }
+        let mut total = Counters::default();
+        for (_, p) in &mine {
+            add(&mut total, &p.counters);
         }
         total
     };
@@ -149,11 +193,14 @@ pub fn solve_from(
     } else if settings.threads == 0 {
         (0..workers).into_par_iter().map(worker).collect()
     } else {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(workers)
-            .build()
-            .map_err(|e| SolveError::Internal(format!("cannot build the thread pool: {e}")))?;
-        pool.install(|| (0..workers).into_par_iter().map(worker).collect())
+        std::thread::scope(|s| {
+            let others: Vec<_> = (1..workers).map(|w| s.spawn(move || worker(w))).collect();
+            let mut v = vec![worker(0)];
+            for h in others {
+                v.push(h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+            }
+            v
+        })
     };
     let mut total = Counters::default();
     for c in &results {
@@ -168,6 +215,14 @@ pub fn solve_from(
     run.set_stat("rewires", total.rewires);
     run.set_stat("reseeds", total.reseeds);
     run.set_stat("tree_bytes", total.tree_bytes);
+    if cfg.shortcut {
+        run.set_stat("shortcuts", total.shortcuts);
+        run.set_stat("shortcut_gain", total.shortcut_gain);
+        run.set_stat(
+            "shortcut_ms",
+            crate::solver::round_ms(total.shortcut_us as f64 / 1e3),
+        );
+    }
     if total.node_cap {
         run.set_stat("node_cap_reached", true);
     }
@@ -181,6 +236,73 @@ pub fn solve_from(
     Ok(())
 }
 
+/// The batch boundaries of restarts that share their plans deterministically: every restart
+/// arrives with its batch's plan; the last to arrive offers them all in restart order and
+/// releases the others with the new best cost.
+struct Rounds {
+    state: Mutex<RoundState>,
+    turn: Condvar,
+}
+
+struct RoundState {
+    round: u64,
+    active: usize,
+    arrived: usize,
+    leaving: usize,
+    found: Vec<Option<Plan>>,
+}
+
+impl Rounds {
+    fn new(restarts: usize) -> Rounds {
+        Rounds {
+            state: Mutex::new(RoundState {
+                round: 0,
+                active: restarts,
+                arrived: 0,
+                leaving: 0,
+                found: vec![None; restarts],
+            }),
+            turn: Condvar::new(),
+        }
+    }
+
+    /// Ends a batch for one worker's restarts (`(restart, plan, done)` each) and returns the
+    /// cost the next batch prunes against.
+    fn end_round(&self, run: &Run, deposits: &mut Vec<(usize, Option<Plan>, bool)>) -> u64 {
+        let mut s = self.state.lock();
+        for (r, plan, done) in deposits.drain(..) {
+            if plan.is_some() {
+                s.found[r] = plan;
+            }
+            s.arrived += 1;
+            s.leaving += usize::from(done);
+        }
+        if s.arrived >= s.active {
+            for f in s.found.iter_mut() {
+                if let Some(p) = f.take() {
+                    run.offer(p);
+                }
+            }
+            s.active -= s.leaving.min(s.active);
+            s.leaving = 0;
+            s.arrived = 0;
+            s.round += 1;
+            self.turn.notify_all();
+        } else {
+            let round = s.round;
+            // A worker that died (a panic is caught by `solve`) never arrives: once the run
+            // must stop, the others stop waiting for it.
+            while s.round == round {
+                let waited = self.turn.wait_for(&mut s, Duration::from_millis(5));
+                if waited.timed_out() && run.should_stop() {
+                    break;
+                }
+            }
+        }
+        run.best_cost().unwrap_or(u64::MAX)
+    }
+}
+
 fn add(total: &mut Counters, c: &Counters) {
     total.iterations += c.iterations;
     total.tree_vertices += c.tree_vertices;
@@ -190,6 +312,9 @@ fn add(total: &mut Counters, c: &Counters) {
     total.connections += c.connections;
     total.rewires += c.rewires;
     total.reseeds += c.reseeds;
+    total.shortcuts += c.shortcuts;
+    total.shortcut_gain += c.shortcut_gain;
+    total.shortcut_us += c.shortcut_us;
     total.tree_bytes = total.tree_bytes.max(c.tree_bytes);
     total.node_cap |= c.node_cap;
 }

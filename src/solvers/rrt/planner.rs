@@ -1,24 +1,30 @@
-//! The planner loop of one restart: graph RRT\* in the joint state space.
+//! One restart of MA-RRT\*: graph RRT\* in the joint state space, run in batches of iterations.
 //!
-//! The one idea: RRT\* is five small steps per iteration — sample, nearest, extend,
-//! choose-parent, rewire — over a tree whose vertices are joint states and whose edges are
-//! greedy connections. Everything the loop touches lives in buffers owned by [`Planner`]
-//! and reused across iterations and restarts, so an iteration allocates nothing. Two cheap
-//! bounds keep the work small: the joint distance `D(u, x)` never exceeds the cost of any
-//! edge between them (every agent-move costs 1), so a candidate parent or rewiring whose
-//! `cost + D` cannot win is skipped without steering; and a vertex whose cost plus the sum
-//! of the agents' remaining BFS distances cannot beat the best plan of the whole solve (an
-//! atomic shared by all restarts) is never added.
+//! Each iteration is sample → nearest → extend → choose-parent → rewire, over a tree whose
+//! vertices are joint states and whose edges are greedy connections. A joint state is in the
+//! tree at most once, so an extension that ends on a state already there *improves* that
+//! vertex: choose-parent runs again for it (a cheaper exact connection from a near vertex
+//! re-hangs it, its subtree's costs follow) and the rewiring runs from it. No cycle can form:
+//! every edge costs at least 1, so a vertex's descendants all cost more than it and never win
+//! as its parent. Everything the loop touches lives in buffers owned by [`Planner`] and reused
+//! across iterations and fresh trees, so an iteration allocates nothing.
+//!
+//! Cheap bounds keep the work small: the joint distance `D(u, x)` never exceeds the cost of
+//! any edge between them (every agent-move costs 1), so a candidate parent or rewiring whose
+//! `cost + D` cannot win is skipped without steering; and a vertex whose cost (or BFS
+//! cost-to-come bound) plus the sum of the agents' BFS distances to their goals cannot beat
+//! the bound of the [`Share`] is never added.
 
 use std::time::Instant;
 
-use crate::model::{Cell, Plan, Problem};
+use crate::model::{Cell, Objective, Plan, Problem};
 use crate::rng::{Rng, rng_for};
-use crate::solver::{Run, Settings};
+use crate::solver::{Run, StopCheck};
 
 use super::config::{Config, Neighbours};
 use super::index::Index;
 use super::sampler::Sampler;
+use super::shortcut::shortcut;
 use super::steer::{Edge, Reach, Steer};
 use super::tree::{NONE, Tree, step_moves};
 
@@ -31,31 +37,58 @@ pub struct Counters {
     pub tree_vertices: u64,
     /// Extensions that did not make even one step.
     pub failed_extensions: u64,
-    /// New states already in the tree.
+    /// Extensions that ended on a state already in the tree (which was then improved).
     pub duplicates: u64,
     /// New states skipped because they could not beat the best plan.
     pub pruned: u64,
     /// Greedy connections attempted (choose-parent and rewire).
     pub connections: u64,
-    /// Successful rewirings.
+    /// Successful rewirings (including new parents of improved vertices).
     pub rewires: u64,
     /// Bytes held by the tree's arrays at the end (the largest over restarts when summed).
     pub tree_bytes: u64,
     /// Fresh trees started because no solution had been found (see `reseed_after`).
     pub reseeds: u64,
+    /// Plans shortened by the shortcut step.
+    pub shortcuts: u64,
+    /// Cost removed by the shortcut step, summed over the plans it shortened.
+    pub shortcut_gain: u64,
+    /// Microseconds spent in the shortcut step.
+    pub shortcut_us: u64,
     /// Whether the node cap ended the restart.
     pub node_cap: bool,
 }
 
-/// The reusable state of a planner: tree, index, steering and scratch buffers.
+/// How a restart learns the bound it prunes against and hands over its plans.
+pub enum Share<'r> {
+    /// Straight to the run: every plan offered at once, the run's best cost read every
+    /// iteration (restarts on other threads see each other's plans at once).
+    Live(&'r Run),
+    /// Through the batch boundaries: the bound is fixed for the batch (the best cost when it
+    /// began), and the cheapest plan of the batch waits in `found` for the boundary. Results
+    /// then depend only on the seed, not on how restarts are spread over threads.
+    Batch {
+        /// The cost to beat, fixed for the batch.
+        bound: u64,
+        /// The cheapest plan of this restart in this batch.
+        found: Option<Plan>,
+    },
+}
+
+/// One restart: its tree, index, steering, random stream and scratch buffers.
 pub struct Planner<'a> {
     problem: &'a Problem,
     cfg: &'a Config,
     sampler: &'a Sampler,
     n: usize,
+    restart: u64,
+    seed: u64,
     tree: Tree,
     index: Index,
     steer: Steer<'a>,
+    rng: Rng,
+    stop: StopCheck<'a>,
+    max_nodes: u64,
     goal: Vec<u32>,
     sample: Vec<u32>,
     x_new: Vec<u32>,
@@ -68,22 +101,45 @@ pub struct Planner<'a> {
     nn: Vec<(u32, u32)>,
     path: Vec<Cell>,
     goal_vertex: u32,
+    /// The cheapest cost this restart has handed over.
     offered: u64,
-    counters: Counters,
+    budget: u64,
+    since: u64,
+    attempt: u64,
+    done: bool,
+    /// Counters of this restart.
+    pub counters: Counters,
 }
 
 impl<'a> Planner<'a> {
-    /// A planner for `problem`; its buffers serve every restart given to it.
-    pub fn new(problem: &'a Problem, cfg: &'a Config, sampler: &'a Sampler) -> Planner<'a> {
+    /// Restart number `restart` of `problem`, its tree planted (with `initial` as the first
+    /// branch) and its random stream seeded from `seed` and `restart`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        problem: &'a Problem,
+        cfg: &'a Config,
+        sampler: &'a Sampler,
+        run: &'a Run,
+        seed: u64,
+        restart: u64,
+        max_iterations: Option<u64>,
+        max_nodes: Option<u64>,
+        initial: Option<&Plan>,
+    ) -> Planner<'a> {
         let n = problem.num_agents();
-        Planner {
+        let mut p = Planner {
             problem,
             cfg,
             sampler,
             n,
+            restart,
+            seed,
             tree: Tree::new(n),
             index: Index::new(problem.grid(), n, cfg.hashed_index(n)),
-            steer: Steer::new(problem, cfg.true_distance),
+            steer: Steer::new(problem, cfg.heuristic),
+            rng: rng_for(seed, &[restart]),
+            stop: StopCheck::new(run, max_iterations),
+            max_nodes: max_nodes.unwrap_or(u64::MAX),
             goal: (0..n).map(|i| problem.goal(i).0).collect(),
             sample: vec![0; n],
             x_new: vec![0; n],
@@ -97,92 +153,68 @@ impl<'a> Planner<'a> {
             path: Vec::new(),
             goal_vertex: NONE,
             offered: u64::MAX,
+            // Reseeding before the first solution: first-solution times are heavy-tailed (a
+            // tree can grow into a corner where greedy steps keep conflicting), and a fresh
+            // tree after a doubling budget of iterations cuts the tail. Counted in
+            // iterations, not time, so that runs stay reproducible.
+            budget: match cfg.reseed_after {
+                0 => u64::MAX,
+                b => b,
+            },
+            since: 0,
+            attempt: 0,
+            done: false,
             counters: Counters::default(),
-        }
+        };
+        p.plant(initial);
+        p
     }
 
-    /// Runs restart number `restart` until `deadline`, the run stops, or a cap is hit.
-    pub fn run(
-        &mut self,
-        settings: &Settings,
-        run: &Run,
-        restart: u64,
-        deadline: Instant,
-        initial: Option<&Plan>,
-    ) -> Counters {
-        self.counters = Counters::default();
-        let mut rng = self.begin(restart, 0, settings, initial);
-        self.offer_goal(run);
-        let max_iterations = settings.max_iterations.unwrap_or(u64::MAX);
-        let max_nodes = settings.max_nodes.unwrap_or(u64::MAX);
-        // Reseeding before the first solution: first-solution times are heavy-tailed (a tree
-        // can grow into a corner where greedy steps keep conflicting), and a fresh tree
-        // after a doubling budget of iterations cuts the tail. Counted in iterations, not
-        // time, so that runs stay reproducible.
-        let mut budget = match self.cfg.reseed_after {
-            0 => u64::MAX,
-            b => b,
-        };
-        let mut since = 0u64;
-        let mut attempt = 0u64;
-        let mut checked = 0u64;
-        while self.counters.iterations < max_iterations {
-            // A clock read every 16 iterations, or sooner when they are slow: the work of an
-            // iteration is mostly its greedy connections (a large radius near set makes
-            // hundreds), so 64 of them also trigger a read.
-            if self.counters.iterations.is_multiple_of(16)
-                || self.counters.connections >= checked + 64
-            {
-                checked = self.counters.connections;
-                if run.should_stop() || Instant::now() >= deadline {
-                    break;
-                }
-            }
-            if self.tree.len() as u64 >= max_nodes {
-                self.counters.node_cap = true;
+    /// Whether this restart has ended (a cap, the deadline, or the run's stop).
+    pub fn done(&self) -> bool {
+        self.done
+    }
+
+    /// Runs up to `iterations` iterations; hands plans over through `share`.
+    pub fn batch(&mut self, iterations: u64, share: &mut Share<'_>) {
+        self.offer_goal(share);
+        for _ in 0..iterations {
+            if self.stop.iteration() {
+                self.done = true;
                 break;
             }
-            if since >= budget && self.goal_vertex == NONE {
-                attempt += 1;
-                rng = self.begin(restart, attempt, settings, initial);
+            if self.tree.len() as u64 >= self.max_nodes {
+                self.counters.node_cap = true;
+                self.done = true;
+                break;
+            }
+            if self.since >= self.budget && self.goal_vertex == NONE {
+                self.attempt += 1;
+                self.rng = rng_for(self.seed, &[self.restart, self.attempt]);
+                self.plant(None);
                 self.counters.reseeds += 1;
-                budget = budget.saturating_mul(2);
-                since = 0;
+                self.budget = self.budget.saturating_mul(2);
+                self.since = 0;
             }
             self.counters.iterations += 1;
-            since += 1;
-            self.iterate(&mut rng, run);
+            self.since += 1;
+            self.iterate(share);
         }
         self.counters.tree_vertices = self.tree.len() as u64;
         self.counters.tree_bytes = self.tree.memory_bytes() as u64;
-        self.counters
     }
 
-    /// Empties the tree and plants the root (and the warm-start branch): attempt `attempt` of
-    /// restart `restart`, with its own random stream.
-    fn begin(
-        &mut self,
-        restart: u64,
-        attempt: u64,
-        settings: &Settings,
-        initial: Option<&Plan>,
-    ) -> Rng {
+    /// Empties the tree and plants the root, and `initial` as its first branch.
+    fn plant(&mut self, initial: Option<&Plan>) {
         self.tree.reset();
         self.index.reset();
         self.goal_vertex = NONE;
-        self.offered = u64::MAX;
-        let grid = self.problem.grid();
         self.tree.add(&self.root, NONE, 0, &[]);
-        self.index.insert(grid, &self.root);
+        self.index.insert(self.problem.grid(), &self.root);
         if self.root == self.goal {
             self.goal_vertex = 0;
         } else if let Some(plan) = initial {
-            self.warm_start(plan);
-        }
-        if attempt == 0 {
-            rng_for(settings.seed, &[restart])
-        } else {
-            rng_for(settings.seed, &[restart, attempt])
+            self.graft(plan);
         }
     }
 
@@ -195,26 +227,25 @@ impl<'a> Planner<'a> {
             .sum()
     }
 
-    /// The sum of the agents' Manhattan distances from their starts: a lower bound of the
-    /// cost to come.
-    fn cost_to_come_lb(&self, state: &[u32]) -> u64 {
-        let grid = self.problem.grid();
-        state
-            .iter()
-            .zip(&self.root)
-            .map(|(&c, &s)| grid.manhattan(Cell(c), Cell(s)) as u64)
-            .sum()
+    /// The cost a useful vertex must beat: the share's bound, or this restart's own best.
+    fn bound(&self, share: &Share<'_>) -> u64 {
+        let own = self.offered;
+        match share {
+            Share::Live(run) => run.best_cost().unwrap_or(u64::MAX).min(own),
+            Share::Batch { bound, .. } => (*bound).min(own),
+        }
     }
 
-    fn iterate(&mut self, rng: &mut Rng, run: &Run) {
+    fn iterate(&mut self, share: &mut Share<'_>) {
         let grid = self.problem.grid();
-        self.sampler.sample(rng, &mut self.sample);
+        let bound = self.bound(share);
+        self.sampler.sample(&mut self.rng, bound, &mut self.sample);
         let nearest = self.index.nearest(grid, &self.sample, &mut self.nn);
         let reach = self.steer.extend(
             self.tree.state(nearest),
             &self.sample,
             self.cfg.max_steps,
-            rng,
+            &mut self.rng,
             &mut self.ext,
         );
         if reach == Reach::Failed {
@@ -222,25 +253,60 @@ impl<'a> Planner<'a> {
             return;
         }
         self.x_new.copy_from_slice(&self.ext.end);
-        if self.tree.find(&self.x_new).is_some() {
+        let cost = self.tree.cost(nearest) + self.ext.cost;
+        let v = if let Some(v) = self.tree.find(&self.x_new) {
             self.counters.duplicates += 1;
-            return;
+            self.near_set(true);
+            let (parent, c) = self.choose_parent(v, nearest, cost);
+            if c < self.tree.cost(v) {
+                self.tree.rewire(v, parent, c, &self.best_edge.moves);
+                self.counters.rewires += 1;
+            }
+            v
+        } else {
+            // A lower bound of any plan through x_new: BFS from the starts plus BFS to the
+            // goals. Below the incumbent or the vertex is not worth the near-set work.
+            let h = self.cost_to_go(&self.x_new);
+            if self.cfg.prune && self.sampler.cost_to_come(&self.x_new) + h >= bound {
+                self.counters.pruned += 1;
+                return;
+            }
+            self.near_set(false);
+            let (parent, c) = self.choose_parent(NONE, nearest, cost);
+            if self.cfg.prune && c as u64 + h >= bound {
+                self.counters.pruned += 1;
+                return;
+            }
+            let v = self.tree.add(&self.x_new, parent, c, &self.best_edge.moves);
+            self.index.insert(grid, &self.x_new);
+            if self.x_new == self.goal {
+                self.goal_vertex = v;
+            }
+            v
+        };
+        self.rewire_from(v);
+        if self.cfg.goal_rewire {
+            self.rewire_goal(v);
         }
-        // A lower bound of any plan through x_new: Manhattan from the starts plus BFS to the
-        // goals. Below the incumbent or the vertex is not worth the near-set work.
-        let best = run.best_cost().unwrap_or(u64::MAX);
-        if self.cfg.prune
-            && self.cost_to_come_lb(&self.x_new) + self.cost_to_go(&self.x_new) >= best
-        {
-            self.counters.pruned += 1;
-            return;
-        }
-        // The near set, before x_new is in the tree.
+        self.offer_goal(share);
+    }
+
+    /// The near set of `x_new` under the configured rule, into `self.near`. For a state
+    /// already in the tree (`again`), the k-nearest set takes every vertex tied with the k-th
+    /// too: once the tree holds a region's states, its size (and so k) stops growing, and a
+    /// fixed tie rule would keep leaving out the same neighbours — with the ties, every
+    /// one-step predecessor is a candidate as soon as the k-th distance reaches N.
+    fn near_set(&mut self, again: bool) {
+        let grid = self.problem.grid();
         let size = self.tree.len();
         match self.cfg.neighbours {
             Neighbours::Knn => {
                 let k = (2.0 * std::f64::consts::E * (size as f64).ln()).ceil() as usize;
                 self.index.knn(grid, &self.x_new, k.max(1), &mut self.near);
+                if again && self.near.len() == k {
+                    let r = self.near[k - 1].0;
+                    self.index.radius(grid, &self.x_new, r, &mut self.near);
+                }
             }
             Neighbours::Radius => {
                 let n = size as f64;
@@ -254,28 +320,41 @@ impl<'a> Planner<'a> {
                     .radius(grid, &self.x_new, r.floor() as u32, &mut self.near);
             }
         }
-        // Choose the parent: the extension itself, or a cheaper exact connection. Candidates
-        // in order of their lower bound cost(u) + D(u, x_new), so the first bound that cannot
-        // win ends the search.
+    }
+
+    /// The cheapest parent of `x_new` (vertex `v`, or [`NONE`] when it is not in the tree
+    /// yet): the extension from `nearest` at `cost`, or a cheaper exact connection from a near
+    /// vertex. Its edge is left in `self.best_edge`. Candidates go in order of their lower
+    /// bound `cost(u) + D(u, x_new)`, so the first bound that cannot win ends the search.
+    fn choose_parent(&mut self, v: u32, nearest: u32, cost: u32) -> (u32, u32) {
         let mut parent = nearest;
-        let mut cost = self.tree.cost(nearest) + self.ext.cost;
+        let mut cost = cost;
         std::mem::swap(&mut self.best_edge, &mut self.ext);
+        if v != NONE && self.tree.cost(v) <= cost {
+            parent = self.tree.parent(v);
+            cost = self.tree.cost(v);
+        }
         self.order.clear();
         for &(d, u) in &self.near {
-            if u != nearest {
+            if u != nearest && u != v {
                 self.order.push((self.tree.cost(u) + d, u));
             }
         }
         self.order.sort_unstable();
-        for &(lb, u) in &self.order {
+        for k in 0..self.order.len() {
+            let (lb, u) = self.order[k];
             if lb >= cost {
                 break;
             }
             self.counters.connections += 1;
+            if self.stop.tick() {
+                break;
+            }
             let budget = cost - self.tree.cost(u);
+            let from = self.tree.state(u);
             if self
                 .steer
-                .connect(self.tree.state(u), &self.x_new, budget, rng, &mut self.cand)
+                .connect(from, &self.x_new, budget, &mut self.rng, &mut self.cand)
             {
                 let c = self.tree.cost(u) + self.cand.cost;
                 if c < cost {
@@ -285,64 +364,110 @@ impl<'a> Planner<'a> {
                 }
             }
         }
-        if self.cfg.prune && cost as u64 + self.cost_to_go(&self.x_new) >= best {
-            self.counters.pruned += 1;
-            return;
-        }
-        let v = self
-            .tree
-            .add(&self.x_new, parent, cost, &self.best_edge.moves);
-        self.index.insert(grid, &self.x_new);
-        if self.x_new == self.goal {
-            self.goal_vertex = v;
-        }
-        // Rewire the near vertices through x_new where that is cheaper.
-        for &(d, u) in &self.near {
-            if u == parent || cost + d >= self.tree.cost(u) {
-                continue;
-            }
-            self.counters.connections += 1;
-            let budget = self.tree.cost(u) - cost;
-            if self
-                .steer
-                .connect(&self.x_new, self.tree.state(u), budget, rng, &mut self.cand)
-            {
-                let c = cost + self.cand.cost;
-                if c < self.tree.cost(u) {
-                    self.tree.rewire(u, v, c, &self.cand.moves);
-                    self.counters.rewires += 1;
-                }
-            }
-        }
-        self.offer_goal(run);
+        (parent, cost)
     }
 
-    /// Offers the plan to the goal vertex when it is cheaper than anything offered so far.
-    fn offer_goal(&mut self, run: &Run) {
+    /// Rewires the near vertices through `v` where that is cheaper.
+    fn rewire_from(&mut self, v: u32) {
+        for k in 0..self.near.len() {
+            let (d, u) = self.near[k];
+            let cost = self.tree.cost(v);
+            if u == v || u == self.tree.parent(v) || cost + d >= self.tree.cost(u) {
+                continue;
+            }
+            if self.stop.tick() {
+                break;
+            }
+            self.try_rewire(v, u);
+        }
+    }
+
+    /// Tries `v` as the joint goal's parent: a greedy connection within the cost to beat.
+    fn rewire_goal(&mut self, v: u32) {
+        let g = self.goal_vertex;
+        if g == NONE || g == v || self.tree.parent(g) == v {
+            return;
+        }
+        let lb = self.tree.cost(v) as u64 + self.cost_to_go(self.tree.state(v));
+        if lb < self.tree.cost(g) as u64 {
+            self.try_rewire(v, g);
+        }
+    }
+
+    /// Re-hangs `u` under `v` if a greedy connection `v → u` is cheaper than `u`'s cost.
+    fn try_rewire(&mut self, v: u32, u: u32) {
+        self.counters.connections += 1;
+        let cost = self.tree.cost(v);
+        let budget = self.tree.cost(u) - cost;
+        let (from, to) = (self.tree.state(v), self.tree.state(u));
+        if self
+            .steer
+            .connect(from, to, budget, &mut self.rng, &mut self.cand)
+        {
+            let c = cost + self.cand.cost;
+            if c < self.tree.cost(u) {
+                self.tree.rewire(u, v, c, &self.cand.moves);
+                self.counters.rewires += 1;
+            }
+        }
+    }
+
+    /// Hands over the plan to the goal vertex when it beats everything handed over so far
+    /// and the share's bound; with `shortcut`, its shortened version too, grafted back into
+    /// the tree so that the search continues from it.
+    fn offer_goal(&mut self, share: &mut Share<'_>) {
         if self.goal_vertex == NONE {
             return;
         }
         let c = self.tree.cost(self.goal_vertex) as u64;
-        if c >= self.offered || c >= run.best_cost().unwrap_or(u64::MAX) {
+        if c >= self.bound(share) {
             return;
         }
-        self.offered = c;
         self.path.clear();
         self.tree
             .path_to(self.problem.grid(), self.goal_vertex, &mut self.path);
         let states: Vec<&[Cell]> = self.path.chunks(self.n).collect();
         let plan = Plan::from_joint_states(&states);
         debug_assert_eq!(plan.cost(&self.problem.instance().goals()), c);
-        run.offer(plan);
+        let better = if self.cfg.shortcut {
+            let t = Instant::now();
+            let short = shortcut(self.problem, &plan);
+            self.counters.shortcut_us += t.elapsed().as_micros() as u64;
+            short.map(|s| {
+                let sc = s.cost(&self.problem.instance().goals());
+                self.counters.shortcuts += 1;
+                self.counters.shortcut_gain += c - sc;
+                (s, sc)
+            })
+        } else {
+            None
+        };
+        self.hand_over(share, plan, c);
+        if let Some((s, sc)) = better {
+            self.graft(&s);
+            self.hand_over(share, s, sc);
+        }
+    }
+
+    fn hand_over(&mut self, share: &mut Share<'_>, plan: Plan, cost: u64) {
+        self.offered = self.offered.min(cost);
+        match share {
+            Share::Live(run) => {
+                run.offer(plan);
+            }
+            Share::Batch { found, .. } => *found = Some(plan),
+        }
         if self.cfg.stop_at_first {
-            run.cancel();
+            self.stop.run().cancel();
         }
     }
 
     /// Inserts `plan`'s joint states, in order, as a branch from the root: each the child of
-    /// the previous. Joint waits are dropped and cycles cut (neither can raise the cost, and
-    /// every remaining step is one of the plan's, so the branch stays valid).
-    fn warm_start(&mut self, plan: &Plan) {
+    /// the previous. A state already in the tree is re-hung under the branch when that is
+    /// cheaper (no cycle: its descendants cost more than it), and the branch continues from
+    /// it. Joint waits are dropped (they cannot lower the cost, and every remaining step is
+    /// one of the plan's, so the branch stays valid).
+    fn graft(&mut self, plan: &Plan) {
         let grid = self.problem.grid();
         let n = self.n;
         let mut cur = 0u32;
@@ -360,21 +485,27 @@ impl<'a> Planner<'a> {
             for (p, s) in packed.iter_mut().zip(&state) {
                 *p = s.0;
             }
-            if let Some(v) = self.tree.find(&packed) {
-                cur = v;
-            } else {
-                moves.clear();
-                if step_moves(grid, &prev, &state, &mut moves).is_none() {
-                    return;
-                }
-                let step: u32 = (0..n)
-                    .map(|i| u32::from(!(prev[i] == state[i] && state[i].0 == self.goal[i])))
-                    .sum();
-                cur = self
-                    .tree
-                    .add(&packed, cur, self.tree.cost(cur) + step, &moves);
-                self.index.insert(grid, &packed);
+            moves.clear();
+            if step_moves(grid, &prev, &state, &mut moves).is_none() {
+                return;
             }
+            let step: u32 = (0..n)
+                .map(|i| Objective::Cost.step_cost(Cell(self.goal[i]), prev[i], state[i]))
+                .sum();
+            let cost = self.tree.cost(cur) + step;
+            cur = match self.tree.find(&packed) {
+                Some(v) => {
+                    if cost < self.tree.cost(v) {
+                        self.tree.rewire(v, cur, cost, &moves);
+                    }
+                    v
+                }
+                None => {
+                    let v = self.tree.add(&packed, cur, cost, &moves);
+                    self.index.insert(grid, &packed);
+                    v
+                }
+            };
             prev.copy_from_slice(&state);
         }
         if self.tree.state(cur) == self.goal.as_slice() {

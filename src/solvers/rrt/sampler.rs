@@ -1,22 +1,32 @@
-//! The state sampler: where the tree is pulled next.
+//! The state sampler: where the tree is pulled next, and the bounds that say where a cheaper
+//! plan can pass.
 //!
-//! The one idea: a sample is only a target for greedy steering, never a vertex, so it need
-//! not be collision-free or even consistent between agents — each agent's component is drawn
-//! on its own. MA-RRT\* draws every component uniformly from the free cells; isMA-RRT\*
-//! draws a common time `t` and puts each agent near where its own optimal single-agent path
-//! is at `t` (Gaussian noise, snapped to the nearest free cell), which concentrates the
-//! samples where good joint plans live. Both return the joint goal with probability `p_goal`.
+//! A sample is only a target for greedy steering, never a vertex, so it need not be
+//! collision-free or even consistent between agents — each agent's component is drawn on its
+//! own. MA-RRT\* draws every component uniformly from the free cells; isMA-RRT\* draws a
+//! common time `t` and puts each agent near where its own optimal single-agent path is at `t`
+//! (Gaussian noise, snapped to the nearest free cell), which concentrates the samples where
+//! good joint plans live. Both return the joint goal with probability `p_goal`.
+//!
+//! **Informed sampling** (Gammell et al.'s informed RRT\*, carried to the grid): once a plan of
+//! cost `c` exists, a joint state can lie on a cheaper plan only if
+//! `Σ_i from_start_i(x_i) + to_goal_i(x_i) < c` (BFS distances: each agent needs at least that
+//! many moves to come and to go). With `informed`, uniform components are drawn from that set:
+//! agent by agent (from a random first agent), each uniformly among the cells whose excess
+//! over its own shortest path fits in the slack the agents before it left. The cells of every
+//! agent are kept sorted by excess, so a draw is one binary search.
 
 use std::collections::VecDeque;
 
-use crate::model::{Cell, Problem};
+use crate::model::{Cell, DistanceTable, Problem, cell_at};
 use crate::rng::{Rng, below, chance, gaussian_pair};
 
 use super::config::{Config, Sampling};
 
-/// Draws joint states for one problem.
+/// Draws joint states for one problem, and prices them with admissible bounds.
 pub struct Sampler {
     sampling: Sampling,
+    informed: bool,
     p_goal: f64,
     p_uniform: f64,
     sigma: f64,
@@ -24,6 +34,14 @@ pub struct Sampler {
     height: i64,
     goals: Vec<u32>,
     free: Vec<u32>,
+    /// Each agent's BFS distances from its start.
+    from_start: Vec<DistanceTable>,
+    /// Each agent's cells reachable from its start, by excess (then cell id).
+    by_excess: Vec<Vec<u32>>,
+    /// The excesses of `by_excess`, in the same order.
+    excess: Vec<Vec<u32>>,
+    /// The sum of the agents' shortest-path lengths: the lower bound of any plan.
+    lower_bound: u64,
     /// Each agent's optimal single-agent path (informed sampling only).
     paths: Vec<Vec<Cell>>,
     longest: u64,
@@ -32,12 +50,12 @@ pub struct Sampler {
 }
 
 impl Sampler {
-    /// Builds the sampler of `problem`; informed sampling computes the agents' paths once.
+    /// Builds the sampler of `problem`: its distance tables, and for isMA-RRT\* the paths.
     pub fn new(problem: &Problem, config: &Config) -> Sampler {
         let grid = problem.grid();
         let n = problem.num_agents();
-        let informed = config.sampling == Sampling::Informed;
-        let paths: Vec<Vec<Cell>> = if informed {
+        let isma = config.sampling == Sampling::Informed;
+        let paths: Vec<Vec<Cell>> = if isma {
             (0..n)
                 .map(|i| {
                     problem
@@ -50,8 +68,29 @@ impl Sampler {
             Vec::new()
         };
         let longest = paths.iter().map(|p| p.len() as u64 - 1).max().unwrap_or(0);
+        let from_start: Vec<DistanceTable> = (0..n)
+            .map(|i| DistanceTable::new(grid, problem.start(i)))
+            .collect();
+        let mut by_excess = Vec::with_capacity(n);
+        let mut excess = Vec::with_capacity(n);
+        let mut lower_bound = 0u64;
+        for (i, from) in from_start.iter().enumerate() {
+            let to = problem.distance(i);
+            let shortest = to.get(problem.start(i));
+            lower_bound += u64::from(shortest).min(u32::MAX as u64);
+            let mut cells: Vec<(u32, u32)> = grid
+                .free_cells()
+                .iter()
+                .filter(|&&c| from.reaches(c) && to.reaches(c))
+                .map(|&c| (from.get(c) + to.get(c) - shortest, c.0))
+                .collect();
+            cells.sort_unstable();
+            excess.push(cells.iter().map(|e| e.0).collect());
+            by_excess.push(cells.iter().map(|e| e.1).collect());
+        }
         Sampler {
             sampling: config.sampling,
+            informed: config.informed,
             p_goal: config.p_goal,
             p_uniform: config.p_uniform,
             sigma: config.sigma,
@@ -59,9 +98,13 @@ impl Sampler {
             height: grid.height() as i64,
             goals: (0..n).map(|i| problem.goal(i).0).collect(),
             free: grid.free_cells().iter().map(|c| c.0).collect(),
+            from_start,
+            by_excess,
+            excess,
+            lower_bound,
             paths,
             longest,
-            snap: if informed {
+            snap: if isma {
                 snap_table(problem)
             } else {
                 Vec::new()
@@ -69,13 +112,28 @@ impl Sampler {
         }
     }
 
-    /// Writes one sample into `out` (one cell per agent).
-    pub fn sample(&self, rng: &mut Rng, out: &mut [u32]) {
+    /// A lower bound of the cost of reaching `state` from the starts (BFS from each start).
+    #[inline]
+    pub fn cost_to_come(&self, state: &[u32]) -> u64 {
+        state
+            .iter()
+            .zip(&self.from_start)
+            .map(|(&c, d)| u64::from(d.get(Cell(c))))
+            .sum()
+    }
+
+    /// Writes one sample into `out` (one cell per agent). `bound` is the cost any useful plan
+    /// must beat (`u64::MAX` before the first plan).
+    pub fn sample(&self, rng: &mut Rng, bound: u64, out: &mut [u32]) {
         if chance(rng, self.p_goal) {
             out.copy_from_slice(&self.goals);
             return;
         }
         if self.sampling == Sampling::Uniform || chance(rng, self.p_uniform) {
+            if self.informed && bound != u64::MAX {
+                self.informed_uniform(rng, bound, out);
+                return;
+            }
             let len = self.free.len() as u64;
             for o in out.iter_mut() {
                 *o = self.free[below(rng, len) as usize];
@@ -84,7 +142,7 @@ impl Sampler {
         }
         let t = below(rng, self.longest + 1) as usize;
         for (o, path) in out.iter_mut().zip(&self.paths) {
-            let c = path[t.min(path.len() - 1)].0;
+            let c = cell_at(path, t).0;
             let (x, y) = ((c as i64) % self.width, (c as i64) / self.width);
             let (nx, ny) = gaussian_pair(rng);
             let x = (x as f64 + nx * self.sigma).round() as i64;
@@ -92,6 +150,27 @@ impl Sampler {
             let x = x.clamp(0, self.width - 1);
             let y = y.clamp(0, self.height - 1);
             *o = self.snap[(y * self.width + x) as usize];
+        }
+    }
+
+    /// A uniform draw per agent from the cells whose excess fits the slack left (see the
+    /// module docs); the joint state's bound is below `bound` by construction.
+    fn informed_uniform(&self, rng: &mut Rng, bound: u64, out: &mut [u32]) {
+        let n = out.len();
+        let mut slack = bound.saturating_sub(1 + self.lower_bound);
+        let first = below(rng, n as u64) as usize;
+        for k in 0..n {
+            let i = (first + k) % n;
+            let cap = slack.min(u32::MAX as u64) as u32;
+            let count = self.excess[i].partition_point(|&e| e <= cap);
+            if count == 0 {
+                // An agent whose start cannot reach its goal: nothing to draw from.
+                out[i] = self.goals[i];
+                continue;
+            }
+            let j = below(rng, count as u64) as usize;
+            out[i] = self.by_excess[i][j];
+            slack -= u64::from(self.excess[i][j]);
         }
     }
 }

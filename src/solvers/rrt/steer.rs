@@ -1,17 +1,19 @@
 //! Greedy steering in the joint state space: the "local planner" of graph RRT\*.
 //!
-//! The one idea (the paper's §3): two joint states are connected when a greedy search finds
-//! a separated path between them. In each joint step every agent independently takes the
+//! Two joint states are connected when a greedy search finds a separated path between them
+//! (the authors' code's `greedySearch`). In each joint step every agent independently takes the
 //! free neighbour that brings it strictly closer to its own component of the target (ties by
 //! the seeded RNG), or waits once it is there; the step is kept only if every pair of agents
 //! keeps the separation. "Closer" is the true BFS distance when the component is the agent's
 //! own goal (so goal-bound moves walk shortest paths around obstacles) and Manhattan
 //! elsewhere, or Manhattan everywhere when configured. An *extension* stops at the first
 //! conflict, at the target or after `max_steps`, and keeps what it reached; a *connection*
-//! must reach its target exactly or fails. Both record the edge's moves and its cost
-//! (SPEC §3: every agent-step costs 1 except a wait on one's own goal).
+//! must reach its target exactly or fails. Both record the edge's moves and its cost under
+//! [`Objective::Cost`] (see [`crate::model::Objective`]).
 
-use crate::model::{Grid, Move, Problem, SeparationRule};
+use crate::model::{Cell, Grid, Move, Objective, Problem, SeparationRule};
+
+use super::config::Heuristic;
 use crate::rng::{Rng, below};
 
 /// How a greedy search ended.
@@ -36,6 +38,9 @@ pub struct Edge {
     pub cost: u32,
 }
 
+/// The move byte of a wait.
+const WAIT: u8 = Move::Wait as u8;
+
 /// The greedy steering of one problem, with its scratch buffers.
 pub struct Steer<'a> {
     grid: &'a Grid,
@@ -52,7 +57,7 @@ pub struct Steer<'a> {
 
 impl<'a> Steer<'a> {
     /// The steering of `problem`.
-    pub fn new(problem: &'a Problem, true_distance: bool) -> Steer<'a> {
+    pub fn new(problem: &'a Problem, heuristic: Heuristic) -> Steer<'a> {
         let n = problem.num_agents();
         Steer {
             grid: problem.grid(),
@@ -60,7 +65,7 @@ impl<'a> Steer<'a> {
             n,
             goals: (0..n).map(|i| problem.goal(i).0).collect(),
             dist: problem.distances().iter().map(|d| d.as_slice()).collect(),
-            true_distance,
+            true_distance: heuristic == Heuristic::Bfs,
             use_table: vec![false; n],
             next: vec![0; n],
             mv: vec![0; n],
@@ -126,7 +131,7 @@ impl<'a> Steer<'a> {
             for i in 0..n {
                 let c = edge.end[i];
                 let t = target[i];
-                self.mv[i] = 0;
+                self.mv[i] = WAIT;
                 self.next[i] = c;
                 if c == t {
                     continue;
@@ -136,20 +141,20 @@ impl<'a> Steer<'a> {
                 let d = if use_table {
                     table[c as usize]
                 } else {
-                    self.grid.manhattan(crate::Cell(c), crate::Cell(t))
+                    self.grid.manhattan(Cell(c), Cell(t))
                 };
                 bound += d;
-                let targets = self.grid.steps(crate::Cell(c));
+                let targets = self.grid.steps(Cell(c));
                 let mut best = d;
                 let mut ties = 0u64;
                 for (m, &nc) in targets.iter().enumerate().skip(1) {
-                    if nc == crate::Cell::NONE {
+                    if nc == Cell::NONE {
                         continue;
                     }
                     let dd = if use_table {
                         table[nc.index()]
                     } else {
-                        self.grid.manhattan(nc, crate::Cell(t))
+                        self.grid.manhattan(nc, Cell(t))
                     };
                     if dd < best {
                         best = dd;
@@ -183,8 +188,11 @@ impl<'a> Steer<'a> {
                 };
             }
             for i in 0..n {
-                let free_wait = self.mv[i] == 0 && edge.end[i] == self.goals[i];
-                edge.cost += u32::from(!free_wait);
+                edge.cost += Objective::Cost.step_cost(
+                    Cell(self.goals[i]),
+                    Cell(edge.end[i]),
+                    Cell(self.next[i]),
+                );
             }
             edge.moves.extend_from_slice(&self.mv);
             edge.end.copy_from_slice(&self.next);
@@ -196,7 +204,7 @@ impl<'a> Steer<'a> {
     fn conflicts(&mut self, cur: &[u32]) -> bool {
         let n = self.n;
         for (i, &c) in cur.iter().enumerate() {
-            let (x, y) = self.grid.xy(crate::Cell(c));
+            let (x, y) = self.grid.xy(Cell(c));
             self.xy[i] = (x as i32, y as i32);
         }
         for i in 0..n {
