@@ -332,7 +332,7 @@ impl Solver for FromPlan {
         "test wrapper"
     }
     fn params(&self) -> &'static [Param] {
-        rrt::config::PARAMS
+        rrt::config::ISMARRT_PARAMS
     }
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         rrt::solve_from(problem, settings, run, Sampling::Informed, Some(&self.0))
@@ -351,7 +351,7 @@ impl Solver for OfferThenIsMarrt {
         "test wrapper"
     }
     fn params(&self) -> &'static [Param] {
-        rrt::config::PARAMS
+        rrt::config::ISMARRT_PARAMS
     }
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         run.offer(self.0.clone());

@@ -37,11 +37,16 @@ pub const P_UNIFORM: Param = Param {
     default: "0.05",
     help: "ismarrt: probability of a uniform sample (keeps the planner complete)",
 };
-/// `neighbours`: the near-set rule.
-pub const NEIGHBOURS: Param = Param {
+/// `neighbours` of `marrt`: the near-set rule.
+pub const NEIGHBOURS_MARRT: Param = Param {
     name: "neighbours",
     default: "knn",
     help: "near set: `knn` (k = ceil(2e ln n)) or `radius` (min(gamma (ln n/n)^(1/2N), eta)), both Karaman & Frazzoli's",
+};
+/// `neighbours` of `ismarrt`: the same rule, a different measured default.
+pub const NEIGHBOURS_ISMARRT: Param = Param {
+    default: "radius",
+    ..NEIGHBOURS_MARRT
 };
 /// `gamma`: the radius rule's constant.
 pub const GAMMA: Param = Param {
@@ -82,7 +87,7 @@ pub const INFORMED: Param = Param {
 /// `goal_rewire`: try every new or improved vertex as the joint goal's parent.
 pub const GOAL_REWIRE: Param = Param {
     name: "goal_rewire",
-    default: "true",
+    default: "false",
     help: "try a greedy connection from every new or improved vertex to the joint goal's vertex",
 };
 /// `shortcut`: per-agent shortcutting of each new best plan.
@@ -90,6 +95,18 @@ pub const SHORTCUT: Param = Param {
     name: "shortcut",
     default: "true",
     help: "shorten each new best plan agent by agent under the separation rule and graft it into the tree",
+};
+/// `steer_wait` of `marrt`: when greedy steering makes an agent wait instead of breaking the
+/// separation.
+pub const STEER_WAIT_MARRT: Param = Param {
+    name: "steer_wait",
+    default: "goal",
+    help: "greedy steering makes one agent of a conflicting pair wait instead of ending the step: `never`, towards the joint `goal` only, or `always`",
+};
+/// `steer_wait` of `ismarrt`: the same choice, a different measured default.
+pub const STEER_WAIT_ISMARRT: Param = Param {
+    default: "never",
+    ..STEER_WAIT_MARRT
 };
 /// `reseed_after`: fresh trees before the first solution.
 pub const RESEED_AFTER: Param = Param {
@@ -116,13 +133,11 @@ pub const PRESET: Param = Param {
     help: "`default`, or `original`: the authors' code's choices as defaults (radius near set, gamma = 1.2 W N, Manhattan steering, no reseeding, informed sampling, goal rewiring and shortcuts off)",
 };
 
-/// Every parameter of `marrt` and `ismarrt`.
-pub static PARAMS: &[Param] = &[
+/// Every parameter of `marrt`.
+pub static MARRT_PARAMS: &[Param] = &[
     P_GOAL,
     MAX_STEPS,
-    SIGMA,
-    P_UNIFORM,
-    NEIGHBOURS,
+    NEIGHBOURS_MARRT,
     GAMMA,
     ETA,
     HEURISTIC,
@@ -131,11 +146,42 @@ pub static PARAMS: &[Param] = &[
     INFORMED,
     GOAL_REWIRE,
     SHORTCUT,
+    STEER_WAIT_MARRT,
     RESEED_AFTER,
     STOP_AT_FIRST,
     WARM_START,
     PRESET,
 ];
+
+/// Every parameter of `ismarrt`: `marrt`'s, two defaults changed, and its sampler's two.
+pub static ISMARRT_PARAMS: &[Param] = &[
+    P_GOAL,
+    MAX_STEPS,
+    SIGMA,
+    P_UNIFORM,
+    NEIGHBOURS_ISMARRT,
+    GAMMA,
+    ETA,
+    HEURISTIC,
+    INDEX,
+    PRUNE,
+    INFORMED,
+    GOAL_REWIRE,
+    SHORTCUT,
+    STEER_WAIT_ISMARRT,
+    RESEED_AFTER,
+    STOP_AT_FIRST,
+    WARM_START,
+    PRESET,
+];
+
+/// The parameters of the solver with this sampling.
+pub fn params(sampling: Sampling) -> &'static [Param] {
+    match sampling {
+        Sampling::Uniform => MARRT_PARAMS,
+        Sampling::Informed => ISMARRT_PARAMS,
+    }
+}
 
 /// A text-named choice: its names are written once, in [`choices!`], for both directions.
 macro_rules! choices {
@@ -191,6 +237,18 @@ pub enum Heuristic {
     Manhattan,
 }
 choices!(Heuristic { Bfs => "bfs", Manhattan => "manhattan" });
+
+/// When greedy steering resolves a conflict by making an agent wait.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SteerWait {
+    /// Never: a conflicting step ends the extension (the authors' code).
+    Never,
+    /// On the way to the joint goal only (goal samples, connections to the goal vertex).
+    Goal,
+    /// On every extension and connection.
+    Always,
+}
+choices!(SteerWait { Never => "never", Goal => "goal", Always => "always" });
 
 /// Which neighbour index answers nearest and near queries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -253,7 +311,7 @@ impl Preset {
                 let n = problem.num_agents() as f64;
                 let side = 1.2 * problem.grid().width() as f64;
                 vec![
-                    (NEIGHBOURS.name, "radius".into()),
+                    (NEIGHBOURS_MARRT.name, "radius".into()),
                     (GAMMA.name, format!("{}", side * n)),
                     (ETA.name, format!("{}", side * n * n)),
                     (MAX_STEPS.name, format!("{}", (side * n).ceil())),
@@ -263,6 +321,7 @@ impl Preset {
                     (INFORMED.name, "false".into()),
                     (GOAL_REWIRE.name, "false".into()),
                     (SHORTCUT.name, "false".into()),
+                    (STEER_WAIT_MARRT.name, "never".into()),
                 ]
             }
         }
@@ -335,6 +394,8 @@ pub struct Config {
     pub goal_rewire: bool,
     /// Whether each new best plan is shortcut agent by agent and grafted into the tree.
     pub shortcut: bool,
+    /// When greedy steering may make an agent wait instead of breaking the separation.
+    pub steer_wait: SteerWait,
     /// The warm start.
     pub warm_start: WarmStart,
     /// Iterations without a solution before a fresh tree (doubling); 0 = never.
@@ -388,7 +449,10 @@ impl Config {
             max_steps,
             sigma,
             p_uniform: P_UNIFORM.read::<Probability>(s)?.0,
-            neighbours: NEIGHBOURS.read(s)?,
+            neighbours: match sampling {
+                Sampling::Uniform => NEIGHBOURS_MARRT.read(s)?,
+                Sampling::Informed => NEIGHBOURS_ISMARRT.read(s)?,
+            },
             gamma: gamma.0.unwrap_or(n * (g.width() + g.height()) as f64 / 2.0),
             eta: eta.0.unwrap_or(n * max_steps as f64),
             heuristic: HEURISTIC.read(s)?,
@@ -397,6 +461,10 @@ impl Config {
             informed: INFORMED.read(s)?,
             goal_rewire: GOAL_REWIRE.read(s)?,
             shortcut: SHORTCUT.read(s)?,
+            steer_wait: match sampling {
+                Sampling::Uniform => STEER_WAIT_MARRT.read(s)?,
+                Sampling::Informed => STEER_WAIT_ISMARRT.read(s)?,
+            },
             warm_start: WARM_START.read(s)?,
             reseed_after: RESEED_AFTER.read(s)?,
             stop_at_first: STOP_AT_FIRST.read(s)?,
@@ -417,7 +485,7 @@ impl Config {
             put(SIGMA.name, self.sigma.into());
             put(P_UNIFORM.name, self.p_uniform.into());
         }
-        put(NEIGHBOURS.name, self.neighbours.name().into());
+        put(NEIGHBOURS_MARRT.name, self.neighbours.name().into());
         if self.neighbours == Neighbours::Radius {
             put(GAMMA.name, self.gamma.into());
             put(ETA.name, self.eta.into());
@@ -428,6 +496,7 @@ impl Config {
         put(INFORMED.name, self.informed.into());
         put(GOAL_REWIRE.name, self.goal_rewire.into());
         put(SHORTCUT.name, self.shortcut.into());
+        put(STEER_WAIT_MARRT.name, self.steer_wait.name().into());
         put(WARM_START.name, self.warm_start.name().into());
         put(RESEED_AFTER.name, self.reseed_after.into());
         if self.stop_at_first {

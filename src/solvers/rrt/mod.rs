@@ -70,7 +70,7 @@ impl Solver for Marrt {
     }
 
     fn params(&self) -> &'static [Param] {
-        config::PARAMS
+        config::MARRT_PARAMS
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
@@ -88,7 +88,7 @@ impl Solver for IsMarrt {
     }
 
     fn params(&self) -> &'static [Param] {
-        config::PARAMS
+        config::ISMARRT_PARAMS
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {

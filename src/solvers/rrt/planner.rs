@@ -136,7 +136,7 @@ impl<'a> Planner<'a> {
             seed,
             tree: Tree::new(n),
             index: Index::new(problem.grid(), n, cfg.hashed_index(n)),
-            steer: Steer::new(problem, cfg.heuristic),
+            steer: Steer::new(problem, cfg.heuristic, cfg.steer_wait),
             rng: rng_for(seed, &[restart]),
             stop: StopCheck::new(run, max_iterations),
             max_nodes: max_nodes.unwrap_or(u64::MAX),
@@ -239,7 +239,8 @@ impl<'a> Planner<'a> {
     fn iterate(&mut self, share: &mut Share<'_>) {
         let grid = self.problem.grid();
         let bound = self.bound(share);
-        self.sampler.sample(&mut self.rng, bound, &mut self.sample);
+        self.sampler
+            .sample(self.problem, &mut self.rng, bound, &mut self.sample);
         let nearest = self.index.nearest(grid, &self.sample, &mut self.nn);
         let reach = self.steer.extend(
             self.tree.state(nearest),
@@ -267,7 +268,10 @@ impl<'a> Planner<'a> {
             // A lower bound of any plan through x_new: BFS from the starts plus BFS to the
             // goals. Below the incumbent or the vertex is not worth the near-set work.
             let h = self.cost_to_go(&self.x_new);
-            if self.cfg.prune && self.sampler.cost_to_come(&self.x_new) + h >= bound {
+            if self.cfg.prune
+                && bound != u64::MAX
+                && self.sampler.cost_to_come(self.problem, &self.x_new) + h >= bound
+            {
                 self.counters.pruned += 1;
                 return;
             }

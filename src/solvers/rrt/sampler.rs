@@ -14,14 +14,61 @@
 //! many moves to come and to go). With `informed`, uniform components are drawn from that set:
 //! agent by agent (from a random first agent), each uniformly among the cells whose excess
 //! over its own shortest path fits in the slack the agents before it left. The cells of every
-//! agent are kept sorted by excess, so a draw is one binary search.
+//! agent are kept sorted by excess, so a draw is one binary search. These tables are built on
+//! first use, once a plan exists: a solve that ends at its first plan never pays for them.
 
 use std::collections::VecDeque;
+use std::sync::OnceLock;
 
 use crate::model::{Cell, DistanceTable, Problem, cell_at};
 use crate::rng::{Rng, below, chance, gaussian_pair};
 
 use super::config::{Config, Sampling};
+
+/// Each agent's distances from its start and its cells by excess over its shortest path.
+struct Bounds {
+    /// Each agent's BFS distances from its start.
+    from_start: Vec<DistanceTable>,
+    /// Each agent's cells reachable from its start, by excess (then cell id).
+    by_excess: Vec<Vec<u32>>,
+    /// The excesses of `by_excess`, in the same order.
+    excess: Vec<Vec<u32>>,
+    /// The sum of the agents' shortest-path lengths: the lower bound of any plan.
+    lower_bound: u64,
+}
+
+impl Bounds {
+    fn new(problem: &Problem) -> Bounds {
+        let grid = problem.grid();
+        let n = problem.num_agents();
+        let from_start: Vec<DistanceTable> = (0..n)
+            .map(|i| DistanceTable::new(grid, problem.start(i)))
+            .collect();
+        let mut by_excess = Vec::with_capacity(n);
+        let mut excess = Vec::with_capacity(n);
+        let mut lower_bound = 0u64;
+        for (i, from) in from_start.iter().enumerate() {
+            let to = problem.distance(i);
+            let shortest = to.get(problem.start(i));
+            lower_bound += u64::from(shortest);
+            let mut cells: Vec<(u32, u32)> = grid
+                .free_cells()
+                .iter()
+                .filter(|&&c| from.reaches(c) && to.reaches(c))
+                .map(|&c| (from.get(c) + to.get(c) - shortest, c.0))
+                .collect();
+            cells.sort_unstable();
+            excess.push(cells.iter().map(|e| e.0).collect());
+            by_excess.push(cells.iter().map(|e| e.1).collect());
+        }
+        Bounds {
+            from_start,
+            by_excess,
+            excess,
+            lower_bound,
+        }
+    }
+}
 
 /// Draws joint states for one problem, and prices them with admissible bounds.
 pub struct Sampler {
@@ -34,14 +81,8 @@ pub struct Sampler {
     height: i64,
     goals: Vec<u32>,
     free: Vec<u32>,
-    /// Each agent's BFS distances from its start.
-    from_start: Vec<DistanceTable>,
-    /// Each agent's cells reachable from its start, by excess (then cell id).
-    by_excess: Vec<Vec<u32>>,
-    /// The excesses of `by_excess`, in the same order.
-    excess: Vec<Vec<u32>>,
-    /// The sum of the agents' shortest-path lengths: the lower bound of any plan.
-    lower_bound: u64,
+    /// The bounds of the informed set, built on first use.
+    bounds: OnceLock<Bounds>,
     /// Each agent's optimal single-agent path (informed sampling only).
     paths: Vec<Vec<Cell>>,
     longest: u64,
@@ -68,26 +109,6 @@ impl Sampler {
             Vec::new()
         };
         let longest = paths.iter().map(|p| p.len() as u64 - 1).max().unwrap_or(0);
-        let from_start: Vec<DistanceTable> = (0..n)
-            .map(|i| DistanceTable::new(grid, problem.start(i)))
-            .collect();
-        let mut by_excess = Vec::with_capacity(n);
-        let mut excess = Vec::with_capacity(n);
-        let mut lower_bound = 0u64;
-        for (i, from) in from_start.iter().enumerate() {
-            let to = problem.distance(i);
-            let shortest = to.get(problem.start(i));
-            lower_bound += u64::from(shortest).min(u32::MAX as u64);
-            let mut cells: Vec<(u32, u32)> = grid
-                .free_cells()
-                .iter()
-                .filter(|&&c| from.reaches(c) && to.reaches(c))
-                .map(|&c| (from.get(c) + to.get(c) - shortest, c.0))
-                .collect();
-            cells.sort_unstable();
-            excess.push(cells.iter().map(|e| e.0).collect());
-            by_excess.push(cells.iter().map(|e| e.1).collect());
-        }
         Sampler {
             sampling: config.sampling,
             informed: config.informed,
@@ -98,10 +119,7 @@ impl Sampler {
             height: grid.height() as i64,
             goals: (0..n).map(|i| problem.goal(i).0).collect(),
             free: grid.free_cells().iter().map(|c| c.0).collect(),
-            from_start,
-            by_excess,
-            excess,
-            lower_bound,
+            bounds: OnceLock::new(),
             paths,
             longest,
             snap: if isma {
@@ -112,26 +130,30 @@ impl Sampler {
         }
     }
 
+    fn bounds(&self, problem: &Problem) -> &Bounds {
+        self.bounds.get_or_init(|| Bounds::new(problem))
+    }
+
     /// A lower bound of the cost of reaching `state` from the starts (BFS from each start).
     #[inline]
-    pub fn cost_to_come(&self, state: &[u32]) -> u64 {
+    pub fn cost_to_come(&self, problem: &Problem, state: &[u32]) -> u64 {
         state
             .iter()
-            .zip(&self.from_start)
+            .zip(&self.bounds(problem).from_start)
             .map(|(&c, d)| u64::from(d.get(Cell(c))))
             .sum()
     }
 
     /// Writes one sample into `out` (one cell per agent). `bound` is the cost any useful plan
     /// must beat (`u64::MAX` before the first plan).
-    pub fn sample(&self, rng: &mut Rng, bound: u64, out: &mut [u32]) {
+    pub fn sample(&self, problem: &Problem, rng: &mut Rng, bound: u64, out: &mut [u32]) {
         if chance(rng, self.p_goal) {
             out.copy_from_slice(&self.goals);
             return;
         }
         if self.sampling == Sampling::Uniform || chance(rng, self.p_uniform) {
             if self.informed && bound != u64::MAX {
-                self.informed_uniform(rng, bound, out);
+                self.informed_uniform(self.bounds(problem), rng, bound, out);
                 return;
             }
             let len = self.free.len() as u64;
@@ -155,22 +177,22 @@ impl Sampler {
 
     /// A uniform draw per agent from the cells whose excess fits the slack left (see the
     /// module docs); the joint state's bound is below `bound` by construction.
-    fn informed_uniform(&self, rng: &mut Rng, bound: u64, out: &mut [u32]) {
+    fn informed_uniform(&self, b: &Bounds, rng: &mut Rng, bound: u64, out: &mut [u32]) {
         let n = out.len();
-        let mut slack = bound.saturating_sub(1 + self.lower_bound);
+        let mut slack = bound.saturating_sub(1 + b.lower_bound);
         let first = below(rng, n as u64) as usize;
         for k in 0..n {
             let i = (first + k) % n;
             let cap = slack.min(u32::MAX as u64) as u32;
-            let count = self.excess[i].partition_point(|&e| e <= cap);
+            let count = b.excess[i].partition_point(|&e| e <= cap);
             if count == 0 {
                 // An agent whose start cannot reach its goal: nothing to draw from.
                 out[i] = self.goals[i];
                 continue;
             }
             let j = below(rng, count as u64) as usize;
-            out[i] = self.by_excess[i][j];
-            slack -= u64::from(self.excess[i][j]);
+            out[i] = b.by_excess[i][j];
+            slack -= u64::from(b.excess[i][j]);
         }
     }
 }

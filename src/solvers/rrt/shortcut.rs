@@ -4,12 +4,13 @@
 //!
 //! Greedy joint steering makes agents detour (each agent walks towards its component of a
 //! random sample) and loop back. With the other agents' paths fixed, one agent's path is
-//! shortened in two ways: it *heads home* from some time `a` — its path up to `a`, then a
-//! shortest path to its goal, then rest — or it *cuts a loop* — from a cell it visits again
-//! at time `b`, it skips to what it did after `b`, the rest of its path moved earlier. Every
-//! candidate that is cheaper is checked, cheapest first, against every other agent for every
-//! second under the separation rule (an agent rests on its last cell); the first that passes
-//! replaces the path. Agents are visited in turn until a whole pass changes nothing. A plan
+//! shortened in two ways: it *heads home* from some time `a` — its path up to `a`, then
+//! greedily downhill on its BFS table to its goal, waiting a second where every downhill step
+//! would break the separation, then rest — or it *cuts a loop* — from a cell it visits again
+//! at time `b`, it skips to what it did after `b`, the rest of its path moved earlier.
+//! Candidates go cheapest lower bound first; each is checked against every other agent for
+//! every second under the separation rule (an agent rests on its last cell), and the cheapest
+//! that passes replaces the path. Agents are visited in turn until a whole pass changes nothing. A plan
 //! only ever gets cheaper and stays valid, so the tree can take it back as a branch.
 
 use crate::model::{Cell, Objective, Plan, Problem, cell_at, trim_final_waits};
@@ -91,20 +92,18 @@ fn improve(
         }
     }
     cands.sort_unstable();
-    for &(_, cut) in cands.iter() {
+    let mut best = cost;
+    let mut best_path: Option<Vec<Cell>> = None;
+    for &(lb, cut) in cands.iter() {
+        if lb >= best {
+            break;
+        }
         q.clear();
         match cut {
             Cut::Home(a) => {
                 q.extend_from_slice(&p[..=a]);
-                let grid = problem.grid();
-                let mut c = p[a];
-                while c != goal {
-                    let d = dist.get(c);
-                    c = grid
-                        .neighbors(c)
-                        .find(|&x| dist.get(x) + 1 == d)
-                        .expect("a BFS table always has a downhill neighbour");
-                    q.push(c);
+                if !walk_home(problem, paths, i, q, prefix[a], best) {
+                    continue;
                 }
             }
             Cut::Loop(a, b) => {
@@ -113,12 +112,63 @@ fn improve(
             }
         }
         trim_final_waits(q);
-        if separated(problem, paths, i, q) {
-            paths[i].clone_from(q);
-            return true;
+        let c = Objective::Cost.path_cost(q, goal);
+        if c < best && separated(problem, paths, i, q) {
+            best = c;
+            best_path = Some(q.clone());
         }
     }
-    false
+    match best_path {
+        Some(b) => {
+            paths[i] = b;
+            true
+        }
+        None => false,
+    }
+}
+
+/// Extends `q` (agent `i`'s path so far, of cost `cost`) greedily downhill to the goal: at each
+/// second the first downhill step in [`crate::model::Move::ALL`] order that keeps the separation
+/// with every other agent, else a wait, else failure. Fails too once its cost so far plus the
+/// distance left reaches `beat`.
+fn walk_home(
+    problem: &Problem,
+    paths: &[Vec<Cell>],
+    i: usize,
+    q: &mut Vec<Cell>,
+    cost: u64,
+    beat: u64,
+) -> bool {
+    let grid = problem.grid();
+    let rule = problem.rule();
+    let goal = problem.goal(i);
+    let dist = problem.distance(i);
+    let mut cost = cost;
+    let mut c = *q.last().unwrap();
+    let clear = |t: usize, from: Cell, to: Cell| {
+        paths.iter().enumerate().all(|(j, pj)| {
+            j == i || !rule.conflict(grid, from, to, cell_at(pj, t), cell_at(pj, t + 1))
+        })
+    };
+    while c != goal {
+        let d = dist.get(c);
+        if cost + u64::from(d) >= beat {
+            return false;
+        }
+        let t = q.len() - 1;
+        let next = grid
+            .neighbors(c)
+            .filter(|&x| dist.get(x) + 1 == d)
+            .find(|&x| clear(t, c, x));
+        match next {
+            Some(x) => c = x,
+            None if clear(t, c, c) => {}
+            None => return false,
+        }
+        cost += 1;
+        q.push(c);
+    }
+    true
 }
 
 /// Whether `q` as agent `i`'s path keeps the separation with every other agent's path, at

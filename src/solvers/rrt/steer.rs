@@ -4,7 +4,9 @@
 //! (the authors' code's `greedySearch`). In each joint step every agent independently takes the
 //! free neighbour that brings it strictly closer to its own component of the target (ties by
 //! the seeded RNG), or waits once it is there; the step is kept only if every pair of agents
-//! keeps the separation. "Closer" is the true BFS distance when the component is the agent's
+//! keeps the separation. With `steer_wait` (towards the joint goal, or always), a conflicting
+//! pair is first resolved by making one of the two (by the RNG) wait this second, as long as
+//! some agent still moves; the distance left still falls every step, so the walk ends. "Closer" is the true BFS distance when the component is the agent's
 //! own goal (so goal-bound moves walk shortest paths around obstacles) and Manhattan
 //! elsewhere, or Manhattan everywhere when configured. An *extension* stops at the first
 //! conflict, at the target or after `max_steps`, and keeps what it reached; a *connection*
@@ -13,7 +15,7 @@
 
 use crate::model::{Cell, Grid, Move, Objective, Problem, SeparationRule};
 
-use super::config::Heuristic;
+use super::config::{Heuristic, SteerWait};
 use crate::rng::{Rng, below};
 
 /// How a greedy search ended.
@@ -49,6 +51,7 @@ pub struct Steer<'a> {
     goals: Vec<u32>,
     dist: Vec<&'a [u32]>,
     true_distance: bool,
+    wait: SteerWait,
     use_table: Vec<bool>,
     next: Vec<u32>,
     mv: Vec<u8>,
@@ -57,7 +60,9 @@ pub struct Steer<'a> {
 
 impl<'a> Steer<'a> {
     /// The steering of `problem`.
-    pub fn new(problem: &'a Problem, heuristic: Heuristic) -> Steer<'a> {
+    /// The steering of `problem`; `wait` says when an agent whose step breaks the separation
+    /// waits instead (see the module docs).
+    pub fn new(problem: &'a Problem, heuristic: Heuristic, wait: SteerWait) -> Steer<'a> {
         let n = problem.num_agents();
         Steer {
             grid: problem.grid(),
@@ -66,6 +71,7 @@ impl<'a> Steer<'a> {
             goals: (0..n).map(|i| problem.goal(i).0).collect(),
             dist: problem.distances().iter().map(|d| d.as_slice()).collect(),
             true_distance: heuristic == Heuristic::Bfs,
+            wait,
             use_table: vec![false; n],
             next: vec![0; n],
             mv: vec![0; n],
@@ -117,6 +123,11 @@ impl<'a> Steer<'a> {
         for ((u, &t), &g) in self.use_table.iter_mut().zip(target).zip(&self.goals) {
             *u = self.true_distance && t == g;
         }
+        let wait = match self.wait {
+            SteerWait::Never => false,
+            SteerWait::Goal => target == self.goals.as_slice(),
+            SteerWait::Always => true,
+        };
         let mut steps = 0;
         loop {
             if edge.end == target {
@@ -180,7 +191,10 @@ impl<'a> Steer<'a> {
             if bound >= budget {
                 return Reach::Failed;
             }
-            if !moved || self.conflicts(&edge.end) {
+            if moved && wait {
+                moved = self.hold_conflicting(&edge.end, rng);
+            }
+            if !moved || self.conflict(&edge.end).is_some() {
                 return if exact || steps == 0 {
                     Reach::Failed
                 } else {
@@ -200,8 +214,32 @@ impl<'a> Steer<'a> {
         }
     }
 
-    /// Whether the joint step `cur → self.next` (moves `self.mv`) breaks the separation.
-    fn conflicts(&mut self, cur: &[u32]) -> bool {
+    /// Resolves the conflicts of the joint step `cur → self.next` by making agents wait: of
+    /// each conflicting pair, one (by the seeded RNG) that still moves. True while some agent
+    /// still moves; the step may still conflict (two waiting agents, say).
+    fn hold_conflicting(&mut self, cur: &[u32], rng: &mut Rng) -> bool {
+        for _ in 0..self.n {
+            let Some((i, j)) = self.conflict(cur) else {
+                return true;
+            };
+            let k = match (self.mv[i] == WAIT, self.mv[j] == WAIT) {
+                (false, false) => [i, j][below(rng, 2) as usize],
+                (false, true) => i,
+                (true, false) => j,
+                (true, true) => return false,
+            };
+            self.mv[k] = WAIT;
+            self.next[k] = cur[k];
+            if self.mv.iter().all(|&m| m == WAIT) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The first pair of agents whose moves in the joint step `cur → self.next` (moves
+    /// `self.mv`) break the separation.
+    fn conflict(&mut self, cur: &[u32]) -> Option<(usize, usize)> {
         let n = self.n;
         for (i, &c) in cur.iter().enumerate() {
             let (x, y) = self.grid.xy(Cell(c));
@@ -214,10 +252,10 @@ impl<'a> Steer<'a> {
                 let (xj, yj) = self.xy[j];
                 let mj = Move::ALL[self.mv[j] as usize];
                 if self.rule.conflict_moves(xi - xj, yi - yj, mi, mj) {
-                    return true;
+                    return Some((i, j));
                 }
             }
         }
-        false
+        None
     }
 }
