@@ -1,13 +1,14 @@
-//! The ablation of MA-RRT*'s design choices, as ratios to the default, in one run.
+//! The ablation of MA-RRT*'s design choices, side by side on the same instances in one run.
 //!
-//! The one idea: each variant changes one choice (true distance → Manhattan steering,
-//! k-nearest → radius near set, linear scan → spatial hash, 1 → 2 threads for 2 restarts)
-//! and runs on the same instances interleaved with the default, so machine noise hits all
-//! alike. Per variant: success and median first-solution time (runs stopped at the first
-//! solution), then mean cost / lower bound and iterations per second in full runs.
+//! Each variant changes one choice of the default (or, for `preset=original`, all of them) and
+//! runs on every instance right after the default, so machine noise hits all alike. Per
+//! variant: instances solved within the limit, median first-solution time (runs stopped at
+//! their first solution), mean suboptimality of the best plan against the proved optimum
+//! (`auto` proves every instance of these sizes within a second), and iterations per second.
 //!
 //! ```text
-//! cargo bench --bench rrt_ablation -- [ALGORITHM] [LIMIT_MS] [PER_CELL]
+//! cargo bench --bench rrt_ablation -- [ALGORITHM] [LIMIT_MS] [PER_CELL] [SIZES] [AGENTS]
+//! cargo bench --bench rrt_ablation -- ismarrt 300 4 10,30 6,7,8,9,10   # README's table
 //! ```
 
 use std::time::Duration;
@@ -22,31 +23,30 @@ struct Variant {
     threads: usize,
 }
 
+const fn one(name: &'static str, params: &'static [(&'static str, &'static str)]) -> Variant {
+    Variant {
+        name,
+        params,
+        restarts: 1,
+        threads: 1,
+    }
+}
+
 const VARIANTS: &[Variant] = &[
-    Variant {
-        name: "default",
-        params: &[],
-        restarts: 1,
-        threads: 1,
-    },
-    Variant {
-        name: "heuristic=manhattan",
-        params: &[("heuristic", "manhattan")],
-        restarts: 1,
-        threads: 1,
-    },
-    Variant {
-        name: "neighbours=radius",
-        params: &[("neighbours", "radius")],
-        restarts: 1,
-        threads: 1,
-    },
-    Variant {
-        name: "index=hash",
-        params: &[("index", "hash")],
-        restarts: 1,
-        threads: 1,
-    },
+    one("default", &[]),
+    one("neighbours=knn", &[("neighbours", "knn")]),
+    one("neighbours=radius", &[("neighbours", "radius")]),
+    one("informed=false", &[("informed", "false")]),
+    one("goal_rewire=true", &[("goal_rewire", "true")]),
+    one("steer_wait=never", &[("steer_wait", "never")]),
+    one("steer_wait=goal", &[("steer_wait", "goal")]),
+    one("steer_wait=always", &[("steer_wait", "always")]),
+    one("shortcut=false", &[("shortcut", "false")]),
+    one("max_steps=10", &[("max_steps", "10")]),
+    one("max_steps=1000", &[("max_steps", "1000")]),
+    one("heuristic=manhattan", &[("heuristic", "manhattan")]),
+    one("index=hash", &[("index", "hash")]),
+    one("preset=original", &[("preset", "original")]),
     Variant {
         name: "restarts=2 threads=1",
         params: &[],
@@ -66,34 +66,49 @@ fn main() {
     // which runs a tiny version so that the tool is checked without the full measurement.
     let raw: Vec<String> = std::env::args().skip(1).collect();
     let args: Vec<String> = if raw.iter().any(|a| a == "--test") {
-        ["ismarrt", "20", "1"]
+        ["ismarrt", "10", "1", "10", "4"]
             .iter()
             .map(|s| s.to_string())
             .collect()
     } else {
         raw.into_iter().filter(|a| !a.starts_with("--")).collect()
     };
+    let list = |i: usize, default: &str| -> Vec<usize> {
+        args.get(i)
+            .map_or(default, String::as_str)
+            .split(',')
+            .map(|s| s.parse().unwrap())
+            .collect()
+    };
     let algorithm = args.first().map_or("ismarrt", String::as_str);
     let limit = Duration::from_millis(args.get(1).map_or(300, |s| s.parse().unwrap()));
     let per_cell: usize = args.get(2).map_or(2, |s| s.parse().unwrap());
+    let sizes = list(3, "10,30");
+    let agents = list(4, "6,7,8,9,10");
     let spec = SetSpec::paper(per_cell, 1);
     let mut problems = Vec::new();
-    for size in [30, 50, 90] {
-        for agents in [6, 8, 10] {
+    for &size in &sizes {
+        for &k in &agents {
             for i in 0..per_cell {
-                problems.push(Problem::new(
-                    paper_instance(size, agents, i, &spec).unwrap(),
-                ));
+                let inst = paper_instance(size as u32, k, i, &spec).unwrap();
+                let problem = Problem::new(inst);
+                let proof = Settings {
+                    time_limit: Duration::from_secs(5),
+                    ..Settings::default()
+                };
+                let r = marrt::solve_by_name(&problem, "auto", &proof).unwrap();
+                let opt = r.cost.filter(|_| r.optimal);
+                problems.push((problem, opt));
             }
         }
     }
-    // [variant] -> (solved, first times, cost ratios, iterations/s)
+    // [variant] -> (solved, first times, suboptimality, iterations/s)
     type Acc = (usize, Vec<f64>, Vec<f64>, Vec<f64>);
     let mut acc: Vec<Acc> = VARIANTS
         .iter()
         .map(|_| (0, Vec::new(), Vec::new(), Vec::new()))
         .collect();
-    for p in &problems {
+    for (p, opt) in &problems {
         for (v, a) in VARIANTS.iter().zip(acc.iter_mut()) {
             let mut s = Settings {
                 time_limit: limit,
@@ -109,11 +124,11 @@ fn main() {
             s.params.insert("stop_at_first".into(), "true".into());
             let first = marrt::solve_by_name(p, algorithm, &s).unwrap();
             if first.status == Status::Solved {
-                a.0 += 1;
                 a.1.push(first.first_solution_ms.unwrap());
             }
-            if let (Some(c), Some(lb)) = (full.cost, full.lower_bound) {
-                a.2.push(c as f64 / lb.max(1) as f64);
+            if let (Some(c), Some(o)) = (full.cost, opt) {
+                a.0 += 1;
+                a.2.push(c as f64 / (*o).max(1) as f64 - 1.0);
             }
             let it = full.stats["iterations"].as_u64().unwrap() as f64;
             a.3.push(it / (full.time_ms / 1e3));
@@ -125,29 +140,26 @@ fn main() {
     };
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     println!(
-        "{algorithm}, {} instances (30/50/90, 6/8/10 agents), limit {} ms",
+        "{algorithm}, {} instances (sizes {sizes:?}, agents {agents:?}), limit {} ms",
         problems.len(),
         limit.as_millis()
     );
     let base_first = median(&mut acc[0].1.clone());
     let base_it = mean(&acc[0].3);
-    let base_cost = mean(&acc[0].2);
     println!(
-        "{:<22} {:>7} {:>12} {:>8} {:>10} {:>8} {:>10} {:>8}",
-        "variant", "solved", "first ms", "ratio", "cost/lb", "ratio", "iter/s", "ratio"
+        "| variant | solved | median first ms | ratio | mean subopt. | iter/s | ratio |\n|---|---:|---:|---:|---:|---:|---:|"
     );
     for (v, a) in VARIANTS.iter().zip(acc.iter_mut()) {
         let f = median(&mut a.1);
-        let c = mean(&a.2);
         let i = mean(&a.3);
         println!(
-            "{:<22} {:>7} {:>12.3} {:>8.2} {:>10.4} {:>8.3} {:>10.0} {:>8.2}",
+            "| `{}` | {}/{} | {:.3} | {:.2} | {:.2} % | {:.0} | {:.2} |",
             v.name,
-            format!("{}/{}", a.0, problems.len()),
+            a.0,
+            problems.len(),
             f,
             f / base_first,
-            c,
-            c / base_cost,
+            100.0 * mean(&a.2),
             i,
             i / base_it
         );

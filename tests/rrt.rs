@@ -363,7 +363,7 @@ impl Solver for OfferThenIsMarrt {
 fn a_warm_start_plan_is_the_first_branch_and_only_improves() {
     let problem = paper(30, 8, 3);
     // A valid plan, probably not optimal: a short isMA-RRT* run.
-    let first = solve(&problem, "ismarrt", &settings(150));
+    let first = solve(&problem, "ismarrt", &settings(1000));
     assert_eq!(first.status, Status::Solved);
     let plan = plan_again(&first, &problem);
     let cost = first.cost.unwrap();

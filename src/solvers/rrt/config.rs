@@ -108,6 +108,12 @@ pub const STEER_WAIT_ISMARRT: Param = Param {
     default: "never",
     ..STEER_WAIT_MARRT
 };
+/// `rewire`: when choose-parent and rewiring start.
+pub const REWIRE: Param = Param {
+    name: "rewire",
+    default: "always",
+    help: "`always`, or `after_first`: until the first plan the tree grows as plain RRT (parents and rewiring change costs only, not which states it reaches)",
+};
 /// `reseed_after`: fresh trees before the first solution.
 pub const RESEED_AFTER: Param = Param {
     name: "reseed_after",
@@ -147,6 +153,7 @@ pub static MARRT_PARAMS: &[Param] = &[
     GOAL_REWIRE,
     SHORTCUT,
     STEER_WAIT_MARRT,
+    REWIRE,
     RESEED_AFTER,
     STOP_AT_FIRST,
     WARM_START,
@@ -169,6 +176,7 @@ pub static ISMARRT_PARAMS: &[Param] = &[
     GOAL_REWIRE,
     SHORTCUT,
     STEER_WAIT_ISMARRT,
+    REWIRE,
     RESEED_AFTER,
     STOP_AT_FIRST,
     WARM_START,
@@ -250,6 +258,16 @@ pub enum SteerWait {
 }
 choices!(SteerWait { Never => "never", Goal => "goal", Always => "always" });
 
+/// When choose-parent and rewiring start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rewire {
+    /// From the first iteration (RRT\*).
+    Always,
+    /// From the first plan on; plain RRT until then.
+    AfterFirst,
+}
+choices!(Rewire { Always => "always", AfterFirst => "after_first" });
+
 /// Which neighbour index answers nearest and near queries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IndexKind {
@@ -322,6 +340,7 @@ impl Preset {
                     (GOAL_REWIRE.name, "false".into()),
                     (SHORTCUT.name, "false".into()),
                     (STEER_WAIT_MARRT.name, "never".into()),
+                    (REWIRE.name, "always".into()),
                 ]
             }
         }
@@ -396,6 +415,8 @@ pub struct Config {
     pub shortcut: bool,
     /// When greedy steering may make an agent wait instead of breaking the separation.
     pub steer_wait: SteerWait,
+    /// When choose-parent and rewiring start.
+    pub rewire: Rewire,
     /// The warm start.
     pub warm_start: WarmStart,
     /// Iterations without a solution before a fresh tree (doubling); 0 = never.
@@ -461,6 +482,7 @@ impl Config {
             informed: INFORMED.read(s)?,
             goal_rewire: GOAL_REWIRE.read(s)?,
             shortcut: SHORTCUT.read(s)?,
+            rewire: REWIRE.read(s)?,
             steer_wait: match sampling {
                 Sampling::Uniform => STEER_WAIT_MARRT.read(s)?,
                 Sampling::Informed => STEER_WAIT_ISMARRT.read(s)?,
@@ -496,6 +518,7 @@ impl Config {
         put(INFORMED.name, self.informed.into());
         put(GOAL_REWIRE.name, self.goal_rewire.into());
         put(SHORTCUT.name, self.shortcut.into());
+        put(REWIRE.name, self.rewire.name().into());
         put(STEER_WAIT_MARRT.name, self.steer_wait.name().into());
         put(WARM_START.name, self.warm_start.name().into());
         put(RESEED_AFTER.name, self.reseed_after.into());

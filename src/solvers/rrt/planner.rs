@@ -21,7 +21,7 @@ use crate::model::{Cell, Objective, Plan, Problem};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{Run, StopCheck};
 
-use super::config::{Config, Neighbours};
+use super::config::{Config, Neighbours, Rewire};
 use super::index::Index;
 use super::sampler::Sampler;
 use super::shortcut::shortcut;
@@ -255,6 +255,33 @@ impl<'a> Planner<'a> {
         }
         self.x_new.copy_from_slice(&self.ext.end);
         let cost = self.tree.cost(nearest) + self.ext.cost;
+        // Before the first plan, parents and rewiring change only costs, never which states
+        // the tree holds (extensions start from the nearest vertex, whatever its cost): with
+        // `rewire=after_first` the tree grows as plain RRT until then.
+        let star = self.cfg.rewire == Rewire::Always || bound != u64::MAX;
+        if !star {
+            std::mem::swap(&mut self.best_edge, &mut self.ext);
+            match self.tree.find(&self.x_new) {
+                Some(v) => {
+                    self.counters.duplicates += 1;
+                    if cost < self.tree.cost(v) {
+                        self.tree.rewire(v, nearest, cost, &self.best_edge.moves);
+                        self.counters.rewires += 1;
+                    }
+                }
+                None => {
+                    let v = self
+                        .tree
+                        .add(&self.x_new, nearest, cost, &self.best_edge.moves);
+                    self.index.insert(grid, &self.x_new);
+                    if self.x_new == self.goal {
+                        self.goal_vertex = v;
+                    }
+                }
+            }
+            self.offer_goal(share);
+            return;
+        }
         let v = if let Some(v) = self.tree.find(&self.x_new) {
             self.counters.duplicates += 1;
             self.near_set(true);
