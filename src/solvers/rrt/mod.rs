@@ -12,7 +12,9 @@
 //! `settings.restarts` independent trees, restart `r` seeded with `rng_for(seed, &[r])`, are
 //! spread over `min(restarts, threads)` workers: worker `w` owns restarts `w, w + W, …` and
 //! runs them in turn, [`BATCH`] iterations at a time. Worker 0 is the calling thread, the
-//! others scoped threads spawned for the solve (no pool to build); `threads = 0` means the
+//! others scoped threads spawned for the solve (no pool to build) — with live sharing (below)
+//! only after worker 0's first batch, so an instance solved by then never pays for a thread
+//! and a hard one starts at once; `threads = 0` means the
 //! caller's rayon pool, which is what a batch front end that already runs instances in
 //! parallel wants — no oversubscription.
 //!
@@ -146,7 +148,7 @@ pub fn solve_from(
     run.set_stat("index_used", if hashed { "hash" } else { "linear" });
     let rounds = Rounds::new(restarts);
     let start = Instant::now();
-    let worker = |w: usize| -> Counters {
+    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> Counters {
         let mut mine: Vec<(usize, Planner)> = (w..restarts)
             .step_by(workers)
             .map(|r| {
@@ -166,6 +168,7 @@ pub fn solve_from(
             .collect();
         let mut bound = run.best_cost().unwrap_or(u64::MAX);
         let mut deposits = Vec::new();
+        let mut first_pass = true;
         while mine.iter().any(|(_, p)| !p.done()) {
             for (r, p) in mine.iter_mut().filter(|(_, p)| !p.done()) {
                 if batched {
@@ -178,6 +181,10 @@ pub fn solve_from(
                     p.batch(BATCH, &mut Share::Live(run));
                 }
             }
+            if first_pass {
+                first_pass = false;
+                after_first_pass();
+            }
             if batched {
                 bound = rounds.end_round(run, &mut deposits);
             }
@@ -189,13 +196,33 @@ pub fn solve_from(
         total
     };
     let results: Vec<Counters> = if workers == 1 {
-        vec![worker(0)]
+        vec![worker(0, &mut || {})]
     } else if settings.threads == 0 {
-        (0..workers).into_par_iter().map(worker).collect()
+        (0..workers)
+            .into_par_iter()
+            .map(|w| worker(w, &mut || {}))
+            .collect()
     } else {
+        // Live sharing spawns the other workers only after the calling thread's first batch:
+        // an easy instance is solved (or proved) by then and pays for no thread at all, and a
+        // hard one starts its first tree without waiting for the spawns. Batch sharing needs
+        // every worker at the first boundary, so it spawns them first.
         std::thread::scope(|s| {
-            let others: Vec<_> = (1..workers).map(|w| s.spawn(move || worker(w))).collect();
-            let mut v = vec![worker(0)];
+            let worker = &worker;
+            let mut others = Vec::new();
+            let mut spawn = || {
+                if !run.should_stop() {
+                    for w in 1..workers {
+                        others.push(s.spawn(move || worker(w, &mut || {})));
+                    }
+                }
+            };
+            let mut v = if batched {
+                spawn();
+                vec![worker(0, &mut || {})]
+            } else {
+                vec![worker(0, &mut spawn)]
+            };
             for h in others {
                 v.push(h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
             }
