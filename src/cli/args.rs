@@ -3,16 +3,17 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::Args;
 
 use marrt::format::FormatError;
+use marrt::solver::SettingsBuilder;
 use marrt::{Instance, Objective, Settings};
 
 /// Where instances come from: files, or one Moving AI scenario.
 #[derive(Args, Debug, Clone)]
 pub struct InstanceArgs {
-    /// Instance files (`.json`, SPEC §4).
+    /// Instance files (`.json`: the instance format of README's "Formats").
     #[arg(value_name = "FILE")]
     pub files: Vec<PathBuf>,
     /// A Moving AI `.map` file (with --scen and --agents).
@@ -69,12 +70,13 @@ pub struct SolverArgs {
     /// Wall-clock limit per solve: `5s`, `250ms` or seconds (`1.5`).
     #[arg(long, default_value = "5s", value_parser = marrt::units::parse_duration)]
     pub time_limit: Duration,
-    /// Master seed of every random choice.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Independent restarts of a randomised solver (run in parallel, best returned).
-    #[arg(long, default_value_t = 1)]
-    pub restarts: usize,
+    /// Master seed of every random choice [default: 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Independent restarts of a randomised solver, at least 1 (run in parallel, best
+    /// returned) [default: 1].
+    #[arg(long)]
+    pub restarts: Option<usize>,
     /// Threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -84,9 +86,9 @@ pub struct SolverArgs {
     /// Stop when the search holds this many nodes (a memory cap).
     #[arg(long)]
     pub max_nodes: Option<u64>,
-    /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs).
-    #[arg(long, default_value = "cost", value_parser = parse_objective)]
-    pub objective: Objective,
+    /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs) [default: cost].
+    #[arg(long)]
+    pub objective: Option<Objective>,
     /// MA-RRT*/isMA-RRT*: the tree's first branch — `pp` (a prioritized-planning plan),
     /// `incumbent` or `none` (the paper's algorithm). Same as `-P warm_start=…`.
     #[arg(long, value_name = "none|pp|incumbent")]
@@ -96,39 +98,28 @@ pub struct SolverArgs {
     pub params: Vec<String>,
 }
 
-fn parse_objective(text: &str) -> Result<Objective, String> {
-    match text {
-        "cost" => Ok(Objective::Cost),
-        "soc" => Ok(Objective::Soc),
-        _ => Err(format!("`{text}`: the objective is `cost` or `soc`")),
-    }
-}
-
 impl SolverArgs {
-    /// The library settings these arguments describe.
+    /// The library settings these arguments describe, built and checked by the same
+    /// [`SettingsBuilder`] as a job file's configurations.
     pub fn settings(&self) -> anyhow::Result<Settings> {
-        let mut s = Settings {
-            time_limit: self.time_limit,
+        let mut b = SettingsBuilder {
+            time_limit: Some(self.time_limit),
             seed: self.seed,
             max_iterations: self.max_iterations,
             max_nodes: self.max_nodes,
-            restarts: self.restarts.max(1),
-            threads: self.threads,
+            restarts: self.restarts,
+            threads: Some(self.threads),
             objective: self.objective,
-            ..Settings::default()
+            params: Vec::new(),
         };
         for p in &self.params {
-            let Some((k, v)) = p.split_once('=') else {
-                bail!("--param `{p}`: write NAME=VALUE");
-            };
-            s.params.insert(k.trim().to_owned(), v.trim().to_owned());
+            b.param_assignment(p).context("--param")?;
         }
         if let Some(w) = &self.warm_start {
-            s.params.insert("warm_start".to_owned(), w.clone());
+            b.param("warm_start", w.as_str());
         }
         let solver = marrt::solvers::find(&self.algorithm).context("--algorithm")?;
-        marrt::solver::check_settings(solver, &s)?;
-        Ok(s)
+        Ok(b.build(solver)?)
     }
 }
 

@@ -44,7 +44,7 @@ use serde_json::Value;
 
 use super::{EngineError, Parallel, Source, Task, sources_in_dir};
 use crate::generate::SetSpec;
-use crate::solver::{Objective, Settings, check_settings};
+use crate::solver::{Objective, Settings, SettingsBuilder};
 
 /// A job file read and expanded.
 #[derive(Clone, Debug)]
@@ -259,27 +259,21 @@ fn config(
     default_limit: Option<Duration>,
 ) -> Result<(String, String, Settings), String> {
     let solver = crate::solvers::find(&c.algorithm).map_err(|e| format!("algorithm: {e}"))?;
-    let mut s = Settings::default();
-    if let Some(d) = c
-        .time_limit
-        .as_ref()
-        .map(|d| d.get("time_limit"))
-        .transpose()?
-    {
-        s.time_limit = d;
-    } else if let Some(d) = default_limit {
-        s.time_limit = d;
-    }
-    s.max_iterations = c.max_iterations;
-    s.max_nodes = c.max_nodes;
-    s.restarts = c.restarts.unwrap_or(1);
-    if s.restarts == 0 {
-        return Err("restarts: must be at least 1".into());
-    }
-    s.objective = match c.objective.as_deref() {
-        None | Some("cost") => Objective::Cost,
-        Some("soc") => Objective::Soc,
-        Some(o) => return Err(format!("objective: `{o}` is not `cost` or `soc`")),
+    let mut b = SettingsBuilder {
+        time_limit: match &c.time_limit {
+            Some(d) => Some(d.get("time_limit")?),
+            None => default_limit,
+        },
+        max_iterations: c.max_iterations,
+        max_nodes: c.max_nodes,
+        restarts: c.restarts,
+        objective: c
+            .objective
+            .as_deref()
+            .map(str::parse::<Objective>)
+            .transpose()
+            .map_err(|e| format!("objective: {e}"))?,
+        ..SettingsBuilder::default()
     };
     for (k, v) in &c.params {
         let text = match v {
@@ -287,9 +281,9 @@ fn config(
             Value::Number(_) | Value::Bool(_) => v.to_string(),
             _ => return Err(format!("params.{k}: must be a string, number or boolean")),
         };
-        s.params.insert(k.clone(), text);
+        b.param(k.as_str(), text);
     }
-    check_settings(solver, &s).map_err(|e| e.to_string())?;
+    let s = b.build(solver).map_err(|e| e.to_string())?;
     let label = c.label.clone().unwrap_or_else(|| c.algorithm.clone());
     Ok((label, c.algorithm.clone(), s))
 }

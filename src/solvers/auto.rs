@@ -1,23 +1,29 @@
-//! `auto`: the portfolio — prioritized planning, warm-started isMA-RRT\* and the strongest
-//! optimal solver, run together, the best plan of any of them returned.
+//! `auto`: the portfolio — the solvers whose declared capabilities fit the instance, run
+//! together on one incumbent, the best plan of any of them returned.
 //!
-//! The one idea: the members are complementary — pp finds a near-optimal plan in
-//! milliseconds on sparse instances but is incomplete; isMA-RRT\*, warm-started from pp's
-//! plan, improves it anytime; the optimal searches (`cbs` and `oa`) can prove the optimum —
-//! so the portfolio needs nothing but a shared incumbent and one stop signal. Members are
-//! looked up by name in the registry at run time ([`crate::solvers::find`]); one that is not
-//! registered, or rejects the settings, is skipped and named in `stats.skipped`.
+//! Members are complementary: a fast incomplete solver (pp) finds a near-optimal plan in
+//! milliseconds on sparse instances; an anytime sampler (isMA-RRT\*), warm-started from that
+//! plan, improves it; the optimal searches (CBS and OA, which fail on different instances:
+//! CBS on right-angle "staircases", OA on large interacting groups) can prove the optimum. So
+//! the portfolio needs nothing but a shared incumbent and one stop signal, and it chooses its
+//! members from what the registry's solvers declare ([`crate::solver::Capabilities`]), never
+//! by name: by default every solver that is not superseded by another, is meant for the
+//! instance's number of agents and minimises the objective; `members=optimal` takes the
+//! optimal searches among them; named members are taken as named. A named member that cannot
+//! run (too many agents, an objective it does not minimise) is skipped and named in
+//! `stats.skipped`.
 //!
 //! ## How it runs
-//! 1. pp's first plan ([`super::pp::first_plan`]) becomes the incumbent at once, so that
-//!    `ismarrt` with `warm_start=incumbent` starts its tree from it.
+//! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
+//!    its first plan ([`Run::ending_at_first_plan`]), which is offered to the portfolio: the
+//!    members that warm-start from the incumbent start from it.
 //! 2. Each member runs on its own sub-[`Run`] that shares the portfolio's cancel flag and
-//!    starts from the portfolio's incumbent. The calling thread polls the sub-runs every
-//!    millisecond: a sub-run cheaper than the portfolio is that member's find and is offered
-//!    to the portfolio tagged with the member's name (`stats.trace_by`, `stats.best_by`), and
-//!    the new incumbent is passed on to the other members' sub-runs, so every member prunes
-//!    against the best plan of all. (Improvements therefore reach the trace up to about a
-//!    millisecond late.)
+//!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
+//!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
+//!    than the portfolio is that member's find and is offered to the portfolio tagged with
+//!    the member's name (`stats.trace_by`, `stats.best_by`), and the new incumbent is passed
+//!    on to the other members' sub-runs, so every member prunes against the best plan of
+//!    all. (Improvements therefore reach the trace up to about a millisecond late.)
 //! 3. The first member to prove optimality (its sub-run's proof, or any cost equal to the
 //!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
 //!
@@ -31,9 +37,9 @@
 //! round's slice (`slice_ms`, doubled every round) and is then stopped. A member cannot be
 //! resumed, so the next round runs it afresh with the doubled slice — for an optimal search
 //! that is iterative doubling, which at most doubles its work; an anytime member restarts
-//! from the portfolio's incumbent (pp with a new seed, so it tries new orders), losing little.
-//! The optimal search takes its turn first in every round, so that the round the deadline
-//! cuts short still gives it its longest slice.
+//! from the portfolio's incumbent (with a new seed, so pp tries new orders), losing little.
+//! The optimal searches take their turns first in every round, so that the round the
+//! deadline cuts short still gives them their longest slices.
 //! A member that ends before its slice without being stopped (pp having tried every order)
 //! has nothing left to give and is not run again; once the members left fit the threads,
 //! they all run to the deadline without further turns (`stats.concurrent_from_ms`).
@@ -45,7 +51,10 @@ use std::time::{Duration, Instant};
 use serde_json::{Map, Value};
 
 use crate::model::Problem;
-use crate::solver::{Objective, Param, Proof, Run, Settings, SolveError, Solver, check_settings};
+use crate::solver::{
+    Capabilities, Incumbent, Objective, Param, Proof, Run, Settings, SolveError, Solver,
+    check_settings, round_ms,
+};
 
 /// The portfolio solver.
 pub struct Auto;
@@ -53,18 +62,20 @@ pub struct Auto;
 /// How often the coordinator forwards improvements between the members' runs.
 const POLL: Duration = Duration::from_millis(1);
 
-const PARAMS: &[Param] = &[
-    Param {
-        name: "members",
-        default: "pp,ismarrt,optimal",
-        help: "comma-separated members; `optimal` is every registered optimal search (cbs and oa)",
-    },
-    Param {
-        name: "slice_ms",
-        default: "0",
-        help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
-    },
-];
+const MEMBERS: Param = Param {
+    name: "members",
+    default: "all",
+    help: "comma-separated solver names, `optimal` (the optimal searches `all` takes) or `all` \
+           (every solver not superseded, meant for this many agents, minimising the objective)",
+};
+
+const SLICE_MS: Param = Param {
+    name: "slice_ms",
+    default: "0",
+    help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
+};
+
+const PARAMS: &[Param] = &[MEMBERS, SLICE_MS];
 
 impl Solver for Auto {
     fn name(&self) -> &'static str {
@@ -72,8 +83,17 @@ impl Solver for Auto {
     }
 
     fn description(&self) -> &'static str {
-        "portfolio: pp, isMA-RRT* warm-started from pp's plan, and cbs (else oa), sharing \
-         one incumbent; the best plan of all"
+        "portfolio: every solver whose declared capabilities fit the instance, sharing one \
+         incumbent, fast first plans first; the best plan of all"
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            anytime: true,
+            fast_first_plan: true,
+            incumbent: Incumbent::Prunes,
+            ..Capabilities::DEFAULT
+        }
     }
 
     fn params(&self) -> &'static [Param] {
@@ -85,10 +105,16 @@ impl Solver for Auto {
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
-        let spec: String = settings.param("members", PARAMS[0].default.to_owned())?;
-        let slice_ms: u64 = settings.param("slice_ms", 0)?;
+        let spec: String = MEMBERS.read(settings)?;
+        let slice_ms: u64 = SLICE_MS.read(settings)?;
         let mut skipped = Map::new();
-        let members = resolve_members(&spec, settings, &mut skipped)?;
+        let members = choose_members(
+            &spec,
+            crate::solvers::REGISTRY,
+            problem.num_agents(),
+            settings,
+            &mut skipped,
+        )?;
         portfolio(problem, settings, run, &members, skipped, slice_ms)
     }
 }
@@ -122,8 +148,11 @@ fn portfolio(
         proved_by: None,
         errors: Map::new(),
     };
-    if let Some(pp) = members.iter().find(|m| m.solver.name() == "pp") {
-        p.warm_start(pp);
+    for m in members.iter().filter(|m| m.caps.fast_first_plan) {
+        if run.should_stop() {
+            break;
+        }
+        p.first_plan(m);
     }
     let workers = match settings.threads {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
@@ -131,7 +160,7 @@ fn portfolio(
     };
     run.set_stat("workers", workers.min(members.len()) as u64);
     if run.should_stop() {
-        // pp's first plan met the lower bound.
+        // A first plan met the lower bound.
     } else if workers >= members.len() {
         run.set_stat("mode", "concurrent");
         let batch: Vec<(&Member, u64)> = members.iter().map(|m| (m, 0)).collect();
@@ -145,17 +174,14 @@ fn portfolio(
         };
         run.set_stat("first_slice_ms", slice.as_secs_f64() * 1e3);
         let mut active: Vec<&Member> = members.iter().collect();
-        // The optimal search goes first in every round, so that the round the deadline cuts
-        // short still gives it its longest slice (pp's plan is the incumbent already).
-        active.sort_by_key(|m| !m.proves);
+        // The optimal searches go first in every round, so that the round the deadline cuts
+        // short still gives them their longest slices (a first plan is the incumbent already).
+        active.sort_by_key(|m| !m.caps.proves_optimality);
         let mut round = 0u64;
         'rounds: while !run.should_stop() && !active.is_empty() {
             if active.len() <= workers {
                 // The members left fit the threads: no more turns, all run to the end.
-                run.set_stat(
-                    "concurrent_from_ms",
-                    crate::solver::round_ms(run.elapsed_ms()),
-                );
+                run.set_stat("concurrent_from_ms", round_ms(run.elapsed_ms()));
                 let batch: Vec<(&Member, u64)> = active.iter().map(|&m| (m, round)).collect();
                 p.run_batch(&batch, run.deadline());
                 break;
@@ -194,81 +220,79 @@ fn portfolio(
     Ok(())
 }
 
-/// A member: the registered solver and the settings it runs with.
+/// A member: the registered solver, what it declares, and the settings it runs with.
 struct Member {
     solver: &'static dyn Solver,
+    caps: Capabilities,
     settings: Settings,
-    /// Whether it is the optimal search (it takes its turn first in every round).
-    proves: bool,
 }
 
-/// The members named in `spec` that are registered and accept the settings; the others are
-/// recorded in `skipped` with the reason.
-fn resolve_members(
+/// The members `spec` names, chosen from `registry` for an instance of `agents` agents (see
+/// the module docs); the named ones that cannot run are recorded in `skipped` with the
+/// reason. An unknown name is an error.
+fn choose_members(
     spec: &str,
+    registry: &[&'static dyn Solver],
+    agents: usize,
     settings: &Settings,
     skipped: &mut Map<String, Value>,
 ) -> Result<Vec<Member>, SolveError> {
-    let mut out: Vec<Member> = Vec::new();
-    // Each named member, with `optimal` expanded to every registered optimal search: CBS and
-    // OA fail on different instances (CBS on right-angle "staircases", OA on large interacting
-    // groups), so the portfolio proves more with both than with either.
-    // (solver, its fixed parameters, whether it is an optimal search)
-    type Candidate = (
-        &'static dyn Solver,
-        &'static [(&'static str, &'static str)],
-        bool,
-    );
-    let mut candidates: Vec<Candidate> = Vec::new();
+    let fits = |s: &&'static dyn Solver| {
+        let caps = s.capabilities();
+        s.name() != Auto.name()
+            && caps.superseded_by.is_none()
+            && caps.meant_for(agents)
+            && s.objectives().contains(&settings.objective)
+    };
+    let mut chosen: Vec<&'static dyn Solver> = Vec::new();
     for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        match name {
-            "optimal" => {
-                let found: Vec<_> = ["cbs", "oa"]
-                    .into_iter()
-                    .filter_map(|n| crate::solvers::find(n).ok())
-                    .collect();
-                if found.is_empty() {
-                    skipped.insert("optimal".into(), "neither cbs nor oa is registered".into());
-                }
-                candidates.extend(found.into_iter().map(|s| (s, &[][..], true)));
-            }
-            "auto" => {
+        let found: Vec<&'static dyn Solver> = match name {
+            "all" => registry.iter().copied().filter(fits).collect(),
+            "optimal" => registry
+                .iter()
+                .copied()
+                .filter(|s| fits(s) && s.capabilities().proves_optimality)
+                .collect(),
+            _ if name == Auto.name() => {
                 return Err(SolveError::Settings(
                     "auto cannot be a member of itself".into(),
                 ));
             }
-            _ => match crate::solvers::find(name) {
-                Ok(s) => {
-                    let params: &'static [(&'static str, &'static str)] = if name == "ismarrt" {
-                        &[("warm_start", "incumbent")]
-                    } else {
-                        &[]
-                    };
-                    candidates.push((s, params, false));
-                }
-                Err(_) => {
-                    skipped.insert(name.into(), "not registered".into());
+            _ => match registry.iter().find(|s| s.name() == name) {
+                Some(&s) => vec![s],
+                None => {
+                    let known: Vec<&str> = registry.iter().map(|s| s.name()).collect();
+                    return Err(SolveError::Settings(format!(
+                        "parameter `members`: no algorithm `{name}` (known: all, optimal, {})",
+                        known.join(", ")
+                    )));
                 }
             },
+        };
+        for s in found {
+            if !chosen.iter().any(|c| c.name() == s.name()) {
+                chosen.push(s);
+            }
         }
     }
-    for (solver, params, proves) in candidates {
-        if out.iter().any(|m| m.solver.name() == solver.name()) {
-            continue;
-        }
+    let mut out = Vec::new();
+    for solver in chosen {
+        let caps = solver.capabilities();
         let mut ms = settings.clone();
-        ms.params = params
-            .iter()
-            .map(|&(k, v)| (k.to_owned(), v.to_owned()))
-            .collect();
+        ms.params.clear();
+        if let Incumbent::WarmStarts(params) = caps.incumbent {
+            for &(k, v) in params {
+                ms.params.insert(k.to_owned(), v.to_owned());
+            }
+        }
         // The portfolio owns the threads: one per member.
         ms.threads = 1;
         ms.restarts = 1;
-        match check_settings(solver, &ms) {
+        match check_settings(solver, &ms).and_then(|()| caps.check_agents(solver.name(), agents)) {
             Ok(()) => out.push(Member {
                 solver,
+                caps,
                 settings: ms,
-                proves,
             }),
             Err(e) => {
                 skipped.insert(solver.name().into(), e.to_string().into());
@@ -303,15 +327,29 @@ impl Portfolio<'_> {
         (sub, s)
     }
 
-    /// pp's first plan, on the calling thread, becomes the incumbent.
-    fn warm_start(&mut self, pp: &Member) {
-        let (sub, s) = self.sub_run(pp, 0, self.run.deadline());
-        if let Some(plan) = super::pp::first_plan(self.problem, &sub, &s)
-            && self.run.offer_tagged(plan, "pp")
+    /// `member`'s first plan, found on the calling thread by its own search on a run that
+    /// ends at its first plan, is offered to the portfolio.
+    fn first_plan(&mut self, member: &Member) {
+        let mut s = member.settings.clone();
+        s.time_limit = self
+            .run
+            .deadline()
+            .saturating_duration_since(Instant::now());
+        let sub = Run::new(self.problem, &s, self.run.cancel_flag().clone()).ending_at_first_plan();
+        let name = member.solver.name();
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            member.solver.solve(self.problem, &s, &sub)
+        }));
+        if !matches!(outcome, Ok(Ok(()))) {
+            // Its error is recorded when it runs as a member.
+            return;
+        }
+        if let Some(plan) = sub.best_plan()
+            && self.run.offer_tagged(plan, name)
         {
-            self.best_by = Some("pp");
+            self.best_by = Some(name);
             if self.run.proof() == Proof::Optimal {
-                self.proved_by = Some("pp");
+                self.proved_by = Some(name);
             }
         }
     }
@@ -520,17 +558,13 @@ mod tests {
     static IDLER: Idler = Idler;
     static BROKEN: Broken = Broken;
 
+    /// pp and the test members `extra`, as the portfolio would run them.
     fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
+        let mut registry = vec![crate::solvers::find("pp").unwrap()];
+        registry.extend_from_slice(extra);
+        let names: Vec<&str> = registry.iter().map(|s| s.name()).collect();
         let mut skipped = Map::new();
-        let mut m = resolve_members("pp", settings, &mut skipped).unwrap();
-        for &s in extra {
-            m.push(Member {
-                solver: s,
-                settings: settings.clone(),
-                proves: false,
-            });
-        }
-        m
+        choose_members(&names.join(","), &registry, 2, settings, &mut skipped).unwrap()
     }
 
     /// Runs the portfolio through `solve_with_cancel`'s contract by hand: a solver wrapper.
@@ -608,16 +642,121 @@ mod tests {
         assert_eq!(r.stats["proved_by"], "slow_prover");
     }
 
+    /// Declares capabilities and does nothing: for testing the choice of members.
+    struct Declared(&'static str, Capabilities, &'static [Objective]);
+
+    impl Solver for Declared {
+        fn name(&self) -> &'static str {
+            self.0
+        }
+        fn description(&self) -> &'static str {
+            "test member"
+        }
+        fn capabilities(&self) -> Capabilities {
+            self.1
+        }
+        fn objectives(&self) -> &'static [Objective] {
+            self.2
+        }
+        fn solve(&self, _: &Problem, _: &Settings, _: &Run) -> Result<(), SolveError> {
+            Ok(())
+        }
+    }
+
+    const PROVER: Capabilities = Capabilities {
+        proves_optimality: true,
+        meant_for: (1, 20),
+        max_agents: Some(30),
+        ..Capabilities::DEFAULT
+    };
+    static OLD: Declared = Declared(
+        "old",
+        Capabilities {
+            superseded_by: Some("prover"),
+            ..PROVER
+        },
+        &[Objective::Cost],
+    );
+    static PROVER_COST: Declared = Declared("prover", PROVER, &[Objective::Cost]);
+    static SAMPLER: Declared = Declared(
+        "sampler",
+        Capabilities {
+            anytime: true,
+            incumbent: Incumbent::WarmStarts(&[]),
+            meant_for: (1, 10),
+            ..Capabilities::DEFAULT
+        },
+        &[Objective::Cost, Objective::Soc],
+    );
+    static FAST: Declared = Declared(
+        "fast",
+        Capabilities {
+            fast_first_plan: true,
+            ..Capabilities::DEFAULT
+        },
+        &[Objective::Cost, Objective::Soc],
+    );
+
+    fn chosen(
+        spec: &str,
+        agents: usize,
+        objective: Objective,
+    ) -> Result<Vec<&'static str>, String> {
+        let registry: [&'static dyn Solver; 5] = [&OLD, &PROVER_COST, &SAMPLER, &FAST, &Auto];
+        let s = Settings {
+            objective,
+            ..settings(1)
+        };
+        let mut skipped = Map::new();
+        choose_members(spec, &registry, agents, &s, &mut skipped)
+            .map(|m| m.iter().map(|m| m.solver.name()).collect())
+            .map_err(|e| e.to_string())
+    }
+
     #[test]
-    fn unknown_members_are_skipped_and_named() {
+    fn members_are_chosen_by_their_capabilities() {
+        // Not the superseded one, not the portfolio itself.
+        assert_eq!(
+            chosen("all", 5, Objective::Cost).unwrap(),
+            ["prover", "sampler", "fast"]
+        );
+        // Outside the sampler's and the prover's agent ranges.
+        assert_eq!(chosen("all", 25, Objective::Cost).unwrap(), ["fast"]);
+        // The prover does not minimise soc.
+        assert_eq!(
+            chosen("all", 5, Objective::Soc).unwrap(),
+            ["sampler", "fast"]
+        );
+        assert_eq!(chosen("optimal", 5, Objective::Cost).unwrap(), ["prover"]);
+        // Named members are taken as named, even superseded or outside their range, but
+        // never beyond a hard limit.
+        assert_eq!(
+            chosen("old,fast", 25, Objective::Cost).unwrap(),
+            ["old", "fast"]
+        );
+        assert_eq!(chosen("old,fast", 31, Objective::Cost).unwrap(), ["fast"]);
+        assert!(
+            chosen("nonesuch", 5, Objective::Cost)
+                .unwrap_err()
+                .contains("nonesuch")
+        );
+        assert!(chosen("auto", 5, Objective::Cost).is_err());
+    }
+
+    #[test]
+    fn the_registry_default_is_pp_ismarrt_and_two_optimal_searches() {
         let mut skipped = Map::new();
         let s = settings(1);
-        let m = resolve_members("pp,no_such_solver,optimal", &s, &mut skipped).unwrap();
-        assert_eq!(m[0].solver.name(), "pp");
-        assert_eq!(skipped["no_such_solver"], "not registered");
-        if crate::solvers::find("cbs").is_err() && crate::solvers::find("oa").is_err() {
-            assert!(skipped.contains_key("optimal"));
-        }
-        assert!(resolve_members("auto", &s, &mut skipped).is_err());
+        let names = |m: Vec<Member>| m.iter().map(|m| m.solver.name()).collect::<Vec<_>>();
+        let all = choose_members("all", crate::solvers::REGISTRY, 5, &s, &mut skipped).unwrap();
+        assert_eq!(names(all), ["oa", "cbs", "ismarrt", "pp"]);
+        // The warm start comes from the sampler's declaration.
+        let m = choose_members("ismarrt", crate::solvers::REGISTRY, 5, &s, &mut skipped);
+        assert_eq!(m.unwrap()[0].settings.params["warm_start"], "incumbent");
+        // Joint-state searches pack agents in a byte.
+        let m = choose_members("ja,pp", crate::solvers::REGISTRY, 300, &s, &mut skipped);
+        assert_eq!(names(m.unwrap()), ["pp"]);
+        assert!(skipped["ja"].as_str().unwrap().contains("at most 255"));
+        assert!(skipped.len() == 1, "{skipped:?}");
     }
 }

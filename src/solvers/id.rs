@@ -358,6 +358,16 @@ impl Solver for OdId {
         "independence detection: plan agents apart, merge conflicting groups, OD inside (optimal)"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            meant_for: (1, 64),
+            max_agents: Some(255),
+            superseded_by: Some("oa"),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         astar::check(settings)?;
         let mut budget = Budget::new(run, settings.max_iterations);

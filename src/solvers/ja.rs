@@ -22,6 +22,16 @@ impl Solver for JointAStar {
         "joint-state A* over all agents' moves at once (optimal, complete)"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            meant_for: (1, 4),
+            max_agents: Some(255),
+            superseded_by: Some("od"),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         astar::solve_whole(problem, settings, run, Expansion::Joint)
     }

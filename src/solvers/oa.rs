@@ -30,6 +30,16 @@ impl Solver for OptimalAnytime {
         "Standley & Korf's optimal anytime: ID with a growing group-size cap (anytime, optimal)"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            anytime: true,
+            meant_for: (1, 64),
+            max_agents: Some(255),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         astar::check(settings)?;
         let mut budget = Budget::new(run, settings.max_iterations);

@@ -23,6 +23,16 @@ impl Solver for OperatorDecomposition {
         "A* with operator decomposition, one agent's move per expansion (optimal, complete)"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            meant_for: (1, 8),
+            max_agents: Some(255),
+            superseded_by: Some("odid"),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         astar::solve_whole(problem, settings, run, Expansion::Decomposed)
     }

@@ -1,6 +1,6 @@
 //! `seq`: a trivial baseline that moves the agents one after another.
 //!
-//! The one idea: if every agent waits at its start until all agents before it (in some
+//! If every agent waits at its start until all agents before it (in some
 //! order) have reached their goals, and then follows one shortest path, at most one agent is
 //! ever moving. The plan is then valid whenever no moving agent passes too close to a waiting
 //! or parked one — true for starts and goals far enough from each others' paths, false in
@@ -14,16 +14,16 @@
 
 use crate::model::{Cell, Plan, Problem, validate};
 use crate::rng::{below, rng_for};
-use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Capabilities, Objective, Param, Run, Settings, SolveError, Solver};
 
 /// The sequential baseline (see the module docs).
 pub struct Sequential;
 
-static PARAMS: [Param; 1] = [Param {
+const ORDERINGS: Param = Param {
     name: "orderings",
     default: "1",
     help: "agent orders to try: the instance's, then seeded random ones",
-}];
+};
 
 impl Solver for Sequential {
     fn name(&self) -> &'static str {
@@ -34,8 +34,16 @@ impl Solver for Sequential {
         "trivial baseline: agents move one after another along shortest paths (may find nothing)"
     }
 
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            fast_first_plan: true,
+            superseded_by: Some("pp"),
+            ..Capabilities::DEFAULT
+        }
+    }
+
     fn params(&self) -> &'static [Param] {
-        &PARAMS
+        &[ORDERINGS]
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -43,7 +51,7 @@ impl Solver for Sequential {
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
-        let orderings: u64 = settings.param("orderings", 1)?;
+        let orderings: u64 = ORDERINGS.read(settings)?;
         let limit = orderings.min(settings.max_iterations.unwrap_or(u64::MAX));
         let n = problem.num_agents();
         let grid = problem.grid();
@@ -133,7 +141,9 @@ mod tests {
     #[test]
     fn more_orderings_never_cost_more_and_stop_at_the_limit() {
         let grid = Arc::new(Grid::new(12, 12, |_, _| true));
-        let coords = [([0, 0], [11, 11]), ([11, 0], [0, 11]), ([5, 2], [5, 9])];
+        // Far apart, so every order is valid; the instance's order moves the shortest path
+        // (7 steps) last, which costs 11 + 22 + 29 = 62, and putting it first saves 4 + 4.
+        let coords = [([0, 0], [0, 11]), ([11, 0], [11, 11]), ([5, 2], [5, 9])];
         let inst = Instance::from_coords("x", grid, &coords, 0.5).unwrap();
         let p = Problem::new(inst);
         let mut s = Settings::default();
@@ -142,9 +152,9 @@ mod tests {
         s.max_iterations = Some(20);
         let many = solve(&p, &Sequential, &s);
         assert_eq!(many.stats["orderings_tried"], 20);
-        if let (Some(a), Some(b)) = (one.cost, many.cost) {
-            assert!(b <= a);
-        }
-        assert!(one.status != Status::Solved || many.status == Status::Solved);
+        assert_eq!(one.stats["orderings_tried"], 1);
+        assert_eq!((one.status, many.status), (Status::Solved, Status::Solved));
+        assert_eq!(one.cost, Some(62));
+        assert!(many.cost < one.cost, "{:?} >= {:?}", many.cost, one.cost);
     }
 }

@@ -91,6 +91,14 @@ impl Solver for Cbs {
         "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            meant_for: (1, 128),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn params(&self) -> &'static [Param] {
         PARAMS
     }

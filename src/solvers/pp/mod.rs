@@ -61,6 +61,15 @@ impl Solver for Pp {
          orders (fast, incomplete)"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            anytime: true,
+            fast_first_plan: true,
+            incumbent: crate::solver::Incumbent::Prunes,
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn params(&self) -> &'static [Param] {
         &[]
     }

@@ -56,6 +56,16 @@ impl Solver for Marrt {
         "MA-RRT*: anytime RRT* in the joint state space with uniform sampling"
     }
 
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            anytime: true,
+            incumbent: crate::solver::Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
+            meant_for: (1, 10),
+            superseded_by: Some("ismarrt"),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
     fn params(&self) -> &'static [Param] {
         config::PARAMS
     }
@@ -72,6 +82,15 @@ impl Solver for IsMarrt {
 
     fn description(&self) -> &'static str {
         "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path"
+    }
+
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            anytime: true,
+            incumbent: crate::solver::Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
+            meant_for: (1, 16),
+            ..crate::solver::Capabilities::DEFAULT
+        }
     }
 
     fn params(&self) -> &'static [Param] {

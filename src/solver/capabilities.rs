@@ -1,0 +1,115 @@
+//! What a solver declares about itself, so that a portfolio (and `marrt algorithms`) can
+//! choose among solvers without knowing their names.
+
+use std::fmt;
+
+use super::SolveError;
+
+/// How a solver treats a plan already in its run when it starts (the run's incumbent).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Incumbent {
+    /// It ignores it beyond the shared best cost (it offers only cheaper plans).
+    Ignored,
+    /// It prunes its search against the incumbent's cost.
+    Prunes,
+    /// It starts from the incumbent plan itself when given these parameters (a warm start).
+    WarmStarts(&'static [(&'static str, &'static str)]),
+}
+
+/// A solver's declared capabilities ([`super::Solver::capabilities`]). The objectives it
+/// minimises are declared beside them, by [`super::Solver::objectives`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Capabilities {
+    /// When its search finishes, the best plan is proved optimal (or the instance infeasible).
+    pub proves_optimality: bool,
+    /// It offers ever cheaper plans until stopped, not only one at the end.
+    pub anytime: bool,
+    /// It usually finds a first plan within milliseconds: a portfolio asks it first, alone,
+    /// for the plan every other member then starts from.
+    pub fast_first_plan: bool,
+    /// What it does with the run's incumbent.
+    pub incumbent: Incumbent,
+    /// The agent counts it is meant for, inclusive: outside them a portfolio leaves it out
+    /// unless it is named (it may still solve such instances, only not usefully).
+    pub meant_for: (usize, usize),
+    /// The most agents it can handle at all; more is an `Unsupported` error before it runs.
+    pub max_agents: Option<usize>,
+    /// A solver that does what this one does, better: a portfolio choosing by capabilities
+    /// takes that one instead (the paper's baselines, kept for comparison).
+    pub superseded_by: Option<&'static str>,
+}
+
+impl Capabilities {
+    /// What a solver that declares nothing is taken to be: a one-shot, unproving search for
+    /// any number of agents.
+    pub const DEFAULT: Capabilities = Capabilities {
+        proves_optimality: false,
+        anytime: false,
+        fast_first_plan: false,
+        incumbent: Incumbent::Ignored,
+        meant_for: (1, usize::MAX),
+        max_agents: None,
+        superseded_by: None,
+    };
+
+    /// Whether `agents` is in the range it is meant for (and within its hard limit).
+    pub fn meant_for(&self, agents: usize) -> bool {
+        let (lo, hi) = self.meant_for;
+        (lo..=hi).contains(&agents) && self.max_agents.is_none_or(|m| agents <= m)
+    }
+
+    /// An error when `agents` exceeds the hard limit of the solver called `name`.
+    pub fn check_agents(&self, name: &str, agents: usize) -> Result<(), SolveError> {
+        match self.max_agents {
+            Some(m) if agents > m => Err(SolveError::Unsupported(format!(
+                "algorithm `{name}` handles at most {m} agents; this instance has {agents}"
+            ))),
+            _ => Ok(()),
+        }
+    }
+}
+
+impl Default for Capabilities {
+    fn default() -> Capabilities {
+        Capabilities::DEFAULT
+    }
+}
+
+/// One line for `marrt algorithms`: `optimal, anytime, warm start; meant for 1–10 agents`.
+impl fmt::Display for Capabilities {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut kinds = Vec::new();
+        if self.proves_optimality {
+            kinds.push("proves optimality".to_owned());
+        }
+        if self.anytime {
+            kinds.push("anytime".to_owned());
+        }
+        if self.fast_first_plan {
+            kinds.push("fast first plan".to_owned());
+        }
+        match self.incumbent {
+            Incumbent::Ignored => {}
+            Incumbent::Prunes => kinds.push("prunes against the incumbent".to_owned()),
+            Incumbent::WarmStarts(params) => {
+                let p: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+                kinds.push(format!("warm-starts from the incumbent ({})", p.join(" ")));
+            }
+        }
+        if kinds.is_empty() {
+            kinds.push("one-shot".to_owned());
+        }
+        let agents = match self.meant_for {
+            (lo, usize::MAX) => format!("{lo} agents or more"),
+            (lo, hi) => format!("{lo}–{hi} agents"),
+        };
+        write!(f, "{}; meant for {agents}", kinds.join(", "))?;
+        if let Some(m) = self.max_agents {
+            write!(f, " (at most {m})")?;
+        }
+        if let Some(s) = self.superseded_by {
+            write!(f, "; superseded by `{s}`")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,210 @@
+//! The shared state of one solve: its termination condition, the incumbent plan, the trace of
+//! improvements, what has been proved, and the counters that go into `stats`.
+//!
+//! A [`Run`] is `Sync`: parallel restarts and portfolio members share one, so the best cost is
+//! common knowledge (an atomic read) and the first proof of optimality stops them all.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
+
+use parking_lot::Mutex;
+use serde_json::{Map, Value};
+
+use super::result::round_ms;
+use super::{Settings, Termination};
+use crate::model::{Cell, Objective, Plan, Problem};
+
+/// What a solver has proved about the problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Proof {
+    /// Nothing.
+    None,
+    /// The best plan offered is optimal.
+    Optimal,
+    /// No plan exists.
+    Infeasible,
+}
+
+/// One improvement: when (ms since the solve began) and the new cost.
+pub type TracePoint = (f64, u64);
+
+/// What a run has gathered, handed to the result line when the solver returns.
+pub(super) struct Gathered {
+    pub(super) best: Option<Plan>,
+    pub(super) trace: Vec<TracePoint>,
+    pub(super) trace_by: Vec<&'static str>,
+    pub(super) proof: Proof,
+    pub(super) stats: Map<String, Value>,
+}
+
+/// The shared state of one solve: termination condition, incumbent, trace, proofs, counters.
+pub struct Run {
+    termination: Termination,
+    /// Whether the first plan offered ends this run (see [`Run::ending_at_first_plan`]).
+    first_plan_ends: bool,
+    /// The incumbent's cost, `u64::MAX` before the first plan: read lock-free by every thread.
+    best_cost: AtomicU64,
+    lower_bound: u64,
+    goals: Vec<Cell>,
+    objective: Objective,
+    state: Mutex<Gathered>,
+}
+
+impl Run {
+    /// A run of `problem` that must end by `start + time_limit` or when `cancel` is raised.
+    pub fn new(problem: &Problem, settings: &Settings, cancel: Arc<AtomicBool>) -> Run {
+        Run {
+            termination: Termination::new(settings.time_limit, cancel),
+            first_plan_ends: false,
+            best_cost: AtomicU64::new(u64::MAX),
+            lower_bound: problem.lower_bound().unwrap_or(0),
+            goals: problem.instance().goals(),
+            objective: settings.objective,
+            state: Mutex::new(Gathered {
+                best: None,
+                trace: Vec::new(),
+                trace_by: Vec::new(),
+                proof: Proof::None,
+                stats: Map::new(),
+            }),
+        }
+    }
+
+    /// This run, ending as soon as a plan is offered to it (without raising the shared cancel
+    /// flag): a solver's first plan, through the same [`Solver::solve`](super::Solver::solve)
+    /// as its whole search.
+    pub fn ending_at_first_plan(mut self) -> Run {
+        self.first_plan_ends = true;
+        self
+    }
+
+    /// The run's termination condition (see [`super::termination`]).
+    pub fn termination(&self) -> &Termination {
+        &self.termination
+    }
+
+    /// When the solve began.
+    pub fn start(&self) -> Instant {
+        self.termination.start()
+    }
+
+    /// When it must end.
+    pub fn deadline(&self) -> Instant {
+        self.termination.deadline()
+    }
+
+    /// Milliseconds since the solve began.
+    pub fn elapsed_ms(&self) -> f64 {
+        self.termination.elapsed_ms()
+    }
+
+    /// Whether the solver should stop now (see [`super::termination`]). Costs one clock read:
+    /// searches poll it through a [`super::StopCheck`].
+    #[inline]
+    pub fn should_stop(&self) -> bool {
+        self.termination.should_stop()
+    }
+
+    /// Stops every thread working on this run.
+    pub fn cancel(&self) {
+        self.termination.cancel();
+    }
+
+    /// The cancel flag, for sub-runs that must stop with this one.
+    pub fn cancel_flag(&self) -> &Arc<AtomicBool> {
+        self.termination.cancel_flag()
+    }
+
+    /// The incumbent's cost under the run's objective, if there is one.
+    #[inline]
+    pub fn best_cost(&self) -> Option<u64> {
+        match self.best_cost.load(Ordering::Relaxed) {
+            u64::MAX => None,
+            c => Some(c),
+        }
+    }
+
+    /// The problem's lower bound (see [`crate::model::Problem::lower_bound`]).
+    pub fn lower_bound(&self) -> u64 {
+        self.lower_bound
+    }
+
+    /// The objective value of a plan under this run's objective.
+    pub fn objective_of(&self, plan: &Plan) -> u64 {
+        plan.objective(self.objective, &self.goals)
+    }
+
+    /// Offers a plan. It becomes the incumbent and is traced when it is strictly cheaper than
+    /// the current one; returns whether it was. A plan whose cost equals the lower bound is
+    /// optimal and cancels the run.
+    pub fn offer(&self, plan: Plan) -> bool {
+        self.offer_tagged(plan, "")
+    }
+
+    /// [`Run::offer`] recording which part of a composite solver (a restart, a portfolio
+    /// member) found the plan; the tags appear in `stats.trace_by`.
+    pub fn offer_tagged(&self, plan: Plan, tag: &'static str) -> bool {
+        let cost = self.objective_of(&plan);
+        if cost >= self.best_cost.load(Ordering::Relaxed) {
+            return false;
+        }
+        let ms = round_ms(self.elapsed_ms());
+        let mut s = self.state.lock();
+        // Re-check under the lock: another thread may have offered a better plan meanwhile.
+        if cost >= self.best_cost.load(Ordering::Relaxed) {
+            return false;
+        }
+        self.best_cost.store(cost, Ordering::Relaxed);
+        s.best = Some(plan);
+        s.trace.push((ms, cost));
+        s.trace_by.push(tag);
+        if self.objective == Objective::Cost && cost <= self.lower_bound {
+            s.proof = Proof::Optimal;
+            self.cancel();
+        }
+        if self.first_plan_ends {
+            self.termination.end();
+        }
+        true
+    }
+
+    /// Declares the incumbent optimal (an optimal search finished) and stops the run.
+    pub fn prove_optimal(&self) {
+        self.state.lock().proof = Proof::Optimal;
+        self.cancel();
+    }
+
+    /// Declares that no plan exists and stops the run.
+    pub fn prove_infeasible(&self) {
+        self.state.lock().proof = Proof::Infeasible;
+        self.cancel();
+    }
+
+    /// What has been proved so far.
+    pub fn proof(&self) -> Proof {
+        self.state.lock().proof
+    }
+
+    /// Sets a counter or setting in the result's `stats`.
+    pub fn set_stat(&self, key: &str, value: impl Into<Value>) {
+        self.state.lock().stats.insert(key.to_owned(), value.into());
+    }
+
+    /// Adds to a numeric counter in `stats` (parallel restarts sum their counters).
+    pub fn add_stat(&self, key: &str, amount: u64) {
+        let mut s = self.state.lock();
+        let v = s.stats.get(key).and_then(Value::as_u64).unwrap_or(0);
+        s.stats.insert(key.to_owned(), (v + amount).into());
+    }
+
+    /// A copy of the incumbent plan.
+    pub fn best_plan(&self) -> Option<Plan> {
+        self.state.lock().best.clone()
+    }
+
+    /// Everything gathered, once the solver has returned.
+    pub(super) fn into_gathered(self) -> Gathered {
+        self.state.into_inner()
+    }
+}

@@ -1,0 +1,181 @@
+//! The settings of one solve, the parameters solvers declare, and the one builder that turns
+//! what a user wrote (command-line flags, a job file's configuration) into checked settings.
+
+use std::collections::BTreeMap;
+use std::time::Duration;
+
+use serde_json::{Map, Value};
+
+use super::result::round_ms;
+use super::{SolveError, Solver, check_settings};
+use crate::model::Objective;
+
+/// The settings of one solve. Algorithm-specific parameters live in `params` as text, each
+/// declared by its solver ([`Solver::params`]) and read through its declaration
+/// ([`Param::read`]). The limits are explained in [`super::termination`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// The wall-clock limit of the whole solve.
+    pub time_limit: Duration,
+    /// The master seed of every random choice.
+    pub seed: u64,
+    /// Stop after this many iterations (sampling solvers) or expansions (searches).
+    pub max_iterations: Option<u64>,
+    /// Stop when the search holds this many nodes (a memory cap); the run then ends as a
+    /// timeout with the best solution so far.
+    pub max_nodes: Option<u64>,
+    /// Independent seeded restarts of a randomised solver, run in parallel; at least 1.
+    pub restarts: usize,
+    /// Threads a single solve may use (restarts, portfolio members). 0 means all cores.
+    pub threads: usize,
+    /// What to minimise.
+    pub objective: Objective,
+    /// Algorithm-specific parameters, `name → text`.
+    pub params: BTreeMap<String, String>,
+}
+
+impl Default for Settings {
+    fn default() -> Settings {
+        Settings {
+            time_limit: Duration::from_secs(5),
+            seed: 1,
+            max_iterations: None,
+            max_nodes: None,
+            restarts: 1,
+            threads: 1,
+            objective: Objective::Cost,
+            params: BTreeMap::new(),
+        }
+    }
+}
+
+impl Settings {
+    /// Reads parameter `name` as a `T`, or `default` when unset. Prefer [`Param::read`],
+    /// which takes the default from the parameter's declaration.
+    pub fn param<T: std::str::FromStr>(&self, name: &str, default: T) -> Result<T, SolveError> {
+        match self.params.get(name) {
+            None => Ok(default),
+            Some(text) => text.trim().parse().map_err(|_| {
+                SolveError::Settings(format!(
+                    "parameter `{name}`: cannot read `{text}` as {}",
+                    std::any::type_name::<T>()
+                ))
+            }),
+        }
+    }
+
+    /// The settings as `stats` entries (the common ones; solvers add their own).
+    pub fn to_stats(&self) -> Map<String, Value> {
+        let mut m = Map::new();
+        m.insert(
+            "time_limit_ms".into(),
+            round_ms(self.time_limit.as_secs_f64() * 1e3).into(),
+        );
+        if let Some(n) = self.max_iterations {
+            m.insert("max_iterations".into(), n.into());
+        }
+        if let Some(n) = self.max_nodes {
+            m.insert("max_nodes".into(), n.into());
+        }
+        m.insert("restarts".into(), self.restarts.into());
+        m.insert("objective".into(), self.objective.name().into());
+        for (k, v) in &self.params {
+            m.insert(k.clone(), v.clone().into());
+        }
+        m
+    }
+}
+
+/// A parameter a solver accepts in [`Settings::params`]: its one declaration. The value's
+/// type is whatever the solver reads it as ([`Param::read`]), parsed by that type's
+/// `FromStr`, so an enum-valued parameter is an enum with `FromStr` and `Display`, not a
+/// string match.
+#[derive(Clone, Copy, Debug)]
+pub struct Param {
+    /// Its name.
+    pub name: &'static str,
+    /// Its default, as text.
+    pub default: &'static str,
+    /// One line saying what it does.
+    pub help: &'static str,
+}
+
+impl Param {
+    /// This parameter's value in `settings`, or its declared default when unset, parsed as a
+    /// `T`. The default is written once, in the declaration; a value that does not parse is
+    /// an error naming the parameter and saying what was expected (`T`'s own parse error),
+    /// never a silent default.
+    pub fn read<T>(&self, settings: &Settings) -> Result<T, SolveError>
+    where
+        T: std::str::FromStr,
+        T::Err: std::fmt::Display,
+    {
+        let text = settings
+            .params
+            .get(self.name)
+            .map_or(self.default, |s| s.as_str())
+            .trim();
+        text.parse().map_err(|e: T::Err| {
+            SolveError::Settings(format!("parameter `{}`: `{text}`: {e}", self.name))
+        })
+    }
+}
+
+/// Settings as a user writes them, every field optional: the one place where a front end's
+/// input becomes [`Settings`], so the command line and job files apply the same defaults and
+/// the same rules ([`check_settings`]: parameters the solver declares, an objective it
+/// minimises, `restarts` and `max_nodes` at least 1).
+#[derive(Clone, Debug, Default)]
+pub struct SettingsBuilder {
+    /// The wall-clock limit (default 5 s).
+    pub time_limit: Option<Duration>,
+    /// The master seed (default 1).
+    pub seed: Option<u64>,
+    /// The iteration cap (default none).
+    pub max_iterations: Option<u64>,
+    /// The node cap (default none).
+    pub max_nodes: Option<u64>,
+    /// Restarts (default 1; 0 is an error).
+    pub restarts: Option<usize>,
+    /// Threads (default 1; 0 = all cores).
+    pub threads: Option<usize>,
+    /// The objective (default `cost`).
+    pub objective: Option<Objective>,
+    /// Parameters `name → text`, in the order given; a later one replaces an earlier one.
+    pub params: Vec<(String, String)>,
+}
+
+impl SettingsBuilder {
+    /// Adds parameter `name = value`.
+    pub fn param(&mut self, name: impl Into<String>, value: impl Into<String>) -> &mut Self {
+        self.params.push((name.into(), value.into()));
+        self
+    }
+
+    /// Adds a parameter written `NAME=VALUE`.
+    pub fn param_assignment(&mut self, text: &str) -> Result<&mut Self, SolveError> {
+        let Some((k, v)) = text.split_once('=') else {
+            return Err(SolveError::Settings(format!(
+                "parameter `{text}`: write NAME=VALUE"
+            )));
+        };
+        Ok(self.param(k.trim(), v.trim()))
+    }
+
+    /// The settings for `solver`, checked: every rule is applied here, whatever the front end.
+    pub fn build(&self, solver: &dyn Solver) -> Result<Settings, SolveError> {
+        let d = Settings::default();
+        let s = Settings {
+            time_limit: self.time_limit.unwrap_or(d.time_limit),
+            seed: self.seed.unwrap_or(d.seed),
+            max_iterations: self.max_iterations,
+            max_nodes: self.max_nodes,
+            restarts: self.restarts.unwrap_or(d.restarts),
+            threads: self.threads.unwrap_or(d.threads),
+            objective: self.objective.unwrap_or(d.objective),
+            params: self.params.iter().cloned().collect(),
+        };
+        check_settings(solver, &s)?;
+        Ok(s)
+    }
+}

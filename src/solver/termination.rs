@@ -1,0 +1,167 @@
+//! When a solve ends: the termination condition every solver polls, written once.
+//!
+//! A solve ends at the first of:
+//!
+//! - **the deadline**: `start + Settings::time_limit`, the wall-clock limit of the whole solve
+//!   (restarts and portfolio members included);
+//! - **the cancel flag**: an `Arc<AtomicBool>` shared with whoever may stop the solve from
+//!   outside (Ctrl-C, a front end shutting down, a portfolio whose member has proved the
+//!   optimum). Proving a plan optimal or the instance infeasible raises it too, so every
+//!   thread working on the solve stops at its next poll;
+//! - **the run's own end**: a run told to stop at its first plan (a portfolio's warm start)
+//!   ends when a plan is offered, without touching the shared flag;
+//! - **the caps**, which bound work rather than time: `Settings::max_iterations` counts
+//!   [`StopCheck::iteration`] calls — one expansion of a search, one iteration of a
+//!   sampler — per search; `Settings::max_nodes` caps the nodes one search stores (its closed
+//!   set, its constraint tree or its sampling tree), checked by the search against its own
+//!   store; the joint-state searches cap themselves at 4 000 000 states when it is unset.
+//!   Reaching a cap ends the search as if the deadline had passed (`stats.stopped_by` says
+//!   which cap): the best plan so far is the answer.
+//!
+//! Searches poll through a [`StopCheck`], which reads the clock once per [`CHECK_EVERY`]
+//! units of work; code between coarse steps (one agent order, one restart) may call
+//! [`crate::solver::Run::should_stop`] directly. That is the whole protocol: no solver has its
+//! own polling interval or its own meaning of a cap.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use super::Run;
+
+/// The clock and flags of one run: when it began, when it must end, and what can end it early.
+pub struct Termination {
+    start: Instant,
+    deadline: Instant,
+    cancel: Arc<AtomicBool>,
+    ended: AtomicBool,
+}
+
+impl Termination {
+    /// A condition that begins now and ends at `start + limit` or when `cancel` is raised.
+    pub fn new(limit: std::time::Duration, cancel: Arc<AtomicBool>) -> Termination {
+        let start = Instant::now();
+        // A limit beyond what `Instant` can hold is no limit: a century is as good.
+        let deadline = start
+            .checked_add(limit)
+            .unwrap_or_else(|| start + std::time::Duration::from_secs(100 * 365 * 86_400));
+        Termination {
+            start,
+            deadline,
+            cancel,
+            ended: AtomicBool::new(false),
+        }
+    }
+
+    /// When the run began.
+    pub fn start(&self) -> Instant {
+        self.start
+    }
+
+    /// When it must end.
+    pub fn deadline(&self) -> Instant {
+        self.deadline
+    }
+
+    /// Milliseconds since the run began.
+    pub fn elapsed_ms(&self) -> f64 {
+        self.start.elapsed().as_secs_f64() * 1e3
+    }
+
+    /// Whether the run must stop now. Costs a clock read: searches call it through a
+    /// [`StopCheck`].
+    #[inline]
+    pub fn should_stop(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+            || self.ended.load(Ordering::Relaxed)
+            || Instant::now() >= self.deadline
+    }
+
+    /// Raises the shared cancel flag: every run sharing it stops.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Ends this run only; runs sharing its cancel flag go on.
+    pub fn end(&self) {
+        self.ended.store(true, Ordering::Relaxed);
+    }
+
+    /// The shared cancel flag, for sub-runs that must stop with this one.
+    pub fn cancel_flag(&self) -> &Arc<AtomicBool> {
+        &self.cancel
+    }
+}
+
+/// Work units between two clock reads of a [`StopCheck`]. A unit is one expansion, one
+/// generated successor or one sampling iteration: tens to hundreds of nanoseconds, so a
+/// search reads the clock every few tens of microseconds and overshoots its deadline by far
+/// less than a millisecond.
+pub const CHECK_EVERY: u32 = 256;
+
+/// The termination condition as one search sees it: the run's deadline and flags, read once
+/// per [`CHECK_EVERY`] units of work, and the iteration cap (see the [module docs](self)).
+/// Once it says stop it keeps saying so.
+pub struct StopCheck<'r> {
+    run: &'r Run,
+    ticks: u32,
+    iterations_left: u64,
+    stopped: bool,
+}
+
+impl<'r> StopCheck<'r> {
+    /// A check of `run`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
+    pub fn new(run: &'r Run, max_iterations: Option<u64>) -> StopCheck<'r> {
+        StopCheck {
+            run,
+            ticks: 0,
+            iterations_left: max_iterations.unwrap_or(u64::MAX),
+            stopped: false,
+        }
+    }
+
+    /// The run being checked.
+    pub fn run(&self) -> &'r Run {
+        self.run
+    }
+
+    /// Counts one unit of work; reads the clock every [`CHECK_EVERY`] units. True: stop.
+    #[inline(always)]
+    pub fn tick(&mut self) -> bool {
+        self.ticks += 1;
+        if self.ticks >= CHECK_EVERY {
+            self.ticks = 0;
+            return self.now();
+        }
+        self.stopped
+    }
+
+    /// Counts one iteration against the cap, then [`StopCheck::tick`]s. True: stop.
+    #[inline(always)]
+    pub fn iteration(&mut self) -> bool {
+        if self.iterations_left == 0 {
+            self.stopped = true;
+            return true;
+        }
+        self.iterations_left -= 1;
+        self.tick()
+    }
+
+    /// Reads the clock and the flags now. True: stop.
+    pub fn now(&mut self) -> bool {
+        if !self.stopped && self.run.should_stop() {
+            self.stopped = true;
+        }
+        self.stopped
+    }
+
+    /// Whether a stop has been seen (no clock read).
+    pub fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    /// Whether the iteration cap (not the clock) ended the search.
+    pub fn capped(&self) -> bool {
+        self.iterations_left == 0
+    }
+}
