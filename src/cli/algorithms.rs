@@ -1,4 +1,5 @@
-//! `marrt algorithms`: every registered solver, what it does, its objectives and parameters.
+//! `marrt algorithms`: every registered solver, what it does, its capabilities, objectives and
+//! parameters.
 
 use std::process::ExitCode;
 
@@ -20,6 +21,7 @@ pub fn run(args: AlgorithmsArgs) -> anyhow::Result<ExitCode> {
     for s in solvers {
         let objectives: Vec<&str> = s.objectives().iter().map(|o| o.name()).collect();
         println!("{:<8} {}", s.name(), s.description());
+        println!("         capabilities: {}", s.capabilities());
         println!("         objectives: {}", objectives.join(", "));
         for p in s.params() {
             let setting = format!("{}={}", p.name, p.default);
