@@ -1,6 +1,14 @@
-//! The paper's instance generator (SPEC §5): random obstacles, random starts and goals.
+//! The paper's instance generator: random obstacles, random starts and goals.
 //!
-//! The one idea: an instance is a pure function of the master seed and its coordinates in
+//! The paper's set: grid sizes 10×10, 30×30, 50×50, 70×70 and 90×90; 1 to 10 agents; 120
+//! instances for each of the 50 combinations (6000 in all; `per_cell` chooses how many). In
+//! each instance `round(0.1 · width · height)` distinct cells, chosen uniformly at random, are
+//! obstacles; then each agent gets a start and a goal drawn uniformly from the free cells,
+//! redrawn until its start differs from all earlier starts, its goal from all earlier goals,
+//! and its goal is reachable from its start. The separation is 0.8. Each solver runs on each
+//! instance with a 5 s limit.
+//!
+//! An instance is a pure function of the master seed and its coordinates in
 //! the set (grid size, number of agents, index), through [`crate::rng::rng_for`]. So the set
 //! can be generated in any order, on any number of threads or machines, and every instance is
 //! byte-identical everywhere; adding instances to a cell never changes the ones before.

@@ -8,15 +8,18 @@
 //!
 //! ## The design, in the order a reader needs it
 //!
-//! - [`model`] — the problem's own concepts, exactly as `SPEC.md` defines them: a [`Grid`] of
-//!   compact [`Cell`] ids, an [`Instance`] (agents' starts and goals, the separation), a
+//! - [`model`] — the problem's own concepts and their exact definitions (world and motion,
+//!   the separation rule, the costs, the lower bound): a [`Grid`] of compact [`Cell`] ids, an [`Instance`] (agents' starts and goals, the separation), a
 //!   [`Plan`] and its [`Metrics`], the one [`SeparationRule`], the per-agent
 //!   [`DistanceTable`]s, the [`validate()`] function that checks any plan from scratch, and the
 //!   [`Problem`] that bundles an instance with every table derived from it once.
-//! - [`format`](mod@format) — reading and writing instance JSON, Moving AI `.map`/`.scen` files, and result
-//!   lines; every error names the file, the line or field, and what is wrong.
-//! - [`solver`] — the [`Solver`] trait, its [`Settings`], and the [`Run`] a solver reports
-//!   into; [`solve`] turns any solver's search into a checked result line.
+//! - [`format`](mod@format) — the file formats and their definitions: instance JSON, Moving AI
+//!   `.map`/`.scen` files, and result lines; every error names the file, the line or field,
+//!   and what is wrong.
+//! - [`solver`] — the [`Solver`] trait and the [`Capabilities`](solver::Capabilities) a solver
+//!   declares, its [`Settings`] (built by the one [`SettingsBuilder`](solver::SettingsBuilder)),
+//!   the termination condition, and the [`Run`] a solver reports into; [`solve`] turns any
+//!   solver's search into a checked result line.
 //! - [`solvers`] — the implementations, one module each, and the registry by name.
 //! - [`generate`] — the paper's seeded instance generator.
 //! - [`engine`] — the batch engine behind `batch`, `run`, `stream` and `experiment`: tasks
@@ -89,6 +92,11 @@ pub use model::{
     Problem, SeparationRule, validate, validate_coords,
 };
 pub use solver::{Objective, Param, Proof, Run, Settings, SolveError, Solver, solve};
+
+/// README's code examples, compiled and run by `cargo test --doc` so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExamples;
 
 /// Solves `problem` with the solver registered as `algorithm`: the library's one-call entry.
 pub fn solve_by_name(

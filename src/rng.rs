@@ -1,6 +1,6 @@
 //! Seeded randomness: every random choice in the project comes from here.
 //!
-//! The one idea: a run is a function of its instance, settings and seed. Every generator is a
+//! A run is a function of its instance, settings and seed. Every generator is a
 //! Xoshiro256++ whose state is derived by SplitMix64 from the master seed and the coordinates
 //! of what it serves (an instance's grid size, agent count and index; a restart's number), so
 //! no result depends on time, thread order or the process.

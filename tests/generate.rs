@@ -1,4 +1,4 @@
-//! `marrt gen` writes the paper's set (SPEC §5): checked independently of the generator, and
+//! `marrt gen` writes the paper's set (see `marrt::generate`): checked independently of the generator, and
 //! byte-identical across runs and thread counts.
 
 use std::collections::{BTreeMap, HashSet, VecDeque};

@@ -1,5 +1,6 @@
-//! An instance file's `id` — the one field besides SPEC §4's that input may carry — is echoed
-//! in its result line by `solve` and `batch`; any other unknown field is still an error.
+//! An instance file's `id` — the one field besides the instance format's own that input may
+//! carry — is echoed in its result line by `solve` and `batch`; any other unknown field is
+//! still an error.
 
 use std::process::Command;
 

@@ -1,4 +1,4 @@
-//! The separation rule (SPEC §2) as a specification.
+//! The separation rule (defined in `marrt::model`) as a specification.
 //!
 //! The oracle here is brute force in exact integer arithmetic: the relative position of two
 //! agents over a step is sampled at s = k/840 for every k in 0..=840. Since |v|² on the unit

@@ -1,6 +1,6 @@
 //! The command line: clap definitions and one module per subcommand.
 //!
-//! The one idea: the binary is a thin layer. Every subcommand parses its arguments into the
+//! The binary is a thin layer. Every subcommand parses its arguments into the
 //! library's types ([`marrt::Settings`], instances) and calls the library; what it adds is
 //! only the edge's concerns — files, exit codes, messages a person reads.
 
@@ -23,7 +23,7 @@ use clap::{Parser, Subcommand};
 /// marrt — cooperative pathfinding with Multi-agent RRT* and its baselines.
 ///
 /// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
-/// cost (SPEC.md). Results are JSON lines, one per solve.
+/// cost (README, "The problem"). Results are JSON lines, one per solve.
 #[derive(Parser, Debug)]
 #[command(name = "marrt", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
@@ -54,7 +54,8 @@ pub enum Command {
     /// Run an experiment job file: instance sources × solver configurations.
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
     Run(run::RunArgs),
-    /// Generate the paper's instance set (SPEC §5) or a variant of it.
+    /// Generate the paper's instance set (README, "Re-running the paper's experiment") or a
+    /// variant of it.
     #[command(
         after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
         marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"

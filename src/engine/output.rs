@@ -1,6 +1,6 @@
 //! The results file of a batch: appended one whole line at a time, read back tolerantly.
 //!
-//! The one idea: every result line is serialised first and then written with a single
+//! Every result line is serialised first and then written with a single
 //! `write` of line + newline to an unbuffered append-mode file, so after a crash or Ctrl-C the
 //! file holds whole lines plus at most one torn last line. Resuming reads the valid prefix,
 //! truncates the torn tail so the file is clean JSON lines again, and skips the keys it holds.

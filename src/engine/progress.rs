@@ -1,6 +1,6 @@
 //! The progress line of a batch on stderr: count, rate, ETA, and how many are solved so far.
 //!
-//! The one idea: workers only bump atomic counters; one reporter thread reads them on a clock
+//! Workers only bump atomic counters; one reporter thread reads them on a clock
 //! and draws. On a terminal it redraws one line in place several times a second; otherwise
 //! (a log file, a Slurm job) it prints a plain line every few seconds, so logs stay short.
 //! Nothing the workers do waits on the display.

@@ -1,6 +1,6 @@
 //! `--shard i/n`: a deterministic split of a run into `n` disjoint shares.
 //!
-//! The one idea: a task's share is a stable hash of its instance's key (FNV-1a, 64 bit — fixed
+//! A task's share is a stable hash of its instance's key (FNV-1a, 64 bit — fixed
 //! forever, unlike `std`'s randomly seeded hasher) modulo `n`. It depends on nothing but the
 //! key, so every machine of an array job computes the same split without talking to the
 //! others, all configurations of an instance land in the same share (the instance is loaded

@@ -1,6 +1,6 @@
 //! Where a task's instance comes from, loaded at most once however many tasks share it.
 //!
-//! The one idea: a [`Source`] is a cheap, cloneable handle (an `Arc`) to a loader and a
+//! A [`Source`] is a cheap, cloneable handle (an `Arc`) to a loader and a
 //! once-filled cell holding the [`Problem`] built from it. Every configuration of an
 //! experiment that names the same source shares one handle, so the file is read and the
 //! distance tables are computed once; and the problem is freed when the last task holding the
@@ -75,7 +75,7 @@ impl Source {
         Source::new(name.clone(), name, Loader::Ready(instance))
     }
 
-    /// An instance file (`.json`, SPEC §4), read when first needed; `separation` overrides
+    /// An instance file (`.json`, see [`crate::format::instance_json`]), read when first needed; `separation` overrides
     /// the file's own. Its key is the path as given.
     pub fn file(path: impl Into<PathBuf>, separation: Option<f64>) -> Source {
         let path = path.into();

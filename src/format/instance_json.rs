@@ -1,9 +1,51 @@
-//! The instance JSON of SPEC §4, as a file or as one line of a JSON-lines stream.
+//! The instance JSON format, as a file or as one line of a JSON-lines stream.
 //!
-//! The one idea: read through `serde_json::Value` rather than a derived struct, so that every
-//! error names the exact field (`agents[2].goal`), unknown fields are rejected by name, and the
-//! same reader serves files (which may use `map_file`) and stream lines (which may carry an
-//! `id` and per-line overrides that the caller handles).
+//! ```json
+//! {
+//!   "name": "paper-30x30-n5-017",
+//!   "map": ["..@...",
+//!           "......"],
+//!   "agents": [{"start": [0, 0], "goal": [5, 1]},
+//!              {"start": [5, 0], "goal": [0, 1]}],
+//!   "separation": 0.8
+//! }
+//! ```
+//!
+//! - `map`: the grid's rows, top to bottom, all of one length; `.` `G` `S` are free cells,
+//!   `@` `O` `T` `W` blocked (the Moving AI characters). Instead of `map`, `map_file` may
+//!   name a Moving AI `.map` file, relative to the instance file (not allowed in streams).
+//! - `agents`: at least one; `start` and `goal` are `[x, y]`, `x` the column from the left,
+//!   `y` the row from the top, on free cells. Starts must be pairwise more than the
+//!   separation apart, and so must goals (see [`crate::model`]).
+//! - `name`: optional (default: the file stem; in a stream, `line-N`).
+//! - `separation`: optional, a positive finite number (default
+//!   [`DEFAULT_SEPARATION`] = 0.8); `--separation` overrides it.
+//! - `id`: optional, any JSON value, echoed in the instance's result line.
+//! - Any other field is an error naming it. A stream line may also carry `algorithm`,
+//!   `time_limit_ms` and `seed` for its own solve ([`crate::engine::stream`]).
+//!
+//! The object is read through `serde_json::Value` rather than a derived struct, so that
+//! every error names the exact field (`agents[2].goal`) and unknown fields are rejected by
+//! name; the same reader serves files and stream lines.
+//!
+//! ```
+//! use marrt::format::{ReadOptions, parse_instance};
+//!
+//! let text = r#"{"map": ["...", ".@."], "agents": [{"start": [0, 0], "goal": [2, 1]}]}"#;
+//! let opts = ReadOptions {
+//!     source: "example".into(),
+//!     base_dir: None,
+//!     default_name: "example".into(),
+//!     separation_override: None,
+//!     extra_fields: vec![],
+//! };
+//! let instance = parse_instance(text, &opts)?;
+//! assert_eq!((instance.grid().width(), instance.separation()), (3, 0.8));
+//! let bad = text.replace("[2, 1]", "[1, 1]"); // an obstacle
+//! let e = parse_instance(&bad, &opts).unwrap_err().to_string();
+//! assert!(e.contains("agents[0].goal"), "{e}");
+//! # Ok::<(), marrt::FormatError>(())
+//! ```
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -32,7 +74,7 @@ pub struct ReadOptions {
     pub extra_fields: Vec<&'static str>,
 }
 
-/// Loads an instance file: `.json` (SPEC §4). The name defaults to the file stem. An `id`
+/// Loads an instance file (`.json`, the format of the [module docs](self)). The name defaults to the file stem. An `id`
 /// field is allowed (front ends echo it: see [`load_instance_with_id`]); any other unknown
 /// field is an error.
 pub fn load_instance(

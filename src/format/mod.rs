@@ -1,7 +1,9 @@
-//! File formats: instance JSON (SPEC §4), Moving AI maps and scenarios, result lines (§7).
+//! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai)
+//! and [result lines](result), each module opening with its format's definition.
 //!
-//! The one idea: every reader reports a [`FormatError`] that names the input, the line or
-//! field, and what is wrong — so a user with thousands of files can fix the one that is bad.
+//! Every reader reports a [`FormatError`] that names the input, the line or field, and what
+//! is wrong — so a user with thousands of files can fix the one that is bad. The concepts the
+//! formats carry (cells, separation, costs) are defined in [`crate::model`].
 
 pub mod error;
 pub mod instance_json;

@@ -1,8 +1,15 @@
 //! Moving AI MAPF benchmark files (Stern et al. 2019): `.map` grids and `.scen` scenarios.
 //!
-//! The one idea: a scenario names agents by line, so "the first `k` agents of a scenario" is
-//! an instance; its width and height must match the map's. The scenario's last column is an
-//! 8-connected optimal length and is deliberately ignored: our motion is 4-connected.
+//! A `.map` file is a header — `type octile`, `height H`, `width W`, `map` — followed by `H`
+//! rows of `W` characters: `.` `G` `S` free, `@` `O` `T` `W` blocked. A `.scen` file is an
+//! optional `version` line, then one agent per line, tab-separated:
+//! `bucket map width height start_x start_y goal_x goal_y optimal_length`, coordinates as in
+//! [`crate::model`] (`x` the column, `y` the row from the top).
+//!
+//! A scenario names agents by line, so "the first `k` agents of a scenario" is an instance
+//! (named `<scen stem>-k<k>`, at the separation given, 0.8 by default); the scenario's width
+//! and height must match the map's. Its last column is an 8-connected optimal length and is
+//! deliberately ignored: the motion here is 4-connected.
 
 use std::path::Path;
 use std::sync::Arc;

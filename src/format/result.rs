@@ -1,7 +1,33 @@
-//! The result line of SPEC §7: one JSON object per solve, written by every front end.
+//! The result line: one JSON object per solve, written by every solver and front end.
 //!
-//! The one idea: one struct, serialised the same way everywhere, and read back by the
-//! validator, `--resume` and the report. Absent values are `null`, never a made-up number.
+//! ```json
+//! {"name": "paper-30x30-n05-017", "algorithm": "ismarrt", "status": "solved",
+//!  "optimal": false, "cost": 141, "soc": 143, "makespan": 44, "lower_bound": 137,
+//!  "first_cost": 152, "first_solution_ms": 0.41, "best_solution_ms": 212.7, "time_ms": 5000.3,
+//!  "paths": [[[0, 0], [1, 0], "..."], "..."], "trace": [[0.41, 152], [3.2, 147], [212.7, 141]],
+//!  "seed": 1, "num_agents": 5, "width": 30, "height": 30,
+//!  "stats": {"iterations": 81234, "tree_vertices": 40211}, "error": null}
+//! ```
+//!
+//! - `status`: `solved` (a valid plan is in `paths`), `timeout` (none found within the
+//!   limits), `infeasible` (proved to have none; an unreachable goal is reported at once by
+//!   every solver) or `error` (bad input or an internal failure; `error` says what).
+//! - `cost`, `soc`, `makespan`, `lower_bound`: the metrics of [`crate::model`]'s
+//!   [costs](crate::model#costs), recomputed by the validator from `paths`.
+//! - `optimal` is true only when proved: the cost equals the lower bound, or an optimal
+//!   search finished.
+//! - `first_cost` and `first_solution_ms` describe the first plan found,
+//!   `best_solution_ms` when the returned one was found, `time_ms` the whole solve;
+//!   `trace` lists every improvement `[ms, cost]`, cost strictly falling.
+//! - `paths`: per agent, its cell `[x, y]` at each second, ending at its goal.
+//! - `stats`: the solver's settings and counters.
+//! - `id` (an input's `id`), `label` (a job configuration's) and `key` (a batch task's
+//!   identity, for `--resume`) appear when given. Absent values are `null`, never a made-up
+//!   number.
+//!
+//! Every plan has passed the validator before its line is written; a plan that fails is an
+//! `error` line. One struct, [`SolveResult`], is serialised the same way everywhere and read
+//! back by the validator, `--resume` and the report.
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -59,7 +85,8 @@ pub struct SolveResult {
     pub soc: Option<u64>,
     /// Its makespan.
     pub makespan: Option<u64>,
-    /// SPEC §3's lower bound (`null` when infeasible or unreadable).
+    /// The lower bound (see [the costs](crate::model#costs)); `null` when infeasible or
+    /// unreadable.
     pub lower_bound: Option<u64>,
     /// The cost of the first plan found.
     pub first_cost: Option<u64>,

@@ -1,9 +1,10 @@
 //! Single-agent shortest-path distances: the heuristic and the lower bound of every solver.
 //!
-//! The one idea: with static obstacles, the distance from any cell to an agent's goal on the
-//! free grid (other agents ignored) never changes, so it is computed once per instance by one
+//! With static obstacles, the distance from any cell to an agent's goal on the free grid
+//! (other agents ignored) never changes, so it is computed once per instance by one
 //! breadth-first search from the goal into a flat array indexed by cell id, and every solver
-//! reads it: A*'s heuristic, the greedy extensions of MA-RRT*, the lower bound of SPEC §3.
+//! reads it: A*'s heuristic, the greedy extensions of MA-RRT*, and the lower bound (see
+//! [the costs](crate::model#costs)).
 
 use std::collections::VecDeque;
 

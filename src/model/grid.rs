@@ -1,10 +1,11 @@
 //! The grid world: cells, obstacles and the 4-connected motion graph.
 //!
-//! The one idea: a cell is a compact integer id (`y * width + x`), and everything a solver
-//! asks of the map in its hot loop — is this cell free, where does this move lead, what are
-//! this cell's coordinates — is one array read. The moves themselves are the five motion
-//! primitives of SPEC §1 (wait and the four unit steps), and every move is recovered from the
-//! difference of two cell ids, so a path needs no separate record of its moves.
+//! A cell is a compact integer id (`y * width + x`), and everything a solver asks of the map
+//! in its hot loop — is this cell free, where does this move lead, what are this cell's
+//! coordinates — is one array read. The moves are the five motion primitives (wait and the
+//! four unit steps, see [world and motion](crate::model#world-and-motion)), and every move is
+//! recovered from the difference of two cell ids, so a path needs no separate record of its
+//! moves.
 
 use std::fmt;
 
@@ -27,7 +28,8 @@ impl Cell {
     }
 }
 
-/// One of the five motion primitives of SPEC §1. Each takes one second.
+/// One of the five motion primitives (see [world and motion](crate::model#world-and-motion)).
+/// Each takes one second.
 ///
 /// `Up` decreases `y` (towards the top row of the map text), as in the Moving AI files.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]

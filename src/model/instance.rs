@@ -1,7 +1,8 @@
 //! A cooperative pathfinding instance: a grid, the agents' starts and goals, the separation.
 //!
-//! The one idea: an [`Instance`] that exists is well formed. Every check of SPEC §2 and §4 that
-//! does not need a search (cells on the map and free, starts and goals pairwise separated,
+//! An [`Instance`] that exists is well formed. Every check of the
+//! [problem's definition](crate::model) and of the [instance format](crate::format::instance_json)
+//! that does not need a search (cells on the map and free, starts and goals pairwise separated,
 //! a positive finite separation, at least one agent) is done once, in [`Instance::new`], and
 //! fails with an [`InstanceError`] that names the agent and the field. Reachability is not
 //! checked here: an unreachable goal makes a valid instance that is *infeasible*, which is an
@@ -12,7 +13,8 @@ use std::sync::Arc;
 use super::grid::{Cell, Grid};
 use super::separation::SeparationRule;
 
-/// The separation of SPEC §2 when an instance names none.
+/// The separation when an instance names none (see
+/// [the separation rule](crate::model#the-separation-rule-the-only-conflict-rule)).
 pub const DEFAULT_SEPARATION: f64 = 0.8;
 
 /// One agent's task: go from `start` to `goal`.
@@ -89,7 +91,7 @@ pub enum InstanceError {
 
 impl Instance {
     /// Builds an instance from agents given as `(start, goal)` coordinates `[x, y]`,
-    /// checking everything SPEC §2 and §4 ask of an input.
+    /// checking everything the problem's definition ([`crate::model`]) asks of an input.
     pub fn from_coords(
         name: impl Into<String>,
         grid: Arc<Grid>,

@@ -1,6 +1,7 @@
-//! A joint plan — one path per agent — and the three metrics of SPEC §3.
+//! A joint plan — one path per agent — and its three metrics (see
+//! [the costs](crate::model#costs)).
 //!
-//! The one idea: a path is just its cells, one per second; the moves are implied by
+//! A path is just its cells, one per second; the moves are implied by
 //! consecutive cells, an agent stays on its goal after its last cell, and every metric is a
 //! pure function of the cells and the goals, so it is the same whichever solver made the plan
 //! and however far a path is padded with goal waits.
@@ -17,7 +18,7 @@ pub struct Plan {
     pub paths: Vec<Vec<Cell>>,
 }
 
-/// The three numbers reported for every solution (SPEC §3).
+/// The three numbers reported for every solution (see [the costs](crate::model#costs)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Metrics {
     /// The paper's cost: the total time agents spend outside their destinations (every step

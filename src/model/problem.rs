@@ -1,6 +1,6 @@
 //! A [`Problem`]: an instance together with everything every solver derives from it once.
 //!
-//! The one idea: the per-instance precomputation (the tabulated separation rule, one BFS
+//! The per-instance precomputation (the tabulated separation rule, one BFS
 //! distance table per agent, the lower bound, whether some goal is unreachable) is done once
 //! when the problem is built and then shared, read-only, by every solver, every restart and
 //! every thread. It is what OMPL calls the problem definition.
@@ -97,7 +97,7 @@ impl Problem {
         &self.distances
     }
 
-    /// SPEC §3's lower bound: the sum of the agents' single-agent distances. `None` when the
+    /// The lower bound (see [the costs](crate::model#costs)): the sum of the agents' single-agent distances. `None` when the
     /// problem is infeasible.
     pub fn lower_bound(&self) -> Option<u64> {
         self.lower_bound

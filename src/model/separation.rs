@@ -1,6 +1,7 @@
-//! The separation rule of SPEC §2 — the only conflict rule in the project.
+//! The separation rule — the only conflict rule in the crate (defined in
+//! [`crate::model`](crate::model#the-separation-rule-the-only-conflict-rule)).
 //!
-//! The one idea: two agents moving in straight lines at constant speed during one second have
+//! Two agents moving in straight lines at constant speed during one second have
 //! a relative position `r + s·v`, `s ∈ [0, 1]`, whose smallest length has a closed form. That
 //! formula is written once, in [`min_distance_sq`]; the validator calls it directly on any two
 //! segments, and every solver calls it through [`SeparationRule`], which evaluates it once per
@@ -16,7 +17,7 @@ use super::grid::{Cell, Grid, Move};
 /// The smallest squared distance between two points moving in straight lines at constant
 /// speed over the same unit time interval: `a0 → a1` and `b0 → b1`.
 ///
-/// This is SPEC §2's formula: `r = a0 − b0`, `v = (a1 − a0) − (b1 − b0)`, minimum of
+/// This is the rule's formula (see [`crate::model`]): `r = a0 − b0`, `v = (a1 − a0) − (b1 − b0)`, minimum of
 /// `|r + s·v|²` at `s* = clamp(−(r·v)/|v|², 0, 1)`, `s* = 0` when `v = 0`.
 pub fn min_distance_sq(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f64 {
     let r = [a0[0] - b0[0], a0[1] - b0[1]];

@@ -1,6 +1,7 @@
-//! The validator: does a joint plan solve an instance under SPEC §1–2, and what does it cost?
+//! The validator: does a joint plan solve an instance under the motion and separation rules
+//! of [`crate::model`], and what does it cost?
 //!
-//! The one idea: check a plan from its raw coordinates, trusting nothing a solver computed.
+//! It checks a plan from its raw coordinates, trusting nothing a solver computed.
 //! Every path is checked for its start, its goal, free cells and primitive steps, and every
 //! pair of agents at every second is checked with the separation formula itself
 //! ([`conflicts_exact`] on the segment coordinates), not with the solvers' tabulated rule, so

@@ -1,6 +1,6 @@
 //! The paper's two figures as SVG, drawn with `plotters`' SVG backend.
 //!
-//! The one idea: text is emitted as SVG `<text>` elements in a generic `sans-serif` family and
+//! Text is emitted as SVG `<text>` elements in a generic `sans-serif` family and
 //! laid out with `plotters`' built-in size estimate (its `ttf` feature is off), so drawing needs
 //! no system font and the files render on any machine; lines carry the Okabe–Ito colours, which
 //! stay apart for colour-blind readers, plus a dash pattern per series, which stays apart in

@@ -1,7 +1,7 @@
 //! The experiment report: summary statistics, the paper's two figures, and a picture of any
 //! solution.
 //!
-//! The one idea: a report is a pure function of result lines (SPEC §7), from any front end
+//! A report is a pure function of result lines ([`crate::format::result`]), from any front end
 //! and any number of files. [`analyse`] turns them into one [`Analysis`]; the Markdown, the
 //! JSON and both figures are drawn from it, and [`write_report`] writes them into a directory.
 

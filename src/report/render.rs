@@ -1,8 +1,8 @@
 //! A picture of one solution: the map, every agent's start, goal and path in its own colour,
 //! and the agents moving along their paths, as one self-contained animated SVG.
 //!
-//! The one idea: the animation is declarative SMIL (`<animateTransform>` with one key frame per
-//! second of plan time, linear in between), which is exactly SPEC §1's motion — straight lines
+//! The animation is declarative SMIL (`<animateTransform>` with one key frame per
+//! second of plan time, linear in between), which is exactly the agents' motion (see [`crate::model`]) — straight lines
 //! at constant speed between lock-step ticks — so what plays in the browser is the motion the
 //! validator checked. Each agent is drawn as a disc of radius `separation / 2`: two discs touch
 //! exactly when two agents come within the separation distance.

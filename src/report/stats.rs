@@ -1,6 +1,6 @@
 //! Order statistics used by the report: mean, median, nearest-rank percentiles.
 //!
-//! The one idea: one definition of each, written down, so that a reader (and a test) can
+//! Each has one definition, written down here, so that a reader (and a test) can
 //! recompute every number of the report by hand from the result lines.
 
 /// The arithmetic mean, `None` for no values.

@@ -1,7 +1,8 @@
 //! The report's numbers: per algorithm (or label), the share solved overall, per grid size and
-//! per number of agents; first-solution times; proved optima and suboptimality (SPEC §3).
+//! per number of agents; first-solution times; proved optima and suboptimality
+//! (see [the costs](crate::model#costs)).
 //!
-//! The one idea: every number is a plain function of the deduplicated result lines, computed
+//! Every number is a plain function of the deduplicated result lines, computed
 //! once here into a [`Summary`] (what `summary.json` holds) and an [`Analysis`] (the summary
 //! plus the series the figures draw), so the tables, the figures and the JSON cannot disagree.
 
@@ -12,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::stats::{mean, median, percentile, sorted};
 use crate::format::{SolveResult, Status};
 
-/// The paper's solved shares (SPEC §6), by algorithm name.
+/// The paper's solved shares (6000 instances, 5 s each; Čáp et al. 2013), by algorithm name.
 pub const PAPER_SHARES: &[(&str, &str, f64)] = &[
     ("ja", "JA", 0.21),
     ("oa", "OA", 0.38),
@@ -95,7 +96,7 @@ pub struct AlgorithmSummary {
     pub errors: usize,
     /// `solved / attempted`.
     pub share_solved: f64,
-    /// The paper's share for this algorithm (SPEC §6), when it is one of the paper's.
+    /// The paper's share for this algorithm ([`PAPER_SHARES`]), when it is one of the paper's.
     pub paper_share_solved: Option<f64>,
     /// Per grid size, smallest first.
     pub by_size: Vec<GroupShare>,

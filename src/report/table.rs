@@ -1,6 +1,6 @@
 //! `summary.md`: the report's numbers as Markdown tables, which also read well in a terminal.
 //!
-//! The one idea: the text is written only from a [`Summary`], never from the result lines,
+//! The text is written only from a [`Summary`], never from the result lines,
 //! so it shows exactly the numbers `summary.json` holds.
 
 use std::fmt::Write;
@@ -152,7 +152,7 @@ pub fn markdown(s: &Summary) -> String {
     let _ = writeln!(
         t,
         "{} instances have a proved optimum (a line with `optimal: true`, no line \
-         contradicting it){}. Suboptimality = (cost / optimal cost − 1) · 100 (SPEC §3), of \
+         contradicting it){}. Suboptimality = (cost / optimal cost − 1) · 100, of \
          the first solution found and of the best one returned, on those of them the \
          algorithm solved.\n",
         s.optimum.instances,

@@ -2,7 +2,7 @@
 //! reports into, and [`solve`], which turns any solver's search into a checked result line.
 //!
 //! After OMPL's planner architecture, a solver is only the search. What it is given — the
-//! [`Problem`](crate::model::Problem) (instance plus derived tables), the [`Settings`] and a
+//! [`Problem`] (instance plus derived tables), the [`Settings`] and a
 //! [`Run`] holding the termination condition — and what it produces — improvements offered
 //! to the [`Run`], proofs of optimality or infeasibility, counters — are pieces shared by all
 //! solvers, one module each:

@@ -1,6 +1,6 @@
 //! The solvers, one module each, all behind [`crate::Solver`], and the registry by name.
 //!
-//! The one idea: front ends never name a solver type. They look one up here by the name a
+//! Front ends never name a solver type. They look one up here by the name a
 //! user typed (`--algorithm ja`) and hand it to [`crate::solve`]; adding a solver is adding a
 //! module and one line to [`REGISTRY`].
 

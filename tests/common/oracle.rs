@@ -1,8 +1,9 @@
 //! A brute-force oracle, written independently of every solver: Dijkstra over joint states.
 //!
-//! It enumerates all 5^n joint moves, checks each against SPEC §2 by computing the smallest
-//! distance of every pair of segments with plain floating-point geometry (not the project's
-//! separation table), and prices steps per SPEC §3. Only for tiny instances.
+//! It enumerates all 5^n joint moves, checks each against the separation rule by computing
+//! the smallest distance of every pair of segments with plain floating-point geometry (not
+//! the project's separation table), and prices steps by the cost rule (both defined in
+//! `marrt::model`). Only for tiny instances.
 
 #![allow(dead_code)]
 
