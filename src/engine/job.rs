@@ -1,8 +1,9 @@
 //! Job files (`marrt run JOB.json`): instance sources × solver configurations × seeds.
 //!
 //! A job file is only a compact way to write a list of [`Task`]s, so it is read
-//! strictly — every unknown field is an error naming it, every configuration is checked
-//! against its solver before anything runs — and then handed to [`super::run_batch`] like
+//! strictly — every unknown field is an error naming it, every configuration is built by
+//! the command line's [`SettingsBuilder`] and checked against its solver before anything
+//! runs — and then handed to [`super::run_batch`] like
 //! any batch. Relative paths in the file are relative to the file's own directory, so a job
 //! runs the same from any working directory; and instance keys are the paths as written in
 //! the file, so `--resume` and `--shard` agree wherever the job is run from.
