@@ -19,10 +19,11 @@ pub struct Settings {
     pub time_limit: Duration,
     /// The master seed of every random choice.
     pub seed: u64,
-    /// Stop after this many iterations (sampling solvers) or expansions (searches).
+    /// Stop a search after this many iterations (sampling solvers) or expansions (searches);
+    /// see [`super::termination`].
     pub max_iterations: Option<u64>,
-    /// Stop when the search holds this many nodes (a memory cap); the run then ends as a
-    /// timeout with the best solution so far.
+    /// Stop a search when it holds this many nodes (a memory cap), ending the run with the
+    /// best plan so far; see [`super::termination`].
     pub max_nodes: Option<u64>,
     /// Independent seeded restarts of a randomised solver, run in parallel; at least 1.
     pub restarts: usize,

@@ -44,3 +44,34 @@ pub fn find(name: &str) -> Result<&'static dyn Solver, SolveError> {
 pub fn names() -> Vec<&'static str> {
     REGISTRY.iter().map(|s| s.name()).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::{Incumbent, Settings, check_settings};
+
+    #[test]
+    fn names_are_unique_and_declarations_are_consistent() {
+        let mut seen = Vec::new();
+        for s in REGISTRY {
+            assert!(!seen.contains(&s.name()), "{} twice", s.name());
+            seen.push(s.name());
+            let caps = s.capabilities();
+            if let Some(by) = caps.superseded_by {
+                let other = find(by).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+                assert!(other.capabilities().superseded_by != Some(s.name()));
+                assert!(other.capabilities().proves_optimality >= caps.proves_optimality);
+            }
+            let (lo, hi) = caps.meant_for;
+            assert!(1 <= lo && lo <= hi && caps.max_agents.is_none_or(|m| hi <= m));
+            // The warm-start parameters are ones the solver accepts.
+            let mut settings = Settings::default();
+            if let Incumbent::WarmStarts(params) = caps.incumbent {
+                for &(k, v) in params {
+                    settings.params.insert(k.into(), v.into());
+                }
+            }
+            check_settings(*s, &settings).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+        }
+    }
+}
