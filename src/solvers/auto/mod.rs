@@ -1,0 +1,199 @@
+//! `auto`: the portfolio — the solvers whose declared capabilities fit the instance, run
+//! together on one incumbent, the best plan of any of them returned.
+//!
+//! Members are complementary: a fast incomplete solver (pp) finds a near-optimal plan in
+//! milliseconds on sparse instances; an anytime sampler (isMA-RRT\*), warm-started from that
+//! plan, improves it; the optimal searches (CBS and OA, which fail on different instances:
+//! CBS on right-angle "staircases", OA on large interacting groups) can prove the optimum. So
+//! the portfolio needs nothing but a shared incumbent and one stop signal, and it chooses its
+//! members from what the registry's solvers declare ([`crate::solver::Capabilities`]), never
+//! by name: by default every solver that is not superseded by another, is meant for the
+//! instance's number of agents and minimises the objective; `members=optimal` takes the
+//! optimal searches among them; named members are taken as named. A named member that cannot
+//! run (too many agents, an objective it does not minimise) is skipped and named in
+//! `stats.skipped`.
+//!
+//! ## How it runs
+//! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
+//!    its first plan ([`Run::ending_at_first_plan`]), which is offered to the portfolio: the
+//!    members that warm-start from the incumbent start from it.
+//! 2. Each member runs on its own sub-[`Run`] that shares the portfolio's cancel flag and
+//!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
+//!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
+//!    than the portfolio is that member's find and is offered to the portfolio tagged with
+//!    the member's name (`stats.trace_by`, `stats.best_by`), and the new incumbent is passed
+//!    on to the other members' sub-runs, so every member prunes against the best plan of
+//!    all. (Improvements therefore reach the trace up to about a millisecond late.)
+//! 3. The first member to prove optimality (its sub-run's proof, or any cost equal to the
+//!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
+//!
+//! With at least as many threads as members (`Settings::threads`, 0 = all cores) every
+//! member runs on its own scoped thread until the deadline. (Scoped OS threads rather than a
+//! rayon pool: a pool with fewer threads than members would queue a member behind an anytime
+//! one that never yields, and the polling thread, asleep but for microseconds a
+//! millisecond, must not take a pool thread. Each member runs with `threads = 1` and
+//! `restarts = 1`: the portfolio owns the threads.) With fewer, members are
+//! interleaved in rounds of time slices, at most `threads` at once: each member runs for the
+//! round's slice (`slice_ms`, doubled every round) and is then stopped. A member cannot be
+//! resumed, so the next round runs it afresh with the doubled slice — for an optimal search
+//! that is iterative doubling, which at most doubles its work; an anytime member restarts
+//! from the portfolio's incumbent (with a new seed, so pp tries new orders), losing little.
+//! The optimal searches take their turns first in every round, so that the round the
+//! deadline cuts short still gives them their longest slices.
+//! A member that ends before its slice without being stopped (pp having tried every order)
+//! has nothing left to give and is not run again; once the members left fit the threads,
+//! they all run to the deadline without further turns (`stats.concurrent_from_ms`).
+
+mod portfolio;
+#[cfg(test)]
+mod tests;
+
+use serde_json::{Map, Value};
+
+use crate::model::Problem;
+use crate::solver::{
+    Capabilities, Incumbent, Objective, Param, Run, Settings, SolveError, Solver, check_settings,
+};
+use portfolio::portfolio;
+
+/// The portfolio solver.
+pub struct Auto;
+
+const MEMBERS: Param = Param {
+    name: "members",
+    default: "all",
+    help: "comma-separated solver names, `optimal` (the optimal searches `all` takes) or `all` \
+           (every solver not superseded, meant for this many agents, minimising the objective)",
+};
+
+const SLICE_MS: Param = Param {
+    name: "slice_ms",
+    default: "0",
+    help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
+};
+
+const PARAMS: &[Param] = &[MEMBERS, SLICE_MS];
+
+impl Solver for Auto {
+    fn name(&self) -> &'static str {
+        "auto"
+    }
+
+    fn description(&self) -> &'static str {
+        "portfolio: every solver whose declared capabilities fit the instance, sharing one \
+         incumbent, fast first plans first; the best plan of all"
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            anytime: true,
+            fast_first_plan: true,
+            incumbent: Incumbent::Prunes,
+            ..Capabilities::DEFAULT
+        }
+    }
+
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        let spec: String = MEMBERS.read(settings)?;
+        let slice_ms: u64 = SLICE_MS.read(settings)?;
+        let mut skipped = Map::new();
+        let members = choose_members(
+            &spec,
+            crate::solvers::REGISTRY,
+            problem.num_agents(),
+            settings,
+            &mut skipped,
+        )?;
+        portfolio(problem, settings, run, &members, skipped, slice_ms)
+    }
+}
+
+/// A member: the registered solver, what it declares, and the settings it runs with.
+struct Member {
+    solver: &'static dyn Solver,
+    caps: Capabilities,
+    settings: Settings,
+}
+
+/// The members `spec` names, chosen from `registry` for an instance of `agents` agents (see
+/// the module docs); the named ones that cannot run are recorded in `skipped` with the
+/// reason. An unknown name is an error.
+fn choose_members(
+    spec: &str,
+    registry: &[&'static dyn Solver],
+    agents: usize,
+    settings: &Settings,
+    skipped: &mut Map<String, Value>,
+) -> Result<Vec<Member>, SolveError> {
+    let fits = |s: &&'static dyn Solver| {
+        let caps = s.capabilities();
+        s.name() != Auto.name()
+            && caps.superseded_by.is_none()
+            && caps.meant_for(agents)
+            && s.objectives().contains(&settings.objective)
+    };
+    let mut chosen: Vec<&'static dyn Solver> = Vec::new();
+    for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let found: Vec<&'static dyn Solver> = match name {
+            "all" => registry.iter().copied().filter(fits).collect(),
+            "optimal" => registry
+                .iter()
+                .copied()
+                .filter(|s| fits(s) && s.capabilities().proves_optimality)
+                .collect(),
+            _ if name == Auto.name() => {
+                return Err(SolveError::Settings(
+                    "auto cannot be a member of itself".into(),
+                ));
+            }
+            _ => match registry.iter().find(|s| s.name() == name) {
+                Some(&s) => vec![s],
+                None => {
+                    let known: Vec<&str> = registry.iter().map(|s| s.name()).collect();
+                    return Err(SolveError::Settings(format!(
+                        "parameter `members`: no algorithm `{name}` (known: all, optimal, {})",
+                        known.join(", ")
+                    )));
+                }
+            },
+        };
+        for s in found {
+            if !chosen.iter().any(|c| c.name() == s.name()) {
+                chosen.push(s);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for solver in chosen {
+        let caps = solver.capabilities();
+        let mut ms = settings.clone();
+        ms.params.clear();
+        if let Incumbent::WarmStarts(params) = caps.incumbent {
+            for &(k, v) in params {
+                ms.params.insert(k.to_owned(), v.to_owned());
+            }
+        }
+        // The portfolio owns the threads: one per member.
+        ms.threads = 1;
+        ms.restarts = 1;
+        match check_settings(solver, &ms).and_then(|()| caps.check_agents(solver.name(), agents)) {
+            Ok(()) => out.push(Member {
+                solver,
+                caps,
+                settings: ms,
+            }),
+            Err(e) => {
+                skipped.insert(solver.name().into(), e.to_string().into());
+            }
+        }
+    }
+    Ok(out)
+}
