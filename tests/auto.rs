@@ -163,3 +163,18 @@ fn the_portfolio_proves_what_either_optimal_search_can() {
     }
     assert!(proved >= 3, "only {proved} of 4 instances proved alone");
 }
+
+/// `marrt algorithms` prints what the portfolio chooses by.
+#[test]
+fn algorithms_prints_the_capabilities() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args(["algorithms", "ja"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success());
+    assert!(
+        text.contains("capabilities: proves optimality; meant for 1–4 agents (at most 255); superseded by `od`"),
+        "{text}"
+    );
+}

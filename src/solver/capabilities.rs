@@ -75,7 +75,8 @@ impl Default for Capabilities {
     }
 }
 
-/// One line for `marrt algorithms`: `optimal, anytime, warm start; meant for 1–10 agents`.
+/// One line for `marrt algorithms`, e.g. `proves optimality, anytime; meant for 1–64 agents
+/// (at most 255)`.
 impl fmt::Display for Capabilities {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut kinds = Vec::new();
@@ -100,6 +101,7 @@ impl fmt::Display for Capabilities {
             kinds.push("one-shot".to_owned());
         }
         let agents = match self.meant_for {
+            (1, usize::MAX) => "any number of agents".to_owned(),
             (lo, usize::MAX) => format!("{lo} agents or more"),
             (lo, hi) => format!("{lo}–{hi} agents"),
         };
