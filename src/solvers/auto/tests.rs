@@ -31,71 +31,71 @@ fn corridor() -> (Problem, Plan) {
     (p, plan)
 }
 
-/// A stand-in for an optimal search: needs 30 ms of its own run, then offers the
-/// corridor's optimal plan and proves it.
-struct SlowProver;
+/// A test member: its name, what it declares and what its search does.
+struct Stub {
+    name: &'static str,
+    caps: Capabilities,
+    objectives: &'static [Objective],
+    search: fn(&Problem, &Run) -> Result<(), SolveError>,
+}
 
-impl Solver for SlowProver {
+impl Solver for Stub {
     fn name(&self) -> &'static str {
-        "slow_prover"
+        self.name
     }
     fn description(&self) -> &'static str {
         "test member"
+    }
+    fn capabilities(&self) -> Capabilities {
+        self.caps
+    }
+    fn objectives(&self) -> &'static [Objective] {
+        self.objectives
     }
     fn solve(&self, problem: &Problem, _: &Settings, run: &Run) -> Result<(), SolveError> {
-        while run.elapsed_ms() < 30.0 {
-            if run.should_stop() {
-                return Ok(());
-            }
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        if run.should_stop() {
-            return Ok(()); // overslept past the slice's end
-        }
-        let (p, plan) = corridor();
-        assert_eq!(p.grid(), problem.grid());
-        run.offer(plan);
-        run.prove_optimal();
-        Ok(())
+        (self.search)(problem, run)
     }
 }
+
+/// A member declaring nothing, minimising `cost`, searching with `search`.
+const fn stub(name: &'static str, search: fn(&Problem, &Run) -> Result<(), SolveError>) -> Stub {
+    Stub {
+        name,
+        caps: Capabilities::DEFAULT,
+        objectives: &[Objective::Cost],
+        search,
+    }
+}
+
+/// A stand-in for an optimal search: needs 30 ms of its own run, then offers the
+/// corridor's optimal plan and proves it.
+static SLOW: Stub = stub("slow_prover", |problem, run| {
+    while run.elapsed_ms() < 30.0 {
+        if run.should_stop() {
+            return Ok(());
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    if run.should_stop() {
+        return Ok(()); // overslept past the slice's end
+    }
+    let (p, plan) = corridor();
+    assert_eq!(p.grid(), problem.grid());
+    run.offer(plan);
+    run.prove_optimal();
+    Ok(())
+});
 
 /// A member that always fails.
-struct Broken;
-
-impl Solver for Broken {
-    fn name(&self) -> &'static str {
-        "broken"
-    }
-    fn description(&self) -> &'static str {
-        "test member"
-    }
-    fn solve(&self, _: &Problem, _: &Settings, _: &Run) -> Result<(), SolveError> {
-        panic!("broken member")
-    }
-}
+static BROKEN: Stub = stub("broken", |_, _| panic!("broken member"));
 
 /// An anytime member that never improves: it only uses its time.
-struct Idler;
-
-impl Solver for Idler {
-    fn name(&self) -> &'static str {
-        "idler"
+static IDLER: Stub = stub("idler", |_, run| {
+    while !run.should_stop() {
+        std::thread::sleep(Duration::from_millis(1));
     }
-    fn description(&self) -> &'static str {
-        "test member"
-    }
-    fn solve(&self, _: &Problem, _: &Settings, run: &Run) -> Result<(), SolveError> {
-        while !run.should_stop() {
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        Ok(())
-    }
-}
-
-static SLOW: SlowProver = SlowProver;
-static IDLER: Idler = Idler;
-static BROKEN: Broken = Broken;
+    Ok(())
+});
 
 /// pp and the test members `extra`, as the portfolio would run them.
 fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
@@ -176,24 +176,17 @@ fn members_that_fit_the_threads_stop_taking_turns() {
     assert_eq!(r.stats["proved_by"], "slow_prover");
 }
 
-/// Declares capabilities and does nothing: for testing the choice of members.
-struct Declared(&'static str, Capabilities, &'static [Objective]);
-
-impl Solver for Declared {
-    fn name(&self) -> &'static str {
-        self.0
-    }
-    fn description(&self) -> &'static str {
-        "test member"
-    }
-    fn capabilities(&self) -> Capabilities {
-        self.1
-    }
-    fn objectives(&self) -> &'static [Objective] {
-        self.2
-    }
-    fn solve(&self, _: &Problem, _: &Settings, _: &Run) -> Result<(), SolveError> {
-        Ok(())
+/// Declares `caps` and `objectives` and finds nothing: for testing the choice of members.
+const fn declared(
+    name: &'static str,
+    caps: Capabilities,
+    objectives: &'static [Objective],
+) -> Stub {
+    Stub {
+        name,
+        caps,
+        objectives,
+        search: |_, _| Ok(()),
     }
 }
 
@@ -203,7 +196,7 @@ const PROVER: Capabilities = Capabilities {
     max_agents: Some(30),
     ..Capabilities::DEFAULT
 };
-static OLD: Declared = Declared(
+static OLD: Stub = declared(
     "old",
     Capabilities {
         superseded_by: Some("prover"),
@@ -211,8 +204,8 @@ static OLD: Declared = Declared(
     },
     &[Objective::Cost],
 );
-static PROVER_COST: Declared = Declared("prover", PROVER, &[Objective::Cost]);
-static SAMPLER: Declared = Declared(
+static PROVER_COST: Stub = declared("prover", PROVER, &[Objective::Cost]);
+static SAMPLER: Stub = declared(
     "sampler",
     Capabilities {
         anytime: true,
@@ -222,7 +215,7 @@ static SAMPLER: Declared = Declared(
     },
     &[Objective::Cost, Objective::Soc],
 );
-static FAST: Declared = Declared(
+static FAST: Stub = declared(
     "fast",
     Capabilities {
         fast_first_plan: true,
