@@ -33,6 +33,7 @@ fn check_trace(r: &SolveResult) {
 
 #[test]
 fn never_worse_than_pp_alone_with_any_thread_count() {
+    let (mut compared, mut solved) = (0, 0);
     for inst in common::small_instances(24, 9) {
         let problem = Problem::new(inst.clone());
         for threads in [1, 2] {
@@ -47,6 +48,7 @@ fn never_worse_than_pp_alone_with_any_thread_count() {
                 auto.error
             );
             if pp.status == Status::Solved {
+                compared += 1;
                 assert_eq!(auto.status, Status::Solved, "{}", inst.name());
                 assert!(auto.cost <= pp.cost, "{} threads {threads}", inst.name());
             }
@@ -54,6 +56,7 @@ fn never_worse_than_pp_alone_with_any_thread_count() {
                 assert_eq!(auto.status, Status::Infeasible);
             }
             if auto.status == Status::Solved {
+                solved += 1;
                 check_trace(&auto);
                 assert!(auto.cost >= auto.lower_bound);
                 // Generous: the machine may be loaded; the point is "near the limit, not far".
@@ -66,6 +69,11 @@ fn never_worse_than_pp_alone_with_any_thread_count() {
             }
         }
     }
+    // The comparison is made on most of the 48 solves, not on a lucky few.
+    assert!(
+        compared >= 24 && solved >= compared,
+        "{compared} compared, {solved} solved"
+    );
 }
 
 #[test]
