@@ -263,9 +263,16 @@ fn every_option_solves_and_validates() {
         ("prune", "false"),
         ("max_steps", "3"),
         ("p_goal", "0.3"),
+        ("steer_wait", "always"),
+        ("steer_wait", "goal"),
+        ("rewire", "after_first"),
+        ("goal_rewire", "true"),
+        ("informed", "false"),
+        ("shortcut", "false"),
+        ("preset", "original"),
     ] {
-        // Manhattan everywhere (the original code's steering) is weak with uniform samples.
-        let algorithms: &[&str] = if k == "heuristic" {
+        // Manhattan everywhere (the authors' code's steering) is weak with uniform samples.
+        let algorithms: &[&str] = if k == "heuristic" || k == "preset" {
             &["ismarrt"]
         } else {
             &["marrt", "ismarrt"]

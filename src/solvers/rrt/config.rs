@@ -96,17 +96,11 @@ pub const SHORTCUT: Param = Param {
     default: "true",
     help: "shorten each new best plan agent by agent under the separation rule and graft it into the tree",
 };
-/// `steer_wait` of `marrt`: when greedy steering makes an agent wait instead of breaking the
-/// separation.
-pub const STEER_WAIT_MARRT: Param = Param {
+/// `steer_wait`: when greedy steering makes an agent wait instead of breaking the separation.
+pub const STEER_WAIT: Param = Param {
     name: "steer_wait",
-    default: "goal",
-    help: "greedy steering makes one agent of a conflicting pair wait instead of ending the step: `never`, towards the joint `goal` only, or `always`",
-};
-/// `steer_wait` of `ismarrt`: the same choice, a different measured default.
-pub const STEER_WAIT_ISMARRT: Param = Param {
     default: "never",
-    ..STEER_WAIT_MARRT
+    help: "greedy steering makes one agent of a conflicting pair wait instead of ending the step: `never`, towards the joint `goal` only, or `always`",
 };
 /// `rewire`: when choose-parent and rewiring start.
 pub const REWIRE: Param = Param {
@@ -152,7 +146,7 @@ pub static MARRT_PARAMS: &[Param] = &[
     INFORMED,
     GOAL_REWIRE,
     SHORTCUT,
-    STEER_WAIT_MARRT,
+    STEER_WAIT,
     REWIRE,
     RESEED_AFTER,
     STOP_AT_FIRST,
@@ -160,7 +154,7 @@ pub static MARRT_PARAMS: &[Param] = &[
     PRESET,
 ];
 
-/// Every parameter of `ismarrt`: `marrt`'s, two defaults changed, and its sampler's two.
+/// Every parameter of `ismarrt`: `marrt`'s, the near set's default changed, and its sampler's two.
 pub static ISMARRT_PARAMS: &[Param] = &[
     P_GOAL,
     MAX_STEPS,
@@ -175,7 +169,7 @@ pub static ISMARRT_PARAMS: &[Param] = &[
     INFORMED,
     GOAL_REWIRE,
     SHORTCUT,
-    STEER_WAIT_ISMARRT,
+    STEER_WAIT,
     REWIRE,
     RESEED_AFTER,
     STOP_AT_FIRST,
@@ -339,7 +333,7 @@ impl Preset {
                     (INFORMED.name, "false".into()),
                     (GOAL_REWIRE.name, "false".into()),
                     (SHORTCUT.name, "false".into()),
-                    (STEER_WAIT_MARRT.name, "never".into()),
+                    (STEER_WAIT.name, "never".into()),
                     (REWIRE.name, "always".into()),
                 ]
             }
@@ -483,10 +477,7 @@ impl Config {
             goal_rewire: GOAL_REWIRE.read(s)?,
             shortcut: SHORTCUT.read(s)?,
             rewire: REWIRE.read(s)?,
-            steer_wait: match sampling {
-                Sampling::Uniform => STEER_WAIT_MARRT.read(s)?,
-                Sampling::Informed => STEER_WAIT_ISMARRT.read(s)?,
-            },
+            steer_wait: STEER_WAIT.read(s)?,
             warm_start: WARM_START.read(s)?,
             reseed_after: RESEED_AFTER.read(s)?,
             stop_at_first: STOP_AT_FIRST.read(s)?,
@@ -519,7 +510,7 @@ impl Config {
         put(GOAL_REWIRE.name, self.goal_rewire.into());
         put(SHORTCUT.name, self.shortcut.into());
         put(REWIRE.name, self.rewire.name().into());
-        put(STEER_WAIT_MARRT.name, self.steer_wait.name().into());
+        put(STEER_WAIT.name, self.steer_wait.name().into());
         put(WARM_START.name, self.warm_start.name().into());
         put(RESEED_AFTER.name, self.reseed_after.into());
         if self.stop_at_first {
