@@ -1,0 +1,178 @@
+//! The declarations of `marrt`'s and `ismarrt`'s parameters: name, default and help of each,
+//! once; [`super::Config::from_settings`] reads them with [`Param::read`].
+
+use crate::solver::Param;
+
+use super::Sampling;
+
+/// `p_goal`: probability that a sample is the joint goal.
+pub const P_GOAL: Param = Param {
+    name: "p_goal",
+    default: "0.1",
+    help: "probability that a sample is the joint goal",
+};
+/// `max_steps`: the extension length.
+pub const MAX_STEPS: Param = Param {
+    name: "max_steps",
+    default: "100",
+    help: "longest greedy extension towards a sample, in joint steps",
+};
+/// `sigma`: the noise of isMA-RRT\*'s samples.
+pub const SIGMA: Param = Param {
+    name: "sigma",
+    default: "0.5",
+    help: "ismarrt: standard deviation (cells) of the noise around the agents' own paths",
+};
+/// `p_uniform`: isMA-RRT\*'s share of uniform samples.
+pub const P_UNIFORM: Param = Param {
+    name: "p_uniform",
+    default: "0.05",
+    help: "ismarrt: probability of a uniform sample (keeps the planner complete)",
+};
+/// `neighbours` of `marrt`: the near-set rule.
+pub const NEIGHBOURS_MARRT: Param = Param {
+    name: "neighbours",
+    default: "knn",
+    help: "near set: `knn` (k = ceil(2e ln n)) or `radius` (min(gamma (ln n/n)^(1/2N), eta)), both Karaman & Frazzoli's",
+};
+/// `neighbours` of `ismarrt`: the same rule, a different measured default.
+pub const NEIGHBOURS_ISMARRT: Param = Param {
+    default: "radius",
+    ..NEIGHBOURS_MARRT
+};
+/// `gamma`: the radius rule's constant.
+pub const GAMMA: Param = Param {
+    name: "gamma",
+    default: "auto",
+    help: "radius near set: the constant gamma; `auto` = N (W + H) / 2",
+};
+/// `eta`: the radius rule's cap.
+pub const ETA: Param = Param {
+    name: "eta",
+    default: "auto",
+    help: "radius near set: the largest radius; `auto` = N * max_steps",
+};
+/// `heuristic`: the distance greedy steps towards an agent's own goal follow.
+pub const HEURISTIC: Param = Param {
+    name: "heuristic",
+    default: "bfs",
+    help: "greedy steps towards an agent's own goal follow the `bfs` distance, or `manhattan` everywhere",
+};
+/// `index`: the neighbour index.
+pub const INDEX: Param = Param {
+    name: "index",
+    default: "auto",
+    help: "neighbour index: `hash` (spatial hash), `linear` (scan) or `auto` (hash for up to 2 agents); same answers",
+};
+/// `prune`: skip vertices that cannot beat the incumbent.
+pub const PRUNE: Param = Param {
+    name: "prune",
+    default: "true",
+    help: "skip new vertices whose cost + cost-to-go cannot beat the best plan",
+};
+/// `informed`: sample only where a cheaper plan can pass, once there is a plan.
+pub const INFORMED: Param = Param {
+    name: "informed",
+    default: "true",
+    help: "once a plan exists, draw uniform samples only from joint states whose cost-to-come + cost-to-go bounds beat it",
+};
+/// `goal_rewire`: try every new or improved vertex as the joint goal's parent.
+pub const GOAL_REWIRE: Param = Param {
+    name: "goal_rewire",
+    default: "false",
+    help: "try a greedy connection from every new or improved vertex to the joint goal's vertex",
+};
+/// `shortcut`: per-agent shortcutting of each new best plan.
+pub const SHORTCUT: Param = Param {
+    name: "shortcut",
+    default: "true",
+    help: "shorten each new best plan agent by agent under the separation rule and graft it into the tree",
+};
+/// `steer_wait`: when greedy steering makes an agent wait instead of breaking the separation.
+pub const STEER_WAIT: Param = Param {
+    name: "steer_wait",
+    default: "never",
+    help: "greedy steering makes one agent of a conflicting pair wait instead of ending the step: `never`, towards the joint `goal` only, or `always`",
+};
+/// `rewire`: when choose-parent and rewiring start.
+pub const REWIRE: Param = Param {
+    name: "rewire",
+    default: "always",
+    help: "`always`, or `after_first`: until the first plan the tree grows as plain RRT (parents and rewiring change costs only, not which states it reaches)",
+};
+/// `reseed_after`: fresh trees before the first solution.
+pub const RESEED_AFTER: Param = Param {
+    name: "reseed_after",
+    default: "1000",
+    help: "without a solution after this many iterations, start a fresh tree (budget doubling each time); 0 = never",
+};
+/// `stop_at_first`: end at the first solution.
+pub const STOP_AT_FIRST: Param = Param {
+    name: "stop_at_first",
+    default: "false",
+    help: "end the run at its first solution (for first-solution benchmarks)",
+};
+/// `warm_start`: the tree's first branch.
+pub const WARM_START: Param = Param {
+    name: "warm_start",
+    default: "none",
+    help: "`none`; `pp`: a prioritized-planning plan becomes the tree's first branch; `incumbent`: the run's plan at the start does",
+};
+/// `preset`: a set of defaults.
+pub const PRESET: Param = Param {
+    name: "preset",
+    default: "default",
+    help: "`default`, or `original`: the authors' code's choices as defaults (radius near set, gamma = 1.2 W N, Manhattan steering, no reseeding, informed sampling, goal rewiring and shortcuts off)",
+};
+
+/// Every parameter of `marrt`.
+pub static MARRT_PARAMS: &[Param] = &[
+    P_GOAL,
+    MAX_STEPS,
+    NEIGHBOURS_MARRT,
+    GAMMA,
+    ETA,
+    HEURISTIC,
+    INDEX,
+    PRUNE,
+    INFORMED,
+    GOAL_REWIRE,
+    SHORTCUT,
+    STEER_WAIT,
+    REWIRE,
+    RESEED_AFTER,
+    STOP_AT_FIRST,
+    WARM_START,
+    PRESET,
+];
+
+/// Every parameter of `ismarrt`: `marrt`'s, the near set's default changed, and its sampler's two.
+pub static ISMARRT_PARAMS: &[Param] = &[
+    P_GOAL,
+    MAX_STEPS,
+    SIGMA,
+    P_UNIFORM,
+    NEIGHBOURS_ISMARRT,
+    GAMMA,
+    ETA,
+    HEURISTIC,
+    INDEX,
+    PRUNE,
+    INFORMED,
+    GOAL_REWIRE,
+    SHORTCUT,
+    STEER_WAIT,
+    REWIRE,
+    RESEED_AFTER,
+    STOP_AT_FIRST,
+    WARM_START,
+    PRESET,
+];
+
+/// The parameters of the solver with this sampling.
+pub fn params(sampling: Sampling) -> &'static [Param] {
+    match sampling {
+        Sampling::Uniform => MARRT_PARAMS,
+        Sampling::Informed => ISMARRT_PARAMS,
+    }
+}
