@@ -195,7 +195,7 @@ impl Run {
         let start = Instant::now();
         Run {
             start,
-            deadline: start + settings.time_limit,
+            deadline: start + settings.time_limit.min(crate::units::MAX_DURATION),
             cancel,
             best_cost: AtomicU64::new(u64::MAX),
             lower_bound: problem.lower_bound().unwrap_or(0),

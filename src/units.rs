@@ -2,7 +2,13 @@
 
 use std::time::Duration;
 
-/// Parses a duration written `5s`, `250ms`, `2m`, `1.5` (seconds) or `1.5s`.
+/// The longest duration a time limit may be: 365 days. Far beyond any solve, and small
+/// enough that a deadline `now + limit` never overflows the clock; longer ones are refused
+/// by [`parse_duration`] and clamped to it by a run's deadline.
+pub const MAX_DURATION: Duration = Duration::from_secs(365 * 24 * 3600);
+
+/// Parses a duration written `5s`, `250ms`, `2m`, `1.5` (seconds) or `1.5s`, at most
+/// [`MAX_DURATION`].
 pub fn parse_duration(text: &str) -> Result<Duration, String> {
     let t = text.trim();
     let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
@@ -26,7 +32,27 @@ pub fn parse_duration(text: &str) -> Result<Duration, String> {
             "`{text}`: a duration must be a non-negative finite number"
         ));
     }
-    Ok(Duration::from_secs_f64(v * scale))
+    let secs = v * scale;
+    if secs > MAX_DURATION.as_secs_f64() {
+        return Err(format!(
+            "`{text}` is longer than the longest time limit, 365 days"
+        ));
+    }
+    Ok(Duration::from_secs_f64(secs))
+}
+
+/// A duration given as a number of milliseconds (`time_limit_ms` of a stream line): finite,
+/// non-negative, at most [`MAX_DURATION`].
+pub fn duration_from_ms(ms: f64) -> Result<Duration, String> {
+    if !(ms.is_finite() && ms >= 0.0) {
+        return Err(format!("must be a number of milliseconds >= 0, got {ms}"));
+    }
+    if ms / 1e3 > MAX_DURATION.as_secs_f64() {
+        return Err(format!(
+            "{ms} ms is longer than the longest time limit, 365 days"
+        ));
+    }
+    Ok(Duration::from_secs_f64(ms / 1e3))
 }
 
 #[cfg(test)]
@@ -41,5 +67,16 @@ mod tests {
         assert_eq!(parse_duration("2m"), Ok(Duration::from_secs(120)));
         assert!(parse_duration("fast").is_err());
         assert!(parse_duration("-1s").is_err());
+    }
+
+    #[test]
+    fn refuses_what_overflows_the_clock() {
+        for t in ["1e20", "1e300", "366d", "9000h", "1e12ms", "inf", "NaN"] {
+            assert!(parse_duration(t).is_err(), "{t}");
+        }
+        assert_eq!(parse_duration("8760h"), Ok(MAX_DURATION));
+        assert!(duration_from_ms(1e20).is_err());
+        assert!(duration_from_ms(-1.0).is_err());
+        assert_eq!(duration_from_ms(250.0), Ok(Duration::from_millis(250)));
     }
 }

@@ -102,6 +102,34 @@ fn every_bad_instance_file_is_named_and_explained() {
             "separation must be a positive finite number",
         ),
         (
+            "huge separation, one agent",
+            instance(MAP_4X3, ok_agents, r#", "separation": 1e9"#),
+            "separation 1000000000 is above the maximum of 100 cells",
+        ),
+        (
+            "separation 100000",
+            instance(MAP_4X3, ok_agents, r#", "separation": 100000"#),
+            "is above the maximum",
+        ),
+        (
+            "separation 2^31, starts 3 apart",
+            instance(
+                MAP_4X3,
+                r#"[{"start": [0, 0], "goal": [3, 2]}, {"start": [3, 0], "goal": [0, 2]}]"#,
+                r#", "separation": 2147483648"#,
+            ),
+            "agents[0].start and agents[1].start are not more than the separation 2147483648 apart",
+        ),
+        (
+            "separation 2^63, starts 3 apart",
+            instance(
+                MAP_4X3,
+                r#"[{"start": [0, 0], "goal": [3, 2]}, {"start": [3, 0], "goal": [0, 2]}]"#,
+                r#", "separation": 9223372036854775808"#,
+            ),
+            "agents[0].start and agents[1].start are not more than the separation",
+        ),
+        (
             "text separation",
             instance(MAP_4X3, ok_agents, r#", "separation": "wide""#),
             "separation: must be a number",
@@ -222,6 +250,7 @@ fn bad_flags_are_usage_errors() {
         instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}]"#, ""),
     )
     .unwrap();
+    std::fs::create_dir(p.join("empty")).unwrap();
     for (args, want) in [
         (
             vec!["solve", "i.json", "--time-limit", "fast"],
@@ -236,9 +265,108 @@ fn bad_flags_are_usage_errors() {
             "unknown algorithm `nonesuch`",
         ),
         (vec!["gen", "--agents", "0", "--out", "x"], "agent counts"),
+        (
+            vec!["solve", "i.json", "--time-limit", "1e20"],
+            "longer than the longest time limit, 365 days",
+        ),
+        (
+            vec!["solve", "i.json", "--time-limit", "1e300ms"],
+            "longer than the longest time limit",
+        ),
+        (vec!["solve", "i.json", "--time-limit", "inf"], "finite"),
+        (
+            vec!["solve", "i.json", "--separation", "1e9"],
+            "is above the maximum of 100 cells",
+        ),
+        (
+            vec!["batch", "empty", "--out", "o.jsonl"],
+            "no instance files (.json, or .scen with --agents) found in empty",
+        ),
     ] {
         let (code, err) = marrt(&args, p);
         assert!(code != 0 && code != 101, "{args:?}: exit {code}");
         assert!(err.contains(want), "{args:?}: expected {want:?} in {err:?}");
     }
+}
+
+#[test]
+fn solve_prints_the_good_instances_and_names_the_missing_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let good = instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}]"#, "");
+    std::fs::write(p.join("good.json"), good).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args([
+            "solve",
+            "good.json",
+            "missing.json",
+            "good.json",
+            "-a",
+            "pp",
+        ])
+        .current_dir(p)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("missing.json: cannot read"), "{stderr}");
+    let lines: Vec<marrt::SolveResult> = stdout
+        .lines()
+        .map(|l| marrt::SolveResult::from_json_line(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2, "{stdout}");
+    for r in lines {
+        assert_eq!((r.name.as_str(), r.status), ("good", marrt::Status::Solved));
+    }
+}
+
+#[test]
+fn stream_skips_blank_lines_and_explains_garbage() {
+    let good = instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}]"#, "");
+    let huge = instance(
+        MAP_4X3,
+        r#"[{"start": [0, 0], "goal": [3, 2]}]"#,
+        r#", "separation": 1e9"#,
+    );
+    let input = format!("\n{good}\n   \n\r\nnonsense\n{huge}\n{good}\n\n");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args(["stream", "-a", "pp"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<marrt::SolveResult> = stdout
+        .lines()
+        .map(|l| marrt::SolveResult::from_json_line(l).unwrap())
+        .collect();
+    let status: Vec<marrt::Status> = lines.iter().map(|r| r.status).collect();
+    use marrt::Status::{Error, Solved};
+    assert_eq!(status, [Solved, Error, Error, Solved], "{stdout}");
+    let msg = lines[2].error.as_deref().unwrap();
+    assert!(
+        msg.contains("line 6: separation 1000000000 is above"),
+        "{msg}"
+    );
+    let msg = lines[1].error.as_deref().unwrap();
+    assert!(
+        msg.starts_with("<stdin> line 5: not a JSON instance object"),
+        "{msg}"
+    );
+    assert!(!msg.contains("expected ident"), "{msg}");
+    assert!(msg.contains("bare word"), "{msg}");
+    assert!(stderr.contains("4 lines, 2 of them errors"), "{stderr}");
 }

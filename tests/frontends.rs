@@ -157,7 +157,12 @@ fn stream_of_200_lines_with_5_bad_answers_each_in_order() {
     }
     let errors: Vec<String> = results.iter().filter_map(|r| r.error.clone()).collect();
     assert_eq!(errors.len(), 5);
-    assert!(errors[0].contains("invalid JSON"), "{}", errors[0]);
+    assert!(
+        errors[0].contains("not a JSON instance object"),
+        "{}",
+        errors[0]
+    );
+    assert!(errors[0].contains("bare word"), "{}", errors[0]);
     assert!(errors[2].contains("agents[0].goal"), "{}", errors[2]);
     assert!(errors[3].contains("time_limit_ms"), "{}", errors[3]);
     assert!(errors[4].contains("colour: unknown field"), "{}", errors[4]);

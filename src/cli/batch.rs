@@ -78,7 +78,11 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         );
     }
     if sources.is_empty() {
-        bail!("no instance files (.json, or .scen with --agents) found");
+        let named: Vec<String> = args.dirs.iter().map(|d| d.display().to_string()).collect();
+        bail!(
+            "no instance files (.json, or .scen with --agents) found in {}",
+            named.join(", ")
+        );
     }
     let tasks: Vec<Task> = sources
         .into_iter()

@@ -24,9 +24,9 @@ pub struct SolveArgs {
     pub parallel: ParallelArgs,
 }
 
-/// Loads every instance first (a bad one stops the command before any solving, with its
-/// file and reason), then solves them in parallel, printing each line as soon as it and all
-/// before it are done.
+/// Loads every instance first (a bad one is an error on stderr naming its file and reason),
+/// then solves the good ones in parallel, printing each line as soon as it and all before it
+/// are done. Exits non-zero when any instance could not be read.
 pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     if args.instances.is_empty() {
         anyhow::bail!("no instances: name instance files, or --map M --scen S --agents K");
@@ -34,7 +34,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let settings = args.solver.settings()?;
     let mut tasks = Vec::new();
     let mut bad = 0;
-    for (i, r) in args.instances.load().into_iter().enumerate() {
+    for r in args.instances.load() {
         match r {
             Ok((inst, id)) => {
                 let mut t = Task::new(
@@ -43,8 +43,6 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
                     None,
                     settings.clone(),
                 );
-                // The position in the command line: unique even when a file is named twice.
-                t.key = i.to_string();
                 t.id = id;
                 tasks.push(t);
             }
@@ -53,9 +51,6 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
                 bad += 1;
             }
         }
-    }
-    if bad > 0 {
-        return Ok(ExitCode::FAILURE);
     }
     // Results arrive in completion order; they leave in command-line order.
     struct Order {
@@ -66,6 +61,12 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         next: 0,
         pending: BTreeMap::new(),
     });
+    // Keys are positions among the good instances (unique even when a file is named twice),
+    // so that no line waits for a missing one.
+    for (k, t) in tasks.iter_mut().enumerate() {
+        t.key = k.to_string();
+    }
+    let good = tasks.len();
     execute(
         tasks,
         args.solver.threads,
@@ -92,5 +93,12 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
             true
         },
     )?;
+    if bad > 0 {
+        eprintln!(
+            "marrt solve: {bad} of {} instances could not be read (see above)",
+            bad + good
+        );
+        return Ok(ExitCode::FAILURE);
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -42,9 +42,24 @@ pub fn run(args: StreamArgs) -> anyhow::Result<ExitCode> {
     }
     if summary.errors > 0 {
         eprintln!(
-            "marrt stream: {} lines, {} of them errors",
-            summary.lines, summary.errors
+            "marrt stream: {}, {} of them {}",
+            plural(summary.lines, "line"),
+            summary.errors,
+            if summary.errors == 1 {
+                "an error"
+            } else {
+                "errors"
+            }
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `1 line`, `2 lines`.
+pub fn plural(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
 }

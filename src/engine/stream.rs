@@ -11,7 +11,6 @@ use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
 
 use crossbeam_channel::{bounded, unbounded};
 use serde_json::Value;
@@ -92,7 +91,7 @@ where
             .send(())
             .expect("the channel has room for every token");
     }
-    let (line_tx, line_rx) = bounded::<(usize, Result<String, String>)>(in_flight);
+    let (line_tx, line_rx) = bounded::<(usize, Line)>(in_flight);
     let (result_tx, result_rx) = unbounded::<(usize, SolveResult)>();
     let closed = Arc::new(AtomicBool::new(false));
 
@@ -116,11 +115,11 @@ where
             pool.clone(),
         );
         std::thread::spawn(move || {
-            for (seq, line) in rx {
+            for (seq, (line_no, line)) in rx {
                 if closed.load(Ordering::Relaxed) {
                     return;
                 }
-                let solve = || solve_line(seq + 1, line, &opts, solve_threads);
+                let solve = || solve_line(line_no, line, &opts, solve_threads);
                 let r = match &pool {
                     Some(p) => p.install(solve),
                     None => solve(),
@@ -160,35 +159,40 @@ where
     summary
 }
 
+/// An input line: its number (1-based) and its text, or why it could not be read.
+type Line = (usize, Result<String, String>);
+
+/// Sends every non-blank input line, numbered in output order, with its input line number.
+/// Blank lines (a trailing newline, a spacer) answer nothing and take no token.
 fn read_lines<R: BufRead>(
     mut input: R,
     tokens: &crossbeam_channel::Receiver<()>,
-    lines: &crossbeam_channel::Sender<(usize, Result<String, String>)>,
+    lines: &crossbeam_channel::Sender<(usize, Line)>,
 ) {
     let mut buf = Vec::new();
-    for seq in 0.. {
-        if tokens.recv().is_err() {
-            return;
-        }
+    let mut seq = 0;
+    for line_no in 1.. {
         buf.clear();
-        let line = match input.read_until(b'\n', &mut buf) {
+        let (line, last) = match input.read_until(b'\n', &mut buf) {
             Ok(0) => return,
             Ok(_) => {
+                if buf.iter().all(u8::is_ascii_whitespace) {
+                    continue;
+                }
                 while buf.last().is_some_and(|&b| b == b'\n' || b == b'\r') {
                     buf.pop();
                 }
-                String::from_utf8(std::mem::take(&mut buf))
-                    .map_err(|_| "the line is not valid UTF-8".to_string())
+                let text = String::from_utf8(std::mem::take(&mut buf))
+                    .map_err(|_| "the line is not valid UTF-8".to_string());
+                (text, false)
             }
-            Err(e) => {
-                // An input that fails mid-way is answered for the line it broke on, then ends.
-                let _ = lines.send((seq, Err(format!("cannot read the line: {e}"))));
-                return;
-            }
+            // An input that fails mid-way is answered for the line it broke on, then ends.
+            Err(e) => (Err(format!("cannot read the line: {e}")), true),
         };
-        if lines.send((seq, line)).is_err() {
+        if tokens.recv().is_err() || lines.send((seq, (line_no, line))).is_err() || last {
             return;
         }
+        seq += 1;
     }
 }
 
@@ -211,24 +215,19 @@ fn solve_line(
         Ok(t) => t,
         Err(msg) => return fail(None, None, seed0, format!("{src}: {msg}")),
     };
-    if text.trim().is_empty() {
-        return fail(
-            None,
-            None,
-            seed0,
-            format!("{src}: empty line (expected an instance object)"),
-        );
-    }
     let value: Value = match serde_json::from_str(&text) {
         Ok(v) => v,
         Err(e) => {
-            let msg = e.to_string();
-            let msg = msg.split(" at line ").next().unwrap_or(&msg);
             return fail(
                 None,
                 None,
                 seed0,
-                format!("{src}: invalid JSON at column {}: {msg}", e.column()),
+                format!(
+                    "{src}: not a JSON instance object (column {}: {}); expected one object per \
+                     line, like {{\"map\": [\"..\"], \"agents\": [{{\"start\": [0, 0], \"goal\": [1, 0]}}]}}",
+                    e.column(),
+                    crate::format::instance_json::json_problem(&e)
+                ),
             );
         }
     };
@@ -291,13 +290,11 @@ fn line_settings(
         crate::solvers::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
     }
     if let Some(v) = obj.get("time_limit_ms") {
-        let ms = v
-            .as_f64()
-            .filter(|ms| ms.is_finite() && *ms >= 0.0 && *ms <= 1e12)
-            .ok_or_else(|| {
-                format!("{src}: time_limit_ms: must be a number of milliseconds >= 0, got {v}")
-            })?;
-        s.time_limit = Duration::from_secs_f64(ms / 1e3);
+        let ms = v.as_f64().ok_or_else(|| {
+            format!("{src}: time_limit_ms: must be a number of milliseconds >= 0, got {v}")
+        })?;
+        s.time_limit =
+            crate::units::duration_from_ms(ms).map_err(|e| format!("{src}: time_limit_ms: {e}"))?;
     }
     if let Some(v) = obj.get("seed") {
         s.seed = v

@@ -73,13 +73,29 @@ pub fn parse_instance(text: &str, opts: &ReadOptions) -> Result<Instance, Format
 
 /// The error for malformed JSON, at its line and column.
 pub fn json_syntax_error(source: &str, e: &serde_json::Error) -> FormatError {
-    let msg = e.to_string();
-    // serde_json appends " at line L column C"; the location says it already.
-    let msg = msg.split(" at line ").next().unwrap_or(&msg).to_owned();
     FormatError {
         input: source.to_owned(),
         location: Location::Line(e.line(), Some(e.column())),
-        message: format!("invalid JSON: {msg}"),
+        message: format!("invalid JSON: {}", json_problem(e)),
+    }
+}
+
+/// What is wrong with malformed JSON, in words a person reads (serde's "expected ident" is
+/// its tokenizer's view of a bare word), without serde's "at line L column C" suffix.
+pub fn json_problem(e: &serde_json::Error) -> String {
+    let msg = e.to_string();
+    let msg = msg.split(" at line ").next().unwrap_or(&msg);
+    match msg {
+        "expected ident" => "a bare word; text must be a \"quoted string\", and the only \
+                             bare words are true, false and null"
+            .to_owned(),
+        "expected value" => "expected a value here: an object {…}, array […], \"string\", \
+                             number, true, false or null"
+            .to_owned(),
+        "EOF while parsing an object" | "EOF while parsing a list" => {
+            format!("{msg}: the text ends before the closing bracket")
+        }
+        _ => msg.to_owned(),
     }
 }
 

@@ -1,10 +1,10 @@
 //! The grid world: cells, obstacles and the 4-connected motion graph.
 //!
-//! The one idea: a cell is a compact integer id (`y * width + x`), and everything a solver
-//! asks of the map in its hot loop — is this cell free, where does this move lead, what are
-//! this cell's coordinates — is one array read. The moves themselves are the five motion
-//! primitives of SPEC §1 (wait and the four unit steps), and every move is recovered from the
-//! difference of two cell ids, so a path needs no separate record of its moves.
+//! A cell is a compact integer id (`y * width + x`), and everything a solver asks of the map
+//! in its hot loop — is this cell free, where does this move lead, what are this cell's
+//! coordinates — is one array read. The moves are the five motion primitives (wait and the
+//! four unit steps), and a step's move is recovered from its two cells
+//! ([`Grid::primitive_between`]), so a path needs no separate record of its moves.
 
 use std::fmt;
 
@@ -27,7 +27,7 @@ impl Cell {
     }
 }
 
-/// One of the five motion primitives of SPEC §1. Each takes one second.
+/// One of the five motion primitives: wait, or one unit step. Each takes one second.
 ///
 /// `Up` decreases `y` (towards the top row of the map text), as in the Moving AI files.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
@@ -240,6 +240,27 @@ impl Grid {
         Move::from_delta(bx as i64 - ax as i64, by as i64 - ay as i64)
     }
 
+    /// The primitive of a step `a → b` known to be one (a wait or a 4-adjacent move, as in
+    /// any path on the motion graph), from the difference of the ids: no division.
+    ///
+    /// The width is tested before `±1`: on a one-column map the next id is the cell below,
+    /// not a cell to the right. Any other difference is not a step on this map (panics).
+    #[inline(always)]
+    pub fn primitive_between(&self, a: Cell, b: Cell) -> Move {
+        let d = b.0 as i64 - a.0 as i64;
+        let w = self.width as i64;
+        let m = match d {
+            0 => Move::Wait,
+            _ if d == w => Move::Down,
+            _ if d == -w => Move::Up,
+            1 => Move::Right,
+            -1 => Move::Left,
+            _ => panic!("not a motion primitive: {a:?} -> {b:?}"),
+        };
+        debug_assert_eq!(Some(m), self.move_between(a, b), "{a:?} -> {b:?}");
+        m
+    }
+
     /// Manhattan distance between two cells.
     #[inline(always)]
     pub fn manhattan(&self, a: Cell, b: Cell) -> u32 {
@@ -310,6 +331,24 @@ mod tests {
             assert_eq!(g.move_between(mid, t), Some(m));
         }
         assert_eq!(g.move_between(mid, g.cell_at(0, 0).unwrap()), None);
+    }
+
+    #[test]
+    fn primitive_between_agrees_on_one_column_and_one_row_maps() {
+        for g in [
+            grid(&[".", ".", "."]),
+            grid(&["..."]),
+            grid(&["."]),
+            grid(&["..", ".."]),
+        ] {
+            for &c in g.free_cells() {
+                for m in Move::ALL {
+                    if let Some(t) = g.step(c, m) {
+                        assert_eq!(g.primitive_between(c, t), m, "{g:?} {c:?} {m:?}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

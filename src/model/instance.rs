@@ -1,8 +1,8 @@
 //! A cooperative pathfinding instance: a grid, the agents' starts and goals, the separation.
 //!
-//! The one idea: an [`Instance`] that exists is well formed. Every check of SPEC §2 and §4 that
-//! does not need a search (cells on the map and free, starts and goals pairwise separated,
-//! a positive finite separation, at least one agent) is done once, in [`Instance::new`], and
+//! An [`Instance`] that exists is well formed. Every check of an input that does not need a
+//! search (cells on the map and free, starts and goals pairwise separated, a positive
+//! separation of at most [`MAX_SEPARATION`], at least one agent) is done once, in [`Instance::new`], and
 //! fails with an [`InstanceError`] that names the agent and the field. Reachability is not
 //! checked here: an unreachable goal makes a valid instance that is *infeasible*, which is an
 //! answer, not an input error (see [`crate::Problem`]).
@@ -10,9 +10,9 @@
 use std::sync::Arc;
 
 use super::grid::{Cell, Grid};
-use super::separation::SeparationRule;
+use super::separation::{MAX_SEPARATION, conflicts_exact};
 
-/// The separation of SPEC §2 when an instance names none.
+/// The separation when an instance names none (see [`crate::model::separation`]).
 pub const DEFAULT_SEPARATION: f64 = 0.8;
 
 /// One agent's task: go from `start` to `goal`.
@@ -43,6 +43,10 @@ pub enum InstanceError {
     /// The separation is zero, negative, infinite or NaN.
     #[error("separation must be a positive finite number, got {0}")]
     BadSeparation(f64),
+    /// The separation is above [`MAX_SEPARATION`] (and no two starts or goals are too close
+    /// for it, which is reported first).
+    #[error("separation {0} is above the maximum of {MAX_SEPARATION} cells")]
+    SeparationTooLarge(f64),
     /// A start or goal lies outside the map.
     #[error("agents[{agent}].{field}: [{x}, {y}] is outside the {width}×{height} map")]
     OutsideMap {
@@ -89,7 +93,7 @@ pub enum InstanceError {
 
 impl Instance {
     /// Builds an instance from agents given as `(start, goal)` coordinates `[x, y]`,
-    /// checking everything SPEC §2 and §4 ask of an input.
+    /// checking everything asked of an input.
     pub fn from_coords(
         name: impl Into<String>,
         grid: Arc<Grid>,
@@ -132,12 +136,18 @@ impl Instance {
                 }
             }
         }
-        let rule = SeparationRule::new(separation);
+        // Standing still, the rule is the exact distance test, whatever the separation: a pair
+        // too close is reported as such even when the separation is also too large.
+        let sep_sq = separation * separation;
         for field in ["start", "goal"] {
-            let cell = |a: &Agent| if field == "start" { a.start } else { a.goal };
+            let cell = |a: &Agent| {
+                let (x, y) = grid.xy(if field == "start" { a.start } else { a.goal });
+                (x as i64, y as i64)
+            };
             for j in 0..agents.len() {
                 for i in 0..j {
-                    if rule.conflict_static(&grid, cell(&agents[i]), cell(&agents[j])) {
+                    let ((ax, ay), (bx, by)) = (cell(&agents[i]), cell(&agents[j]));
+                    if conflicts_exact((ax - bx, ay - by), (0, 0), sep_sq) {
                         return Err(InstanceError::TooClose {
                             first: i,
                             second: j,
@@ -147,6 +157,9 @@ impl Instance {
                     }
                 }
             }
+        }
+        if separation > MAX_SEPARATION {
+            return Err(InstanceError::SeparationTooLarge(separation));
         }
         Ok(Instance {
             name: name.into(),
@@ -239,7 +252,24 @@ mod tests {
     }
 
     #[test]
-    fn rejects_what_spec_forbids() {
+    fn huge_separations_are_refused_not_tabulated() {
+        let g = open(8, 1);
+        let two = [([0, 0], [7, 0]), ([3, 0], [4, 0])];
+        for sep in [2f64.powi(31), 2f64.powi(32), 2f64.powi(63), 1e9, 100_000.0] {
+            assert!(matches!(
+                Instance::from_coords("t", g.clone(), &two, sep).unwrap_err(),
+                InstanceError::TooClose { field: "start", .. }
+            ));
+            assert_eq!(
+                Instance::from_coords("t", g.clone(), &two[..1], sep).unwrap_err(),
+                InstanceError::SeparationTooLarge(sep)
+            );
+        }
+        assert!(Instance::from_coords("t", g, &two[..1], MAX_SEPARATION).is_ok());
+    }
+
+    #[test]
+    fn rejects_what_is_forbidden() {
         let g = open(4, 4);
         let bad = |agents: &[([i64; 2], [i64; 2])], sep| {
             Instance::from_coords("t", g.clone(), agents, sep).unwrap_err()

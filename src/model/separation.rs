@@ -1,6 +1,6 @@
-//! The separation rule of SPEC §2 — the only conflict rule in the project.
+//! The separation rule — the only conflict rule in the project.
 //!
-//! The one idea: two agents moving in straight lines at constant speed during one second have
+//! Two agents moving in straight lines at constant speed during one second have
 //! a relative position `r + s·v`, `s ∈ [0, 1]`, whose smallest length has a closed form. That
 //! formula is written once, in [`min_distance_sq`]; the validator calls it directly on any two
 //! segments, and every solver calls it through [`SeparationRule`], which evaluates it once per
@@ -16,7 +16,7 @@ use super::grid::{Cell, Grid, Move};
 /// The smallest squared distance between two points moving in straight lines at constant
 /// speed over the same unit time interval: `a0 → a1` and `b0 → b1`.
 ///
-/// This is SPEC §2's formula: `r = a0 − b0`, `v = (a1 − a0) − (b1 − b0)`, minimum of
+/// With `r = a0 − b0`, `v = (a1 − a0) − (b1 − b0)`, minimum of
 /// `|r + s·v|²` at `s* = clamp(−(r·v)/|v|², 0, 1)`, `s* = 0` when `v = 0`.
 pub fn min_distance_sq(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f64 {
     let r = [a0[0] - b0[0], a0[1] - b0[1]];
@@ -57,6 +57,14 @@ pub fn conflicts_exact(r: (i64, i64), v: (i64, i64), separation_sq: f64) -> bool
     (num as f64) <= separation_sq * den as f64
 }
 
+/// The largest separation an instance may have, in cells.
+///
+/// The rule's table and the solvers' neighbourhood scans grow with the square of the
+/// separation (a separation of 100 is a table of about a megabyte), so it is capped well above
+/// any separation a team of agents on a grid uses; a larger one is refused as bad input
+/// rather than exhausting memory.
+pub const MAX_SEPARATION: f64 = 100.0;
+
 /// The separation rule of one instance, tabulated for the unit grid.
 ///
 /// `conflict(a_from, a_to, b_from, b_to)` is true when agents making those two moves in the
@@ -73,11 +81,12 @@ pub struct SeparationRule {
 }
 
 impl SeparationRule {
-    /// Tabulates the rule for a separation distance `d_sep` (positive, finite).
+    /// Tabulates the rule for a separation distance `d_sep` in `(0, MAX_SEPARATION]`
+    /// ([`MAX_SEPARATION`]; an [`crate::Instance`] has one).
     pub fn new(separation: f64) -> SeparationRule {
         assert!(
-            separation.is_finite() && separation > 0.0,
-            "separation must be positive and finite"
+            separation > 0.0 && separation <= MAX_SEPARATION,
+            "separation must be in (0, {MAX_SEPARATION}], got {separation}"
         );
         let radius = separation.floor() as i32 + 2;
         let side = (2 * radius + 1) as usize;
@@ -151,8 +160,8 @@ impl SeparationRule {
         if dx.abs() > self.radius || dy.abs() > self.radius {
             return false;
         }
-        let ma = move_of(grid, a_from, a_to);
-        let mb = move_of(grid, b_from, b_to);
+        let ma = grid.primitive_between(a_from, a_to);
+        let mb = grid.primitive_between(b_from, b_to);
         self.table[Self::index_of(self.radius, self.side, dx, dy, ma, mb)]
     }
 
@@ -161,21 +170,6 @@ impl SeparationRule {
     #[inline]
     pub fn conflict_static(&self, grid: &Grid, a: Cell, b: Cell) -> bool {
         self.conflict(grid, a, a, b, b)
-    }
-}
-
-/// The move from `from` to `to` by the difference of their ids: no division.
-#[inline(always)]
-fn move_of(grid: &Grid, from: Cell, to: Cell) -> Move {
-    let d = to.0 as i64 - from.0 as i64;
-    let w = grid.width() as i64;
-    match d {
-        0 => Move::Wait,
-        1 => Move::Right,
-        -1 => Move::Left,
-        _ if d == w => Move::Down,
-        _ if d == -w => Move::Up,
-        _ => panic!("not a motion primitive: {from:?} -> {to:?}"),
     }
 }
 
@@ -198,6 +192,19 @@ mod tests {
             min_distance_sq([0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 0.0]),
             0.0
         );
+    }
+
+    #[test]
+    fn static_conflict_is_exact_for_huge_separations() {
+        // Squares of offsets up to a map's size and of separations up to 2^63 do not overflow.
+        for sep in [2f64.powi(31), 2f64.powi(32), 2f64.powi(63), 1e9] {
+            assert!(conflicts_exact((3, 0), (0, 0), sep * sep), "{sep}");
+            assert!(
+                conflicts_exact((65_535, 65_535), (0, 0), sep * sep),
+                "{sep}"
+            );
+        }
+        assert!(!conflicts_exact((3, 0), (0, 0), 2.9 * 2.9));
     }
 
     #[test]
