@@ -99,3 +99,114 @@ fn a_line_without_a_plan_has_nothing_to_check() {
     assert_eq!(code, 0, "{out}");
     assert!(out.contains("no plan to check (status timeout)"));
 }
+
+#[test]
+fn a_foreign_line_needs_only_its_paths_and_messages_name_the_file() {
+    let foreign = [
+        format!(r#"{{"name": "swap", "paths": {GOOD}}}"#),
+        format!(r#"{{"paths": {GOOD}, "planner": "other", "runtime": 3}}"#),
+        format!(r#"{{"paths": {GOOD}, "cost": 10, "makespan": 7}}"#),
+    ];
+    let (code, out) = validate(&foreign);
+    assert_eq!(code, 0, "{out}");
+    assert_eq!(
+        out.matches("swap: valid (cost 10, soc 10, makespan 7)")
+            .count(),
+        3,
+        "{out}"
+    );
+    assert!(out.contains("r.jsonl line 2: swap: valid"), "{out}");
+    for (bad, want) in [
+        (
+            format!(r#"{{"paths": {GOOD}, "cost": 9}}"#),
+            "reports cost 9, the paths give 10",
+        ),
+        (format!(r#"{{"paths": {CLASH}}}"#), "come 0.000 apart"),
+        (r#"{"name": "swap"}"#.to_owned(), "no `paths`"),
+        (
+            format!(r#"{{"paths": {GOOD}, "cost": "ten"}}"#),
+            "cost: must be a whole number",
+        ),
+        ("garbage".to_owned(), "expected a value"),
+        ("nonsense".to_owned(), "bare word"),
+    ] {
+        let (code, out) = validate(&[bad]);
+        assert_eq!(code, 1, "{want}: {out}");
+        assert!(
+            out.contains("r.jsonl line 1: INVALID") && out.contains(want),
+            "{want}: {out}"
+        );
+    }
+}
+
+/// `marrt export` then `marrt validate` on the plan file; a tampered file is caught.
+#[test]
+fn exported_plan_files_validate_and_tampering_is_caught() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("r.jsonl"), line(GOOD, 10, "solved") + "\n").unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
+            .args(args)
+            .current_dir(p)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).into_owned()
+            + &String::from_utf8_lossy(&out.stderr);
+        (out.status.code().unwrap(), text)
+    };
+    let (code, err) = run(&[
+        "export",
+        INSTANCE,
+        "r.jsonl",
+        "--out",
+        "plan.txt",
+        "--map-out",
+        "swap.map",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(p.join("plan.txt")).unwrap();
+    assert!(
+        text.contains("map_file=swap.map\n") && text.contains("sum_of_loss=10\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("solution=\n0:(0,0),(3,0),\n1:(1,0),(3,1),\n"),
+        "{text}"
+    );
+    assert!(text.ends_with("7:(3,0),(0,0),\n"), "{text}");
+    let map = marrt::format::load_map(&p.join("swap.map")).unwrap();
+    assert_eq!(
+        map,
+        *marrt::load_instance(Path::new(INSTANCE), None)
+            .unwrap()
+            .grid()
+    );
+    let (code, out) = run(&["validate", INSTANCE, "plan.txt"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("plan.txt: swap (hand): valid (cost 10, soc 10, makespan 7)"),
+        "{out}"
+    );
+    for (from, to, want) in [
+        ("sum_of_loss=10", "sum_of_loss=8", "reports cost 8"),
+        (
+            "3:(3,0),(2,2),",
+            "3:(3,0),(0,2),",
+            "is not a wait or a unit step",
+        ),
+        (
+            "2:(2,0),(3,2),",
+            "2:(2,0),",
+            "1 agents at this step, 2 at step 0",
+        ),
+    ] {
+        std::fs::write(p.join("bad.txt"), text.replace(from, to)).unwrap();
+        let (code, out) = run(&["validate", INSTANCE, "bad.txt"]);
+        assert_eq!(code, 1, "{want}: {out}");
+        assert!(
+            out.contains("bad.txt") && out.contains(want),
+            "{want}: {out}"
+        );
+    }
+}

@@ -12,7 +12,7 @@ use marrt::{Instance, Objective, Settings};
 /// Where instances come from: files, or one Moving AI scenario.
 #[derive(Args, Debug, Clone)]
 pub struct InstanceArgs {
-    /// Instance files (`.json`, SPEC §4).
+    /// Instance files (`.json`).
     #[arg(value_name = "FILE")]
     pub files: Vec<PathBuf>,
     /// A Moving AI `.map` file (with --scen and --agents).

@@ -1,4 +1,4 @@
-//! `marrt gen`: write the paper's instance set (SPEC §5), or a variant, as files or JSON lines.
+//! `marrt gen`: write the paper's instance set, or a variant, as files or JSON lines.
 
 use std::io::Write;
 use std::path::PathBuf;

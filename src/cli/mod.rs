@@ -8,6 +8,7 @@ pub mod algorithms;
 pub mod args;
 pub mod batch;
 pub mod experiment;
+pub mod export;
 pub mod generate;
 pub mod render;
 pub mod report;
@@ -23,7 +24,7 @@ use clap::{Parser, Subcommand};
 /// marrt — cooperative pathfinding with Multi-agent RRT* and its baselines.
 ///
 /// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
-/// cost (SPEC.md). Results are JSON lines, one per solve.
+/// cost. Results are JSON lines, one per solve.
 #[derive(Parser, Debug)]
 #[command(name = "marrt", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
@@ -54,7 +55,7 @@ pub enum Command {
     /// Run an experiment job file: instance sources × solver configurations.
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
     Run(run::RunArgs),
-    /// Generate the paper's instance set (SPEC §5) or a variant of it.
+    /// Generate the paper's instance set or a variant of it.
     #[command(
         after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
         marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"
@@ -79,6 +80,13 @@ pub enum Command {
     /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
     #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]
     Render(render::RenderArgs),
+    /// Write one solution as a plan file for the MAPF tools (lacam's output format, which
+    /// mapf-visualizer draws); `marrt validate` reads such files back.
+    #[command(
+        after_help = "Example:\n  marrt export instance.json result.jsonl --out plan.txt\n  \
+        mapf-visualizer map.map plan.txt"
+    )]
+    Export(export::ExportArgs),
     /// List the algorithms: what each does, its objectives and its `-P` parameters.
     #[command(after_help = "Examples:\n  marrt algorithms\n  marrt algorithms ismarrt")]
     Algorithms(algorithms::AlgorithmsArgs),
@@ -97,6 +105,7 @@ pub fn main() -> ExitCode {
         Command::Experiment(a) => experiment::run(a),
         Command::Report(a) => report::run(a),
         Command::Render(a) => render::run(a),
+        Command::Export(a) => export::run(a),
         Command::Algorithms(a) => algorithms::run(a),
     };
     match outcome {

@@ -12,7 +12,7 @@ use marrt::{Status, validate_coords};
 /// Arguments of `marrt render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// The instance file (`.json`, SPEC §4).
+    /// The instance file (`.json`).
     #[arg(value_name = "INSTANCE")]
     pub instance: PathBuf,
     /// A result file (JSON lines); the solved line for INSTANCE is drawn.
@@ -36,46 +36,13 @@ pub struct RenderArgs {
 pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let instance = marrt::load_instance(&args.instance, args.separation)?;
     let lines = read_result_files(std::slice::from_ref(&args.result))?;
-    let single = lines.len() == 1;
-    let candidates: Vec<_> = lines
-        .iter()
-        .filter(|r| r.name == instance.name() || single)
-        .filter(|r| {
-            args.algorithm
-                .as_ref()
-                .is_none_or(|a| r.algorithm == *a || r.label.as_ref() == Some(a))
-        })
-        .collect();
-    let Some(line) = candidates
-        .iter()
-        .find(|r| r.status == Status::Solved && r.paths.is_some())
-    else {
-        match candidates.first() {
-            Some(r) => bail!(
-                "{}: the line for `{}` ({}) has status {}: there is no plan to draw",
-                args.result.display(),
-                r.name,
-                r.algorithm,
-                r.status.as_str()
-            ),
-            None => bail!(
-                "{}: no line for instance `{}`{}",
-                args.result.display(),
-                instance.name(),
-                args.algorithm
-                    .as_ref()
-                    .map(|a| format!(" by `{a}`"))
-                    .unwrap_or_default()
-            ),
-        }
-    };
-    if line.name != instance.name() {
-        eprintln!(
-            "marrt render: note: the result is for `{}`, the instance is `{}`",
-            line.name,
-            instance.name()
-        );
-    }
+    let line = solved_line(
+        &instance,
+        &lines,
+        &args.result,
+        args.algorithm.as_deref(),
+        "draw",
+    )?;
     let paths = line
         .paths
         .as_ref()
@@ -110,4 +77,49 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         paths.len()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The solved line of `instance` in `lines` (read from `file`), by `algorithm` (or label)
+/// when given; the only line when there is one. An error says why there is none to `what`.
+pub fn solved_line<'a>(
+    instance: &marrt::Instance,
+    lines: &'a [marrt::SolveResult],
+    file: &std::path::Path,
+    algorithm: Option<&str>,
+    what: &str,
+) -> anyhow::Result<&'a marrt::SolveResult> {
+    let single = lines.len() == 1;
+    let candidates: Vec<_> = lines
+        .iter()
+        .filter(|r| r.name == instance.name() || single)
+        .filter(|r| algorithm.is_none_or(|a| r.algorithm == a || r.label.as_deref() == Some(a)))
+        .collect();
+    let Some(line) = candidates
+        .iter()
+        .find(|r| r.status == Status::Solved && r.paths.is_some())
+    else {
+        match candidates.first() {
+            Some(r) => bail!(
+                "{}: the line for `{}` ({}) has status {}: there is no plan to {what}",
+                file.display(),
+                r.name,
+                r.algorithm,
+                r.status.as_str()
+            ),
+            None => bail!(
+                "{}: no line for instance `{}`{}",
+                file.display(),
+                instance.name(),
+                algorithm.map(|a| format!(" by `{a}`")).unwrap_or_default()
+            ),
+        }
+    };
+    if line.name != instance.name() {
+        eprintln!(
+            "marrt: note: the result is for `{}`, the instance is `{}`",
+            line.name,
+            instance.name()
+        );
+    }
+    Ok(line)
 }

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use anyhow::bail;
 use clap::Args;
 
-use marrt::format::{FormatError, SolveResult, Status};
-use marrt::{Instance, Problem, validate_coords};
+use marrt::Instance;
+use marrt::format::claim::{Claim, check_claim};
+use marrt::format::{FormatError, parse_plan_text};
 
 /// Arguments of `marrt validate`.
 #[derive(Args, Debug)]
@@ -84,92 +85,66 @@ fn instance_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-/// Checks one result line; `Ok` holds the verdict text of a valid line.
-fn check_line(line: &str, instances: &Instances) -> Result<String, String> {
-    let r = SolveResult::from_json_line(line).map_err(|e| format!("not a result line: {e}"))?;
-    let inst = match instances.by_name.get(&r.name) {
-        Some(i) => i,
-        None => match &instances.single {
-            Some(s) => {
-                return Err(format!(
-                    "the line is for `{}`, the instance is `{s}`",
-                    r.name
-                ));
-            }
-            None => return Err(format!("no instance named `{}`", r.name)),
+/// Checks one claim; `Ok` holds the verdict text of a valid one.
+fn check(claim: &Claim, instances: &Instances) -> Result<String, String> {
+    let inst = match (&claim.name, &instances.single) {
+        (None, Some(s)) => &instances.by_name[s],
+        (None, None) => {
+            return Err(
+                "no `name`: with a directory of instances, a line must name its instance".into(),
+            );
+        }
+        (Some(name), single) => match instances.by_name.get(name) {
+            Some(i) => i,
+            None => match single {
+                Some(s) => return Err(format!("the line is for `{name}`, the instance is `{s}`")),
+                None => return Err(format!("no instance named `{name}`")),
+            },
         },
     };
-    let head = format!("{} ({})", r.name, r.algorithm);
-    match (r.status, &r.paths) {
-        (Status::Solved, None) => Err(format!("{head}: status solved but no paths")),
-        (Status::Solved, Some(paths)) => {
-            let m = validate_coords(inst, paths).map_err(|e| format!("{head}: {e}"))?;
-            for (field, got, want) in [
-                ("cost", r.cost, m.cost),
-                ("soc", r.soc, m.soc),
-                ("makespan", r.makespan, m.makespan),
-            ] {
-                if let Some(got) = got
-                    && got != want
-                {
-                    return Err(format!(
-                        "{head}: reports {field} {got}, the paths give {want}"
-                    ));
-                }
-            }
-            let lb = Problem::new(inst.clone()).lower_bound();
-            if r.lower_bound.is_some() && r.lower_bound != lb {
-                return Err(format!(
-                    "{head}: reports lower_bound {:?}, it is {lb:?}",
-                    r.lower_bound
-                ));
-            }
-            if lb.is_some_and(|lb| m.cost < lb) {
-                return Err(format!(
-                    "{head}: cost {} is below the lower bound {lb:?}",
-                    m.cost
-                ));
-            }
-            if r.trace
-                .windows(2)
-                .any(|w| w[1].1 >= w[0].1 || w[1].0 < w[0].0)
-            {
-                return Err(format!(
-                    "{head}: trace is not strictly improving in time order"
-                ));
-            }
-            Ok(format!(
-                "{head}: valid (cost {}, soc {}, makespan {})",
-                m.cost, m.soc, m.makespan
-            ))
-        }
-        (status, _) => Ok(format!(
-            "{head}: no plan to check (status {})",
-            status.as_str()
-        )),
-    }
+    let head = match &claim.algorithm {
+        Some(a) => format!("{} ({a})", inst.name()),
+        None => inst.name().to_owned(),
+    };
+    check_claim(inst, claim, &head)
 }
 
-/// Prints one verdict per line; exits 0 only when every line is valid.
+/// Prints one verdict per line (or one for a plan file); exits 0 only when every one is
+/// valid. Result lines are JSON; a file with a `solution=` line that does not start as JSON
+/// is a plan file (lacam's output, see [`marrt::format::plan_text`]).
 pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     let (instances, results) = load_instances(&args)?;
-    let text = std::fs::read_to_string(&results).map_err(|e| {
-        FormatError::whole(results.display().to_string(), format!("cannot read: {e}"))
-    })?;
+    let file = results.display().to_string();
+    let text = std::fs::read_to_string(&results)
+        .map_err(|e| FormatError::whole(&file, format!("cannot read: {e}")))?;
     let (mut ok, mut bad) = (0usize, 0usize);
-    for (i, line) in text.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
+    let mut verdict = |at: String, v: Result<String, String>| match v {
+        Ok(v) => {
+            ok += 1;
+            println!("{at}: {v}");
         }
-        match check_line(line, &instances) {
-            Ok(v) => {
-                ok += 1;
-                println!("line {}: {v}", i + 1);
+        Err(v) => {
+            bad += 1;
+            println!("{at}: INVALID: {v}");
+        }
+    };
+    let first = text.lines().map(str::trim).find(|l| !l.is_empty());
+    let plan_file = text
+        .lines()
+        .any(|l| l.trim_start().starts_with("solution="));
+    if plan_file && first.is_some_and(|l| !l.starts_with('{')) {
+        let plan = parse_plan_text(&text, &file)?;
+        let v = Claim::from_plan_text(&plan).and_then(|c| check(&c, &instances));
+        verdict(file.clone(), v);
+    } else {
+        for (i, line) in text.lines().enumerate() {
+            if line.trim().is_empty() {
+                continue;
             }
-            Err(v) => {
-                bad += 1;
-                println!("line {}: INVALID: {v}", i + 1);
-            }
+            let v = Claim::from_json_line(line)
+                .map_err(|e| format!("not a result line: {e}"))
+                .and_then(|c| check(&c, &instances));
+            verdict(format!("{file} line {}", i + 1), v);
         }
     }
     eprintln!("marrt validate: {ok} valid, {bad} invalid");

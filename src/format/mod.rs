@@ -1,11 +1,14 @@
-//! File formats: instance JSON (SPEC §4), Moving AI maps and scenarios, result lines (§7).
+//! File formats: instance JSON, Moving AI maps and scenarios, result lines, the MAPF tools'
+//! plan files, and the claims a line or plan file makes.
 //!
-//! The one idea: every reader reports a [`FormatError`] that names the input, the line or
+//! Every reader reports a [`FormatError`] that names the input, the line or
 //! field, and what is wrong — so a user with thousands of files can fix the one that is bad.
 
+pub mod claim;
 pub mod error;
 pub mod instance_json;
 pub mod movingai;
+pub mod plan_text;
 pub mod result;
 
 pub use error::{FormatError, Location};
@@ -13,5 +16,6 @@ pub use instance_json::{
     ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance,
     load_instance_with_id, parse_instance,
 };
-pub use movingai::{load_map, load_scenario, parse_map, parse_scen};
+pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen};
+pub use plan_text::{PlanText, parse_plan_text, write_plan_text};
 pub use result::{SolveResult, Status};

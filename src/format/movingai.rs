@@ -231,6 +231,20 @@ pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
         .map_err(|e| FormatError::whole(path.display().to_string(), format!("cannot read: {e}")))
 }
 
+/// The grid as a Moving AI `.map` file (`.` free, `@` blocked), as [`parse_map`] reads it.
+pub fn map_to_text(grid: &Grid) -> String {
+    let mut s = format!(
+        "type octile\nheight {}\nwidth {}\nmap\n",
+        grid.height(),
+        grid.width()
+    );
+    for row in grid.to_rows() {
+        s.push_str(&row);
+        s.push('\n');
+    }
+    s
+}
+
 /// Loads a Moving AI `.map` file.
 pub fn load_map(path: &Path) -> Result<Grid, FormatError> {
     parse_map(&read_text(path)?, &path.display().to_string())
