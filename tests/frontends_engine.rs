@@ -109,3 +109,66 @@ fn duplicate_keys_and_unknown_algorithms() {
             .any(|l| l.name == "missing" && l.error.as_deref().unwrap().contains("missing.json"))
     );
 }
+
+/// `marrt experiment` run twice: the rerun reuses the finished results and rewrites the
+/// report; a different setting is refused, naming it.
+#[test]
+fn experiment_reruns_reuse_results_and_other_settings_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |limit: &str| {
+        let args = [
+            "experiment",
+            "--sizes",
+            "10",
+            "--agents",
+            "1,2",
+            "--per-cell",
+            "1",
+            "--algorithms",
+            "pp",
+            "--time-limit",
+            limit,
+            "--out",
+            "exp",
+            "--progress",
+            "off",
+        ];
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_marrt"))
+            .args(&args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, err) = run("200ms");
+    assert_eq!(code, 0, "{err}");
+    let results = dir.path().join("exp/results.jsonl");
+    let first = std::fs::read_to_string(&results).unwrap();
+    std::fs::remove_file(dir.path().join("exp/summary.md")).unwrap();
+    let (code, err) = run("200ms");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("reusing its finished results"), "{err}");
+    assert!(
+        err.contains("2 already done") || err.contains("2 skipped"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&results).unwrap(),
+        first,
+        "nothing re-solved"
+    );
+    assert!(
+        dir.path().join("exp/summary.md").exists(),
+        "the report is rewritten"
+    );
+    let (code, err) = run("300ms");
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("holds results of other settings: time_limit_ms 300"),
+        "{err}"
+    );
+    assert!(err.contains("have 200"), "{err}");
+}

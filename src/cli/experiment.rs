@@ -124,6 +124,7 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let results_path = args.out.join("results.jsonl");
+    let resume = reuse_or_refuse(&args, &spec, limit, &results_path)?;
     let threads = marrt::engine::resolve_threads(args.threads);
     let share = args.output.shard.map_or(1.0, |s| 1.0 / s.count as f64);
     eprintln!(
@@ -143,7 +144,7 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         out: results_path.clone(),
         threads: args.threads,
         parallel: Parallel::Instances,
-        resume: args.output.resume,
+        resume,
         shard: args.output.shard,
         progress: args.output.progress,
     };
@@ -164,6 +165,76 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         write_example(line, &sources, &args.out)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The settings that decide an experiment's results, as written to `settings.json` beside
+/// them.
+fn manifest(args: &ExperimentArgs, spec: &SetSpec, limit: Duration) -> serde_json::Value {
+    serde_json::json!({
+        "per_cell": spec.per_cell,
+        "sizes": spec.sizes,
+        "agents": spec.agents,
+        "seed": args.seed,
+        "time_limit_ms": limit.as_secs_f64() * 1e3,
+        "algorithms": args.algorithms,
+        "shard": args.output.shard.map(|s| s.to_string()),
+    })
+}
+
+/// Whether to resume into `results`: a rerun of the same settings reuses what is finished
+/// (a different one is refused, naming what differs), and the settings are recorded for
+/// the next run.
+fn reuse_or_refuse(
+    args: &ExperimentArgs,
+    spec: &SetSpec,
+    limit: Duration,
+    results: &std::path::Path,
+) -> anyhow::Result<bool> {
+    let path = args.out.join("settings.json");
+    let now = manifest(args, spec, limit);
+    let has_results = std::fs::metadata(results).is_ok_and(|m| m.len() > 0);
+    let before: Option<serde_json::Value> = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    let resume = match (has_results, before) {
+        (false, _) => args.output.resume,
+        (true, Some(before)) if before == now => {
+            eprintln!(
+                "marrt experiment: {} holds a run of the same settings: reusing its finished results",
+                args.out.display()
+            );
+            true
+        }
+        (true, Some(before)) => {
+            let differ: Vec<String> = now
+                .as_object()
+                .expect("the manifest is an object")
+                .iter()
+                .filter(|(k, v)| before.get(k.as_str()) != Some(v))
+                .map(|(k, v)| {
+                    let was = before
+                        .get(k.as_str())
+                        .map_or("unset".into(), |b| b.to_string());
+                    format!("{k} {v} (the results there have {was})")
+                })
+                .collect();
+            bail!(
+                "{} holds results of other settings: {}; pass --out DIR for a separate run, or remove {}",
+                args.out.display(),
+                differ.join(", "),
+                args.out.display()
+            );
+        }
+        (true, None) if args.output.resume => true,
+        (true, None) => bail!(
+            "{} holds results of unrecorded settings: pass --resume to finish that run with these \
+             settings, or --out DIR for a separate run",
+            results.display()
+        ),
+    };
+    std::fs::write(&path, serde_json::to_string_pretty(&now)? + "\n")
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(resume)
 }
 
 /// The most interesting solved line to draw: the most agents, then the largest grid; among
