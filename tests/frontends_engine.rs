@@ -134,7 +134,7 @@ fn experiment_reruns_reuse_results_and_other_settings_are_refused() {
             "off",
         ];
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_marrt"))
-            .args(&args)
+            .args(args)
             .current_dir(dir.path())
             .output()
             .unwrap();
