@@ -105,6 +105,12 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     };
     let summary = run_batch(tasks, &opts)?;
     print_summary("batch", &args.out, &summary);
+    if let Some(code) = super::interrupted_exit(
+        "batch",
+        "the finished results are kept: rerun with --resume to do the rest",
+    ) {
+        return Ok(code);
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -159,6 +159,12 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         batch.infeasible,
         batch.error
     );
+    if let Some(code) = super::interrupted_exit(
+        "experiment",
+        "the finished results are kept: rerun with --resume to do the rest",
+    ) {
+        return Ok(code);
+    }
     let results = read_results(&results_path)?;
     super::report::write_and_print(&results, &args.out, None)?;
     if let Some(line) = example(&results) {

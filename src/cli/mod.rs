@@ -95,6 +95,12 @@ pub enum Command {
 /// Runs the command line and returns the process's exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if matches!(
+        cli.command,
+        Command::Batch(_) | Command::Run(_) | Command::Experiment(_) | Command::Solve(_)
+    ) {
+        catch_interrupts();
+    }
     let outcome = match cli.command {
         Command::Solve(a) => solve::run(a),
         Command::Gen(a) => generate::run(a),
@@ -115,4 +121,32 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// On SIGINT or SIGTERM, stops the solves in flight and starts no more (the engine drops
+/// their results, so the output holds only whole, finished lines and `--resume` completes
+/// the rest); a second signal ends the process at once. If the handler cannot be installed
+/// the default (immediate exit) stays, which loses nothing either.
+fn catch_interrupts() {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        for sig in signals.forever() {
+            if marrt::engine::interrupted().is_some() {
+                std::process::exit(128 + sig);
+            }
+            eprintln!("marrt: interrupted: stopping the solves in flight (again to quit at once)");
+            marrt::engine::interrupt(sig);
+        }
+    });
+}
+
+/// The exit code of a run that was interrupted (`128 + signal`: 130 for SIGINT, 143 for
+/// SIGTERM), after saying what became of it (`then`: how to finish it).
+pub fn interrupted_exit(what: &str, then: &str) -> Option<ExitCode> {
+    let sig = marrt::engine::interrupted()?;
+    eprintln!("marrt {what}: interrupted; {then}");
+    Some(ExitCode::from((128 + sig).clamp(0, 255) as u8))
 }

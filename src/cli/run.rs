@@ -47,5 +47,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     };
     let summary = run_batch(job.tasks, &opts)?;
     print_summary("run", &out, &summary);
+    if let Some(code) = super::interrupted_exit(
+        "run",
+        "the finished results are kept: rerun with --resume to do the rest",
+    ) {
+        return Ok(code);
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -93,6 +93,12 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
             true
         },
     )?;
+    if let Some(code) = super::interrupted_exit(
+        "solve",
+        "the lines printed are whole; the unfinished solves are not printed",
+    ) {
+        return Ok(code);
+    }
     if bad > 0 {
         eprintln!(
             "marrt solve: {bad} of {} instances could not be read (see above)",

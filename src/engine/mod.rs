@@ -28,6 +28,7 @@
 //! # Ok::<(), marrt::engine::EngineError>(())
 //! ```
 
+mod interrupt;
 pub mod job;
 mod output;
 mod progress;
@@ -36,6 +37,7 @@ mod source;
 pub mod stream;
 
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -44,6 +46,7 @@ use rayon::prelude::*;
 use rustc_hash::FxHashSet;
 use serde_json::Value;
 
+pub use interrupt::{interrupt, interrupted};
 pub use output::read_results;
 pub use progress::Progress;
 pub use shard::{Shard, fnv1a64};
@@ -192,6 +195,8 @@ pub struct BatchSummary {
     pub error: usize,
     /// Whether `--resume` cut a torn last line off the output.
     pub repaired_torn_line: bool,
+    /// The signal that interrupted the run (its unfinished tasks are not in the output).
+    pub interrupted: Option<i32>,
     /// Wall-clock time of the run.
     pub elapsed: Duration,
 }
@@ -235,11 +240,16 @@ pub enum EngineError {
 /// stamps the result with the task's key, label and id. Never fails: an unreadable instance
 /// or unknown algorithm is an error line naming the file or the name.
 pub fn solve_task(task: &Task) -> SolveResult {
+    solve_task_with_cancel(task, Arc::new(AtomicBool::new(false)))
+}
+
+/// [`solve_task`] with an external cancel flag.
+fn solve_task_with_cancel(task: &Task, cancel: Arc<AtomicBool>) -> SolveResult {
     let s = &task.settings;
     let mut r = match task.source.problem() {
         Err(msg) => SolveResult::error(task.source.fallback_name(), &task.algorithm, s.seed, msg),
         Ok(problem) => match crate::solvers::find(&task.algorithm) {
-            Ok(solver) => crate::solve(&problem, solver, s),
+            Ok(solver) => crate::solver::solve_with_cancel(&problem, solver, s, cancel),
             Err(e) => SolveResult::error(
                 problem.instance().name(),
                 &task.algorithm,
@@ -256,7 +266,8 @@ pub fn solve_task(task: &Task) -> SolveResult {
 
 /// Runs `tasks` on a pool of `threads` threads as `parallel` says, calling `on_result` with
 /// each result as it is done (from worker threads, in completion order). When `on_result`
-/// returns `false`, no further task is started. Tasks are started in list order.
+/// returns `false`, no further task is started. Tasks are started in list order. After an
+/// [`interrupt`], in-flight solves are cancelled, their results dropped, and no task starts.
 pub fn execute<F>(
     tasks: Vec<Task>,
     threads: usize,
@@ -274,11 +285,16 @@ where
         .map_err(|e| EngineError::Invalid(format!("cannot start {threads} threads: {e}")))?;
     let stop = AtomicBool::new(false);
     let one = |mut task: Task, solve_threads: usize| {
-        if stop.load(Ordering::Relaxed) {
+        if stop.load(Ordering::Relaxed) || interrupted().is_some() {
             return;
         }
         task.settings.threads = solve_threads;
-        let r = solve_task(&task);
+        let flight = interrupt::InFlight::register();
+        let r = solve_task_with_cancel(&task, flight.0.clone());
+        drop(flight);
+        if interrupted().is_some() {
+            return;
+        }
         if !on_result(&task, r) {
             stop.store(true, Ordering::Relaxed);
         }
@@ -353,6 +369,7 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         infeasible: counts.get(Status::Infeasible),
         error: counts.get(Status::Error),
         repaired_torn_line: repaired,
+        interrupted: interrupted(),
         elapsed: start.elapsed(),
     })
 }

@@ -1,0 +1,162 @@
+//! SIGINT and SIGTERM during `batch`, `run` and `experiment`: the solves in flight stop at
+//! once, the output holds only whole lines, the exit code says which signal (130 / 143), and
+//! `--resume` completes the rest with no duplicates.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use marrt::SolveResult;
+
+fn marrt(dir: &Path, args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_marrt"));
+    c.args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    c
+}
+
+/// Starts `args`, sends `signal` after `after`, and returns the exit code, the time from the
+/// signal to the exit, and stderr.
+fn interrupt(dir: &Path, args: &[&str], signal: &str, after: Duration) -> (i32, Duration, String) {
+    let child = marrt(dir, args).spawn().unwrap();
+    std::thread::sleep(after);
+    let sent = Instant::now();
+    let killed = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let waited = sent.elapsed();
+    eprintln!("{args:?}: exit {:?} {waited:?} after {signal}", out.status.code());
+    (
+        out.status.code().unwrap_or(-1),
+        waited,
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Every line of `path` is a whole result line; returns their keys.
+fn keys(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    assert!(text.is_empty() || text.ends_with('\n'), "a torn last line");
+    text.lines()
+        .map(|l| SolveResult::from_json_line(l).unwrap().key.unwrap())
+        .collect()
+}
+
+fn generate(dir: &Path) {
+    let ok = marrt(
+        dir,
+        &["gen", "--sizes", "30", "--agents", "6,8", "--per-cell", "3"],
+    )
+    .args(["--seed", "1", "--out", "inst"])
+    .status()
+    .unwrap();
+    assert!(ok.success());
+}
+
+/// MA-RRT* runs until its limit unless it proves its answer: every solve is in flight when
+/// the signal comes.
+const LONG: [&str; 6] = ["-a", "marrt", "--time-limit", "60s", "--threads", "2"];
+
+#[test]
+fn sigint_stops_a_batch_and_resume_finishes_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    generate(p);
+    let mut args = vec!["batch", "inst", "--out", "o.jsonl", "--progress", "off"];
+    args.extend(LONG);
+    let (code, waited, err) = interrupt(p, &args, "-INT", Duration::from_millis(800));
+    assert_eq!(code, 130, "{err}");
+    assert!(
+        waited < Duration::from_secs(2),
+        "exited {waited:?} after the signal"
+    );
+    assert!(err.contains("rerun with --resume"), "{err}");
+    let before = keys(&p.join("o.jsonl"));
+    assert!(before.len() < 6, "{before:?}");
+    let out = marrt(
+        p,
+        &[
+            "batch",
+            "inst",
+            "--out",
+            "o.jsonl",
+            "--progress",
+            "off",
+            "--resume",
+        ],
+    )
+    .args(["-a", "marrt", "--time-limit", "100ms"])
+    .output()
+    .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut after = keys(&p.join("o.jsonl"));
+    after.sort();
+    after.dedup();
+    assert_eq!(after.len(), 6, "every task once: {after:?}");
+}
+
+#[test]
+fn sigterm_stops_a_job_run_with_143() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    generate(p);
+    let job = r#"{"sources": [{"dir": "inst"}],
+        "configs": [{"label": "rrt", "algorithm": "marrt"}],
+        "time_limit": "60s", "threads": 2, "out": "job.jsonl"}"#;
+    std::fs::write(p.join("job.json"), job).unwrap();
+    let (code, waited, err) = interrupt(
+        p,
+        &["run", "job.json", "--progress", "off"],
+        "-TERM",
+        Duration::from_millis(800),
+    );
+    assert_eq!(code, 143, "{err}");
+    assert!(
+        waited < Duration::from_secs(2),
+        "exited {waited:?} after the signal"
+    );
+    assert!(keys(&p.join("job.jsonl")).len() < 6);
+}
+
+#[test]
+fn sigint_stops_an_experiment_without_a_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let args = [
+        "experiment",
+        "--sizes",
+        "30",
+        "--agents",
+        "6,8",
+        "--algorithms",
+        "marrt",
+        "--time-limit",
+        "60s",
+        "--threads",
+        "2",
+        "--out",
+        "exp",
+        "--progress",
+        "off",
+    ];
+    let (code, waited, err) = interrupt(p, &args, "-INT", Duration::from_millis(800));
+    assert_eq!(code, 130, "{err}");
+    assert!(
+        waited < Duration::from_secs(2),
+        "exited {waited:?} after the signal"
+    );
+    keys(&p.join("exp/results.jsonl"));
+    assert!(
+        !p.join("exp/summary.md").exists(),
+        "no report of a partial run"
+    );
+}
