@@ -30,7 +30,10 @@ fn interrupt(dir: &Path, args: &[&str], signal: &str, after: Duration) -> (i32, 
     assert!(killed.success());
     let out = child.wait_with_output().unwrap();
     let waited = sent.elapsed();
-    eprintln!("{args:?}: exit {:?} {waited:?} after {signal}", out.status.code());
+    eprintln!(
+        "{args:?}: exit {:?} {waited:?} after {signal}",
+        out.status.code()
+    );
     (
         out.status.code().unwrap_or(-1),
         waited,

@@ -46,6 +46,10 @@ use super::{EngineError, Parallel, Source, Task, sources_in_dir};
 use crate::generate::SetSpec;
 use crate::solver::{Objective, Settings, check_settings};
 
+/// The most tasks a job may expand to: ten million result lines is far beyond any one
+/// experiment, and a typo (`"repetitions": 1e9`) is refused before it exhausts memory.
+pub const MAX_TASKS: u64 = 10_000_000;
+
 /// A job file read and expanded.
 #[derive(Clone, Debug)]
 pub struct Job {
@@ -197,6 +201,11 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
             if reps == 0 {
                 return Err("`repetitions` must be at least 1".into());
             }
+            if reps > MAX_TASKS {
+                return Err(format!(
+                    "`repetitions` {reps} is above the most tasks a job may have, {MAX_TASKS}"
+                ));
+            }
             (seed..seed.saturating_add(reps)).collect()
         }
     };
@@ -227,7 +236,14 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
     }
     let mut tasks = Vec::new();
     for (i, s) in job.sources.iter().enumerate() {
-        for source in sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))? {
+        let found = sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))?;
+        let total = (tasks.len() + found.len() * configs.len() * seeds.len()) as u64;
+        if total > MAX_TASKS {
+            return Err(format!(
+                "sources[{i}]: the job expands to more than {MAX_TASKS} tasks"
+            ));
+        }
+        for source in found {
             for (label, algorithm, settings) in &configs {
                 for &seed in &seeds {
                     let settings = Settings {
@@ -336,6 +352,14 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
         }
         if spec.per_cell == 0 || spec.sizes.is_empty() || spec.agents.is_empty() {
             return Err("paper: `per_cell`, `sizes` and `agents` must not be empty".into());
+        }
+        let count = (spec.per_cell as u64)
+            .saturating_mul(spec.sizes.len() as u64)
+            .saturating_mul(spec.agents.len() as u64);
+        if count > MAX_TASKS {
+            return Err(format!(
+                "paper: {count} instances is above the most tasks a job may have, {MAX_TASKS}"
+            ));
         }
         // Generated names are unique only within one seed; the seed keeps keys distinct
         // when a job holds two paper sets.
