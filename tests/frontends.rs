@@ -502,3 +502,10 @@ fn a_job_with_an_unknown_field_is_refused_by_name() {
         "{err}"
     );
 }
+
+#[test]
+fn version_prints_the_crate_version() {
+    let (code, out, err) = run(marrt(&["--version"]), "");
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, format!("marrt {}\n", env!("CARGO_PKG_VERSION")));
+}
