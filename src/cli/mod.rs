@@ -1,6 +1,6 @@
 //! The command line: clap definitions and one module per subcommand.
 //!
-//! The one idea: the binary is a thin layer. Every subcommand parses its arguments into the
+//! The binary is a thin layer. Every subcommand parses its arguments into the
 //! library's types ([`marrt::Settings`], instances) and calls the library; what it adds is
 //! only the edge's concerns — files, exit codes, messages a person reads.
 

@@ -1,6 +1,6 @@
 //! Job files (`marrt run JOB.json`): instance sources × solver configurations × seeds.
 //!
-//! The one idea: a job file is only a compact way to write a list of [`Task`]s, so it is read
+//! A job file is only a compact way to write a list of [`Task`]s, so it is read
 //! strictly — every unknown field is an error naming it, every configuration is checked
 //! against its solver before anything runs — and then handed to [`super::run_batch`] like
 //! any batch. Relative paths in the file are relative to the file's own directory, so a job

@@ -1,6 +1,6 @@
 //! The batch engine: run many solves across cores, write their result lines, lose nothing.
 //!
-//! The one idea: every front end that solves more than one thing (`marrt batch`, `marrt run`,
+//! Every front end that solves more than one thing (`marrt batch`, `marrt run`,
 //! `marrt experiment`, `marrt stream`) reduces its input to a list of [`Task`]s — a lazily
 //! loaded instance [`Source`], an algorithm, [`Settings`], a label and a stable `key` — and
 //! hands them here. [`run_batch`] then does the rest once for all of them: the shard split

@@ -1,6 +1,6 @@
 //! `marrt stream`: instances as JSON lines in, result lines out, in input order.
 //!
-//! The one idea: three stages joined by bounded channels — one reader, a pool of workers
+//! Three stages joined by bounded channels — one reader, a pool of workers
 //! that parse and solve, and the caller's thread that puts results back in input order and
 //! writes each as soon as it and all before it are done. The reader must take a token before
 //! reading a line and the writer gives one back per line written, so at most `in_flight`

@@ -1,6 +1,6 @@
-//! The instance JSON of SPEC §4, as a file or as one line of a JSON-lines stream.
+//! The instance JSON, as a file or as one line of a JSON-lines stream.
 //!
-//! The one idea: read through `serde_json::Value` rather than a derived struct, so that every
+//! Read through `serde_json::Value` rather than a derived struct, so that every
 //! error names the exact field (`agents[2].goal`), unknown fields are rejected by name, and the
 //! same reader serves files (which may use `map_file`) and stream lines (which may carry an
 //! `id` and per-line overrides that the caller handles).
@@ -32,7 +32,7 @@ pub struct ReadOptions {
     pub extra_fields: Vec<&'static str>,
 }
 
-/// Loads an instance file: `.json` (SPEC §4). The name defaults to the file stem. An `id`
+/// Loads an instance file (`.json`). The name defaults to the file stem. An `id`
 /// field is allowed (front ends echo it: see [`load_instance_with_id`]); any other unknown
 /// field is an error.
 pub fn load_instance(

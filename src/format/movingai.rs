@@ -1,6 +1,6 @@
 //! Moving AI MAPF benchmark files (Stern et al. 2019): `.map` grids and `.scen` scenarios.
 //!
-//! The one idea: a scenario names agents by line, so "the first `k` agents of a scenario" is
+//! A scenario names agents by line, so "the first `k` agents of a scenario" is
 //! an instance; its width and height must match the map's. The scenario's last column is an
 //! 8-connected optimal length and is deliberately ignored: our motion is 4-connected.
 
