@@ -12,6 +12,10 @@ use rayon::prelude::*;
 use crate::model::{Cell, Grid, Instance};
 use crate::rng::{Rng, below, rng_for};
 
+/// The largest grid side generated: 4096 × 4096 is 16 M cells, about half a gigabyte of
+/// tables; a larger size (a typo, usually) would exhaust memory instead.
+pub const MAX_SIZE: u32 = 4096;
+
 /// What to generate. [`SetSpec::paper`] is the paper's set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SetSpec {
@@ -88,9 +92,9 @@ pub fn paper_instance(
     index: usize,
     spec: &SetSpec,
 ) -> Result<Instance, GenerateError> {
-    if size == 0 || size > crate::model::grid::MAX_SIDE {
+    if size == 0 || size > MAX_SIZE {
         return Err(GenerateError::Impossible(format!(
-            "grid size {size} is out of range"
+            "grid size {size} is out of range 1..={MAX_SIZE}"
         )));
     }
     if !(0.0..1.0).contains(&spec.obstacles) {

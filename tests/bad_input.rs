@@ -279,6 +279,23 @@ fn bad_flags_are_usage_errors() {
             "is above the maximum of 100 cells",
         ),
         (
+            vec!["gen", "--sizes", "65535", "--agents", "1", "--out", "g"],
+            "grid size 65535 is out of range 1..=4096",
+        ),
+        (
+            vec!["solve", "i.json", "--shard", "3/2"],
+            "unexpected argument",
+        ),
+        (
+            vec!["batch", "i.json", "--out", "o", "--shard", "3/2"],
+            "write the shard as i/n",
+        ),
+        (vec!["solve", "i.json", "-P", "orders"], "write NAME=VALUE"),
+        (
+            vec!["solve", "i.json", "-a", "pp", "-P", "colour=red"],
+            "has no parameter `colour`",
+        ),
+        (
             vec!["batch", "empty", "--out", "o.jsonl"],
             "no instance files (.json, or .scen with --agents) found in empty",
         ),

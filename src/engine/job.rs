@@ -183,7 +183,18 @@ pub fn load_job(path: &Path) -> Result<Job, EngineError> {
 
 /// Expands the job text `text`, whose relative paths are relative to `base`.
 pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
-    let job: JobFile = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    let job: JobFile = serde_json::from_str(text).map_err(|e| {
+        if e.is_syntax() || e.is_eof() {
+            let problem = crate::format::instance_json::json_problem(&e);
+            format!(
+                "line {}, column {}: invalid JSON: {problem}",
+                e.line(),
+                e.column()
+            )
+        } else {
+            e.to_string()
+        }
+    })?;
     if job.sources.is_empty() {
         return Err("`sources` is empty".into());
     }
