@@ -170,10 +170,12 @@ fn a_tiny_experiment_writes_a_report_that_matches_its_results() {
             .contains(&share)
     );
 
-    // A second run without --resume refuses to append; with it, it does nothing new.
+    // A second run of the same settings reuses the results (re-solving nothing); so does
+    // one with --resume.
     let again = marrt(TINY, tmp.path());
-    assert!(!again.status.success());
-    assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("reusing its finished results"));
+    assert_eq!(read_lines(&exp.join("results.jsonl")).len(), 12);
     let mut resume: Vec<&str> = TINY.to_vec();
     resume.push("--resume");
     let resumed = marrt(&resume, tmp.path());
