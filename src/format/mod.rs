@@ -1,8 +1,11 @@
-//! File formats: instance JSON, Moving AI maps and scenarios, result lines, the MAPF tools'
-//! plan files, and the claims a line or plan file makes.
+//! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai),
+//! [result lines](result), the MAPF tools' [plan files](plan_text), and the
+//! [claims](claim) a line or plan file makes — each module opening with its format's
+//! definition.
 //!
-//! Every reader reports a [`FormatError`] that names the input, the line or
-//! field, and what is wrong — so a user with thousands of files can fix the one that is bad.
+//! Every reader reports a [`FormatError`] that names the input, the line or field, and what
+//! is wrong — so a user with thousands of files can fix the one that is bad. The concepts the
+//! formats carry (cells, separation, costs) are defined in [`crate::model`].
 
 pub mod claim;
 pub mod error;

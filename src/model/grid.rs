@@ -3,8 +3,9 @@
 //! A cell is a compact integer id (`y * width + x`), and everything a solver asks of the map
 //! in its hot loop — is this cell free, where does this move lead, what are this cell's
 //! coordinates — is one array read. The moves are the five motion primitives (wait and the
-//! four unit steps), and a step's move is recovered from its two cells
-//! ([`Grid::primitive_between`]), so a path needs no separate record of its moves.
+//! four unit steps, see [world and motion](crate::model#world-and-motion)), and a step's move
+//! is recovered from its two cells ([`Grid::primitive_between`]), so a path needs no separate
+//! record of its moves.
 
 use std::fmt;
 
@@ -27,7 +28,8 @@ impl Cell {
     }
 }
 
-/// One of the five motion primitives: wait, or one unit step. Each takes one second.
+/// One of the five motion primitives (see [world and motion](crate::model#world-and-motion)).
+/// Each takes one second.
 ///
 /// `Up` decreases `y` (towards the top row of the map text), as in the Moving AI files.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
