@@ -70,9 +70,9 @@ fn read_options() -> ReadOptions {
 const INSTANCE: &str = r#"{"name": "f", "map": ["....", ".@..", "...."], "agents": [{"start": [0, 0], "goal": [3, 2]}, {"start": [3, 0], "goal": [0, 2]}], "separation": 0.8}"#;
 const MAP: &str = "type octile\nheight 3\nwidth 4\nmap\n....\n.@..\n....\n";
 const SCEN: &str = "version 1\n0\tm.map\t4\t3\t0\t0\t3\t2\t5.0\n0\tm.map\t4\t3\t3\t0\t0\t2\t5.0\n";
-const JOB: &str = r#"{"sources": [{"paper": {"per_cell": 1, "sizes": [10], "agents": [2], "seed": 1}}, {"files": ["a.json"], "separation": 0.5}, {"scen": "m.scen", "map": "m.map", "agents": [1, 2]}], "configs": [{"label": "pp", "algorithm": "pp", "time_limit": "100ms", "params": {"orders": 4}, "restarts": 1, "max_iterations": 2000}], "time_limit": "2s", "seed": 1, "repetitions": 2, "out": "r.jsonl", "threads": 0, "parallel": "auto"}"#;
-const LINE: &str = r#"{"name": "f", "algorithm": "x", "status": "solved", "cost": 9, "soc": 9, "makespan": 5, "lower_bound": 9, "trace": [[1.0, 9]], "paths": [[[0,0],[1,0],[2,0],[3,0],[3,1],[3,2]], [[3,0],[3,1],[3,2],[2,2],[1,2],[0,2]]]}"#;
-const PLAN: &str = "agents=2\nsoc=9\nmakespan=5\nsum_of_loss=9\nsolution=\n0:(0,0),(3,0),\n1:(1,0),(3,1),\n2:(2,0),(3,2),\n3:(3,0),(2,2),\n4:(3,1),(1,2),\n5:(3,2),(0,2),\n";
+const JOB: &str = r#"{"sources": [{"paper": {"per_cell": 1, "sizes": [10], "agents": [2], "seed": 1}}, {"files": ["a.json"], "separation": 0.5}, {"scen": "m.scen", "map": "m.map", "agents": [1, 2]}], "configs": [{"label": "pp", "algorithm": "ismarrt", "time_limit": "100ms", "params": {"warm_start": "pp"}, "restarts": 1, "max_iterations": 2000}], "time_limit": "2s", "seed": 1, "repetitions": 2, "out": "r.jsonl", "threads": 0, "parallel": "auto"}"#;
+const LINE: &str = r#"{"name": "f", "algorithm": "x", "status": "solved", "cost": 10, "soc": 10, "makespan": 5, "lower_bound": 10, "trace": [[1.0, 10]], "paths": [[[0,0],[1,0],[2,0],[3,0],[3,1],[3,2]], [[3,0],[3,1],[3,2],[2,2],[1,2],[0,2]]]}"#;
+const PLAN: &str = "agents=2\nsoc=10\nmakespan=5\nsum_of_loss=10\nsolution=\n0:(0,0),(3,0),\n1:(1,0),(3,1),\n2:(2,0),(3,2),\n3:(3,0),(2,2),\n4:(3,1),(1,2),\n5:(3,2),(0,2),\n";
 
 fn instance() -> marrt::Instance {
     parse_instance(INSTANCE, &read_options()).unwrap()
@@ -235,4 +235,19 @@ fn stream_lines() {
             Ok(())
         })
         .unwrap();
+}
+
+/// The seeds the mutations start from are valid: mutations then probe the readers' depths,
+/// not their first check.
+#[test]
+fn the_seeds_are_valid_inputs() {
+    assert_eq!(instance().num_agents(), 2);
+    assert_eq!(parse_map(MAP, "m.map").unwrap().len(), 12);
+    assert_eq!(parse_scen(SCEN, "m.scen").unwrap().len(), 2);
+    let job = parse_job(JOB, Path::new("/nonexistent")).unwrap();
+    assert_eq!(job.tasks.len(), (1 + 1 + 2) * 2);
+    let claim = Claim::from_json_line(LINE).unwrap();
+    check_claim(&instance(), &claim, "f").unwrap();
+    let plan = Claim::from_plan_text(&parse_plan_text(PLAN, "p.txt").unwrap()).unwrap();
+    check_claim(&instance(), &plan, "f").unwrap();
 }
