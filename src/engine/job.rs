@@ -47,6 +47,10 @@ use super::{EngineError, Parallel, Source, Task, sources_in_dir};
 use crate::generate::SetSpec;
 use crate::solver::{Objective, Settings, SettingsBuilder};
 
+/// The most tasks a job may expand to: ten million result lines is far beyond any one
+/// experiment, and a typo (`"repetitions": 1e9`) is refused before it exhausts memory.
+pub const MAX_TASKS: u64 = 10_000_000;
+
 /// A job file read and expanded.
 #[derive(Clone, Debug)]
 pub struct Job {
@@ -180,7 +184,18 @@ pub fn load_job(path: &Path) -> Result<Job, EngineError> {
 
 /// Expands the job text `text`, whose relative paths are relative to `base`.
 pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
-    let job: JobFile = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    let job: JobFile = serde_json::from_str(text).map_err(|e| {
+        if e.is_syntax() || e.is_eof() {
+            let problem = crate::format::instance_json::json_problem(&e);
+            format!(
+                "line {}, column {}: invalid JSON: {problem}",
+                e.line(),
+                e.column()
+            )
+        } else {
+            e.to_string()
+        }
+    })?;
     if job.sources.is_empty() {
         return Err("`sources` is empty".into());
     }
@@ -197,6 +212,11 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
             let (seed, reps) = (seed.unwrap_or(1), reps.unwrap_or(1));
             if reps == 0 {
                 return Err("`repetitions` must be at least 1".into());
+            }
+            if reps > MAX_TASKS {
+                return Err(format!(
+                    "`repetitions` {reps} is above the most tasks a job may have, {MAX_TASKS}"
+                ));
             }
             (seed..seed.saturating_add(reps)).collect()
         }
@@ -228,7 +248,14 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
     }
     let mut tasks = Vec::new();
     for (i, s) in job.sources.iter().enumerate() {
-        for source in sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))? {
+        let found = sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))?;
+        let total = (tasks.len() + found.len() * configs.len() * seeds.len()) as u64;
+        if total > MAX_TASKS {
+            return Err(format!(
+                "sources[{i}]: the job expands to more than {MAX_TASKS} tasks"
+            ));
+        }
+        for source in found {
             for (label, algorithm, settings) in &configs {
                 for &seed in &seeds {
                     let settings = Settings {
@@ -331,6 +358,14 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
         }
         if spec.per_cell == 0 || spec.sizes.is_empty() || spec.agents.is_empty() {
             return Err("paper: `per_cell`, `sizes` and `agents` must not be empty".into());
+        }
+        let count = (spec.per_cell as u64)
+            .saturating_mul(spec.sizes.len() as u64)
+            .saturating_mul(spec.agents.len() as u64);
+        if count > MAX_TASKS {
+            return Err(format!(
+                "paper: {count} instances is above the most tasks a job may have, {MAX_TASKS}"
+            ));
         }
         // Generated names are unique only within one seed; the seed keeps keys distinct
         // when a job holds two paper sets.

@@ -1,13 +1,17 @@
-//! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai)
-//! and [result lines](result), each module opening with its format's definition.
+//! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai),
+//! [result lines](result), the MAPF tools' [plan files](plan_text), and the
+//! [claims](claim) a line or plan file makes — each module opening with its format's
+//! definition.
 //!
 //! Every reader reports a [`FormatError`] that names the input, the line or field, and what
 //! is wrong — so a user with thousands of files can fix the one that is bad. The concepts the
 //! formats carry (cells, separation, costs) are defined in [`crate::model`].
 
+pub mod claim;
 pub mod error;
 pub mod instance_json;
 pub mod movingai;
+pub mod plan_text;
 pub mod result;
 
 pub use error::{FormatError, Location};
@@ -15,5 +19,6 @@ pub use instance_json::{
     ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance,
     load_instance_with_id, parse_instance,
 };
-pub use movingai::{load_map, load_scenario, parse_map, parse_scen};
+pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen};
+pub use plan_text::{PlanText, parse_plan_text, write_plan_text};
 pub use result::{SolveResult, Status};

@@ -3,7 +3,8 @@
 //! An [`Instance`] that exists is well formed. Every check of the
 //! [problem's definition](crate::model) and of the [instance format](crate::format::instance_json)
 //! that does not need a search (cells on the map and free, starts and goals pairwise separated,
-//! a positive finite separation, at least one agent) is done once, in [`Instance::new`], and
+//! a positive separation of at most [`MAX_SEPARATION`], at least one agent) is done once, in
+//! [`Instance::new`], and
 //! fails with an [`InstanceError`] that names the agent and the field. Reachability is not
 //! checked here: an unreachable goal makes a valid instance that is *infeasible*, which is an
 //! answer, not an input error (see [`crate::Problem`]).
@@ -11,7 +12,7 @@
 use std::sync::Arc;
 
 use super::grid::{Cell, Grid};
-use super::separation::SeparationRule;
+use super::separation::{MAX_SEPARATION, conflicts_exact};
 
 /// The separation when an instance names none (see
 /// [the separation rule](crate::model#the-separation-rule-the-only-conflict-rule)).
@@ -45,6 +46,10 @@ pub enum InstanceError {
     /// The separation is zero, negative, infinite or NaN.
     #[error("separation must be a positive finite number, got {0}")]
     BadSeparation(f64),
+    /// The separation is above [`MAX_SEPARATION`] (and no two starts or goals are too close
+    /// for it, which is reported first).
+    #[error("separation {0} is above the maximum of {MAX_SEPARATION} cells")]
+    SeparationTooLarge(f64),
     /// A start or goal lies outside the map.
     #[error("agents[{agent}].{field}: [{x}, {y}] is outside the {width}×{height} map")]
     OutsideMap {
@@ -134,12 +139,18 @@ impl Instance {
                 }
             }
         }
-        let rule = SeparationRule::new(separation);
+        // Standing still, the rule is the exact distance test, whatever the separation: a pair
+        // too close is reported as such even when the separation is also too large.
+        let sep_sq = separation * separation;
         for field in ["start", "goal"] {
-            let cell = |a: &Agent| if field == "start" { a.start } else { a.goal };
+            let cell = |a: &Agent| {
+                let (x, y) = grid.xy(if field == "start" { a.start } else { a.goal });
+                (x as i64, y as i64)
+            };
             for j in 0..agents.len() {
                 for i in 0..j {
-                    if rule.conflict_static(&grid, cell(&agents[i]), cell(&agents[j])) {
+                    let ((ax, ay), (bx, by)) = (cell(&agents[i]), cell(&agents[j]));
+                    if conflicts_exact((ax - bx, ay - by), (0, 0), sep_sq) {
                         return Err(InstanceError::TooClose {
                             first: i,
                             second: j,
@@ -149,6 +160,9 @@ impl Instance {
                     }
                 }
             }
+        }
+        if separation > MAX_SEPARATION {
+            return Err(InstanceError::SeparationTooLarge(separation));
         }
         Ok(Instance {
             name: name.into(),
@@ -241,7 +255,24 @@ mod tests {
     }
 
     #[test]
-    fn rejects_what_spec_forbids() {
+    fn huge_separations_are_refused_not_tabulated() {
+        let g = open(8, 1);
+        let two = [([0, 0], [7, 0]), ([3, 0], [4, 0])];
+        for sep in [2f64.powi(31), 2f64.powi(32), 2f64.powi(63), 1e9, 100_000.0] {
+            assert!(matches!(
+                Instance::from_coords("t", g.clone(), &two, sep).unwrap_err(),
+                InstanceError::TooClose { field: "start", .. }
+            ));
+            assert_eq!(
+                Instance::from_coords("t", g.clone(), &two[..1], sep).unwrap_err(),
+                InstanceError::SeparationTooLarge(sep)
+            );
+        }
+        assert!(Instance::from_coords("t", g, &two[..1], MAX_SEPARATION).is_ok());
+    }
+
+    #[test]
+    fn rejects_what_is_forbidden() {
         let g = open(4, 4);
         let bad = |agents: &[([i64; 2], [i64; 2])], sep| {
             Instance::from_coords("t", g.clone(), agents, sep).unwrap_err()
