@@ -255,6 +255,18 @@ fn the_spatial_hash_changes_nothing_but_speed() {
 }
 
 #[test]
+fn marrt_connects_new_vertices_to_the_goal_on_a_crowded_map() {
+    // 9 agents on a 10x10 map with obstacles: without the greedy step to the joint goal,
+    // uniform MA-RRT* found no plan here within 1 s (about 30 000 iterations) on the paper
+    // set; with it, within a few hundred. (`solve` validates the plan.)
+    let problem = paper(10, 9, 0);
+    let r = solve(&problem, "marrt", &settings(5000));
+    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+    assert_eq!(r.stats["goal_connect"], true);
+    check_trace(&r);
+}
+
+#[test]
 fn every_option_solves_and_validates() {
     let problem = paper(30, 3, 2);
     for (k, v) in [
@@ -267,6 +279,8 @@ fn every_option_solves_and_validates() {
         ("steer_wait", "goal"),
         ("rewire", "after_first"),
         ("goal_rewire", "true"),
+        ("goal_connect", "false"),
+        ("goal_connect", "true"),
         ("informed", "false"),
         ("shortcut", "false"),
         ("preset", "original"),

@@ -165,6 +165,7 @@ impl Preset {
                     (RESEED_AFTER.name, "0".into()),
                     (INFORMED.name, "false".into()),
                     (GOAL_REWIRE.name, "false".into()),
+                    (GOAL_CONNECT_MARRT.name, "false".into()),
                     (SHORTCUT.name, "false".into()),
                     (STEER_WAIT.name, "never".into()),
                     (REWIRE.name, "always".into()),
@@ -238,6 +239,9 @@ pub struct Config {
     pub informed: bool,
     /// Whether every new or improved vertex is tried as the joint goal's parent.
     pub goal_rewire: bool,
+    /// Whether every new vertex also extends greedily towards the joint goal (before the
+    /// first plan).
+    pub goal_connect: bool,
     /// Whether each new best plan is shortcut agent by agent and grafted into the tree.
     pub shortcut: bool,
     /// When greedy steering may make an agent wait instead of breaking the separation.
@@ -308,6 +312,10 @@ impl Config {
             prune: PRUNE.read(s)?,
             informed: INFORMED.read(s)?,
             goal_rewire: GOAL_REWIRE.read(s)?,
+            goal_connect: match sampling {
+                Sampling::Uniform => GOAL_CONNECT_MARRT.read(s)?,
+                Sampling::Informed => GOAL_CONNECT_ISMARRT.read(s)?,
+            },
             shortcut: SHORTCUT.read(s)?,
             rewire: REWIRE.read(s)?,
             steer_wait: STEER_WAIT.read(s)?,
@@ -341,6 +349,7 @@ impl Config {
         put(PRUNE.name, self.prune.into());
         put(INFORMED.name, self.informed.into());
         put(GOAL_REWIRE.name, self.goal_rewire.into());
+        put(GOAL_CONNECT_MARRT.name, self.goal_connect.into());
         put(SHORTCUT.name, self.shortcut.into());
         put(REWIRE.name, self.rewire.name().into());
         put(STEER_WAIT.name, self.steer_wait.name().into());

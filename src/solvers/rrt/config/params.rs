@@ -82,6 +82,17 @@ pub const GOAL_REWIRE: Param = Param {
     default: "false",
     help: "try a greedy connection from every new or improved vertex to the joint goal's vertex",
 };
+/// `goal_connect` of `marrt`: a greedy extension to the joint goal from every new vertex.
+pub const GOAL_CONNECT_MARRT: Param = Param {
+    name: "goal_connect",
+    default: "true",
+    help: "after adding a vertex, extend greedily from it towards the joint goal as well (RRT-Connect's greedy step), before the first plan",
+};
+/// `goal_connect` of `ismarrt`: off, its samples already follow the agents' own paths.
+pub const GOAL_CONNECT_ISMARRT: Param = Param {
+    default: "false",
+    ..GOAL_CONNECT_MARRT
+};
 /// `shortcut`: per-agent shortcutting of each new best plan.
 pub const SHORTCUT: Param = Param {
     name: "shortcut",
@@ -137,6 +148,7 @@ pub static MARRT_PARAMS: &[Param] = &[
     PRUNE,
     INFORMED,
     GOAL_REWIRE,
+    GOAL_CONNECT_MARRT,
     SHORTCUT,
     STEER_WAIT,
     REWIRE,
@@ -160,6 +172,7 @@ pub static ISMARRT_PARAMS: &[Param] = &[
     PRUNE,
     INFORMED,
     GOAL_REWIRE,
+    GOAL_CONNECT_ISMARRT,
     SHORTCUT,
     STEER_WAIT,
     REWIRE,

@@ -241,6 +241,25 @@ impl<'a> Planner<'a> {
         self.sampler
             .sample(self.problem, &mut self.rng, bound, &mut self.sample);
         let nearest = self.index.nearest(grid, &self.sample, &mut self.nn);
+        let added = self.grow(nearest, bound, share);
+        // RRT-Connect's greedy step: a new vertex also heads for the joint goal. Before the
+        // first plan, the nearest vertex to the goal is the same one for most goal samples
+        // and its extension keeps stopping at the same conflict; the new vertices are many
+        // and varied, so from some of them the agents' shortest paths do not collide. It
+        // only adds vertices and edges, so RRT\*'s iterations and their argument stand.
+        if let Some(v) = added
+            && self.cfg.goal_connect
+            && self.goal_vertex == NONE
+        {
+            self.sample.copy_from_slice(&self.goal);
+            self.grow(v, bound, share);
+        }
+    }
+
+    /// Extends the tree from `nearest` towards `self.sample`, then choose-parent and rewire;
+    /// the new vertex, if the extension added one.
+    fn grow(&mut self, nearest: u32, bound: u64, share: &mut Share<'_>) -> Option<u32> {
+        let grid = self.problem.grid();
         let reach = self.steer.extend(
             self.tree.state(nearest),
             &self.sample,
@@ -250,7 +269,7 @@ impl<'a> Planner<'a> {
         );
         if reach == Reach::Failed {
             self.counters.failed_extensions += 1;
-            return;
+            return None;
         }
         self.x_new.copy_from_slice(&self.ext.end);
         let cost = self.tree.cost(nearest) + self.ext.cost;
@@ -260,13 +279,14 @@ impl<'a> Planner<'a> {
         let star = self.cfg.rewire == Rewire::Always || bound != u64::MAX;
         if !star {
             std::mem::swap(&mut self.best_edge, &mut self.ext);
-            match self.tree.find(&self.x_new) {
+            let added = match self.tree.find(&self.x_new) {
                 Some(v) => {
                     self.counters.duplicates += 1;
                     if cost < self.tree.cost(v) {
                         self.tree.rewire(v, nearest, cost, &self.best_edge.moves);
                         self.counters.rewires += 1;
                     }
+                    None
                 }
                 None => {
                     let v = self
@@ -276,12 +296,13 @@ impl<'a> Planner<'a> {
                     if self.x_new == self.goal {
                         self.goal_vertex = v;
                     }
+                    Some(v)
                 }
-            }
+            };
             self.offer_goal(share);
-            return;
+            return added;
         }
-        let v = if let Some(v) = self.tree.find(&self.x_new) {
+        let (v, added) = if let Some(v) = self.tree.find(&self.x_new) {
             self.counters.duplicates += 1;
             self.near_set(true);
             let (parent, c) = self.choose_parent(v, nearest, cost);
@@ -289,7 +310,7 @@ impl<'a> Planner<'a> {
                 self.tree.rewire(v, parent, c, &self.best_edge.moves);
                 self.counters.rewires += 1;
             }
-            v
+            (v, None)
         } else {
             // A lower bound of any plan through x_new: BFS from the starts plus BFS to the
             // goals. Below the incumbent or the vertex is not worth the near-set work.
@@ -299,26 +320,27 @@ impl<'a> Planner<'a> {
                 && self.sampler.cost_to_come(self.problem, &self.x_new) + h >= bound
             {
                 self.counters.pruned += 1;
-                return;
+                return None;
             }
             self.near_set(false);
             let (parent, c) = self.choose_parent(NONE, nearest, cost);
             if self.cfg.prune && c as u64 + h >= bound {
                 self.counters.pruned += 1;
-                return;
+                return None;
             }
             let v = self.tree.add(&self.x_new, parent, c, &self.best_edge.moves);
             self.index.insert(grid, &self.x_new);
             if self.x_new == self.goal {
                 self.goal_vertex = v;
             }
-            v
+            (v, Some(v))
         };
         self.rewire_from(v);
         if self.cfg.goal_rewire {
             self.rewire_goal(v);
         }
         self.offer_goal(share);
+        added
     }
 
     /// The near set of `x_new` under the configured rule, into `self.near`. For a state
