@@ -271,11 +271,13 @@ fn every_option_solves_and_validates() {
     let problem = paper(30, 3, 2);
     for (k, v) in [
         ("neighbours", "radius"),
+        ("neighbours", "knn"),
         ("heuristic", "manhattan"),
         ("prune", "false"),
         ("max_steps", "3"),
         ("p_goal", "0.3"),
         ("steer_wait", "always"),
+        ("steer_wait", "never"),
         ("steer_wait", "goal"),
         ("rewire", "after_first"),
         ("goal_rewire", "true"),

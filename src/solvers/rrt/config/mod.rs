@@ -156,7 +156,7 @@ impl Preset {
                 let n = problem.num_agents() as f64;
                 let side = 1.2 * problem.grid().width() as f64;
                 vec![
-                    (NEIGHBOURS_MARRT.name, "radius".into()),
+                    (NEIGHBOURS.name, "radius".into()),
                     (GAMMA.name, format!("{}", side * n)),
                     (ETA.name, format!("{}", side * n * n)),
                     (MAX_STEPS.name, format!("{}", (side * n).ceil())),
@@ -167,7 +167,7 @@ impl Preset {
                     (GOAL_REWIRE.name, "false".into()),
                     (GOAL_CONNECT_MARRT.name, "false".into()),
                     (SHORTCUT.name, "false".into()),
-                    (STEER_WAIT.name, "never".into()),
+                    (STEER_WAIT_MARRT.name, "never".into()),
                     (REWIRE.name, "always".into()),
                 ]
             }
@@ -301,10 +301,7 @@ impl Config {
             max_steps,
             sigma,
             p_uniform: P_UNIFORM.read::<Probability>(s)?.0,
-            neighbours: match sampling {
-                Sampling::Uniform => NEIGHBOURS_MARRT.read(s)?,
-                Sampling::Informed => NEIGHBOURS_ISMARRT.read(s)?,
-            },
+            neighbours: NEIGHBOURS.read(s)?,
             gamma: gamma.0.unwrap_or(n * (g.width() + g.height()) as f64 / 2.0),
             eta: eta.0.unwrap_or(n * max_steps as f64),
             heuristic: HEURISTIC.read(s)?,
@@ -318,7 +315,10 @@ impl Config {
             },
             shortcut: SHORTCUT.read(s)?,
             rewire: REWIRE.read(s)?,
-            steer_wait: STEER_WAIT.read(s)?,
+            steer_wait: match sampling {
+                Sampling::Uniform => STEER_WAIT_MARRT.read(s)?,
+                Sampling::Informed => STEER_WAIT_ISMARRT.read(s)?,
+            },
             warm_start: WARM_START.read(s)?,
             reseed_after: RESEED_AFTER.read(s)?,
             stop_at_first: STOP_AT_FIRST.read(s)?,
@@ -339,7 +339,7 @@ impl Config {
             put(SIGMA.name, self.sigma.into());
             put(P_UNIFORM.name, self.p_uniform.into());
         }
-        put(NEIGHBOURS_MARRT.name, self.neighbours.name().into());
+        put(NEIGHBOURS.name, self.neighbours.name().into());
         if self.neighbours == Neighbours::Radius {
             put(GAMMA.name, self.gamma.into());
             put(ETA.name, self.eta.into());
@@ -352,7 +352,7 @@ impl Config {
         put(GOAL_CONNECT_MARRT.name, self.goal_connect.into());
         put(SHORTCUT.name, self.shortcut.into());
         put(REWIRE.name, self.rewire.name().into());
-        put(STEER_WAIT.name, self.steer_wait.name().into());
+        put(STEER_WAIT_MARRT.name, self.steer_wait.name().into());
         put(WARM_START.name, self.warm_start.name().into());
         put(RESEED_AFTER.name, self.reseed_after.into());
         if self.stop_at_first {

@@ -29,16 +29,11 @@ pub const P_UNIFORM: Param = Param {
     default: "0.05",
     help: "ismarrt: probability of a uniform sample (keeps the planner complete)",
 };
-/// `neighbours` of `marrt`: the near-set rule.
-pub const NEIGHBOURS_MARRT: Param = Param {
+/// `neighbours`: the near-set rule.
+pub const NEIGHBOURS: Param = Param {
     name: "neighbours",
-    default: "knn",
-    help: "near set: `knn` (k = ceil(2e ln n)) or `radius` (min(gamma (ln n/n)^(1/2N), eta)), both Karaman & Frazzoli's",
-};
-/// `neighbours` of `ismarrt`: the same rule, a different measured default.
-pub const NEIGHBOURS_ISMARRT: Param = Param {
     default: "radius",
-    ..NEIGHBOURS_MARRT
+    help: "near set: `radius` (min(gamma (ln n/n)^(1/2N), eta)) or `knn` (k = ceil(2e ln n)), both Karaman & Frazzoli's",
 };
 /// `gamma`: the radius rule's constant.
 pub const GAMMA: Param = Param {
@@ -99,11 +94,17 @@ pub const SHORTCUT: Param = Param {
     default: "true",
     help: "shorten each new best plan agent by agent under the separation rule and graft it into the tree",
 };
-/// `steer_wait`: when greedy steering makes an agent wait instead of breaking the separation.
-pub const STEER_WAIT: Param = Param {
+/// `steer_wait` of `marrt`: when greedy steering makes an agent wait instead of breaking the
+/// separation.
+pub const STEER_WAIT_MARRT: Param = Param {
     name: "steer_wait",
-    default: "never",
+    default: "goal",
     help: "greedy steering makes one agent of a conflicting pair wait instead of ending the step: `never`, towards the joint `goal` only, or `always`",
+};
+/// `steer_wait` of `ismarrt`: the same choice, a different measured default.
+pub const STEER_WAIT_ISMARRT: Param = Param {
+    default: "never",
+    ..STEER_WAIT_MARRT
 };
 /// `rewire`: when choose-parent and rewiring start.
 pub const REWIRE: Param = Param {
@@ -140,7 +141,7 @@ pub const PRESET: Param = Param {
 pub static MARRT_PARAMS: &[Param] = &[
     P_GOAL,
     MAX_STEPS,
-    NEIGHBOURS_MARRT,
+    NEIGHBOURS,
     GAMMA,
     ETA,
     HEURISTIC,
@@ -150,7 +151,7 @@ pub static MARRT_PARAMS: &[Param] = &[
     GOAL_REWIRE,
     GOAL_CONNECT_MARRT,
     SHORTCUT,
-    STEER_WAIT,
+    STEER_WAIT_MARRT,
     REWIRE,
     RESEED_AFTER,
     STOP_AT_FIRST,
@@ -158,13 +159,13 @@ pub static MARRT_PARAMS: &[Param] = &[
     PRESET,
 ];
 
-/// Every parameter of `ismarrt`: `marrt`'s, the near set's default changed, and its sampler's two.
+/// Every parameter of `ismarrt`: `marrt`'s, two defaults changed, and its sampler's two.
 pub static ISMARRT_PARAMS: &[Param] = &[
     P_GOAL,
     MAX_STEPS,
     SIGMA,
     P_UNIFORM,
-    NEIGHBOURS_ISMARRT,
+    NEIGHBOURS,
     GAMMA,
     ETA,
     HEURISTIC,
@@ -174,7 +175,7 @@ pub static ISMARRT_PARAMS: &[Param] = &[
     GOAL_REWIRE,
     GOAL_CONNECT_ISMARRT,
     SHORTCUT,
-    STEER_WAIT,
+    STEER_WAIT_ISMARRT,
     REWIRE,
     RESEED_AFTER,
     STOP_AT_FIRST,
