@@ -14,6 +14,7 @@ pub mod od;
 pub mod pp;
 pub mod rrt;
 pub mod sequential;
+pub mod spacetime;
 
 use crate::solver::{SolveError, Solver};
 

@@ -1,16 +1,17 @@
 //! Prioritized planning (`pp`): agents planned one after another in space-time, each
 //! avoiding the ones before it — the decoupled baseline the paper left out.
 //!
-//! The one idea (Erdmann and Lozano-Pérez's prioritized planning, Silver's cooperative A*):
-//! fix an order of the agents; plan the first alone, reserve its path, plan the second
-//! against that reservation, and so on. Each agent's search is a space-time A*
-//! (`astar`) whose heuristic is the agent's BFS table, minimising its share of SPEC §3's
-//! cost (a wait on its own goal is free) under the project's one separation rule — vertex,
-//! swap, the right-angle following conflict at separation 0.8, and every offset within the
-//! rule's radius, so neighbouring cells conflict too at separations of 1 or more. Agents rest
-//! on their goals forever: an agent may only finish at a time from which no earlier agent
-//! passes near its goal, and a later agent never comes near an earlier agent's goal after
-//! that agent has arrived (`reservation`).
+//! Erdmann and Lozano-Pérez's prioritized planning, Silver's cooperative A*: fix an order
+//! of the agents; plan the first alone, reserve its path, plan the second against that
+//! reservation, and so on. Each agent's search is the space-time planner
+//! ([`crate::solvers::spacetime`]) behind a [`PathTable`] of the agents before it, minimising
+//! its share of the objective under the separation rule (see [`crate::model::separation`]) —
+//! vertex, swap, the right-angle following conflict at separation 0.8, and every offset
+//! within the rule's radius, so neighbouring cells conflict too at separations of 1 or more.
+//! Agents rest on their goals forever: an agent may only finish at a time from which no
+//! earlier agent passes near its goal, and a later agent never comes near an earlier agent's
+//! goal after that agent has arrived. The parameter `search` picks the planner's mode: A*
+//! over `(cell, time)` or SIPP over safe intervals (faster behind many reserved agents).
 //!
 //! It is anytime: the first order is a fixed rule (longest distance first), then, while time
 //! remains, further orders (`orders`) — the agent that failed moved first, the most delayed
@@ -37,16 +38,23 @@
 //! crossing in narrow passages fail the same way. When pp does find a plan, its cost can be
 //! above the optimum for the same reason.
 
-mod astar;
 mod orders;
-mod reservation;
 
-use crate::model::{Cell, Plan, Problem};
-use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver};
+use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
+use crate::solver::{Param, Run, Settings, SolveError, Solver, StopCheck};
 
-use astar::{Outcome, Query, Searcher};
+use super::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
 use orders::{Best, Feedback, Orders};
-use reservation::Reservation;
+
+/// pp's parameters.
+const PARAMS: &[Param] = &[SEARCH];
+
+/// The planner mode of each agent's search.
+const SEARCH: Param = Param {
+    name: "search",
+    default: "astar",
+    help: "each agent's search: `astar` over (cell, time) or `sipp` over safe intervals",
+};
 
 /// Prioritized planning: space-time A* per agent in priority order, anytime over orders.
 pub struct Pp;
@@ -62,7 +70,7 @@ impl Solver for Pp {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[]
+        PARAMS
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -70,7 +78,7 @@ impl Solver for Pp {
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
-        let mut planner = Planner::new(problem, settings);
+        let mut planner = Planner::new(problem, settings, SEARCH.read(settings)?);
         planner.anytime(run, false);
         planner.report(run);
         Ok(())
@@ -82,8 +90,9 @@ impl Solver for Pp {
 /// limits it obeys). `None` when no order worked before the run had to stop, or none works.
 ///
 /// This is what a warm start needs: isMA-RRT*'s `--warm-start pp` and the `auto` portfolio.
+/// The searches run in pp's default mode (`settings` are the caller's, not pp's).
 pub fn first_plan(problem: &Problem, run: &Run, settings: &Settings) -> Option<Plan> {
-    let mut planner = Planner::new(problem, settings);
+    let mut planner = Planner::new(problem, settings, Mode::default());
     let plan = planner.anytime(run, true);
     planner.report(run);
     plan
@@ -104,11 +113,12 @@ enum OrderOutcome {
 /// One pp run's state: the buffers reused by every order and every agent.
 struct Planner<'a> {
     problem: &'a Problem,
-    res: Reservation,
-    searcher: Searcher,
+    res: PathTable<'a>,
+    searcher: PathPlanner,
+    mode: Mode,
     orders: Orders,
-    free_goal_wait: bool,
-    max_expansions: u64,
+    objective: Objective,
+    max_iterations: Option<u64>,
     max_nodes: usize,
     /// The current order's paths and per-agent costs, by agent index.
     paths: Vec<Vec<Cell>>,
@@ -122,15 +132,16 @@ struct Planner<'a> {
 }
 
 impl<'a> Planner<'a> {
-    fn new(problem: &'a Problem, settings: &Settings) -> Planner<'a> {
+    fn new(problem: &'a Problem, settings: &Settings, mode: Mode) -> Planner<'a> {
         let n = problem.num_agents();
         Planner {
             problem,
-            res: Reservation::new(problem.grid()),
-            searcher: Searcher::new(),
+            res: PathTable::new(problem.grid(), problem.rule()),
+            searcher: PathPlanner::new(),
+            mode,
             orders: Orders::new(problem, settings.seed),
-            free_goal_wait: settings.objective == Objective::Cost,
-            max_expansions: settings.max_iterations.unwrap_or(u64::MAX),
+            objective: settings.objective,
+            max_iterations: settings.max_iterations,
             max_nodes: settings
                 .max_nodes
                 .map_or(usize::MAX, |m| m.min(usize::MAX as u64) as usize),
@@ -147,10 +158,11 @@ impl<'a> Planner<'a> {
     /// Tries orders until the run stops or every order has been tried, offering each
     /// improvement to `run` — or, with `first_only`, returning the first plan unoffered.
     fn anytime(&mut self, run: &Run, first_only: bool) -> Option<Plan> {
+        let mut stop = StopCheck::new(run, self.max_iterations);
         let mut order = self.orders.first(self.problem);
         loop {
             let bound = if first_only { None } else { run.best_cost() };
-            let feedback = match self.plan_order(&order, bound, run) {
+            let feedback = match self.plan_order(&order, bound, &mut stop) {
                 OrderOutcome::Planned => {
                     let plan = Plan::new(self.paths.clone());
                     if first_only {
@@ -175,7 +187,7 @@ impl<'a> Planner<'a> {
                 }
                 OrderOutcome::Stopped => return None,
             };
-            if run.should_stop() {
+            if stop.now() {
                 return None;
             }
             let best = (!self.best_order.is_empty()).then(|| Best {
@@ -191,7 +203,12 @@ impl<'a> Planner<'a> {
 
     /// Plans the agents in `order`, each behind the ones before it. With a `bound`, gives up
     /// as soon as the plan cannot cost less than it.
-    fn plan_order(&mut self, order: &[u32], bound: Option<u64>, run: &Run) -> OrderOutcome {
+    fn plan_order(
+        &mut self,
+        order: &[u32],
+        bound: Option<u64>,
+        stop: &mut StopCheck<'_>,
+    ) -> OrderOutcome {
         let p = self.problem;
         self.res.clear();
         let mut remaining: u64 = order
@@ -211,27 +228,28 @@ impl<'a> Planner<'a> {
                     None => return OrderOutcome::Pruned,
                 },
             };
-            let q = Query {
+            let q = PathQuery {
                 grid: p.grid(),
                 rule: p.rule(),
                 dist,
                 start: p.start(i),
                 goal: p.goal(i),
-                free_goal_wait: self.free_goal_wait,
+                objective: self.objective,
+                finish_min: 0,
                 bound: agent_bound,
-                max_expansions: self.max_expansions,
                 max_nodes: self.max_nodes,
             };
-            match self.searcher.search(&q, &self.res, run) {
-                Outcome::Found(cost) => {
+            match self.searcher.search(self.mode, &q, &self.res, &Free, stop) {
+                PathOutcome::Found { cost, .. } => {
                     self.costs[i] = cost;
                     partial += cost as u64;
                     self.paths[i].clone_from(&self.searcher.path);
-                    self.res.add(p.grid(), p.rule(), &self.paths[i]);
+                    trim_final_waits(&mut self.paths[i]);
+                    self.res.insert(i, &self.paths[i]);
                 }
-                Outcome::NoPath => return OrderOutcome::Failed(i as u32),
-                Outcome::Pruned => return OrderOutcome::Pruned,
-                Outcome::Stopped => return OrderOutcome::Stopped,
+                PathOutcome::NoPath => return OrderOutcome::Failed(i as u32),
+                PathOutcome::Pruned => return OrderOutcome::Pruned,
+                PathOutcome::Stopped | PathOutcome::NodeLimit => return OrderOutcome::Stopped,
             }
         }
         self.planned += 1;

@@ -1,0 +1,174 @@
+//! The planner's A\* mode: best-first search over `(cell, time)` states, time folded at the
+//! fold (see [`super`]), so a state is `(cell, min(t, fold))`.
+//!
+//! Open-list order: lowest `f`, then fewest soft conflicts (`(g, conflicts)` is minimised
+//! lexicographically, which the heuristic `(h, 0)` keeps consistent), then the deepest node,
+//! then the oldest — deterministic. A state's best node is kept in the stamped closed table;
+//! a node is expanded once per state.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::closed::{ABSENT, Closed};
+use super::{HardConstraints, PathOutcome, PathQuery, SoftConstraints, fold_and_end, heuristic};
+use crate::model::{Cell, DistanceTable};
+use crate::solver::StopCheck;
+
+/// Marks a state whose best node has been expanded.
+const EXPANDED: u32 = u32::MAX - 1;
+
+#[derive(Clone, Copy)]
+struct Node {
+    cell: Cell,
+    t: u32,
+    g: u32,
+    conflicts: u32,
+    parent: u32,
+}
+
+/// The A\* mode's buffers.
+#[derive(Default)]
+pub struct AStar {
+    nodes: Vec<Node>,
+    open: BinaryHeap<Reverse<u128>>,
+    closed: Closed,
+    expansions: u64,
+}
+
+#[inline(always)]
+fn open_key(f: u32, conflicts: u32, g: u32, idx: u32) -> Reverse<u128> {
+    Reverse(
+        (f as u128) << 96
+            | (conflicts as u128) << 64
+            | ((u32::MAX - g) as u128) << 32
+            | idx as u128,
+    )
+}
+
+impl AStar {
+    /// The expansions and stored nodes of the last search.
+    pub(super) fn last_counts(&self) -> (u64, usize) {
+        (self.expansions, self.nodes.len())
+    }
+
+    /// Answers `q`; the path goes into `path`.
+    pub(super) fn search<H: HardConstraints, S: SoftConstraints>(
+        &mut self,
+        q: &PathQuery<'_>,
+        hard: &H,
+        soft: &S,
+        stop: &mut StopCheck<'_>,
+        path: &mut Vec<Cell>,
+    ) -> PathOutcome {
+        self.nodes.clear();
+        self.open.clear();
+        self.expansions = 0;
+        let Some((hard_fold, end_min)) = fold_and_end(q, hard) else {
+            return PathOutcome::NoPath;
+        };
+        // Soft counts change until their own horizon: fold no earlier.
+        let fold = hard_fold.max(soft.horizon());
+        let cells = q.grid.len() as u64;
+        self.closed.reset(cells as usize * (fold as usize + 1));
+        let h0 = heuristic(q, end_min, q.start, 0);
+        if q.dist.get(q.start) == DistanceTable::UNREACHABLE {
+            return PathOutcome::NoPath;
+        }
+        if h0 >= q.bound {
+            return PathOutcome::Pruned;
+        }
+        let mut pruned = false;
+        self.push(q.start, 0, 0, 0, u32::MAX, h0, cells);
+        while let Some(Reverse(key)) = self.open.pop() {
+            let idx = key as u32;
+            let n = self.nodes[idx as usize];
+            let state = u64::from(n.t) * cells + u64::from(n.cell.0);
+            if self.closed.get(state) != idx {
+                continue; // superseded by a better node of the same state, or expanded
+            }
+            self.closed.set(state, EXPANDED);
+            self.expansions += 1;
+            if stop.iteration() {
+                return PathOutcome::Stopped;
+            }
+            if n.cell == q.goal && n.t >= end_min {
+                self.reconstruct(idx, path);
+                return PathOutcome::Found {
+                    cost: n.g,
+                    conflicts: n.conflicts,
+                };
+            }
+            for &to in q.grid.steps(n.cell) {
+                if to == Cell::NONE || q.dist.get(to) == DistanceTable::UNREACHABLE {
+                    continue;
+                }
+                if !hard.allows(n.cell, to, n.t) {
+                    continue;
+                }
+                let t = (n.t + 1).min(fold);
+                let g = n.g + q.objective.step_cost(q.goal, n.cell, to);
+                let h = heuristic(q, end_min, to, t);
+                if g.saturating_add(h) >= q.bound {
+                    pruned = true;
+                    continue;
+                }
+                let c = n.conflicts + soft.count(n.cell, to, n.t);
+                let key = u64::from(t) * cells + u64::from(to.0);
+                match self.closed.get(key) {
+                    EXPANDED => continue,
+                    ABSENT => {}
+                    old => {
+                        let o = &self.nodes[old as usize];
+                        if (o.g, o.conflicts) <= (g, c) {
+                            continue;
+                        }
+                    }
+                }
+                self.push(to, t, g, c, idx, h, cells);
+            }
+            if self.nodes.len() >= q.max_nodes {
+                return PathOutcome::NodeLimit;
+            }
+        }
+        if pruned {
+            PathOutcome::Pruned
+        } else {
+            PathOutcome::NoPath
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn push(
+        &mut self,
+        cell: Cell,
+        t: u32,
+        g: u32,
+        conflicts: u32,
+        parent: u32,
+        h: u32,
+        cells: u64,
+    ) {
+        let idx = self.nodes.len() as u32;
+        self.nodes.push(Node {
+            cell,
+            t,
+            g,
+            conflicts,
+            parent,
+        });
+        self.closed
+            .set(u64::from(t) * cells + u64::from(cell.0), idx);
+        self.open.push(open_key(g + h, conflicts, g, idx));
+    }
+
+    fn reconstruct(&self, mut idx: u32, path: &mut Vec<Cell>) {
+        path.clear();
+        while idx != u32::MAX {
+            let n = &self.nodes[idx as usize];
+            path.push(n.cell);
+            idx = n.parent;
+        }
+        path.reverse();
+    }
+}
