@@ -8,7 +8,7 @@
 //! conflicts, so the stronger vertex constraints are used instead; the unit tests check both
 //! splits exhaustively.
 
-use crate::model::{Cell, Grid, SeparationRule};
+use crate::model::{Cell, Grid, SeparationRule, cell_at as at};
 
 use super::constraint::Constraint;
 
@@ -82,12 +82,6 @@ pub fn split(
             },
         )
     }
-}
-
-/// The agent's cell at time `t`; it rests on its last cell after its path ends.
-#[inline(always)]
-pub fn at(path: &[Cell], t: usize) -> Cell {
-    path[t.min(path.len() - 1)]
 }
 
 /// The first step at which paths `pi` (agent `i`) and `pj` (agent `j`) conflict, if any.

@@ -10,7 +10,8 @@
 
 use rustc_hash::FxHashSet;
 
-use crate::model::Cell;
+use crate::model::{Cell, cell_at};
+use crate::solvers::spacetime::HardConstraints;
 
 /// One constraint on one agent.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -50,7 +51,7 @@ impl Constraint {
 
     /// Whether a path breaks this constraint (the agent rests on its last cell forever).
     pub fn violated_by(&self, path: &[Cell]) -> bool {
-        let at = |t: usize| path[t.min(path.len() - 1)];
+        let at = |t: usize| cell_at(path, t);
         match *self {
             Constraint::Vertex { cell, t } => at(t as usize) == cell,
             Constraint::Move { from, to, t } => at(t as usize) == from && at(t as usize + 1) == to,
@@ -122,6 +123,23 @@ impl ConstraintTable {
     /// Whether there are no constraints at all.
     pub fn is_empty(&self) -> bool {
         self.vertex.is_empty() && self.moves.is_empty()
+    }
+}
+
+/// The space-time planner's view: constraints forbid moves, and the agent may rest on its
+/// goal only after the last constraint that resting there would break.
+impl HardConstraints for ConstraintTable {
+    fn horizon(&self) -> u32 {
+        self.free_from
+    }
+
+    #[inline]
+    fn allows(&self, from: Cell, to: Cell, t: u32) -> bool {
+        ConstraintTable::allows(self, from, to, t)
+    }
+
+    fn rest_from(&self, _goal: Cell) -> u32 {
+        self.finish_min
     }
 }
 

@@ -17,14 +17,15 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use crate::model::{Cell, Plan, Problem};
-use crate::solver::{Objective, Run, SolveError};
+use crate::model::{Cell, Objective, Plan, Problem};
+use crate::solver::{Run, SolveError, StopCheck};
+use crate::solvers::spacetime::{
+    Free, Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner,
+};
 
-use super::cat::Cat;
 use super::conflict::{Cardinality, Conflict, first_conflict};
 use super::constraint::{Constraint, ConstraintTable};
 use super::heuristic::min_vertex_cover;
-use super::low_level::{LowLevel, Outcome, Query};
 use super::mdd::{Mdd, MddBuilder};
 
 /// The switches of the search, each a [`crate::Param`] of `cbs`.
@@ -81,10 +82,23 @@ pub struct Search<'a> {
     nodes: Vec<Node>,
     paths: Vec<PathRec>,
     open: BinaryHeap<Reverse<(u64, usize, u32)>>,
-    low: LowLevel,
+    low: PathPlanner,
     mdd: MddBuilder,
-    cat: Cat,
+    /// The other agents' paths for the low level's tie-break (the conflict-avoidance table),
+    /// and which stored path of each agent it holds (`u32::MAX`: none).
+    cat: PathTable<'a>,
+    cat_paths: Vec<u32>,
     n: Counters,
+}
+
+/// How one low-level search ended.
+enum LowLevel {
+    /// The cheapest path under the agent's constraints, stored under this id.
+    Path(u32),
+    /// The constraints leave the agent no path.
+    NoPath,
+    /// The run must stop.
+    Stopped,
 }
 
 /// How a search ended.
@@ -107,9 +121,10 @@ impl<'a> Search<'a> {
             nodes: Vec::new(),
             paths: Vec::new(),
             open: BinaryHeap::new(),
-            low: LowLevel::default(),
+            low: PathPlanner::new(),
             mdd: MddBuilder::default(),
-            cat: Cat::default(),
+            cat: PathTable::new(problem.grid(), problem.rule()),
+            cat_paths: vec![u32::MAX; problem.num_agents()],
             n: Counters::default(),
         }
     }
@@ -133,18 +148,20 @@ impl<'a> Search<'a> {
         max_expansions: Option<u64>,
     ) -> Result<End, SolveError> {
         let k = self.problem.num_agents();
+        let mut stop = StopCheck::new(run, max_expansions);
+        let stop = &mut stop;
         // The root: every agent alone, later ones avoiding earlier ones' paths.
         let mut root_paths = Vec::with_capacity(k);
         for i in 0..k {
             let table = ConstraintTable::default();
-            let pid = match self.plan(i, &table, &root_paths, run) {
-                Outcome::Path(p, c) => self.store(p, c),
-                Outcome::NoPath => {
+            let pid = match self.plan(i, &table, &root_paths, stop) {
+                LowLevel::Path(pid) => pid,
+                LowLevel::NoPath => {
                     return Err(SolveError::Internal(format!(
                         "agent {i} has no path alone though its goal is reachable"
                     )));
                 }
-                Outcome::Stopped => return Ok(End::Stopped),
+                LowLevel::Stopped => return Ok(End::Stopped),
             };
             root_paths.push(pid);
         }
@@ -155,7 +172,7 @@ impl<'a> Search<'a> {
         let mut conflicts = Vec::new();
         for i in 0..k {
             // All pairs of hundreds of long paths take milliseconds: keep the deadline.
-            if run.should_stop() {
+            if stop.now() {
                 return Ok(End::Stopped);
             }
             for j in i + 1..k {
@@ -182,7 +199,7 @@ impl<'a> Search<'a> {
             run,
         );
         while let Some(Reverse((f, _, key))) = self.open.pop() {
-            if run.should_stop() {
+            if stop.now() {
                 return Ok(End::Stopped);
             }
             let id = (u32::MAX - key) as usize;
@@ -205,11 +222,11 @@ impl<'a> Search<'a> {
                     }
                 }
             }
-            if max_expansions.is_some_and(|m| self.n.expanded >= m) {
+            if stop.iteration() {
                 return Ok(End::Stopped);
             }
             self.n.expanded += 1;
-            if !self.expand(id, run)? {
+            if !self.expand(id, run, stop)? {
                 return Ok(End::Stopped);
             }
             if max_nodes.is_some_and(|m| self.nodes.len() as u64 >= m) {
@@ -220,7 +237,12 @@ impl<'a> Search<'a> {
     }
 
     /// Splits one conflict of node `id` (after any bypasses). False when the run must stop.
-    fn expand(&mut self, id: usize, run: &Run) -> Result<bool, SolveError> {
+    fn expand(
+        &mut self,
+        id: usize,
+        run: &Run,
+        stop: &mut StopCheck<'_>,
+    ) -> Result<bool, SolveError> {
         loop {
             let (conflict, kind) = self.choose(id);
             match kind {
@@ -233,8 +255,8 @@ impl<'a> Search<'a> {
             let mut children = Vec::with_capacity(2);
             let mut bypassed = false;
             for (agent, c) in [(conflict.i, ci), (conflict.j, cj)] {
-                let Some(child) = self.child(id, agent as usize, c, run)? else {
-                    if run.should_stop() {
+                let Some(child) = self.child(id, agent as usize, c, stop) else {
+                    if stop.stopped() {
                         return Ok(false);
                     }
                     continue; // no path for the agent: the child is pruned
@@ -284,15 +306,15 @@ impl<'a> Search<'a> {
         id: usize,
         agent: usize,
         c: Constraint,
-        run: &Run,
-    ) -> Result<Option<Node>, SolveError> {
+        stop: &mut StopCheck<'_>,
+    ) -> Option<Node> {
         let mut list = vec![c];
         self.constraints_of(id, agent, &mut list);
         let table = ConstraintTable::new(self.problem.goal(agent), &list);
         let paths = self.nodes[id].paths.clone();
-        let pid = match self.plan(agent, &table, &paths, run) {
-            Outcome::Path(p, cost) => self.store(p, cost),
-            Outcome::NoPath | Outcome::Stopped => return Ok(None),
+        let pid = match self.plan(agent, &table, &paths, stop) {
+            LowLevel::Path(pid) => pid,
+            LowLevel::NoPath | LowLevel::Stopped => return None,
         };
         let parent = &self.nodes[id];
         let old = u64::from(self.paths[parent.paths[agent] as usize].cost);
@@ -314,7 +336,7 @@ impl<'a> Search<'a> {
             }
         }
         let cost = parent.cost - old + new;
-        Ok(Some(Node {
+        Some(Node {
             parent: id as u32,
             agent: agent as u32,
             constraint: c,
@@ -324,7 +346,7 @@ impl<'a> Search<'a> {
             h: (parent.cost + parent.h).saturating_sub(cost),
             h_done: false,
             conflicts,
-        }))
+        })
     }
 
     /// Pushes a node; a conflict-free one is a valid plan and is offered at once.
@@ -370,40 +392,60 @@ impl<'a> Search<'a> {
         }
     }
 
-    fn query<'q>(&'q self, agent: usize, table: &'q ConstraintTable) -> Query<'q> {
-        Query {
-            grid: self.problem.grid(),
-            rule: self.problem.rule(),
-            dist: self.problem.distance(agent).as_slice(),
-            start: self.problem.start(agent),
-            goal: self.problem.goal(agent),
-            constraints: table,
+    fn query(&self, agent: usize) -> PathQuery<'a> {
+        let p = self.problem;
+        PathQuery {
+            grid: p.grid(),
+            rule: p.rule(),
+            dist: p.distance(agent),
+            start: p.start(agent),
+            goal: p.goal(agent),
             objective: self.objective,
+            finish_min: 0,
+            bound: u32::MAX,
+            max_nodes: usize::MAX,
         }
     }
 
-    /// One low-level search for `agent`, avoiding the other agents' paths in `paths`.
-    fn plan(&mut self, agent: usize, table: &ConstraintTable, paths: &[u32], run: &Run) -> Outcome {
+    /// One low-level search for `agent` under `table`, ties broken towards the fewest
+    /// conflicts with the other agents' paths `paths` (ids; agents past its end have none).
+    fn plan(
+        &mut self,
+        agent: usize,
+        table: &ConstraintTable,
+        paths: &[u32],
+        stop: &mut StopCheck<'_>,
+    ) -> LowLevel {
         self.n.low_level_calls += 1;
-        let mut cat = std::mem::take(&mut self.cat);
-        if self.opts.cat {
-            let store = &self.paths;
-            cat.fill(
-                self.problem.grid().len(),
-                paths
-                    .iter()
-                    .enumerate()
-                    .filter(|&(k, _)| k != agent)
-                    .map(|(_, &p)| store[p as usize].cells.as_slice()),
-            );
+        let q = self.query(agent);
+        let out = if self.opts.cat {
+            // Only the agents whose path differs from the table's are swapped.
+            for k in 0..self.cat_paths.len() {
+                let want = if k == agent {
+                    u32::MAX
+                } else {
+                    paths.get(k).copied().unwrap_or(u32::MAX)
+                };
+                if self.cat_paths[k] != want {
+                    match want {
+                        u32::MAX => self.cat.remove(k),
+                        pid => self.cat.insert(k, &self.paths[pid as usize].cells),
+                    }
+                    self.cat_paths[k] = want;
+                }
+            }
+            self.low.search(Mode::AStar, &q, table, &self.cat, stop)
         } else {
-            cat.clear();
+            self.low.search(Mode::AStar, &q, table, &Free, stop)
+        };
+        match out {
+            PathOutcome::Found { cost, .. } => {
+                let cells = self.low.path.clone();
+                LowLevel::Path(self.store(cells, cost))
+            }
+            PathOutcome::NoPath | PathOutcome::Pruned => LowLevel::NoPath,
+            PathOutcome::Stopped | PathOutcome::NodeLimit => LowLevel::Stopped,
         }
-        let mut low = std::mem::take(&mut self.low);
-        let out = low.search(&self.query(agent, table), &cat, run);
-        self.low = low;
-        self.cat = cat;
-        out
     }
 
     fn store(&mut self, cells: Vec<Cell>, cost: u32) -> u32 {
@@ -436,9 +478,7 @@ impl<'a> Search<'a> {
         self.constraints_of(id, agent, &mut list);
         let table = ConstraintTable::new(self.problem.goal(agent), &list);
         let cost = self.paths[pid].cost;
-        let mut builder = std::mem::take(&mut self.mdd);
-        let mdd = builder.build(&self.query(agent, &table), cost);
-        self.mdd = builder;
+        let mdd = self.mdd.build(&self.query(agent), &table, cost);
         self.n.mdds += 1;
         self.paths[pid].mdd = Some(mdd);
     }
@@ -509,6 +549,7 @@ impl<'a> Search<'a> {
         run.set_stat("ct_expanded", n.expanded);
         run.set_stat("low_level_calls", n.low_level_calls);
         run.set_stat("low_level_expansions", self.low.expansions);
+        run.set_stat("low_level_peak_nodes", self.low.peak_nodes as u64);
         run.set_stat("bypasses", n.bypasses);
         run.set_stat("mdds", n.mdds);
         run.set_stat("split_cardinal", n.cardinal);

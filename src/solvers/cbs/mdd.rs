@@ -11,11 +11,10 @@
 //! the past and only the goal is left, where the cost-to-go is the plain distance. Under `soc`
 //! every optimal path arrives exactly at `c*`, and the diagram is the classic layered one.
 
-use crate::model::Cell;
-use crate::solver::Objective;
+use crate::model::{Cell, Objective};
+use crate::solvers::spacetime::PathQuery;
 
 use super::constraint::ConstraintTable;
-use super::low_level::{Query, step_cost};
 
 /// Which times have a single cell in the agent's MDD. Beyond the stored times, the agent is
 /// resting on its goal in every optimal path (a singleton).
@@ -52,9 +51,8 @@ pub struct MddBuilder {
 }
 
 impl MddBuilder {
-    /// The MDD of `q`'s agent for optimal cost `cost` under `q.constraints`.
-    pub fn build(&mut self, q: &Query, cost: u32) -> Mdd {
-        let ct: &ConstraintTable = q.constraints;
+    /// The MDD of `q`'s agent for optimal cost `cost` under its constraints `ct`.
+    pub fn build(&mut self, q: &PathQuery<'_>, ct: &ConstraintTable, cost: u32) -> Mdd {
         let cells = q.grid.len();
         if self.index.len() < cells {
             self.index.resize(cells, u32::MAX);
@@ -67,7 +65,7 @@ impl MddBuilder {
             Objective::Cost => ct.free_from().max(ct.finish_min()),
             Objective::Soc => cost,
         } as usize;
-        let h = |c: Cell| q.dist[c.index()];
+        let h = |c: Cell| q.dist.get(c);
         self.layer(0).push((q.start, 0));
         let mut t = 0usize;
         // Forward: cheapest costs to come, pruned by g + h <= cost.
@@ -87,7 +85,7 @@ impl MddBuilder {
                     if w == Cell::NONE || !ct.allows(v, w, t as u32) {
                         continue;
                     }
-                    let g2 = g + step_cost(q.objective, q.goal, v, w);
+                    let g2 = g + q.objective.step_cost(q.goal, v, w);
                     if h(w) == u32::MAX || g2 + h(w) > cost {
                         continue;
                     }
@@ -130,8 +128,7 @@ impl MddBuilder {
                         }
                         let k = self.index[w.index()];
                         if k != u32::MAX && self.next_ctg[k as usize] != u32::MAX {
-                            let c =
-                                step_cost(q.objective, q.goal, v, w) + self.next_ctg[k as usize];
+                            let c = q.objective.step_cost(q.goal, v, w) + self.next_ctg[k as usize];
                             best = best.min(c);
                         }
                     }
@@ -170,10 +167,9 @@ impl MddBuilder {
 mod tests {
     use super::*;
     use crate::model::{DistanceTable, Grid, SeparationRule};
-    use crate::solver::{Run, Settings};
-    use crate::solvers::cbs::cat::Cat;
+    use crate::solver::{Run, Settings, StopCheck};
     use crate::solvers::cbs::constraint::Constraint;
-    use crate::solvers::cbs::low_level::{LowLevel, Outcome};
+    use crate::solvers::spacetime::{Free, Mode, PathOutcome, Planner};
 
     /// Plans `start → goal` on an open 3×2 grid under `constraints` and builds the MDD of the
     /// optimal cost; returns the path, its cost and the MDD.
@@ -189,14 +185,16 @@ mod tests {
         let rule = SeparationRule::new(0.5);
         let dist = DistanceTable::new(&grid, g);
         let table = ConstraintTable::new(g, constraints);
-        let q = Query {
+        let q = PathQuery {
             grid: &grid,
             rule: &rule,
-            dist: dist.as_slice(),
+            dist: &dist,
             start: s,
             goal: g,
-            constraints: &table,
             objective,
+            finish_min: 0,
+            bound: u32::MAX,
+            max_nodes: usize::MAX,
         };
         let inst = crate::Instance::from_coords(
             "t",
@@ -207,11 +205,15 @@ mod tests {
         .unwrap();
         let problem = crate::Problem::new(inst);
         let run = Run::new(&problem, &Settings::default(), Default::default());
-        let Outcome::Path(path, cost) = LowLevel::default().search(&q, &Cat::default(), &run)
+        let mut planner = Planner::new();
+        let mut stop = StopCheck::new(&run, None);
+        let PathOutcome::Found { cost, .. } =
+            planner.search(Mode::AStar, &q, &table, &Free, &mut stop)
         else {
             panic!("no path");
         };
-        let mdd = MddBuilder::default().build(&q, cost);
+        let path = planner.path.clone();
+        let mdd = MddBuilder::default().build(&q, &table, cost);
         (path, cost, mdd)
     }
 

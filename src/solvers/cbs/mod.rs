@@ -10,8 +10,9 @@
 //! - [`constraint`] — the constraints and the per-agent table the low level queries;
 //! - [`conflict`] — conflict detection between two paths and the split (proved complete by an
 //!   exhaustive test);
-//! - [`cat`] — the conflict-avoidance table for low-level tie-breaking;
-//! - [`low_level`] — space-time A* for one agent;
+//! - the low level is the space-time planner ([`crate::solvers::spacetime`]) in A* mode under
+//!   a [`constraint::ConstraintTable`], ties broken by a [`crate::solvers::spacetime::PathTable`]
+//!   of the other agents' paths (the conflict-avoidance table);
 //! - [`mdd`] — which times every optimal path of an agent shares one cell (cardinality);
 //! - [`heuristic`] — minimum vertex cover for the CG heuristic;
 //! - [`high_level`] — the best-first search over the constraint tree.
@@ -21,12 +22,10 @@
 //! plan (two agents that must swap in a dead-end corridor) the tree is infinite under either
 //! objective, and the search ends at the time limit or node cap.
 
-pub mod cat;
 pub mod conflict;
 pub mod constraint;
 pub mod heuristic;
 pub mod high_level;
-pub mod low_level;
 pub mod mdd;
 
 use crate::model::Problem;
