@@ -9,7 +9,8 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use marrt::solvers::astar::{Budget, Context, Expansion, GroupSearch, Outcome, Query};
+use marrt::solvers::astar::{Budget, Expansion, GroupSearch, Outcome, Query};
+use marrt::solvers::spacetime::PathTable;
 use marrt::{Cell, Instance, Plan, Problem, Run, Settings, validate};
 
 /// Whether two unit-time straight motions come within `sep`: the closest approach of
@@ -114,8 +115,11 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
                 .unwrap()
         })
         .collect();
-    let mut ctx = Context::default();
-    ctx.set_hard(fixed.iter().map(|p| p.as_slice()));
+    let mut hard = PathTable::new(problem.grid(), problem.rule());
+    for (k, p) in fixed.iter().enumerate() {
+        hard.insert(k, p);
+    }
+    let soft = PathTable::new(problem.grid(), problem.rule());
     let run = Run::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
     let mut budget = Budget::new(&run, None);
     let mut search = GroupSearch::new(&problem);
@@ -125,7 +129,7 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
         cost_cap: None,
         node_cap: 1_000_000,
     };
-    let outcome = search.search(&query, &ctx, &mut budget);
+    let outcome = search.search(&query, &hard, &soft, &mut budget);
     let expected = reference(inst, group, &fixed);
     match outcome {
         Outcome::Found(f) => {

@@ -1,7 +1,7 @@
 //! ID: Standley's independence detection over OD, and the ODID solver.
 //!
-//! The one idea: most agents of an instance never interact, so plan each one alone and only
-//! couple those that actually conflict. Each agent starts as its own group, planned
+//! Most agents of an instance never interact, so ID plans each one alone and only couples
+//! those that actually conflict. Each agent starts as its own group, planned
 //! optimally, ties broken towards the fewest conflicts with the others' current paths (a
 //! conflict-avoidance table). Then, until the plans are conflict-free: take the earliest
 //! conflict between two groups; the first time this pair conflicts, try to replan one group at
@@ -16,10 +16,11 @@
 
 use rustc_hash::FxHashSet;
 
-use crate::model::{Cell, Plan, Problem};
+use crate::model::{Cell, Objective, Plan, Problem, cell_at, trim_final_waits};
 use crate::solver::{Run, Settings, SolveError, Solver};
 
-use super::astar::{self, Budget, Context, Expansion, GroupSearch, Outcome, Query};
+use super::astar::{self, Budget, Expansion, GroupSearch, Outcome, Query};
+use super::spacetime::{Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
 
 /// One independence group: agents planned together.
 #[derive(Clone, Debug)]
@@ -46,6 +47,8 @@ pub enum End {
     Stopped,
     /// A search reached the node cap.
     NodeLimit,
+    /// A merged group grew beyond what the joint-state search holds.
+    TooLarge(usize),
 }
 
 /// Counters of the independence detection.
@@ -65,7 +68,16 @@ pub struct IdStats {
 pub struct Independence<'p> {
     problem: &'p Problem,
     search: GroupSearch<'p>,
-    ctx: Context,
+    /// Singleton groups are planned by the space-time planner.
+    single: PathPlanner,
+    /// The paths a group must not conflict with, and those it counts conflicts with; each
+    /// with the version of every agent's path it holds (0: none).
+    hard: PathTable<'p>,
+    hard_has: Vec<u64>,
+    soft: PathTable<'p>,
+    soft_has: Vec<u64>,
+    /// Bumped whenever an agent's path is replaced (versions start at 1).
+    version: Vec<u64>,
     node_cap: usize,
     group_of: Vec<usize>,
     groups: Vec<Group>,
@@ -83,7 +95,12 @@ impl<'p> Independence<'p> {
         Independence {
             problem,
             search: GroupSearch::new(problem),
-            ctx: Context::default(),
+            single: PathPlanner::new(),
+            hard: PathTable::new(problem.grid(), problem.rule()),
+            hard_has: vec![0; n],
+            soft: PathTable::new(problem.grid(), problem.rule()),
+            soft_has: vec![0; n],
+            version: vec![1; n],
             node_cap,
             group_of: (0..n).collect(),
             groups: (0..n)
@@ -110,6 +127,7 @@ impl<'p> Independence<'p> {
                 Outcome::Exhausted => return Err(End::Infeasible),
                 Outcome::Stopped => return Err(End::Stopped),
                 Outcome::NodeLimit => return Err(End::NodeLimit),
+                Outcome::TooLarge => return Err(End::TooLarge(1)),
             }
         }
         self.stats.largest_group = 1;
@@ -127,21 +145,87 @@ impl<'p> Independence<'p> {
         node_cap: usize,
         budget: &mut Budget,
     ) -> Outcome {
-        let paths = &self.paths;
-        let hard_agents: Vec<usize> = hard
-            .iter()
-            .flat_map(|&h| self.groups[h].agents.iter().copied())
-            .collect();
-        self.ctx
-            .set_hard(hard_agents.iter().map(|&a| paths[a].as_slice()));
-        self.ctx.set_soft(soft.iter().map(|&a| paths[a].as_slice()));
+        let n = self.paths.len();
+        let mut want = vec![false; n];
+        for &h in hard {
+            for &a in &self.groups[h].agents {
+                want[a] = true;
+            }
+        }
+        sync(
+            &mut self.hard,
+            &mut self.hard_has,
+            &want,
+            &self.paths,
+            &self.version,
+        );
+        want.fill(false);
+        for &a in soft {
+            want[a] = true;
+        }
+        sync(
+            &mut self.soft,
+            &mut self.soft_has,
+            &want,
+            &self.paths,
+            &self.version,
+        );
+        let agents = &self.groups[gid].agents;
+        if let [agent] = agents[..] {
+            return self.plan_single(agent, cost_cap, node_cap, budget);
+        }
         let query = Query {
-            agents: &self.groups[gid].agents,
+            agents,
             expansion: Expansion::Decomposed,
             cost_cap,
             node_cap,
         };
-        self.search.search(&query, &self.ctx, budget)
+        self.search.search(&query, &self.hard, &self.soft, budget)
+    }
+
+    /// Plans one agent with the space-time planner, as a group search of one would.
+    fn plan_single(
+        &mut self,
+        agent: usize,
+        cost_cap: Option<u64>,
+        node_cap: usize,
+        budget: &mut Budget,
+    ) -> Outcome {
+        let p = self.problem;
+        let q = PathQuery {
+            grid: p.grid(),
+            rule: p.rule(),
+            dist: p.distance(agent),
+            start: p.start(agent),
+            goal: p.goal(agent),
+            objective: Objective::Cost,
+            finish_min: 0,
+            bound: cost_cap.map_or(u32::MAX, |c| {
+                c.saturating_add(1).min(u32::MAX as u64) as u32
+            }),
+            max_nodes: node_cap,
+        };
+        let before = self.single.expansions;
+        let out = self
+            .single
+            .search(Mode::AStar, &q, &self.hard, &self.soft, budget.stop_check());
+        budget.stats.searches += 1;
+        budget.stats.expansions += self.single.expansions - before;
+        budget.stats.max_stored = budget.stats.max_stored.max(self.single.peak_nodes as u64);
+        match out {
+            PathOutcome::Found { cost, conflicts } => {
+                let mut path = self.single.path.clone();
+                trim_final_waits(&mut path);
+                Outcome::Found(astar::Found {
+                    paths: vec![path],
+                    cost: u64::from(cost),
+                    conflicts: u64::from(conflicts),
+                })
+            }
+            PathOutcome::NoPath | PathOutcome::Pruned => Outcome::Exhausted,
+            PathOutcome::Stopped => Outcome::Stopped,
+            PathOutcome::NodeLimit => Outcome::NodeLimit,
+        }
     }
 
     /// Every agent outside group `gid` and groups `hard`.
@@ -155,6 +239,7 @@ impl<'p> Independence<'p> {
         let g = &mut self.groups[gid];
         for (j, &a) in g.agents.iter().enumerate() {
             self.paths[a] = found.paths[j].clone();
+            self.version[a] += 1;
         }
         g.cost = found.cost;
     }
@@ -165,7 +250,7 @@ impl<'p> Independence<'p> {
         let rule = self.problem.rule();
         let n = self.paths.len();
         let horizon = self.paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
-        let at = |i: usize, t: usize| self.paths[i][t.min(self.paths[i].len() - 1)];
+        let at = |i: usize, t: usize| cell_at(&self.paths[i], t);
         for t in 0..horizon {
             for j in 0..n {
                 for i in 0..j {
@@ -214,6 +299,7 @@ impl<'p> Independence<'p> {
             Outcome::Exhausted => Err(End::Infeasible),
             Outcome::Stopped => Err(End::Stopped),
             Outcome::NodeLimit => Err(End::NodeLimit),
+            Outcome::TooLarge => Err(End::TooLarge(self.groups[gid].agents.len())),
         }
     }
 
@@ -235,6 +321,7 @@ impl<'p> Independence<'p> {
             }
             Outcome::Exhausted | Outcome::NodeLimit => Ok(false),
             Outcome::Stopped => Err(End::Stopped),
+            Outcome::TooLarge => Err(End::TooLarge(self.groups[x].agents.len())),
         }
     }
 
@@ -296,6 +383,7 @@ impl<'p> Independence<'p> {
                     }
                     Outcome::Exhausted | Outcome::NodeLimit => {}
                     Outcome::Stopped => return Err(End::Stopped),
+                    Outcome::TooLarge => return Err(End::TooLarge(self.groups[x].agents.len())),
                 }
             }
             let Some((_, _, x, found)) = best else {
@@ -376,8 +464,34 @@ impl Solver for OdId {
             }
             End::Infeasible => run.prove_infeasible(),
             End::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+            End::TooLarge(n) => return Err(astar::too_large(n)),
             End::CapTooSmall | End::Stopped => {}
         }
         Ok(())
+    }
+}
+
+/// Makes `table` hold exactly the current paths of the agents `want`s, touching only those
+/// whose path changed since (`has[a]`: the version it holds, 0 for none).
+fn sync(
+    table: &mut PathTable<'_>,
+    has: &mut [u64],
+    want: &[bool],
+    paths: &[Vec<Cell>],
+    version: &[u64],
+) {
+    for a in 0..paths.len() {
+        let v = if want[a] && !paths[a].is_empty() {
+            version[a]
+        } else {
+            0
+        };
+        if has[a] != v {
+            match v {
+                0 => table.remove(a),
+                _ => table.insert(a, &paths[a]),
+            }
+            has[a] = v;
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! JA: A\* in the joint state space of all agents, the paper's first baseline.
 //!
-//! The one idea: one state is every agent's cell (with the paper's cost and static obstacles
+//! One state is every agent's cell (with the paper's cost and static obstacles
 //! no time is needed), and one expansion generates every combination of the agents' five
 //! primitives that keeps the separation, depth-first agent by agent so that a partial joint
 //! move is dropped at its first conflict. The machinery is [`super::astar`]'s.

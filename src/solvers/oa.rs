@@ -1,7 +1,7 @@
 //! OA: Standley and Korf's optimal anytime algorithm (IJCAI 2011), the paper's second
 //! baseline.
 //!
-//! The one idea: independence detection is optimal because it merges every pair of groups
+//! Independence detection is optimal because it merges every pair of groups
 //! that cannot be made independent — and merging is what makes it slow. Capping the group
 //! size turns it into a fast suboptimal planner: a pair that may not merge is resolved by
 //! replanning one group around the other's paths as hard constraints, at whatever cost
@@ -50,7 +50,8 @@ impl Solver for OptimalAnytime {
                     break;
                 }
             }
-            if !matches!(end, End::Solved | End::CapTooSmall) || cap >= n {
+            // Groups beyond what the joint-state search holds are never formed.
+            if !matches!(end, End::Solved | End::CapTooSmall) || cap >= n.min(astar::MAX_GROUP) {
                 break;
             }
             cap += 1;
@@ -63,6 +64,7 @@ impl Solver for OptimalAnytime {
         match end {
             End::Infeasible => run.prove_infeasible(),
             End::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+            End::TooLarge(n) => return Err(astar::too_large(n)),
             _ => {}
         }
         Ok(())

@@ -1,6 +1,6 @@
 //! OD: A\* with operator decomposition (Standley 2010) over all agents.
 //!
-//! The one idea: instead of expanding a joint state into up to 5ⁿ successors, one expansion
+//! Instead of expanding a joint state into up to 5ⁿ successors, one expansion
 //! assigns the move of one agent, so the branching factor is 5; the intermediate states
 //! between two time steps remember the moves already made, so the separation of later agents
 //! against earlier ones is checked exactly, and they are never duplicates of standard states.

@@ -1,11 +1,10 @@
 //! The limits every search of one solve shares, and the counters they report.
 //!
-//! The one idea: a solve may run many searches (ID plans groups over and over), but the
-//! deadline, the cancel flag and the expansion budget (`settings.max_iterations`) belong to
-//! the solve. One [`Budget`] is threaded through all of them; it reads the clock only once
-//! per 1024 units of work, so checking is cheap and the overshoot small.
+//! A solve may run many searches (ID plans groups over and over), but the deadline, the
+//! cancel flag and the expansion budget (`settings.max_iterations`) belong to the solve: one
+//! [`Budget`] is threaded through all of them, polling the run's [`StopCheck`].
 
-use crate::solver::Run;
+use crate::solver::{Run, StopCheck};
 
 /// Counters of a solve's searches, reported in `stats`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -22,12 +21,13 @@ pub struct Stats {
     pub max_bytes: u64,
 }
 
-/// The limits every search of one solve shares: the run's deadline and cancel flag, and the
-/// expansion budget (`settings.max_iterations`).
+/// The limits every search of one solve shares — the run's termination condition as a
+/// [`StopCheck`] (deadline, cancel, `settings.max_iterations` counting expansions) — plus the
+/// counters and the closed set's growth estimate.
 pub struct Budget<'r> {
     pub(super) run: &'r Run,
-    expansions_left: u64,
-    ticks: u32,
+    stop: StopCheck<'r>,
+    /// Set when a closed-set growth would overrun the deadline.
     pub(super) stopped: bool,
     /// The most a closed-set growth has cost per slot: predicts the next one's cost.
     pub(super) grow_ns_per_slot: f64,
@@ -35,17 +35,12 @@ pub struct Budget<'r> {
     pub stats: Stats,
 }
 
-/// Clock reads happen once per this many units of work (an expansion or a generated move,
-/// tens of nanoseconds each), so a run overshoots its deadline by well under a millisecond.
-const TICKS_PER_CHECK: u32 = 1024;
-
 impl<'r> Budget<'r> {
     /// The budget of a run, with at most `max_expansions` expansions in all.
     pub fn new(run: &'r Run, max_expansions: Option<u64>) -> Budget<'r> {
         Budget {
             run,
-            expansions_left: max_expansions.unwrap_or(u64::MAX),
-            ticks: 0,
+            stop: StopCheck::new(run, max_expansions),
             stopped: false,
             grow_ns_per_slot: 2.0,
             stats: Stats::default(),
@@ -57,35 +52,32 @@ impl<'r> Budget<'r> {
         self.run
     }
 
-    /// Whether the run must stop; sticky once true.
+    /// The termination condition, for searches that poll it themselves (the space-time
+    /// planner counts its expansions on it).
+    pub fn stop_check(&mut self) -> &mut StopCheck<'r> {
+        &mut self.stop
+    }
+
+    /// Whether the run must stop (reads the clock now); sticky once true.
     pub fn stopped(&mut self) -> bool {
-        if !self.stopped && self.run.should_stop() {
-            self.stopped = true;
-        }
+        self.stopped |= self.stop.now();
         self.stopped
     }
 
+    /// Counts one unit of work (a generated move); true when the run must stop.
     #[inline(always)]
     pub(super) fn tick(&mut self) -> bool {
-        self.ticks += 1;
-        if self.ticks >= TICKS_PER_CHECK {
-            self.ticks = 0;
-            return self.stopped();
-        }
+        self.stopped |= self.stop.tick();
         self.stopped
     }
 
+    /// Counts one expansion; true when the run must stop.
     #[inline(always)]
     pub(super) fn expand(&mut self) -> bool {
         self.stats.expansions += 1;
-        if self.expansions_left == 0 {
-            self.stopped = true;
-            return true;
-        }
-        self.expansions_left -= 1;
-        self.tick()
+        self.stopped |= self.stop.iteration();
+        self.stopped
     }
-
     /// Writes the counters into the run's `stats`.
     pub fn report(&self) {
         let s = &self.stats;

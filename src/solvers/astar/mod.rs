@@ -1,27 +1,30 @@
 //! The joint-state A\* machinery shared by JA, OD, ID and OA.
 //!
-//! The one idea: all four baselines are the same A\* over the joint states of a *group* of
-//! agents — the whole team for JA and OD, a subset for ID and OA — differing only in how a
-//! state is expanded ([`Expansion::Joint`]: every combination of moves at once;
+//! All four baselines are the same A\* over the joint states of a *group* of agents — the
+//! whole team for JA and OD, a subset for ID and OA — differing only in how a state is
+//! expanded ([`Expansion::Joint`]: every combination of moves at once;
 //! [`Expansion::Decomposed`]: one agent's move per expansion, Standley's operator
 //! decomposition) and in what the group must respect: the other groups' fixed paths, as hard
-//! constraints or as a conflict-avoidance table ([`Context`]). The cost is SPEC §3's (a wait
-//! on one's own goal is free), the heuristic the sum of the agents' BFS distances (admissible
-//! and consistent), and the pieces are:
+//! constraints or as a conflict-avoidance count (both a
+//! [`crate::solvers::spacetime::PathTable`]). The cost is the paper's
+//! ([`crate::model::Objective::Cost`]: a wait on one's own goal is free), the heuristic the
+//! sum of the agents' BFS distances (admissible and consistent), and the pieces are:
 //!
-//! - [`budget`] — the deadline, expansion budget and counters shared by a solve's searches;
+//! - [`budget`] — the termination condition and counters shared by a solve's searches
+//!   (`max_iterations` counts expansions; `max_nodes` caps the states one search stores);
 //! - [`table`] — packed states in a flat arena with a deterministic hash index (closed set);
-//! - [`context`] — the other groups' paths as time-indexed move tables;
 //! - [`search`] — the search itself and its outcome.
+//!
+//! A group has at most [`MAX_GROUP`] agents; a larger one is an unsupported input.
 
 pub mod budget;
-pub mod context;
 pub mod search;
 pub mod table;
 
 pub use budget::{Budget, Stats};
-pub use context::Context;
-pub use search::{Expansion, Found, GroupSearch, Outcome, Query};
+pub use search::{Expansion, Found, GroupSearch, MAX_GROUP, Outcome, Query};
+
+use crate::solvers::spacetime::PathTable;
 
 use crate::solver::{Settings, SolveError};
 
@@ -64,7 +67,8 @@ pub fn solve_whole(
         cost_cap: None,
         node_cap: node_cap(settings),
     };
-    let outcome = search.search(&query, &Context::default(), &mut budget);
+    let none = PathTable::new(problem.grid(), problem.rule());
+    let outcome = search.search(&query, &none, &none, &mut budget);
     budget.report();
     match outcome {
         Outcome::Found(found) => {
@@ -74,6 +78,14 @@ pub fn solve_whole(
         Outcome::Exhausted => run.prove_infeasible(),
         Outcome::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
         Outcome::Stopped => {}
+        Outcome::TooLarge => return Err(too_large(agents.len())),
     }
     Ok(())
+}
+
+/// The error of a group larger than one search can hold.
+pub fn too_large(agents: usize) -> SolveError {
+    SolveError::Unsupported(format!(
+        "a group of {agents} agents: the joint-state search plans at most {MAX_GROUP} together"
+    ))
 }

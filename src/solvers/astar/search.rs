@@ -1,7 +1,7 @@
 //! A\* over the joint states of one group of agents, by full joint expansion or by operator
 //! decomposition, optionally around other groups' fixed paths.
 //!
-//! The one idea: a state is the group's cells plus two small fields packed in a few `u32`
+//! A state is the group's cells plus two small fields packed in a few `u32`
 //! words — the time `τ` (only when there are hard paths to respect, and clamped to the
 //! time they come to rest, so the space stays finite) and, for operator decomposition, the
 //! index `k` of the next agent to move with the moves of agents `0..k` already made this
@@ -21,9 +21,9 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::budget::Budget;
-use super::context::Context;
 use super::table::{Node, StateTable};
-use crate::model::{Cell, DistanceTable, Grid, Move, Problem, SeparationRule};
+use crate::model::{Cell, DistanceTable, Grid, Problem, SeparationRule, trim_final_waits};
+use crate::solvers::spacetime::{HardConstraints, PathTable, SoftConstraints};
 
 /// How a state is expanded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,7 +52,7 @@ pub struct Query<'a> {
 pub struct Found {
     /// One path per group agent, in the query's order, without trailing goal waits.
     pub paths: Vec<Vec<Cell>>,
-    /// Its cost (SPEC §3).
+    /// Its cost (the paper's, [`crate::model::Objective::Cost`]).
     pub cost: u64,
     /// Its conflicts with the soft paths, as counted along the search.
     pub conflicts: u64,
@@ -69,7 +69,14 @@ pub enum Outcome {
     Stopped,
     /// The node cap was reached.
     NodeLimit,
+    /// The group has more than [`MAX_GROUP`] agents, or the hard paths are longer than a
+    /// state's time field holds: beyond this search's limits.
+    TooLarge,
 }
+
+/// The most agents one group may have: a state's meta word holds the next agent's index in
+/// 8 bits.
+pub const MAX_GROUP: usize = (1 << K_BITS) - 1;
 
 /// Bits of the meta word that hold `k`; `τ` is above them.
 const K_BITS: u32 = 8;
@@ -114,7 +121,8 @@ struct Env<'a> {
     grid: &'a Grid,
     rule: &'a SeparationRule,
     dist: Vec<&'a DistanceTable>,
-    ctx: &'a Context,
+    hard: &'a PathTable<'a>,
+    soft: &'a PathTable<'a>,
     cap: u64,
     horizon: usize,
     n: usize,
@@ -158,13 +166,23 @@ impl<'p> GroupSearch<'p> {
     }
 
     /// Finds an optimal plan of `query.agents` from their starts that never conflicts with
-    /// `ctx`'s hard paths, minimising cost and then conflicts with its soft paths.
-    pub fn search(&mut self, query: &Query, ctx: &Context, budget: &mut Budget) -> Outcome {
+    /// the `hard` paths, minimising cost and then conflicts with the `soft` paths.
+    pub fn search<'t>(
+        &mut self,
+        query: &Query,
+        hard: &'t PathTable<'t>,
+        soft: &'t PathTable<'t>,
+        budget: &mut Budget,
+    ) -> Outcome {
         let problem = self.problem;
         let n = query.agents.len();
-        assert!(n > 0 && n < 256, "a group has 1..=255 agents");
-        let horizon = ctx.hard_horizon();
-        assert!(horizon <= MAX_TAU, "hard paths longer than {MAX_TAU} steps");
+        if n == 0 || n > MAX_GROUP {
+            return Outcome::TooLarge;
+        }
+        let horizon = HardConstraints::horizon(hard) as usize;
+        if horizon > MAX_TAU {
+            return Outcome::TooLarge;
+        }
         let move_words = match query.expansion {
             Expansion::Joint => 0,
             Expansion::Decomposed => (3 * n).div_ceil(32),
@@ -173,7 +191,8 @@ impl<'p> GroupSearch<'p> {
             grid: problem.grid(),
             rule: problem.rule(),
             dist: query.agents.iter().map(|&a| problem.distance(a)).collect(),
-            ctx,
+            hard,
+            soft,
             cap: query.cost_cap.unwrap_or(u64::MAX).min(u32::MAX as u64 - 1) as u32 as u64,
             horizon,
             n,
@@ -343,16 +362,11 @@ impl<'p> GroupSearch<'p> {
                 return None;
             }
         }
-        for &(a, b) in env.ctx.hard_row(p.tau) {
-            if env.rule.conflict(grid, from, to, a, b) {
-                return None;
-            }
+        if !env.hard.allows(from, to, p.tau as u32) {
+            return None;
         }
-        let mut dc = 0;
-        for &(a, b) in env.ctx.soft_row(p.t as usize) {
-            dc += env.rule.conflict(grid, from, to, a, b) as u32;
-        }
-        let cost = !(m == Move::Wait as u8 && from == self.goals[k]) as u32;
+        let dc = env.soft.count(from, to, p.t);
+        let cost = crate::model::Objective::Cost.step_cost(self.goals[k], from, to);
         let dh = d_to as i64 - env.dist[k].get(from) as i64;
         Some((to, cost, dc, dh))
     }
@@ -477,9 +491,7 @@ impl<'p> GroupSearch<'p> {
             })
             .collect();
         for p in &mut paths {
-            while p.len() >= 2 && p[p.len() - 1] == p[p.len() - 2] {
-                p.pop();
-            }
+            trim_final_waits(p);
         }
         let node = self.table.node(id);
         Found {

@@ -1,7 +1,7 @@
 //! The closed set of a joint-state search: packed states in one flat arena, deduplicated by a
 //! deterministic open-addressing hash table, with one small record per state.
 //!
-//! The one idea: a state is a fixed number of `u32` words, so `n` states are one `Vec<u32>`
+//! A state is a fixed number of `u32` words, so `n` states are one `Vec<u32>`
 //! of `n · width` words and a state's id is its index. The hash table stores only ids (linear
 //! probing over a power-of-two slot array, a fixed-seed Fx-style hash, Fibonacci indexing), each
 //! with the state's 32-bit hash tag, so that growing the table and rejecting most mismatches

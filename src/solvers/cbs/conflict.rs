@@ -1,6 +1,6 @@
 //! Conflicts between two agents' paths under the project's separation rule, and their split.
 //!
-//! The one idea: a conflict is a pair of moves made in the same second whose closest approach
+//! A conflict is a pair of moves made in the same second whose closest approach
 //! is not greater than the separation (`problem.rule()`: vertex, swap and, at 0.8, the
 //! right-angle following conflict). A valid joint plan cannot contain both moves, so forbidding
 //! agent i's move in one child and agent j's in the other loses no valid plan. Where the two

@@ -1,6 +1,6 @@
 //! CBS constraints: what one child of a constraint-tree split forbids one agent to do.
 //!
-//! The one idea: a conflict under the separation rule is a pair of *moves* made in the same
+//! A conflict under the separation rule is a pair of *moves* made in the same
 //! second, so the basic constraint forbids one move (`from → to` during step `t`, a wait when
 //! `from == to`); where the two agents' cells at `t + 1` are themselves too close, the stronger
 //! vertex constraint (not on `cell` at time `t`) is used. An agent's constraints are gathered

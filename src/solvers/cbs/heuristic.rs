@@ -1,6 +1,6 @@
 //! The CG heuristic's core: a minimum vertex cover of a small graph.
 //!
-//! The one idea (Felner et al., ICAPS 2018): each cardinal conflict forces at least one of its
+//! After Felner et al., ICAPS 2018: each cardinal conflict forces at least one of its
 //! two agents to pay one more, so a minimum set of agents touching every cardinal conflict is
 //! an admissible bound on what the node's cost must still rise. The graphs are small (the
 //! agents with cardinal conflicts), so the cover is exact by branching on the busiest vertex,

@@ -1,6 +1,6 @@
 //! CBS's high level: best-first search over the constraint tree.
 //!
-//! The one idea (Sharon et al. 2015): plan every agent alone, then repeatedly take the
+//! After Sharon et al. 2015: plan every agent alone, then repeatedly take the
 //! cheapest node of the tree, pick one conflict of its plan and split it into two children
 //! that each forbid one agent's part of it and replan only that agent. The first
 //! conflict-free node taken is optimal, since every valid plan survives in some leaf (the

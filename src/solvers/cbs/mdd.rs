@@ -1,7 +1,7 @@
 //! Multi-valued decision diagrams, reduced to what conflict classification needs: at which
 //! times every optimal path of an agent (under its constraints) is on one single cell.
 //!
-//! The one idea (Boyarski et al., ICBS 2015): a conflict is *cardinal* for an agent when every
+//! After Boyarski et al., ICBS 2015: a conflict is *cardinal* for an agent when every
 //! optimal path of that agent makes the conflicting move, i.e. when the set `S_t` of cells
 //! that optimal paths occupy at time `t` is a singleton at both ends of the step (at `t + 1`
 //! only, for a vertex constraint). `S_t` is computed by a forward pass of cheapest costs-to-come

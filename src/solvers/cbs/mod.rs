@@ -1,7 +1,7 @@
 //! Conflict-Based Search (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
 //! the project's separation rule and both objectives.
 //!
-//! The one idea: plan each agent alone and resolve the conflicts between their paths lazily,
+//! Plan each agent alone and resolve the conflicts between their paths lazily,
 //! one at a time, by branching on which of the two agents gives way (a constraint tree).
 //! Conflicts are whatever [`crate::SeparationRule`] says — vertex, swap and, at separation
 //! 0.8, the right-angle following conflict — so constraints forbid *moves* ("agent i may not

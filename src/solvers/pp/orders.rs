@@ -1,6 +1,6 @@
 //! Which priority order to try next.
 //!
-//! The one idea: the first order follows a fixed rule (longest single-agent distance first:
+//! The first order follows a fixed rule (longest single-agent distance first:
 //! the agents with the most to lose from detours choose first), and every later one is
 //! derived from what the earlier ones taught. An order that failed puts its failing agent
 //! first; otherwise orders alternate between moving the most delayed agent of the best plan
