@@ -147,6 +147,7 @@ fn every_switch_keeps_the_optimum() {
         .into_iter()
         .filter(|i| i.num_agents() >= 3)
         .collect();
+    let (mut compared, mut runs) = (0, 0);
     for objective in [Objective::Cost, Objective::Soc] {
         for inst in &insts {
             let base = proved(&cbs(inst, &settings(objective, 2_000)), objective);
@@ -159,12 +160,17 @@ fn every_switch_keeps_the_optimum() {
                 let mut s = settings(objective, 2_000);
                 s.params.insert(p.into(), v.into());
                 let r = cbs(inst, &s);
+                runs += 1;
                 if base.is_some() && r.status == Status::Solved && r.optimal {
                     assert_eq!(proved(&r, objective), base, "{} {p}={v}", inst.name());
+                    compared += 1;
                 }
             }
         }
     }
+    // Small instances are proved with and without each switch: nearly every run compares.
+    eprintln!("{compared} of {runs} runs compared");
+    assert!(compared * 10 >= runs * 9, "{compared} of {runs}");
 }
 
 #[test]

@@ -28,55 +28,74 @@ pub mod heuristic;
 pub mod high_level;
 pub mod mdd;
 
-use crate::model::Problem;
-use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver};
+use crate::model::{Objective, Problem};
+use crate::solver::{Param, Run, Settings, SolveError, Solver};
 
 use high_level::{End, Options, Search};
 
 /// Conflict-Based Search, registered as `cbs`.
 pub struct Cbs;
 
-const PARAMS: &[Param] = &[
-    Param {
-        name: "prioritize",
-        default: "true",
-        help: "split cardinal, then semi-cardinal conflicts first (classified with MDDs)",
-    },
-    Param {
-        name: "bypass",
-        default: "true",
-        help: "adopt a child's path when it costs no more and has fewer conflicts",
-    },
-    Param {
-        name: "heuristic",
-        default: "cg",
-        help: "high-level heuristic: `none` or `cg` (min vertex cover of cardinal conflicts)",
-    },
-    Param {
-        name: "cat",
-        default: "true",
-        help: "break low-level ties by fewest conflicts with the other agents' paths",
-    },
-];
+const PARAMS: &[Param] = &[PRIORITIZE, BYPASS, HEURISTIC, CAT];
+
+const PRIORITIZE: Param = Param {
+    name: "prioritize",
+    default: "true",
+    help: "split cardinal, then semi-cardinal conflicts first (classified with MDDs)",
+};
+const BYPASS: Param = Param {
+    name: "bypass",
+    default: "true",
+    help: "adopt a child's path when it costs no more and has fewer conflicts",
+};
+const HEURISTIC: Param = Param {
+    name: "heuristic",
+    default: "cg",
+    help: "high-level heuristic: `none` or `cg` (min vertex cover of cardinal conflicts)",
+};
+const CAT: Param = Param {
+    name: "cat",
+    default: "true",
+    help: "break low-level ties by fewest conflicts with the other agents' paths",
+};
+
+/// The high-level heuristic added to a constraint-tree node's cost.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heuristic {
+    /// None: nodes are ordered by cost.
+    None,
+    /// A minimum vertex cover of the node's cardinal-conflict graph (Felner et al. 2018).
+    Cg,
+}
+
+impl std::fmt::Display for Heuristic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Heuristic::None => "none",
+            Heuristic::Cg => "cg",
+        })
+    }
+}
+
+impl std::str::FromStr for Heuristic {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Heuristic, String> {
+        [Heuristic::None, Heuristic::Cg]
+            .into_iter()
+            .find(|h| h.to_string() == text)
+            .ok_or_else(|| "expected `none` or `cg`".to_owned())
+    }
+}
 
 impl Cbs {
     /// The options `settings` asks for.
     pub fn options(settings: &Settings) -> Result<Options, SolveError> {
-        let heuristic: String = settings.param("heuristic", "cg".to_string())?;
-        let cg = match heuristic.as_str() {
-            "cg" => true,
-            "none" => false,
-            other => {
-                return Err(SolveError::Settings(format!(
-                    "parameter `heuristic`: unknown value `{other}` (known: none, cg)"
-                )));
-            }
-        };
         Ok(Options {
-            prioritize: settings.param("prioritize", true)?,
-            bypass: settings.param("bypass", true)?,
-            cg,
-            cat: settings.param("cat", true)?,
+            prioritize: PRIORITIZE.read(settings)?,
+            bypass: BYPASS.read(settings)?,
+            cg: HEURISTIC.read::<Heuristic>(settings)? == Heuristic::Cg,
+            cat: CAT.read(settings)?,
         })
     }
 }

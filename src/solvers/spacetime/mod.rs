@@ -58,9 +58,12 @@ pub trait HardConstraints {
     }
 
     /// Appends to `out` every step `t < horizon` during which waiting on `cell` is not allowed
-    /// (in any order, repeats allowed): what SIPP cuts a cell's safe intervals at.
-    fn unsafe_waits(&self, cell: Cell, out: &mut Vec<u32>) {
+    /// (in any order, repeats allowed), up to the time it returns: from then on the agent can
+    /// be on `cell` at no later time — it may neither wait there nor enter nor leave it —
+    /// (`u32::MAX`: no such time). What SIPP cuts a cell's safe intervals at.
+    fn unsafe_waits(&self, cell: Cell, out: &mut Vec<u32>) -> u32 {
         out.extend((0..self.horizon()).filter(|&t| !self.allows(cell, cell, t)));
+        u32::MAX
     }
 }
 
@@ -86,7 +89,9 @@ impl HardConstraints for Free {
     fn rest_from(&self, _: Cell) -> u32 {
         0
     }
-    fn unsafe_waits(&self, _: Cell, _: &mut Vec<u32>) {}
+    fn unsafe_waits(&self, _: Cell, _: &mut Vec<u32>) -> u32 {
+        u32::MAX
+    }
 }
 
 impl SoftConstraints for Free {

@@ -201,13 +201,19 @@ impl HardConstraints for PathTable<'_> {
             return u32::MAX;
         }
         let mut waits = Vec::new();
-        self.unsafe_waits(goal, &mut waits);
+        if self.unsafe_waits(goal, &mut waits) != u32::MAX {
+            return u32::MAX;
+        }
         waits.iter().max().map_or(0, |&t| t + 1)
     }
 
-    fn unsafe_waits(&self, cell: Cell, out: &mut Vec<u32>) {
+    /// An agent resting too close to `cell` is too close to every move that starts or ends
+    /// there (the rule holds at the move's end points), so from its arrival on `cell` is
+    /// dead.
+    fn unsafe_waits(&self, cell: Cell, out: &mut Vec<u32>) -> u32 {
+        let mut dead = u32::MAX;
         if self.agents.is_empty() {
-            return;
+            return dead;
         }
         let (x, y) = self.grid.xy(cell);
         for &(dx, dy) in &self.offsets[Move::Wait.index()] {
@@ -225,10 +231,11 @@ impl HardConstraints for PathTable<'_> {
             }
             for &(arrival, _) in &self.rest[c.index()] {
                 if self.rule.conflict(self.grid, cell, cell, c, c) {
-                    out.extend(arrival..self.horizon);
+                    dead = dead.min(arrival);
                 }
             }
         }
+        dead
     }
 }
 

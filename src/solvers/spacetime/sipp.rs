@@ -77,8 +77,9 @@ impl Sipp {
             return (e.1, e.2);
         }
         self.scratch.clear();
-        hard.unsafe_waits(cell, &mut self.scratch);
-        self.scratch.retain(|&t| t < fold);
+        let dead = hard.unsafe_waits(cell, &mut self.scratch);
+        let last = fold.min(dead);
+        self.scratch.retain(|&t| t < last);
         self.scratch.sort_unstable();
         self.scratch.dedup();
         let first = self.intervals.len() as u32;
@@ -92,11 +93,12 @@ impl Sipp {
             });
             start = u + 1;
         }
-        // `start <= fold`: every unsafe wait is before the fold.
+        // `start <= last`: every unsafe wait kept is before it. After a dead time the cell
+        // has no interval at all.
         self.intervals.push(Interval {
             start,
-            end: fold,
-            rest: hard.allows(cell, cell, fold),
+            end: last,
+            rest: dead > fold && hard.allows(cell, cell, fold),
             head: NONE,
         });
         let count = self.intervals.len() as u32 - first;
