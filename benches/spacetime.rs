@@ -30,7 +30,7 @@ fn hash(i: u64) -> u64 {
 fn setup(n: usize) -> (Problem, Vec<Vec<Cell>>) {
     let grid = Arc::new(Grid::new(SIDE, SIDE, |x, y| {
         let corner = (x < 2 && y < 2) || (x >= SIDE - 2 && y >= SIDE - 2);
-        corner || hash(u64::from(y * SIDE + x)) % 10 != 0
+        corner || !hash(u64::from(y * SIDE + x)).is_multiple_of(10)
     }));
     let inst = Instance::from_coords(
         "bench",

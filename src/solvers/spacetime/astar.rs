@@ -68,8 +68,9 @@ impl AStar {
         };
         // Soft counts change until their own horizon: fold no earlier.
         let fold = hard_fold.max(soft.horizon());
-        let cells = q.grid.len() as u64;
-        self.closed.reset(cells as usize * (fold as usize + 1));
+        // Keys are cell-major, so a search along a path touches few pages of the table.
+        let stride = u64::from(fold) + 1;
+        self.closed.reset(q.grid.len() * stride as usize);
         let h0 = heuristic(q, end_min, q.start, 0);
         if q.dist.get(q.start) == DistanceTable::UNREACHABLE {
             return PathOutcome::NoPath;
@@ -78,11 +79,11 @@ impl AStar {
             return PathOutcome::Pruned;
         }
         let mut pruned = false;
-        self.push(q.start, 0, 0, 0, u32::MAX, h0, cells);
+        self.push(q.start, 0, 0, 0, u32::MAX, h0, stride);
         while let Some(Reverse(key)) = self.open.pop() {
             let idx = key as u32;
             let n = self.nodes[idx as usize];
-            let state = u64::from(n.t) * cells + u64::from(n.cell.0);
+            let state = u64::from(n.cell.0) * stride + u64::from(n.t);
             if self.closed.get(state) != idx {
                 continue; // superseded by a better node of the same state, or expanded
             }
@@ -113,7 +114,7 @@ impl AStar {
                     continue;
                 }
                 let c = n.conflicts + soft.count(n.cell, to, n.t);
-                let key = u64::from(t) * cells + u64::from(to.0);
+                let key = u64::from(to.0) * stride + u64::from(t);
                 match self.closed.get(key) {
                     EXPANDED => continue,
                     ABSENT => {}
@@ -124,7 +125,7 @@ impl AStar {
                         }
                     }
                 }
-                self.push(to, t, g, c, idx, h, cells);
+                self.push(to, t, g, c, idx, h, stride);
             }
             if self.nodes.len() >= q.max_nodes {
                 return PathOutcome::NodeLimit;
@@ -147,7 +148,7 @@ impl AStar {
         conflicts: u32,
         parent: u32,
         h: u32,
-        cells: u64,
+        stride: u64,
     ) {
         let idx = self.nodes.len() as u32;
         self.nodes.push(Node {
@@ -158,7 +159,7 @@ impl AStar {
             parent,
         });
         self.closed
-            .set(u64::from(t) * cells + u64::from(cell.0), idx);
+            .set(u64::from(cell.0) * stride + u64::from(t), idx);
         self.open.push(open_key(g + h, conflicts, g, idx));
     }
 

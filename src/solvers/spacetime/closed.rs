@@ -1,19 +1,26 @@
-//! The planner's map from a state key to its best node: a dense array whose entries count
-//! only when stamped with the current search's generation, so it is never cleared between
-//! searches, or a hash map when the state space is too large for an array.
+//! The planner's map from a state key to its best node: a dense array cut into pages that are
+//! allocated when first written, whose entries count only when stamped with the current
+//! search's generation — so it is never cleared between searches, and a search pays only for
+//! the pages it touches (a one-off query on a big map does not zero a table of every
+//! `(cell, time)` state) — or a hash map when the state space is too large even for the page
+//! index.
 
 use rustc_hash::FxHashMap;
 
 /// A state never reached in this search.
 pub(super) const ABSENT: u32 = u32::MAX;
 
-/// The largest dense table, in entries (8 bytes each); larger searches use the hash map.
-const DENSE_MAX: usize = 1 << 22;
+/// Entries per page (8 KiB).
+const PAGE_BITS: u32 = 10;
+
+/// The most keys kept in pages; larger state spaces use the hash map.
+const DENSE_MAX: usize = 1 << 28;
 
 /// The map; keys are below the size given to [`Closed::reset`].
 #[derive(Default)]
 pub(super) struct Closed {
-    dense: Vec<u64>,
+    /// Pages of `generation << 32 | value` entries; an empty page was never written.
+    pages: Vec<Vec<u64>>,
     generation: u32,
     use_dense: bool,
     sparse: FxHashMap<u64, u32>,
@@ -24,14 +31,15 @@ impl Closed {
     pub(super) fn reset(&mut self, keys: usize) {
         self.use_dense = keys <= DENSE_MAX;
         if self.use_dense {
-            if self.dense.len() < keys {
-                // A fresh zeroed allocation is lazily zeroed by the system (no memset), and
-                // stamps of 0 are never current: nothing needs copying.
-                self.dense = vec![0; keys.next_power_of_two().min(DENSE_MAX)];
+            let pages = keys.div_ceil(1 << PAGE_BITS);
+            if self.pages.len() < pages {
+                self.pages.resize_with(pages, Vec::new);
             }
             self.generation = self.generation.wrapping_add(1);
             if self.generation == 0 {
-                self.dense.iter_mut().for_each(|e| *e = 0);
+                for p in &mut self.pages {
+                    p.iter_mut().for_each(|e| *e = 0);
+                }
                 self.generation = 1;
             }
         } else {
@@ -43,7 +51,11 @@ impl Closed {
     #[inline(always)]
     pub(super) fn get(&self, key: u64) -> u32 {
         if self.use_dense {
-            let e = self.dense[key as usize];
+            let page = &self.pages[(key >> PAGE_BITS) as usize];
+            if page.is_empty() {
+                return ABSENT;
+            }
+            let e = page[(key & ((1 << PAGE_BITS) - 1)) as usize];
             if (e >> 32) as u32 == self.generation {
                 e as u32
             } else {
@@ -58,7 +70,13 @@ impl Closed {
     #[inline(always)]
     pub(super) fn set(&mut self, key: u64, v: u32) {
         if self.use_dense {
-            self.dense[key as usize] = (u64::from(self.generation) << 32) | u64::from(v);
+            let page = &mut self.pages[(key >> PAGE_BITS) as usize];
+            if page.is_empty() {
+                // Stamps of 0 are never current.
+                *page = vec![0; 1 << PAGE_BITS];
+            }
+            page[(key & ((1 << PAGE_BITS) - 1)) as usize] =
+                (u64::from(self.generation) << 32) | u64::from(v);
         } else {
             self.sparse.insert(key, v);
         }

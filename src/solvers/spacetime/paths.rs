@@ -14,6 +14,9 @@ use crate::model::{Cell, Grid, Move, SeparationRule, cell_at};
 
 use super::{HardConstraints, SoftConstraints};
 
+/// Up to this many agents, a check tries each agent instead of reading the timelines.
+const SCAN_MAX: usize = 8;
+
 /// The paths of some agents, each stored under its agent's index.
 pub struct PathTable<'a> {
     grid: &'a Grid,
@@ -22,10 +25,14 @@ pub struct PathTable<'a> {
     paths: Vec<Vec<Cell>>,
     /// The agents in the table.
     agents: Vec<u32>,
-    /// Per cell: `(t, agent)` for each time `t` before the agent's arrival that it is here.
-    timeline: Vec<Vec<(u32, u32)>>,
-    /// Per cell: `(arrival, agent)` of the agents resting here from `arrival` on.
-    rest: Vec<Vec<(u32, u32)>>,
+    /// Per cell: `1 +` the index of its lists in `lines` and `rests`, 0 for none yet (a
+    /// table on a big map costs only the cells its paths visit).
+    slot: Vec<u32>,
+    /// Per visited cell: `(t, agent)` for each time `t` before the agent's arrival that it is
+    /// here, sorted.
+    lines: Vec<Vec<(u32, u32)>>,
+    /// Per visited cell: `(arrival, agent)` of the agents resting here from `arrival` on.
+    rests: Vec<Vec<(u32, u32)>>,
     /// How many agents arrive at each time; the horizon is the last nonzero one.
     arrivals: Vec<u32>,
     horizon: u32,
@@ -58,8 +65,9 @@ impl<'a> PathTable<'a> {
             rule,
             paths: Vec::new(),
             agents: Vec::new(),
-            timeline: vec![Vec::new(); grid.len()],
-            rest: vec![Vec::new(); grid.len()],
+            slot: vec![0; grid.len()],
+            lines: Vec::new(),
+            rests: Vec::new(),
             arrivals: Vec::new(),
             horizon: 0,
             offsets,
@@ -97,11 +105,13 @@ impl<'a> PathTable<'a> {
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
         for (t, &c) in path[..arrival as usize].iter().enumerate() {
-            let line = &mut self.timeline[c.index()];
+            let k = self.slot_of(c);
+            let line = &mut self.lines[k];
             let at = line.partition_point(|&e| e < (t as u32, a));
             line.insert(at, (t as u32, a));
         }
-        self.rest[path[arrival as usize].index()].push((arrival, a));
+        let k = self.slot_of(path[arrival as usize]);
+        self.rests[k].push((arrival, a));
         if self.arrivals.len() <= arrival as usize {
             self.arrivals.resize(arrival as usize + 1, 0);
         }
@@ -118,12 +128,12 @@ impl<'a> PathTable<'a> {
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
         for (t, &c) in path[..arrival as usize].iter().enumerate() {
-            let line = &mut self.timeline[c.index()];
+            let line = &mut self.lines[self.slot[c.index()] as usize - 1];
             if let Ok(at) = line.binary_search(&(t as u32, a)) {
                 line.remove(at);
             }
         }
-        let rest = &mut self.rest[path[arrival as usize].index()];
+        let rest = &mut self.rests[self.slot[path[arrival as usize].index()] as usize - 1];
         rest.retain(|&(_, b)| b != a);
         self.arrivals[arrival as usize] -= 1;
         while self.horizon > 0 && self.arrivals[self.horizon as usize] == 0 {
@@ -134,6 +144,26 @@ impl<'a> PathTable<'a> {
         // Keep the buffer for the next path of this agent.
         self.paths[agent] = path;
         self.paths[agent].clear();
+    }
+
+    /// The index of `c`'s lists, made on first use.
+    fn slot_of(&mut self, c: Cell) -> usize {
+        let s = &mut self.slot[c.index()];
+        if *s == 0 {
+            self.lines.push(Vec::new());
+            self.rests.push(Vec::new());
+            *s = self.lines.len() as u32;
+        }
+        *s as usize - 1
+    }
+
+    /// `c`'s timeline and resting agents (empty for a cell no path visited).
+    #[inline(always)]
+    fn lists(&self, c: Cell) -> (&[(u32, u32)], &[(u32, u32)]) {
+        match self.slot[c.index()] {
+            0 => (&[], &[]),
+            s => (&self.lines[s as usize - 1], &self.rests[s as usize - 1]),
+        }
     }
 
     /// Empties the table.
@@ -147,7 +177,15 @@ impl<'a> PathTable<'a> {
     /// with `from → to`, until `f` returns true; returns whether it did.
     #[inline]
     fn any_conflict(&self, from: Cell, to: Cell, t: u32, mut f: impl FnMut(u32) -> bool) -> bool {
-        if self.agents.is_empty() {
+        if self.agents.len() <= SCAN_MAX {
+            // A few agents: checking each is cheaper than reading the timelines.
+            for &b in &self.agents {
+                let p = &self.paths[b as usize];
+                let (b0, b1) = (cell_at(p, t as usize), cell_at(p, t as usize + 1));
+                if self.rule.conflict(self.grid, from, to, b0, b1) && f(b) {
+                    return true;
+                }
+            }
             return false;
         }
         let m = self
@@ -164,7 +202,7 @@ impl<'a> PathTable<'a> {
             else {
                 continue;
             };
-            let line = &self.timeline[c.index()];
+            let (line, rest) = self.lists(c);
             if !line.is_empty() {
                 let mut i = line.partition_point(|&(tb, _)| tb < t);
                 while i < line.len() && line[i].0 == t {
@@ -176,7 +214,7 @@ impl<'a> PathTable<'a> {
                     i += 1;
                 }
             }
-            for &(arrival, b) in &self.rest[c.index()] {
+            for &(arrival, b) in rest {
                 if arrival <= t && self.rule.conflict(self.grid, from, to, c, c) && f(b) {
                     return true;
                 }
@@ -223,13 +261,14 @@ impl HardConstraints for PathTable<'_> {
             else {
                 continue;
             };
-            for &(t, b) in &self.timeline[c.index()] {
+            let (line, rest) = self.lists(c);
+            for &(t, b) in line {
                 let next = cell_at(&self.paths[b as usize], t as usize + 1);
                 if self.rule.conflict(self.grid, cell, cell, c, next) {
                     out.push(t);
                 }
             }
-            for &(arrival, _) in &self.rest[c.index()] {
+            for &(arrival, _) in rest {
                 if self.rule.conflict(self.grid, cell, cell, c, c) {
                     dead = dead.min(arrival);
                 }
