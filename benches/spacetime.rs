@@ -19,6 +19,14 @@ fn main() {
 
 const SIDE: u32 = 64;
 
+/// Settings whose deadline no benchmark reaches.
+fn no_limit() -> Settings {
+    Settings {
+        time_limit: std::time::Duration::from_secs(24 * 3600),
+        ..Settings::default()
+    }
+}
+
 /// A deterministic pseudo-random number from `i`.
 fn hash(i: u64) -> u64 {
     let mut z = i.wrapping_mul(0x9E37_79B9_7F4A_7C15);
@@ -116,4 +124,60 @@ fn replace_one_path_of_400(b: divan::Bencher) {
         let p = if flip { &paths[400] } else { &paths[0] };
         table.insert(1, p);
     });
+}
+
+/// A wall down the middle of an open 64×64 map with one door, held by a reserved agent for
+/// 200 steps: the query's agent must wait that long. A* stores every `(cell, time)` it can
+/// reach meanwhile; SIPP one interval per cell.
+fn door(b: divan::Bencher, mode: Mode) {
+    let mid = SIDE / 2;
+    let grid = Arc::new(Grid::new(SIDE, SIDE, |x, y| x != mid || y == mid));
+    let c = |x: u32, y: u32| grid.cell_at(i64::from(x), i64::from(y)).unwrap();
+    let inst = Instance::from_coords(
+        "door",
+        grid.clone(),
+        &[([0, i64::from(mid)], [i64::from(SIDE) - 1, i64::from(mid)])],
+        0.8,
+    )
+    .unwrap();
+    let problem = Problem::new(inst);
+    let mut held = vec![c(mid, mid); 201];
+    held.extend(
+        DistanceTable::new(&grid, c(mid + 8, 0))
+            .shortest_path(&grid, c(mid + 1, mid))
+            .unwrap(),
+    );
+    let mut table = PathTable::new(problem.grid(), problem.rule());
+    table.insert(1, &held);
+    let q = PathQuery {
+        grid: problem.grid(),
+        rule: problem.rule(),
+        dist: problem.distance(0),
+        start: problem.start(0),
+        goal: problem.goal(0),
+        objective: Objective::Cost,
+        finish_min: 0,
+        bound: u32::MAX,
+        max_nodes: usize::MAX,
+    };
+    let run = Run::new(&problem, &no_limit(), Arc::new(AtomicBool::new(false)));
+    let mut planner = Planner::new();
+    b.bench_local(|| {
+        let mut stop = StopCheck::new(&run, None);
+        let out = planner.search(mode, &q, &table, &Free, &mut stop);
+        assert!(matches!(out, PathOutcome::Found { .. }), "{out:?}");
+        out
+    });
+}
+
+/// A* behind a door held for 200 steps.
+#[divan::bench]
+fn astar_door_held_200_steps(b: divan::Bencher) {
+    door(b, Mode::AStar);
+}
+
+/// SIPP behind a door held for 200 steps.
+#[divan::bench]
+fn sipp_door_held_200_steps(b: divan::Bencher) {
+    door(b, Mode::Sipp);
 }
