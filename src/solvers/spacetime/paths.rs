@@ -14,6 +14,9 @@ use crate::model::{Cell, Grid, Move, SeparationRule, cell_at};
 
 use super::{HardConstraints, SoftConstraints};
 
+/// A `(time, agent)` pair of a cell's lists.
+type Entry = (u32, u32);
+
 /// Up to this many agents, a check tries each agent instead of reading the timelines.
 const SCAN_MAX: usize = 8;
 
@@ -39,6 +42,8 @@ pub struct PathTable<'a> {
     /// Per move of the asking agent: where another agent's cell must be, relative to the
     /// asking agent's, for some move of it to conflict.
     offsets: [Vec<(i32, i32)>; 5],
+    /// Whether the separation is below 1, where conflicting moves always share a cell.
+    sharing_rule: bool,
 }
 
 impl<'a> PathTable<'a> {
@@ -71,6 +76,7 @@ impl<'a> PathTable<'a> {
             arrivals: Vec::new(),
             horizon: 0,
             offsets,
+            sharing_rule: rule.separation() < 1.0,
         }
     }
 
@@ -159,7 +165,7 @@ impl<'a> PathTable<'a> {
 
     /// `c`'s timeline and resting agents (empty for a cell no path visited).
     #[inline(always)]
-    fn lists(&self, c: Cell) -> (&[(u32, u32)], &[(u32, u32)]) {
+    fn lists(&self, c: Cell) -> (&[Entry], &[Entry]) {
         match self.slot[c.index()] {
             0 => (&[], &[]),
             s => (&self.lines[s as usize - 1], &self.rests[s as usize - 1]),
@@ -177,6 +183,35 @@ impl<'a> PathTable<'a> {
     /// with `from → to`, until `f` returns true; returns whether it did.
     #[inline]
     fn any_conflict(&self, from: Cell, to: Cell, t: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+        if self.sharing_rule {
+            // Below separation 1 two moves conflict only when one agent's cell before or
+            // after the step is one of the other's: four timeline reads.
+            // Agents already checked (more than eight on four cells only in paths that
+            // conflict among themselves; a count may then include one twice).
+            let mut seen = [u32::MAX; 8];
+            let mut n_seen = 0;
+            for (c, time) in [(from, t), (to, t), (from, t + 1), (to, t + 1)] {
+                let (line, rest) = self.lists(c);
+                let i = line.partition_point(|&(tb, _)| tb < time);
+                let moving = line[i..].iter().take_while(|e| e.0 == time).map(|e| e.1);
+                let resting = rest.iter().filter(|e| e.0 <= time).map(|e| e.1);
+                for b in moving.chain(resting) {
+                    if seen[..n_seen].contains(&b) {
+                        continue;
+                    }
+                    if n_seen < seen.len() {
+                        seen[n_seen] = b;
+                        n_seen += 1;
+                    }
+                    let p = &self.paths[b as usize];
+                    let (b0, b1) = (cell_at(p, t as usize), cell_at(p, t as usize + 1));
+                    if self.rule.conflict(self.grid, from, to, b0, b1) && f(b) {
+                        return true;
+                    }
+                }
+            }
+            return false;
+        }
         if self.agents.len() <= SCAN_MAX {
             // A few agents: checking each is cheaper than reading the timelines.
             for &b in &self.agents {
