@@ -124,7 +124,7 @@ impl Case {
         let goal = self.problem.goal(0);
         assert_eq!(path[0], self.problem.start(0), "{what}");
         assert_eq!(*path.last().unwrap(), goal, "{what}");
-        assert!(path.len() - 1 >= self.finish_min as usize, "{what}");
+        assert!(path.len() > self.finish_min as usize, "{what}");
         for w in path.windows(2) {
             assert!(
                 g.is_free(w[1]) && g.move_between(w[0], w[1]).is_some(),
