@@ -185,27 +185,38 @@ impl<'a> PathTable<'a> {
     fn any_conflict(&self, from: Cell, to: Cell, t: u32, mut f: impl FnMut(u32) -> bool) -> bool {
         if self.sharing_rule {
             // Below separation 1 two moves conflict only when one agent's cell before or
-            // after the step is one of the other's: four timeline reads.
-            // Agents already checked (more than eight on four cells only in paths that
-            // conflict among themselves; a count may then include one twice).
-            let mut seen = [u32::MAX; 8];
-            let mut n_seen = 0;
-            for (c, time) in [(from, t), (to, t), (from, t + 1), (to, t + 1)] {
+            // after the step is one of the other's: four timeline reads. An agent on several
+            // of the four is checked from the first only.
+            let slots = [(from, t), (to, t), (from, t + 1), (to, t + 1)];
+            for (k, &(c, time)) in slots.iter().enumerate() {
+                if (k == 1 || k == 3) && from == to {
+                    continue;
+                }
                 let (line, rest) = self.lists(c);
-                let i = line.partition_point(|&(tb, _)| tb < time);
-                let moving = line[i..].iter().take_while(|e| e.0 == time).map(|e| e.1);
-                let resting = rest.iter().filter(|e| e.0 <= time).map(|e| e.1);
-                for b in moving.chain(resting) {
-                    if seen[..n_seen].contains(&b) {
-                        continue;
-                    }
-                    if n_seen < seen.len() {
-                        seen[n_seen] = b;
-                        n_seen += 1;
-                    }
+                let mut i = line.partition_point(|&(tb, _)| tb < time);
+                let mut r = 0;
+                loop {
+                    let b = if i < line.len() && line[i].0 == time {
+                        i += 1;
+                        line[i - 1].1
+                    } else if r < rest.len() {
+                        r += 1;
+                        if rest[r - 1].0 > time {
+                            continue;
+                        }
+                        rest[r - 1].1
+                    } else {
+                        break;
+                    };
                     let p = &self.paths[b as usize];
                     let (b0, b1) = (cell_at(p, t as usize), cell_at(p, t as usize + 1));
-                    if self.rule.conflict(self.grid, from, to, b0, b1) && f(b) {
+                    let earlier = match k {
+                        0 => false,
+                        1 => b0 == from,
+                        2 => b0 == from || b0 == to,
+                        _ => b0 == from || b0 == to || b1 == from,
+                    };
+                    if !earlier && self.rule.conflict(self.grid, from, to, b0, b1) && f(b) {
                         return true;
                     }
                 }
