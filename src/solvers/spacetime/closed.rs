@@ -1,9 +1,11 @@
-//! The planner's map from a state key to its best node: a dense array cut into pages that are
-//! allocated when first written, whose entries count only when stamped with the current
-//! search's generation — so it is never cleared between searches, and a search pays only for
-//! the pages it touches (a one-off query on a big map does not zero a table of every
-//! `(cell, time)` state) — or a hash map when the state space is too large even for the page
-//! index.
+//! The planner's map from a state key to its best node: a hash map for a planner's first
+//! searches, then a dense array cut into pages that are allocated when first written, whose
+//! entries count only when stamped with the current search's generation — so it is never
+//! cleared between searches and a search pays only for the pages it touches.
+//!
+//! Zeroing a page costs more than hashing the few nodes a one-off search puts in it, so the
+//! pages pay only once they are reused: pp's first plan (a search per agent) measured faster
+//! on the hash, CBS's thousands of low-level searches on the pages (README, Performance).
 
 use rustc_hash::FxHashMap;
 
@@ -12,6 +14,9 @@ pub(super) const ABSENT: u32 = u32::MAX;
 
 /// Entries per page (8 KiB).
 const PAGE_BITS: u32 = 10;
+
+/// Searches a planner runs on the hash map before it switches to pages.
+const WARM_SEARCHES: u32 = 32;
 
 /// The most keys kept in pages; larger state spaces use the hash map.
 const DENSE_MAX: usize = 1 << 28;
@@ -24,12 +29,14 @@ pub(super) struct Closed {
     generation: u32,
     use_dense: bool,
     sparse: FxHashMap<u64, u32>,
+    searches: u32,
 }
 
 impl Closed {
     /// Forgets every entry; keys of the next search are below `keys`.
     pub(super) fn reset(&mut self, keys: usize) {
-        self.use_dense = keys <= DENSE_MAX;
+        self.searches = self.searches.saturating_add(1);
+        self.use_dense = keys <= DENSE_MAX && self.searches > WARM_SEARCHES;
         if self.use_dense {
             let pages = keys.div_ceil(1 << PAGE_BITS);
             if self.pages.len() < pages {
