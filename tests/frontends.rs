@@ -157,7 +157,12 @@ fn stream_of_200_lines_with_5_bad_answers_each_in_order() {
     }
     let errors: Vec<String> = results.iter().filter_map(|r| r.error.clone()).collect();
     assert_eq!(errors.len(), 5);
-    assert!(errors[0].contains("invalid JSON"), "{}", errors[0]);
+    assert!(
+        errors[0].contains("not a JSON instance object"),
+        "{}",
+        errors[0]
+    );
+    assert!(errors[0].contains("bare word"), "{}", errors[0]);
     assert!(errors[2].contains("agents[0].goal"), "{}", errors[2]);
     assert!(errors[3].contains("time_limit_ms"), "{}", errors[3]);
     assert!(errors[4].contains("colour: unknown field"), "{}", errors[4]);
@@ -496,4 +501,11 @@ fn a_job_with_an_unknown_field_is_refused_by_name() {
         err.contains("sources[0]") && err.contains("exactly one"),
         "{err}"
     );
+}
+
+#[test]
+fn version_prints_the_crate_version() {
+    let (code, out, err) = run(marrt(&["--version"]), "");
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, format!("marrt {}\n", env!("CARGO_PKG_VERSION")));
 }
