@@ -44,7 +44,17 @@ pub struct PathTable<'a> {
     offsets: [Vec<(i32, i32)>; 5],
     /// Whether the separation is below 1, where conflicting moves always share a cell.
     sharing_rule: bool,
+    /// Below separation 1, while small enough: `who[t * cells + c]` is `1 +` the one agent
+    /// moving from `c` at `t`, 0 for none, [`MULTI`] for several (then the timeline says).
+    who: Vec<u32>,
+    who_on: bool,
 }
+
+/// A `who` entry of several agents.
+const MULTI: u32 = u32::MAX;
+
+/// The most `who` entries (16 MiB); beyond, the timelines alone answer.
+const WHO_MAX: usize = 1 << 22;
 
 impl<'a> PathTable<'a> {
     /// An empty table on `grid` under `rule`.
@@ -77,6 +87,8 @@ impl<'a> PathTable<'a> {
             horizon: 0,
             offsets,
             sharing_rule: rule.separation() < 1.0,
+            who: Vec::new(),
+            who_on: rule.separation() < 1.0,
         }
     }
 
@@ -110,11 +122,24 @@ impl<'a> PathTable<'a> {
         self.agents.push(agent as u32);
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
+        let cells = self.grid.len();
+        if self.who_on && self.who.len() < arrival as usize * cells {
+            if arrival as usize * cells > WHO_MAX {
+                self.who_on = false;
+                self.who = Vec::new();
+            } else {
+                self.who.resize(arrival as usize * cells, 0);
+            }
+        }
         for (t, &c) in path[..arrival as usize].iter().enumerate() {
             let k = self.slot_of(c);
             let line = &mut self.lines[k];
             let at = line.partition_point(|&e| e < (t as u32, a));
             line.insert(at, (t as u32, a));
+            if self.who_on {
+                let e = &mut self.who[t * cells + c.index()];
+                *e = if *e == 0 { a + 1 } else { MULTI };
+            }
         }
         let k = self.slot_of(path[arrival as usize]);
         self.rests[k].push((arrival, a));
@@ -133,10 +158,20 @@ impl<'a> PathTable<'a> {
         let path = std::mem::take(path);
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
+        let cells = self.grid.len();
         for (t, &c) in path[..arrival as usize].iter().enumerate() {
             let line = &mut self.lines[self.slot[c.index()] as usize - 1];
             if let Ok(at) = line.binary_search(&(t as u32, a)) {
                 line.remove(at);
+            }
+            if self.who_on {
+                let i = line.partition_point(|&(tb, _)| tb < t as u32);
+                let here = line[i..].iter().take_while(|e| e.0 == t as u32);
+                self.who[t * cells + c.index()] = match here.clone().count() {
+                    0 => 0,
+                    1 => line[i].1 + 1,
+                    _ => MULTI,
+                };
             }
         }
         let rest = &mut self.rests[self.slot[path[arrival as usize].index()] as usize - 1];
@@ -193,10 +228,23 @@ impl<'a> PathTable<'a> {
                     continue;
                 }
                 let (line, rest) = self.lists(c);
-                let mut i = line.partition_point(|&(tb, _)| tb < time);
+                // The moving agents from `who` when it knows them, else the timeline.
+                let (mut i, mut single) = (line.len(), u32::MAX);
+                if self.who_on {
+                    let at = time as usize * self.grid.len() + c.index();
+                    match self.who.get(at).copied().unwrap_or(0) {
+                        0 => {}
+                        MULTI => i = line.partition_point(|&(tb, _)| tb < time),
+                        e => single = e - 1,
+                    }
+                } else {
+                    i = line.partition_point(|&(tb, _)| tb < time);
+                }
                 let mut r = 0;
                 loop {
-                    let b = if i < line.len() && line[i].0 == time {
+                    let b = if single != u32::MAX {
+                        std::mem::replace(&mut single, u32::MAX)
+                    } else if i < line.len() && line[i].0 == time {
                         i += 1;
                         line[i - 1].1
                     } else if r < rest.len() {
