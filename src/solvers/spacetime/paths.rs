@@ -48,7 +48,13 @@ pub struct PathTable<'a> {
     /// moving from `c` at `t`, 0 for none, [`MULTI`] for several (then the timeline says).
     who: Vec<u32>,
     who_on: bool,
+    /// Paths inserted so far: `who` is built once they are many (zeroing it costs more than
+    /// a few queries save).
+    inserts: u32,
 }
+
+/// Insertions after which `who` is built.
+const WHO_WARM: u32 = 64;
 
 /// A `who` entry of several agents.
 const MULTI: u32 = u32::MAX;
@@ -88,7 +94,8 @@ impl<'a> PathTable<'a> {
             offsets,
             sharing_rule: rule.separation() < 1.0,
             who: Vec::new(),
-            who_on: rule.separation() < 1.0,
+            who_on: false,
+            inserts: 0,
         }
     }
 
@@ -123,6 +130,10 @@ impl<'a> PathTable<'a> {
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
         let cells = self.grid.len();
+        self.inserts = self.inserts.saturating_add(1);
+        if self.sharing_rule && self.inserts == WHO_WARM {
+            self.build_who();
+        }
         if self.who_on && self.who.len() < arrival as usize * cells {
             if arrival as usize * cells > WHO_MAX {
                 self.who_on = false;
@@ -185,6 +196,26 @@ impl<'a> PathTable<'a> {
         // Keep the buffer for the next path of this agent.
         self.paths[agent] = path;
         self.paths[agent].clear();
+    }
+
+    /// Builds `who` from the timelines, if it fits.
+    fn build_who(&mut self) {
+        let cells = self.grid.len();
+        let rows = self.horizon as usize;
+        if rows * cells > WHO_MAX {
+            return;
+        }
+        self.who = vec![0; rows * cells];
+        for (c, &s) in self.slot.iter().enumerate() {
+            if s == 0 {
+                continue;
+            }
+            for &(t, b) in &self.lines[s as usize - 1] {
+                let e = &mut self.who[t as usize * cells + c];
+                *e = if *e == 0 { b + 1 } else { MULTI };
+            }
+        }
+        self.who_on = true;
     }
 
     /// The index of `c`'s lists, made on first use.
