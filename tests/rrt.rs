@@ -114,6 +114,7 @@ fn paper(size: u32, agents: usize, index: usize) -> Problem {
 fn fingerprint(r: &SolveResult) -> String {
     let mut stats = r.stats.clone();
     stats.remove("iterations_per_s");
+    stats.remove("shortcut_ms");
     let costs: Vec<u64> = r.trace.iter().map(|t| t.1).collect();
     format!(
         "{:?} {:?} {:?} {:?} {:?} {:?}",
@@ -149,6 +150,92 @@ fn one_thread_and_an_iteration_cap_give_the_same_result_bit_for_bit() {
 }
 
 #[test]
+fn with_an_iteration_cap_the_thread_count_changes_nothing() {
+    // The example: 50x50, 8 agents, 3000 iterations, 2 restarts, seed 7 gave 321 on
+    // one thread and 315 on two before restarts shared plans only at batch boundaries.
+    for (size, agents, algorithm, restarts) in [(50, 8, "marrt", 2), (30, 7, "ismarrt", 3)] {
+        let problem = paper(size, agents, 0);
+        let run = |threads: usize| {
+            let s = Settings {
+                restarts,
+                threads,
+                seed: 7,
+                ..settings(3000)
+            };
+            let mut r = solve(&problem, algorithm, &s);
+            assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+            assert_eq!(r.stats["sharing"], "batch");
+            r.stats.remove("threads");
+            fingerprint(&r)
+        };
+        let one = run(1);
+        for threads in [2, 3, 0] {
+            assert_eq!(
+                one,
+                run(threads),
+                "{algorithm} {size}x{size}: {threads} threads"
+            );
+        }
+    }
+}
+
+/// MA-RRT* with every addition to the paper's loop off: uniform samples, no pruning, no
+/// reseeding, no shortcuts.
+fn bare(iterations: u64, seed: u64) -> Settings {
+    let mut s = Settings {
+        seed,
+        ..settings(iterations)
+    };
+    for (k, v) in [
+        ("prune", "false"),
+        ("reseed_after", "0"),
+        ("informed", "false"),
+        ("goal_rewire", "false"),
+        ("shortcut", "false"),
+    ] {
+        s.params.insert(k.into(), v.into());
+    }
+    s
+}
+
+#[test]
+fn a_tree_holding_the_whole_joint_space_reaches_the_optimum() {
+    // 5x3 with two pillars, three agents: 1716 joint states, optimum 16 (proved by OA). Before
+    // a duplicate state re-ran choose-parent and rewiring, seeds 2 and 4 stalled at 17.
+    let rows = [".....", ".@.@.", "....."];
+    let grid = Arc::new(Grid::new(5, 3, |x, y| {
+        rows[y as usize].as_bytes()[x as usize] == b'.'
+    }));
+    let inst = Instance::from_coords(
+        "pillars",
+        grid,
+        &[([0, 0], [4, 0]), ([4, 0], [0, 0]), ([2, 2], [2, 0])],
+        0.8,
+    )
+    .unwrap();
+    assert_eq!(optimum(&inst, OracleObjective::Cost, 1_000_000), Some(16));
+    let problem = Problem::new(inst);
+    for seed in 1..=6 {
+        let r = solve(&problem, "marrt", &bare(40_000, seed));
+        assert_eq!(r.cost, Some(16), "seed {seed}: {:?}", r.trace);
+        assert!(r.stats["duplicates"].as_u64().unwrap() > 0);
+    }
+    // Small oracle instances whose joint space is at most a few thousand states.
+    let mut checked = 0;
+    for (inst, opt) in oracle_instances() {
+        let free = inst.grid().free_cells().len() as u64;
+        let Some(opt) = opt else { continue };
+        if free.pow(inst.num_agents() as u32) > 2000 || inst.num_agents() < 2 {
+            continue;
+        }
+        let r = solve(&Problem::new(inst.clone()), "marrt", &bare(40_000, 1));
+        assert_eq!(r.cost, Some(opt), "{}: {:?}", inst.name(), r.trace);
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} small instances");
+}
+
+#[test]
 fn the_spatial_hash_changes_nothing_but_speed() {
     for (size, agents) in [(10, 8), (30, 5), (50, 10)] {
         let problem = paper(size, agents, 1);
@@ -176,9 +263,16 @@ fn every_option_solves_and_validates() {
         ("prune", "false"),
         ("max_steps", "3"),
         ("p_goal", "0.3"),
+        ("steer_wait", "always"),
+        ("steer_wait", "goal"),
+        ("rewire", "after_first"),
+        ("goal_rewire", "true"),
+        ("informed", "false"),
+        ("shortcut", "false"),
+        ("preset", "original"),
     ] {
-        // Manhattan everywhere (the original code's steering) is weak with uniform samples.
-        let algorithms: &[&str] = if k == "heuristic" {
+        // Manhattan everywhere (the authors' code's steering) is weak with uniform samples.
+        let algorithms: &[&str] = if k == "heuristic" || k == "preset" {
             &["ismarrt"]
         } else {
             &["marrt", "ismarrt"]
@@ -245,7 +339,7 @@ impl Solver for FromPlan {
         "test wrapper"
     }
     fn params(&self) -> &'static [Param] {
-        rrt::config::PARAMS
+        rrt::config::ISMARRT_PARAMS
     }
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         rrt::solve_from(problem, settings, run, Sampling::Informed, Some(&self.0))
@@ -264,7 +358,7 @@ impl Solver for OfferThenIsMarrt {
         "test wrapper"
     }
     fn params(&self) -> &'static [Param] {
-        rrt::config::PARAMS
+        rrt::config::ISMARRT_PARAMS
     }
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
         run.offer(self.0.clone());
@@ -276,7 +370,7 @@ impl Solver for OfferThenIsMarrt {
 fn a_warm_start_plan_is_the_first_branch_and_only_improves() {
     let problem = paper(30, 8, 3);
     // A valid plan, probably not optimal: a short isMA-RRT* run.
-    let first = solve(&problem, "ismarrt", &settings(150));
+    let first = solve(&problem, "ismarrt", &settings(1000));
     assert_eq!(first.status, Status::Solved);
     let plan = plan_again(&first, &problem);
     let cost = first.cost.unwrap();

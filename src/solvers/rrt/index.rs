@@ -1,7 +1,7 @@
 //! The neighbour index: nearest, k-nearest and radius queries under the joint distance
 //! `D(u, x) = Σ_i manhattan(u_i, x_i)`.
 //!
-//! The one idea: `D` is at least the L1 distance between the two states' *coordinate sums*
+//! `D` is at least the L1 distance between the two states' *coordinate sums*
 //! `(Σ_i x_i, Σ_i y_i)` (the triangle inequality, agent by agent), so a 2-D spatial hash
 //! over that projection bounds `D` from below for a whole bucket at once. A query visits
 //! buckets in rings of growing bound and stops when the bound exceeds the current answer, and
