@@ -13,25 +13,7 @@ use marrt::solvers::astar::{Budget, Expansion, GroupSearch, Outcome, Query};
 use marrt::solvers::spacetime::PathTable;
 use marrt::{Cell, Instance, Plan, Problem, Run, Settings, validate};
 
-/// Whether two unit-time straight motions come within `sep`: the closest approach of
-/// `r + s·v` over `s ∈ [0, 1]`, in plain floating point (not the library's table).
-fn too_close(g: &marrt::Grid, a0: Cell, a1: Cell, b0: Cell, b1: Cell, sep: f64) -> bool {
-    let p = |c: Cell| {
-        let (x, y) = g.xy(c);
-        (x as f64, y as f64)
-    };
-    let (a0, a1, b0, b1) = (p(a0), p(a1), p(b0), p(b1));
-    let r = (a0.0 - b0.0, a0.1 - b0.1);
-    let v = ((a1.0 - a0.0) - (b1.0 - b0.0), (a1.1 - a0.1) - (b1.1 - b0.1));
-    let vv = v.0 * v.0 + v.1 * v.1;
-    let s = if vv == 0.0 {
-        0.0
-    } else {
-        (-(r.0 * v.0 + r.1 * v.1) / vv).clamp(0.0, 1.0)
-    };
-    let d = (r.0 + s * v.0, r.1 + s * v.1);
-    d.0 * d.0 + d.1 * d.1 <= sep * sep + 1e-9
-}
+use common::too_close;
 
 /// The optimal cost of moving `group` from its starts to its goals without conflicting with
 /// `fixed` paths, by Dijkstra over (cells, time clamped to when the fixed paths end).

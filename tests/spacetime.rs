@@ -3,11 +3,14 @@
 //! reserved paths (arbitrary walks, which may cross each other), separations 0.5, 0.8 and 1.0,
 //! both objectives and random "finish no earlier than" times.
 
+mod common;
+
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
+use common::too_close;
 use marrt::model::separation::min_distance_sq;
 use marrt::solver::StopCheck;
 use marrt::solvers::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
@@ -32,21 +35,6 @@ impl Rng {
 fn xy(g: &Grid, c: Cell) -> (f64, f64) {
     let (x, y) = g.xy(c);
     (x as f64, y as f64)
-}
-
-/// Whether two unit-time straight motions come within `sep`, in plain floating point.
-fn too_close(g: &Grid, a0: Cell, a1: Cell, b0: Cell, b1: Cell, sep: f64) -> bool {
-    let (a0, a1, b0, b1) = (xy(g, a0), xy(g, a1), xy(g, b0), xy(g, b1));
-    let r = (a0.0 - b0.0, a0.1 - b0.1);
-    let v = ((a1.0 - a0.0) - (b1.0 - b0.0), (a1.1 - a0.1) - (b1.1 - b0.1));
-    let vv = v.0 * v.0 + v.1 * v.1;
-    let s = if vv == 0.0 {
-        0.0
-    } else {
-        (-(r.0 * v.0 + r.1 * v.1) / vv).clamp(0.0, 1.0)
-    };
-    let d = (r.0 + s * v.0, r.1 + s * v.1);
-    d.0 * d.0 + d.1 * d.1 <= sep * sep + 1e-9
 }
 
 fn at(p: &[Cell], t: usize) -> Cell {
