@@ -476,7 +476,6 @@ pub fn solve_with_cancel(
     result.num_agents = Some(instance.num_agents());
     result.width = Some(instance.grid().width());
     result.height = Some(instance.grid().height());
-    result.lower_bound = problem.lower_bound();
     result.stats = settings.to_stats();
 
     if let Err(e) = check_settings(solver, settings) {
@@ -484,7 +483,9 @@ pub fn solve_with_cancel(
         result.error = Some(e.to_string());
         return result;
     }
+    // The clock starts before the lower bound, which builds the distance tables: they count.
     let run = Run::new(problem, settings, cancel);
+    result.lower_bound = problem.lower_bound();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;
         result

@@ -1,11 +1,11 @@
 //! Single-agent shortest-path distances: the heuristic and the lower bound of every solver.
 //!
-//! The one idea: with static obstacles, the distance from any cell to an agent's goal on the
-//! free grid (other agents ignored) never changes, so it is computed once per instance by one
-//! breadth-first search from the goal into a flat array indexed by cell id, and every solver
-//! reads it: A*'s heuristic, the greedy extensions of MA-RRT*, the lower bound of SPEC §3.
-
-use std::collections::VecDeque;
+//! With static obstacles, the distance from any cell to an agent's goal on the free grid
+//! (other agents ignored) never changes, so it is computed by one breadth-first search from
+//! the goal into a flat array indexed by cell id, and every solver reads it: A*'s heuristic,
+//! the greedy extensions of MA-RRT*, PIBT's preference order, the lower bound of
+//! [`crate::model::Problem::lower_bound`]. A [`crate::model::Problem`] builds each agent's table
+//! the first time a solver asks for it, so building them is part of the timed solve.
 
 use super::grid::{Cell, Grid};
 
@@ -23,17 +23,21 @@ impl DistanceTable {
     /// Breadth-first search from `target` over the free cells.
     pub fn new(grid: &Grid, target: Cell) -> DistanceTable {
         let mut dist = vec![Self::UNREACHABLE; grid.len()];
-        let mut queue = VecDeque::with_capacity(grid.free_cells().len());
+        // A flat FIFO: every free cell enters at most once, so a vector with a read cursor
+        // is the whole queue.
+        let mut queue: Vec<Cell> = Vec::with_capacity(grid.free_cells().len());
         if grid.is_free(target) {
             dist[target.index()] = 0;
-            queue.push_back(target);
+            queue.push(target);
         }
-        while let Some(c) = queue.pop_front() {
+        let mut head = 0;
+        while let Some(&c) = queue.get(head) {
+            head += 1;
             let d = dist[c.index()] + 1;
-            for n in grid.neighbors(c) {
-                if dist[n.index()] == Self::UNREACHABLE {
+            for &n in &grid.steps(c)[1..] {
+                if n != Cell::NONE && dist[n.index()] == Self::UNREACHABLE {
                     dist[n.index()] = d;
-                    queue.push_back(n);
+                    queue.push(n);
                 }
             }
         }

@@ -1,55 +1,71 @@
-//! A [`Problem`]: an instance together with everything every solver derives from it once.
+//! A [`Problem`]: an instance together with everything every solver derives from it.
 //!
-//! The one idea: the per-instance precomputation (the tabulated separation rule, one BFS
-//! distance table per agent, the lower bound, whether some goal is unreachable) is done once
-//! when the problem is built and then shared, read-only, by every solver, every restart and
-//! every thread. It is what OMPL calls the problem definition.
+//! The derived data — the tabulated separation rule, one BFS distance table per agent, the
+//! lower bound, whether some goal is unreachable — is shared, read-only, by every solver,
+//! every restart and every thread. Building it is cheap up front (the rule and one labelling
+//! of the map's connected components, linear in the map); the distance tables, which cost one
+//! BFS over the map each, are built the first time a solver reads them, so at a thousand
+//! agents that work happens inside the timed solve rather than before its clock starts.
+
+use std::sync::OnceLock;
 
 use super::distance::DistanceTable;
 use super::grid::{Cell, Grid};
 use super::instance::Instance;
 use super::separation::SeparationRule;
 
-/// An instance with its derived tables. Immutable, `Send + Sync`.
+/// An instance with its derived tables. Immutable once built (tables appear on first read
+/// and never change), `Send + Sync`.
 #[derive(Clone, Debug)]
 pub struct Problem {
     instance: Instance,
     rule: SeparationRule,
-    distances: Vec<DistanceTable>,
-    lower_bound: Option<u64>,
+    distances: Vec<OnceLock<DistanceTable>>,
+    lower_bound: OnceLock<Option<u64>>,
     unreachable: Option<usize>,
 }
 
+/// The connected component of every cell of `grid` (`u32::MAX` for blocked cells): one
+/// flood fill, linear in the map.
+fn components(grid: &Grid) -> Vec<u32> {
+    let mut comp = vec![u32::MAX; grid.len()];
+    let mut stack = Vec::new();
+    let mut next = 0;
+    for &c in grid.free_cells() {
+        if comp[c.index()] != u32::MAX {
+            continue;
+        }
+        comp[c.index()] = next;
+        stack.push(c);
+        while let Some(v) = stack.pop() {
+            for &n in &grid.steps(v)[1..] {
+                if n != Cell::NONE && comp[n.index()] == u32::MAX {
+                    comp[n.index()] = next;
+                    stack.push(n);
+                }
+            }
+        }
+        next += 1;
+    }
+    comp
+}
+
 impl Problem {
-    /// Derives the tables of `instance`: one BFS per agent.
+    /// Derives what every solver needs of `instance`; the distance tables come later, on
+    /// first read.
     pub fn new(instance: Instance) -> Problem {
-        let grid = instance.grid();
-        let distances: Vec<DistanceTable> = instance
-            .agents()
-            .iter()
-            .map(|a| DistanceTable::new(grid, a.goal))
-            .collect();
+        let comp = components(instance.grid());
         let unreachable = instance
             .agents()
             .iter()
-            .zip(&distances)
-            .position(|(a, d)| !d.reaches(a.start));
-        let lower_bound = match unreachable {
-            Some(_) => None,
-            None => Some(
-                instance
-                    .agents()
-                    .iter()
-                    .zip(&distances)
-                    .map(|(a, d)| d.get(a.start) as u64)
-                    .sum(),
-            ),
-        };
+            .position(|a| comp[a.start.index()] != comp[a.goal.index()]);
         Problem {
             rule: SeparationRule::new(instance.separation()),
+            distances: (0..instance.num_agents())
+                .map(|_| OnceLock::new())
+                .collect(),
+            lower_bound: OnceLock::new(),
             instance,
-            distances,
-            lower_bound,
             unreachable,
         }
     }
@@ -86,21 +102,34 @@ impl Problem {
         &self.rule
     }
 
-    /// Agent `i`'s distance-to-goal table.
+    /// Agent `i`'s distance-to-goal table, built by one BFS on the first call (concurrent
+    /// first callers wait for the one build). Hot loops should hold on to the reference.
     #[inline]
     pub fn distance(&self, i: usize) -> &DistanceTable {
-        &self.distances[i]
+        self.distances[i].get_or_init(|| DistanceTable::new(self.grid(), self.goal(i)))
     }
 
-    /// All agents' distance-to-goal tables.
-    pub fn distances(&self) -> &[DistanceTable] {
-        &self.distances
+    /// Whether agent `i`'s table has been built yet.
+    pub fn has_distance(&self, i: usize) -> bool {
+        self.distances[i].get().is_some()
     }
 
-    /// SPEC §3's lower bound: the sum of the agents' single-agent distances. `None` when the
-    /// problem is infeasible.
+    /// All agents' distance-to-goal tables, building those not built yet.
+    pub fn distances(&self) -> Vec<&DistanceTable> {
+        (0..self.num_agents()).map(|i| self.distance(i)).collect()
+    }
+
+    /// The lower bound: the sum of the agents' single-agent distances (builds every table
+    /// on the first call). `None` when the problem is infeasible.
     pub fn lower_bound(&self) -> Option<u64> {
-        self.lower_bound
+        *self.lower_bound.get_or_init(|| match self.unreachable {
+            Some(_) => None,
+            None => Some(
+                (0..self.num_agents())
+                    .map(|i| self.distance(i).get(self.start(i)) as u64)
+                    .sum(),
+            ),
+        })
     }
 
     /// The first agent whose goal cannot be reached from its start, if any: then no plan
@@ -112,5 +141,58 @@ impl Problem {
     /// Whether some agent's goal is unreachable.
     pub fn is_trivially_infeasible(&self) -> bool {
         self.unreachable.is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Agent;
+
+    #[test]
+    fn tables_are_built_on_first_read_and_agree_with_a_fresh_bfs() {
+        // . . @ .
+        // . . @ .
+        let grid = Grid::new(4, 2, |x, _| x != 2);
+        let c = |x, y| grid.cell_at(x, y).unwrap();
+        let agents = vec![
+            Agent {
+                start: c(0, 0),
+                goal: c(1, 1),
+            },
+            Agent {
+                start: c(1, 0),
+                goal: c(0, 1),
+            },
+        ];
+        let p = Problem::new(
+            Instance::new("t", std::sync::Arc::new(grid.clone()), agents, 0.8).unwrap(),
+        );
+        assert!(!p.has_distance(0) && !p.has_distance(1));
+        assert_eq!(p.distance(1), &DistanceTable::new(&grid, c(0, 1)));
+        assert!(!p.has_distance(0) && p.has_distance(1));
+        assert_eq!(p.lower_bound(), Some(2 + 2));
+        assert!(p.has_distance(0));
+        assert_eq!(p.unreachable_agent(), None);
+    }
+
+    #[test]
+    fn a_goal_in_another_component_is_unreachable_without_any_bfs() {
+        let grid = Grid::new(4, 1, |x, _| x != 2);
+        let c = |x| grid.cell_at(x, 0).unwrap();
+        let agents = vec![
+            Agent {
+                start: c(0),
+                goal: c(1),
+            },
+            Agent {
+                start: c(1),
+                goal: c(3),
+            },
+        ];
+        let p = Problem::new(Instance::new("t", std::sync::Arc::new(grid), agents, 0.8).unwrap());
+        assert_eq!(p.unreachable_agent(), Some(1));
+        assert!(!p.has_distance(0) && !p.has_distance(1));
+        assert_eq!(p.lower_bound(), None);
     }
 }
