@@ -9,6 +9,7 @@ pub mod auto;
 pub mod cbs;
 pub mod id;
 pub mod ja;
+pub mod lacam;
 pub mod oa;
 pub mod od;
 pub mod pp;
@@ -27,6 +28,7 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &rrt::Marrt,
     &rrt::IsMarrt,
     &pp::Pp,
+    &lacam::Lacam,
     &auto::Auto,
     &sequential::Sequential,
 ];

@@ -1,0 +1,115 @@
+//! LaCAM\* (`lacam`): a search over configurations whose successors come from PIBT — the
+//! solver for hundreds to thousands of agents.
+//!
+//! Okumura's LaCAM (AAAI 2023) searches depth first over configurations (one cell per agent)
+//! and generates each successor with one step of PIBT (Okumura et al., AIJ 2022), which moves
+//! every agent at once towards its goal by priority inheritance: a step costs time linear in
+//! the number of agents, so a first plan for a thousand agents takes a fraction of a second.
+//! Low-level constraints, tried breadth first per configuration, make the search complete:
+//! it finds a plan when one exists and proves `infeasible` when it has exhausted the
+//! reachable configurations. LaCAM\* (IJCAI 2023) keeps searching after the first plan and
+//! rewires the explored configuration graph, so its cost falls over time, and a search that
+//! exhausts the space has proved its plan optimal.
+//!
+//! PIBT is generalised to the project's separation rule ([`crate::model::separation`]): a
+//! move is legal only when it keeps the separation with every move already fixed this step,
+//! and priority passes to every neighbour the move would otherwise collide with; see
+//! `pibt`. The search's edge cost is the agents' summed step cost of `cost` (a wait on one's
+//! own destination is free). Under `soc` the search is the same and each plan is priced by
+//! the run under `soc`; exhausting the space then proves nothing about optimality.
+//!
+//! Files: `pibt` (the successor generator), `search` (configurations, constraints,
+//! rewiring), `table` (the configuration store and hash index).
+
+mod pibt;
+mod search;
+mod table;
+
+use crate::model::Problem;
+use crate::rng::rng_for;
+use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver, StopCheck};
+
+use search::{Outcome, Search};
+
+/// LaCAM\*: configuration search with PIBT successors, complete and anytime.
+pub struct Lacam;
+
+/// Whether to keep improving after the first plan.
+const ANYTIME: Param = Param {
+    name: "anytime",
+    default: "true",
+    help: "keep searching and rewiring after the first plan (LaCAM*); false stops at the \
+           first plan (LaCAM)",
+};
+
+/// The chance of restarting the depth-first descent from the start configuration.
+const RESTART_RATE: Param = Param {
+    name: "restart_rate",
+    default: "0.001",
+    help: "probability, on reaching a known configuration, of continuing from the start \
+           configuration instead (diversifies the refinement)",
+};
+
+/// The random stream of LaCAM under the master seed.
+const STREAM: u64 = 0x1aca;
+
+impl Solver for Lacam {
+    fn name(&self) -> &'static str {
+        "lacam"
+    }
+
+    fn description(&self) -> &'static str {
+        "LaCAM*: depth-first search over configurations with PIBT successors; complete, \
+         anytime, for hundreds to thousands of agents"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        &[ANYTIME, RESTART_RATE]
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        let anytime: bool = ANYTIME.read(settings)?;
+        let restart_rate: f64 = RESTART_RATE.read(settings)?;
+        if !(0.0..=1.0).contains(&restart_rate) {
+            return Err(SolveError::Settings(format!(
+                "parameter `restart_rate`: {restart_rate} is not a probability"
+            )));
+        }
+        let mut stop = StopCheck::new(run, settings.max_iterations);
+        // The tables are built here on first use; the clock is read between agents so a
+        // thousand builds cannot run far past the deadline.
+        let mut dist = Vec::with_capacity(problem.num_agents());
+        for i in 0..problem.num_agents() {
+            if stop.now() {
+                return Ok(());
+            }
+            dist.push(problem.distance(i));
+        }
+        let rng = rng_for(settings.seed, &[STREAM]);
+        let mut search = Search::new(problem, dist, rng, restart_rate);
+        let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
+        let outcome = search.run(&mut stop, max_nodes, |s| {
+            if let Some(plan) = s.plan() {
+                run.offer(plan);
+            }
+            anytime
+        });
+        run.set_stat("configurations", search.configurations() as u64);
+        run.set_stat("constraints", search.constraint_count() as u64);
+        run.set_stat("expansions", search.counters.expansions);
+        run.set_stat("pibt_failures", search.counters.pibt_failures);
+        run.set_stat("rewired", search.counters.rewired);
+        if outcome == Outcome::Exhausted {
+            match search.goal_cost() {
+                None => run.prove_infeasible(),
+                Some(_) if settings.objective == Objective::Cost => run.prove_optimal(),
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,379 @@
+//! LaCAM*'s search over configurations: depth-first over the configuration graph with PIBT
+//! as the successor generator, low-level constraints for completeness, and Dijkstra-style
+//! rewiring for eventual optimality.
+//!
+//! Each search node is one configuration (its id in the [`ConfigTable`]). Expanding a node
+//! pops one *constraint* from its own breadth-first tree of constraints — a constraint fixes
+//! the next cells of the first `d` agents in the node's priority order — grows that tree by
+//! the next agent's five choices, and asks PIBT for a successor that obeys the constraint. A
+//! node stays on the stack until its constraint tree is exhausted, so every legal successor
+//! of every reached configuration is eventually generated: when the stack empties without
+//! reaching the goal configuration there is no plan (Okumura, AAAI 2023).
+//!
+//! After the first plan the search goes on (LaCAM*, IJCAI 2023). Every generated edge is
+//! kept with its cost (the agents' summed step costs, a wait on one's own goal free); when a
+//! known configuration is reached again, costs-so-far are relaxed through the edge graph and
+//! the parents rewired, so the goal's cost falls whenever a cheaper way to it appears. Nodes
+//! whose cost-so-far plus the summed distances to go cannot beat the goal are dropped from
+//! the stack (and pushed back if rewiring makes them cheaper). When the stack empties with
+//! the goal reached, no configuration path is cheaper: the plan is optimal.
+
+use std::collections::VecDeque;
+
+use crate::model::{Cell, DistanceTable, Grid, Objective, Plan, Problem};
+use crate::rng::{Rng, chance};
+use crate::solver::StopCheck;
+
+use super::pibt::Pibt;
+use super::table::ConfigTable;
+
+const NONE: u32 = u32::MAX;
+
+/// One configuration's search state.
+struct Node {
+    parent: u32,
+    g: u64,
+    h: u64,
+    /// Successors generated from this node, with the edge's cost.
+    edges: Vec<(u32, u32)>,
+    /// The constraints still to try, breadth first: ids into the constraint arena.
+    tree: VecDeque<u32>,
+}
+
+/// A constraint: the agent at `depth - 1` of the node's order goes to `at`, plus its
+/// parent's constraints. Constraint 0 (depth 0, no agent) is every tree's root.
+#[derive(Clone, Copy)]
+struct Constraint {
+    parent: u32,
+    who: u32,
+    at: Cell,
+    depth: u32,
+}
+
+/// How a search ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Outcome {
+    /// Every reachable configuration that could lead to a cheaper plan was expanded.
+    Exhausted,
+    /// The termination condition (deadline, cancel, caps) stopped it.
+    Stopped,
+}
+
+/// Counters for the result's `stats`.
+#[derive(Default, Debug)]
+pub(super) struct Counters {
+    pub expansions: u64,
+    pub pibt_failures: u64,
+    pub rewired: u64,
+}
+
+/// The state of one LaCAM* search.
+pub(super) struct Search<'a> {
+    grid: &'a Grid,
+    n: usize,
+    goals: Vec<Cell>,
+    dist: Vec<&'a DistanceTable>,
+    table: ConfigTable,
+    nodes: Vec<Node>,
+    /// PIBT priorities, `n` per node.
+    priorities: Vec<f32>,
+    constraints: Vec<Constraint>,
+    pibt: Pibt<'a>,
+    rng: Rng,
+    restart_rate: f64,
+    open: Vec<u32>,
+    goal: Option<u32>,
+    /// Scratch: the order of the node `order_of` was last computed for.
+    order: Vec<u32>,
+    order_of: u32,
+    fixed: Vec<(u32, Cell)>,
+    succ: Vec<Cell>,
+    queue: VecDeque<u32>,
+    /// Counters.
+    pub counters: Counters,
+}
+
+impl<'a> Search<'a> {
+    /// A search from the problem's starts; `dist` holds every agent's table.
+    pub fn new(
+        problem: &'a Problem,
+        dist: Vec<&'a DistanceTable>,
+        rng: Rng,
+        restart_rate: f64,
+    ) -> Self {
+        let n = problem.num_agents();
+        let goals: Vec<Cell> = (0..n).map(|i| problem.goal(i)).collect();
+        let starts: Vec<Cell> = (0..n).map(|i| problem.start(i)).collect();
+        let cells = problem.grid().free_cells().len() as f32 + 1.0;
+        let mut s = Search {
+            grid: problem.grid(),
+            n,
+            pibt: Pibt::new(problem.grid(), problem.rule(), dist.clone()),
+            table: ConfigTable::new(n),
+            nodes: Vec::new(),
+            priorities: starts
+                .iter()
+                .zip(&dist)
+                .map(|(&c, d)| d.get(c) as f32 / cells)
+                .collect(),
+            constraints: vec![Constraint {
+                parent: NONE,
+                who: NONE,
+                at: Cell::NONE,
+                depth: 0,
+            }],
+            rng,
+            restart_rate,
+            open: vec![0],
+            goal: None,
+            order: Vec::with_capacity(n),
+            order_of: NONE,
+            fixed: Vec::new(),
+            succ: Vec::with_capacity(n),
+            queue: VecDeque::new(),
+            counters: Counters::default(),
+            goals,
+            dist,
+        };
+        s.table.find_or_insert(&starts);
+        let h = s.h(&starts);
+        s.nodes.push(Node {
+            parent: NONE,
+            g: 0,
+            h,
+            edges: Vec::new(),
+            tree: VecDeque::from([0]),
+        });
+        if starts == s.goals {
+            s.goal = Some(0);
+        }
+        s
+    }
+
+    fn h(&self, config: &[Cell]) -> u64 {
+        config
+            .iter()
+            .zip(&self.dist)
+            .map(|(&c, d)| u64::from(d.get(c)))
+            .sum()
+    }
+
+    fn edge_cost(&self, from: &[Cell], to: &[Cell]) -> u32 {
+        let mut c = 0;
+        for i in 0..self.n {
+            c += Objective::Cost.step_cost(self.goals[i], from[i], to[i]);
+        }
+        c
+    }
+
+    /// Number of configurations reached.
+    pub fn configurations(&self) -> usize {
+        self.table.len()
+    }
+
+    /// Number of constraints created.
+    pub fn constraint_count(&self) -> usize {
+        self.constraints.len()
+    }
+
+    /// The goal's cost-so-far (its summed step costs), once it has been reached.
+    pub fn goal_cost(&self) -> Option<u64> {
+        self.goal.map(|g| self.nodes[g as usize].g)
+    }
+
+    /// The plan to the goal configuration along the current parents.
+    pub fn plan(&self) -> Option<Plan> {
+        let mut k = self.goal?;
+        let mut states = Vec::new();
+        while k != NONE {
+            states.push(self.table.get(k));
+            k = self.nodes[k as usize].parent;
+        }
+        states.reverse();
+        Some(Plan::from_joint_states(&states))
+    }
+
+    /// Searches until exhausted or `stop` says stop, calling `on_plan` whenever the goal's
+    /// cost falls (the first time it is reached, then after each rewiring that lowers it);
+    /// `on_plan` returning false stops the search.
+    pub fn run(
+        &mut self,
+        stop: &mut StopCheck,
+        max_nodes: usize,
+        mut on_plan: impl FnMut(&Self) -> bool,
+    ) -> Outcome {
+        if self.goal.is_some() && !on_plan(self) {
+            return Outcome::Stopped;
+        }
+        // Large configurations make each expansion long: read the clock every time then.
+        let clock_every_time = self.n >= 64;
+        loop {
+            if stop.iteration() || (clock_every_time && stop.now()) {
+                return Outcome::Stopped;
+            }
+            if self.table.len() >= max_nodes {
+                return Outcome::Stopped;
+            }
+            let Some(&k) = self.open.last() else {
+                return Outcome::Exhausted;
+            };
+            let node = &self.nodes[k as usize];
+            if let Some(g) = self.goal
+                && node.g + node.h >= self.nodes[g as usize].g
+            {
+                self.open.pop();
+                continue;
+            }
+            let Some(l) = self.nodes[k as usize].tree.pop_front() else {
+                self.open.pop();
+                continue;
+            };
+            self.counters.expansions += 1;
+            self.compute_order(k);
+            let c = self.constraints[l as usize];
+            if (c.depth as usize) < self.n {
+                let i = self.order[c.depth as usize];
+                let at = self.table.get(k)[i as usize];
+                let mut choices = *self.grid.steps(at);
+                // Shuffled so that no direction is always tried first.
+                for a in (1..5).rev() {
+                    let b = crate::rng::below(&mut self.rng, a as u64 + 1) as usize;
+                    choices.swap(a, b);
+                }
+                for u in choices {
+                    if u != Cell::NONE {
+                        let id = self.constraints.len() as u32;
+                        self.constraints.push(Constraint {
+                            parent: l,
+                            who: i,
+                            at: u,
+                            depth: c.depth + 1,
+                        });
+                        self.nodes[k as usize].tree.push_back(id);
+                    }
+                }
+            }
+            self.fixed.clear();
+            let mut q = l;
+            while q != 0 {
+                let c = self.constraints[q as usize];
+                self.fixed.push((c.who, c.at));
+                q = c.parent;
+            }
+            self.fixed.reverse();
+            let from = self.table.get(k);
+            if !self
+                .pibt
+                .step(from, &self.order, &self.fixed, &mut self.rng, &mut self.succ)
+            {
+                self.counters.pibt_failures += 1;
+                continue;
+            }
+            let cost = self.edge_cost(self.table.get(k), &self.succ);
+            let succ = std::mem::take(&mut self.succ);
+            let (id, new) = self.table.find_or_insert(&succ);
+            if new {
+                self.insert(k, id, cost, &succ);
+                if succ == self.goals {
+                    self.goal = Some(id);
+                    if !on_plan(self) {
+                        self.succ = succ;
+                        return Outcome::Stopped;
+                    }
+                }
+            } else {
+                let edges = &mut self.nodes[k as usize].edges;
+                if !edges.iter().any(|&(t, _)| t == id) {
+                    edges.push((id, cost));
+                }
+                let before = self.goal_cost();
+                self.rewire(k);
+                if self.goal_cost() < before && !on_plan(self) {
+                    self.succ = succ;
+                    return Outcome::Stopped;
+                }
+                let back = if chance(&mut self.rng, self.restart_rate) {
+                    0
+                } else {
+                    id
+                };
+                if self.beats_goal(back) {
+                    self.open.push(back);
+                }
+            }
+            self.succ = succ;
+        }
+    }
+
+    fn beats_goal(&self, k: u32) -> bool {
+        let n = &self.nodes[k as usize];
+        self.goal.is_none_or(|g| n.g + n.h < self.nodes[g as usize].g)
+    }
+
+    /// Adds node `id` (configuration `config`, just stored) reached from `parent`.
+    fn insert(&mut self, parent: u32, id: u32, cost: u32, config: &[Cell]) {
+        debug_assert_eq!(id as usize, self.nodes.len());
+        let n = self.n;
+        let base = parent as usize * n;
+        for i in 0..n {
+            let p = self.priorities[base + i];
+            let p = if config[i] == self.goals[i] {
+                p - p.floor()
+            } else {
+                p + 1.0
+            };
+            self.priorities.push(p);
+        }
+        let g = self.nodes[parent as usize].g + u64::from(cost);
+        let h = self.h(config);
+        self.nodes.push(Node {
+            parent,
+            g,
+            h,
+            edges: Vec::new(),
+            tree: VecDeque::from([0]),
+        });
+        self.nodes[parent as usize].edges.push((id, cost));
+        if self.beats_goal(id) {
+            self.open.push(id);
+        }
+    }
+
+    /// Relaxes costs-so-far from node `from` through the edge graph (label correcting: a
+    /// node whose cost falls is relaxed again), rewiring parents, and puts back on the stack
+    /// every node that becomes able to beat the goal.
+    fn rewire(&mut self, from: u32) {
+        self.queue.clear();
+        self.queue.push_back(from);
+        while let Some(f) = self.queue.pop_front() {
+            let gf = self.nodes[f as usize].g;
+            for e in 0..self.nodes[f as usize].edges.len() {
+                let (t, c) = self.nodes[f as usize].edges[e];
+                let g = gf + u64::from(c);
+                if g < self.nodes[t as usize].g {
+                    let nt = &mut self.nodes[t as usize];
+                    nt.g = g;
+                    nt.parent = f;
+                    self.counters.rewired += 1;
+                    self.queue.push_back(t);
+                    if self.goal.is_some() && self.beats_goal(t) {
+                        self.open.push(t);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sorts the agents by node `k`'s priorities, highest first (ties by index).
+    fn compute_order(&mut self, k: u32) {
+        if self.order_of == k {
+            return;
+        }
+        let p = &self.priorities[k as usize * self.n..(k as usize + 1) * self.n];
+        self.order.clear();
+        self.order.extend(0..self.n as u32);
+        self.order
+            .sort_by(|&a, &b| p[b as usize].total_cmp(&p[a as usize]).then(a.cmp(&b)));
+        self.order_of = k;
+    }
+}
