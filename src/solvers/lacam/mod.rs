@@ -101,7 +101,11 @@ impl Solver for Lacam {
         run.set_stat("configurations", search.configurations() as u64);
         run.set_stat("constraints", search.constraint_count() as u64);
         run.set_stat("expansions", search.counters.expansions);
+        let [by_constraint, stuck, invalid] = search.pibt_fails();
         run.set_stat("pibt_failures", search.counters.pibt_failures);
+        run.set_stat("pibt_failures_constraint", by_constraint);
+        run.set_stat("pibt_failures_stuck", stuck);
+        run.set_stat("pibt_failures_invalid", invalid);
         run.set_stat("rewired", search.counters.rewired);
         if outcome == Outcome::Exhausted {
             match search.goal_cost() {

@@ -3,12 +3,11 @@
 //!
 //! Agents act in priority order. An agent takes the best cell it may legally enter (nearest
 //! its goal first, ties broken by preferring cells no agent stands on, then at random);
-//! "legally" means its move keeps the separation with every move already fixed, checked with
-//! the tabulated rule against every agent within the rule's radius. Fixing a move can make an
-//! unfixed neighbour's wait illegal (at the classic rule: the neighbour stands on the cell
-//! being entered); such neighbours inherit the priority and must move now. If one of them
-//! cannot, it stays, which breaks the move that pushed it, and the pusher tries its next
-//! cell. An agent with no legal cell stays.
+//! "legally" means its move keeps the separation with every move already fixed, decided by
+//! the tabulated rule. Fixing a move can make an unfixed neighbour's wait illegal (at the
+//! classic rule: the neighbour stands on the cell being entered); such neighbours inherit the
+//! priority and must move now. If one of them cannot, it stays, which breaks the move that
+//! pushed it, and the pusher tries its next cell. An agent with no legal cell stays.
 //!
 //! At separations below √½ this is exactly Okumura et al.'s PIBT (vertex and swap conflicts);
 //! at 0.8 it also refuses to enter a cell another agent leaves at a right angle; at 1 and
@@ -16,6 +15,11 @@
 //! wait is fixed without a check, the finished step is validated pair by pair before it is
 //! returned; a step that fails is no successor (LaCAM's constraints then try others), so
 //! every successor returned is a legal joint move.
+//!
+//! Which pairs to ask the rule about: below a separation of 1, two unit moves `a → u` and
+//! `b → t` can only conflict when they share an end cell (`t = u`), or one starts where the
+//! other ends (`b = u` or `t = a`) — the unit test below checks this against the table — so
+//! a check is three cell lookups. From 1 on, every agent within the rule's radius is asked.
 
 use crate::model::{Cell, DistanceTable, Grid, SeparationRule};
 use crate::rng::Rng;
@@ -28,14 +32,26 @@ pub(super) struct Pibt<'a> {
     grid: &'a Grid,
     rule: &'a SeparationRule,
     dist: Vec<&'a DistanceTable>,
+    /// Below separation 1: only agents on or entering the two cells of a move can conflict.
+    local: bool,
     /// The agent on each cell in the configuration being left, or [`NO_AGENT`].
     occupied: Vec<u32>,
+    /// The agent whose fixed move ends on each cell, or [`NO_AGENT`].
+    entering: Vec<u32>,
     /// Each agent's fixed next cell, or [`Cell::NONE`].
     next: Vec<Cell>,
+    /// From separation √½ on, where a cycle of moves always has a right-angle following:
+    /// no agent may enter the cell of an agent whose move is still being decided.
+    no_following_undecided: bool,
+    /// Whether each agent's [`Pibt::decide`] is running (it may still fall back to a wait).
+    deciding: Vec<bool>,
     /// Stack of neighbour lists of the agents being decided (recursion shares one buffer).
     near: Vec<u32>,
     /// A random tie-breaker per cell, redrawn every step.
     tie: Vec<u32>,
+    /// Failed steps by cause: a constraint breaks the separation, an agent has no legal
+    /// move, the finished step breaks it.
+    pub fails: [u64; 3],
 }
 
 impl<'a> Pibt<'a> {
@@ -46,10 +62,15 @@ impl<'a> Pibt<'a> {
             grid,
             rule,
             dist,
+            local: rule.separation() < 1.0,
             occupied: vec![NO_AGENT; grid.len()],
+            entering: vec![NO_AGENT; grid.len()],
             next: vec![Cell::NONE; n],
+            no_following_undecided: rule.separation() >= std::f64::consts::FRAC_1_SQRT_2,
+            deciding: vec![false; n],
             near: Vec::new(),
             tie: vec![0; grid.len()],
+            fails: [0; 3],
         }
     }
 
@@ -66,10 +87,11 @@ impl<'a> Pibt<'a> {
     ) -> bool {
         for (i, &c) in from.iter().enumerate() {
             self.occupied[c.index()] = i as u32;
-            self.tie[c.index()] = rng.next_u32();
-            for &t in &self.grid.steps(c)[1..] {
+            let r = rng.next_u64();
+            // Five 12-bit tie-breakers from one draw: the cell and its four neighbours.
+            for (k, &t) in self.grid.steps(c).iter().enumerate() {
                 if t != Cell::NONE {
-                    self.tie[t.index()] = rng.next_u32();
+                    self.tie[t.index()] = (r >> (12 * k)) as u32 & 0xfff;
                 }
             }
         }
@@ -80,25 +102,40 @@ impl<'a> Pibt<'a> {
             self.near.clear();
             self.collect_near(from, w);
             if !self.legal(from, w, at, 0) {
+                self.fails[0] += 1;
                 ok = false;
                 break;
             }
-            self.next[w] = at;
+            self.fix(w, at);
         }
         if ok {
+            // Agents standing where a constraint leads are pushed as a move would push them.
+            for &(who, _) in constraints {
+                self.near.clear();
+                self.collect_near(from, who as usize);
+                let end = self.near.len();
+                self.push_blocked(from, who as usize, 0, end);
+            }
             for &i in order {
                 if self.next[i as usize] == Cell::NONE {
                     self.near.clear();
                     if !self.decide(from, i as usize) {
+                        self.fails[1] += 1;
                         ok = false;
                         break;
                     }
                 }
             }
         }
-        ok = ok && self.valid(from);
-        for &c in from {
+        if ok && !self.valid(from) {
+            self.fails[2] += 1;
+            ok = false;
+        }
+        for (&c, &t) in from.iter().zip(&self.next) {
             self.occupied[c.index()] = NO_AGENT;
+            if t != Cell::NONE {
+                self.entering[t.index()] = NO_AGENT;
+            }
         }
         if ok {
             out.clear();
@@ -107,15 +144,34 @@ impl<'a> Pibt<'a> {
         ok
     }
 
-    /// Pushes onto `near` every other agent within the rule's radius of agent `i`'s cell.
+    #[inline]
+    fn fix(&mut self, i: usize, to: Cell) {
+        self.next[i] = to;
+        self.entering[to.index()] = i as u32;
+    }
+
+    #[inline]
+    fn unfix(&mut self, i: usize) {
+        let to = self.next[i];
+        self.next[i] = Cell::NONE;
+        if self.entering[to.index()] == i as u32 {
+            self.entering[to.index()] = NO_AGENT;
+        }
+    }
+
+    /// Pushes onto `near` every other agent within the rule's radius of agent `i`'s cell
+    /// (nothing below separation 1, where the cell lookups of `legal` suffice).
     fn collect_near(&mut self, from: &[Cell], i: usize) {
+        if self.local {
+            return;
+        }
         let r = self.rule.radius() as i64;
         let (x, y) = self.grid.xy(from[i]);
         let (x, y) = (x as i64, y as i64);
+        let w = self.grid.width();
         for yy in (y - r).max(0)..=(y + r).min(self.grid.height() as i64 - 1) {
-            for xx in (x - r).max(0)..=(x + r).min(self.grid.width() as i64 - 1) {
-                let c = (yy as u32 * self.grid.width() + xx as u32) as usize;
-                let j = self.occupied[c];
+            for xx in (x - r).max(0)..=(x + r).min(w as i64 - 1) {
+                let j = self.occupied[(yy as u32 * w + xx as u32) as usize];
                 if j != NO_AGENT && j as usize != i {
                     self.near.push(j);
                 }
@@ -123,15 +179,30 @@ impl<'a> Pibt<'a> {
         }
     }
 
-    /// Whether agent `i` moving to `to` keeps the separation with every fixed move among
-    /// `near[base..]` (its neighbours).
+    /// Whether agent `i` moving to `to` keeps the separation with every fixed move (among
+    /// `near[base..]`, its neighbours, from separation 1 on).
     fn legal(&self, from: &[Cell], i: usize, to: Cell, base: usize) -> bool {
         let a = from[i];
-        self.near[base..].iter().all(|&j| {
+        let clash = |j: u32| {
             let j = j as usize;
-            let t = self.next[j];
-            t == Cell::NONE || !self.rule.conflict(self.grid, a, to, from[j], t)
-        })
+            j != NO_AGENT as usize && j != i && {
+                let t = self.next[j];
+                t != Cell::NONE && self.rule.conflict(self.grid, a, to, from[j], t)
+            }
+        };
+        if self.no_following_undecided {
+            let j = self.occupied[to.index()];
+            if j != NO_AGENT && j as usize != i && self.deciding[j as usize] {
+                return false;
+            }
+        }
+        if self.local {
+            !(clash(self.entering[to.index()])
+                || clash(self.occupied[to.index()])
+                || (to != a && clash(self.entering[a.index()])))
+        } else {
+            !self.near[base..].iter().any(|&j| clash(j))
+        }
     }
 
     /// Decides agent `i`'s move (it is unfixed); false when it had to stay without a legal
@@ -148,19 +219,167 @@ impl<'a> Pibt<'a> {
         for &t in self.grid.steps(a) {
             if t != Cell::NONE && dist.reaches(t) {
                 let taken = u64::from(self.occupied[t.index()] != NO_AGENT && t != a);
-                let key = (u64::from(dist.get(t)) << 33) | (taken << 32) | u64::from(self.tie[t.index()]);
+                let key =
+                    (u64::from(dist.get(t)) << 16) | (taken << 12) | u64::from(self.tie[t.index()]);
                 cand[k] = (key, t);
                 k += 1;
             }
         }
         let cand = &mut cand[..k];
         cand.sort_unstable_by_key(|&(key, _)| key);
-        for &(_, u) in cand.iter() {
+        let swap = if self.local && k > 0 {
+            self.swap_partner(from, i, cand[0].1)
+        } else {
+            NO_AGENT
+        };
+        if swap != NO_AGENT {
+            // Back away first, so the partner can follow and the two pass where there is room.
+            cand.reverse();
+        }
+        self.deciding[i] = true;
+        let mut decided = false;
+        for (rank, &(_, u)) in cand.iter().enumerate() {
             if !self.legal(from, i, u, base) {
                 continue;
             }
-            self.next[i] = u;
-            // Neighbours whose wait this move forbids inherit the priority.
+            self.fix(i, u);
+            self.push_blocked(from, i, base, end);
+            if self.legal(from, i, u, base) {
+                decided = true;
+                self.deciding[i] = false;
+                if rank == 0 && swap != NO_AGENT {
+                    self.pull(from, swap as usize, a);
+                }
+                break;
+            }
+            self.unfix(i);
+        }
+        if !decided {
+            self.fix(i, a);
+        }
+        self.deciding[i] = false;
+        self.near.truncate(base);
+        decided
+    }
+
+    /// The swap emulation of lacam3's PIBT (after push and swap), below separation 1: when
+    /// agent `i`'s best cell `best` leads into a corridor where it and another agent must
+    /// pass each other, the agent to pass — the one on `best`, or one behind `i` that `i`
+    /// clears the way for — provided there is a branch ahead where the two can part.
+    fn swap_partner(&self, from: &[Cell], i: usize, best: Cell) -> u32 {
+        let a = from[i];
+        let j = self.occupied[best.index()];
+        if j != NO_AGENT
+            && j as usize != i
+            && self.next[j as usize] == Cell::NONE
+            && self.swap_required(i, j as usize, a, best)
+            && self.swap_possible(best, a)
+        {
+            return j;
+        }
+        if best != a {
+            for &u in &self.grid.steps(a)[1..] {
+                if u == Cell::NONE {
+                    continue;
+                }
+                let k = self.occupied[u.index()];
+                if k != NO_AGENT
+                    && from[k as usize] != best
+                    && self.swap_required(k as usize, i, a, best)
+                    && self.swap_possible(best, a)
+                {
+                    return k;
+                }
+            }
+        }
+        NO_AGENT
+    }
+
+    /// The exits of `v` other than `back`, not counting dead ends where an agent rests on its
+    /// goal: how many, and one of them.
+    fn exits(&self, v: Cell, back: Cell) -> (usize, Cell) {
+        let (mut n, mut other) = (0, Cell::NONE);
+        for &u in &self.grid.steps(v)[1..] {
+            if u == Cell::NONE || u == back {
+                continue;
+            }
+            let k = self.occupied[u.index()];
+            let dead_end = self.grid.neighbors(u).count() == 1;
+            if !(dead_end && k != NO_AGENT && self.dist[k as usize].get(u) == 0) {
+                n += 1;
+                other = u;
+            }
+        }
+        (n, other)
+    }
+
+    /// Whether `pusher` (on `v_pusher`) heading through `puller` (on `v_puller`) down a
+    /// corridor needs the two to swap: the corridor has no branch before the pusher's way
+    /// and the puller's part.
+    fn swap_required(&self, pusher: usize, puller: usize, v_pusher: Cell, v_puller: Cell) -> bool {
+        let (mut v_pusher, mut v_puller) = (v_pusher, v_puller);
+        let d = self.dist[pusher];
+        while d.get(v_puller) < d.get(v_pusher) {
+            let (n, next) = self.exits(v_puller, v_pusher);
+            if n >= 2 {
+                return false;
+            }
+            if n == 0 {
+                break;
+            }
+            v_pusher = v_puller;
+            v_puller = next;
+        }
+        let dl = self.dist[puller];
+        dl.get(v_pusher) < dl.get(v_puller)
+            && (d.get(v_pusher) == 0 || d.get(v_puller) < d.get(v_pusher))
+    }
+
+    /// Whether backing away from `v_puller` through `v_pusher` reaches a branch where two
+    /// agents can part.
+    fn swap_possible(&self, v_pusher: Cell, v_puller: Cell) -> bool {
+        let origin = v_pusher;
+        let (mut v_pusher, mut v_puller) = (v_pusher, v_puller);
+        for _ in 0..self.grid.len() {
+            if v_puller == origin {
+                return false;
+            }
+            let (n, next) = self.exits(v_puller, v_pusher);
+            if n >= 2 {
+                return true;
+            }
+            if n == 0 {
+                return false;
+            }
+            v_pusher = v_puller;
+            v_puller = next;
+        }
+        false
+    }
+
+    /// Hands cell `to` (just vacated) to the swap partner `j`, if it is still undecided, no
+    /// one else enters `to`, and the move is legal with every fixed move.
+    fn pull(&mut self, from: &[Cell], j: usize, to: Cell) {
+        if self.next[j] == Cell::NONE
+            && self.entering[to.index()] == NO_AGENT
+            && from[j] != to
+            && self.grid.move_between(from[j], to).is_some()
+            && self.legal(from, j, to, self.near.len())
+        {
+            self.fix(j, to);
+        }
+    }
+
+    /// Makes every unfixed neighbour (`near[base..end]`) whose wait agent `i`'s fixed move
+    /// forbids decide its move now: priority inheritance.
+    fn push_blocked(&mut self, from: &[Cell], i: usize, base: usize, end: usize) {
+        let (a, u) = (from[i], self.next[i]);
+        if self.local {
+            let j = self.occupied[u.index()];
+            if j != NO_AGENT && j as usize != i && self.next[j as usize] == Cell::NONE {
+                self.decide(from, j as usize);
+            }
+        } else {
             for q in base..end {
                 let j = self.near[q] as usize;
                 if self.next[j] == Cell::NONE
@@ -169,30 +388,69 @@ impl<'a> Pibt<'a> {
                     self.decide(from, j);
                 }
             }
-            if self.legal(from, i, u, base) {
-                self.near.truncate(base);
-                return true;
-            }
-            self.next[i] = Cell::NONE;
         }
-        self.next[i] = a;
-        self.near.truncate(base);
-        false
     }
 
     /// Whether the fixed step keeps the separation for every pair of agents.
     fn valid(&mut self, from: &[Cell]) -> bool {
         for i in 0..from.len() {
-            self.near.clear();
-            self.collect_near(from, i);
             let (a, to) = (from[i], self.next[i]);
-            for &j in &self.near {
-                let j = j as usize;
-                if j > i && self.rule.conflict(self.grid, a, to, from[j], self.next[j]) {
+            if self.local {
+                // Two moves ending on one cell leave only one of them in `entering`; a pair
+                // with `b = u` is checked here, its mirror `t = a` from the other agent.
+                let j = self.occupied[to.index()];
+                if self.entering[to.index()] != i as u32
+                    || (j != NO_AGENT
+                        && j as usize != i
+                        && self
+                            .rule
+                            .conflict(self.grid, a, to, to, self.next[j as usize]))
+                {
                     return false;
+                }
+            } else {
+                self.near.clear();
+                self.collect_near(from, i);
+                for &j in &self.near {
+                    let j = j as usize;
+                    if j > i && self.rule.conflict(self.grid, a, to, from[j], self.next[j]) {
+                        return false;
+                    }
                 }
             }
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{Move, SeparationRule};
+
+    /// The claim behind the three cell lookups: below separation 1, moves `a → u` and
+    /// `b → t` conflict only when `t = u`, `b = u` or `t = a`.
+    #[test]
+    fn below_one_only_shared_cells_conflict() {
+        for sep in [0.3, 0.5, 0.7, 0.75, 0.8, 0.99] {
+            let rule = SeparationRule::new(sep);
+            let r = rule.radius();
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    for ma in Move::ALL {
+                        for mb in Move::ALL {
+                            let (ax, ay) = ma.delta();
+                            let (bx, by) = mb.delta();
+                            // a starts at (dx, dy), b at the origin.
+                            let u = (dx + ax, dy + ay);
+                            let t = (bx, by);
+                            let shared = t == u || (0, 0) == u || t == (dx, dy);
+                            if (dx, dy) != (0, 0) && rule.conflict_moves(dx, dy, ma, mb) {
+                                assert!(shared, "sep {sep}: ({dx},{dy}) {ma:?} {mb:?}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -171,6 +171,11 @@ impl<'a> Search<'a> {
         self.table.len()
     }
 
+    /// Failed PIBT steps by cause (see [`Pibt::fails`]).
+    pub fn pibt_fails(&self) -> [u64; 3] {
+        self.pibt.fails
+    }
+
     /// Number of constraints created.
     pub fn constraint_count(&self) -> usize {
         self.constraints.len()
@@ -262,10 +267,13 @@ impl<'a> Search<'a> {
             }
             self.fixed.reverse();
             let from = self.table.get(k);
-            if !self
-                .pibt
-                .step(from, &self.order, &self.fixed, &mut self.rng, &mut self.succ)
-            {
+            if !self.pibt.step(
+                from,
+                &self.order,
+                &self.fixed,
+                &mut self.rng,
+                &mut self.succ,
+            ) {
                 self.counters.pibt_failures += 1;
                 continue;
             }
@@ -282,9 +290,10 @@ impl<'a> Search<'a> {
                     }
                 }
             } else {
-                let edges = &mut self.nodes[k as usize].edges;
-                if !edges.iter().any(|&(t, _)| t == id) {
-                    edges.push((id, cost));
+                if !self.nodes[k as usize].edges.iter().any(|&(t, _)| t == id) {
+                    let back = self.edge_cost(&succ, self.table.get(k));
+                    self.nodes[k as usize].edges.push((id, cost));
+                    self.nodes[id as usize].edges.push((k, back));
                 }
                 let before = self.goal_cost();
                 self.rewire(k);
@@ -307,7 +316,8 @@ impl<'a> Search<'a> {
 
     fn beats_goal(&self, k: u32) -> bool {
         let n = &self.nodes[k as usize];
-        self.goal.is_none_or(|g| n.g + n.h < self.nodes[g as usize].g)
+        self.goal
+            .is_none_or(|g| n.g + n.h < self.nodes[g as usize].g)
     }
 
     /// Adds node `id` (configuration `config`, just stored) reached from `parent`.
@@ -315,9 +325,9 @@ impl<'a> Search<'a> {
         debug_assert_eq!(id as usize, self.nodes.len());
         let n = self.n;
         let base = parent as usize * n;
-        for i in 0..n {
+        for (i, &c) in config.iter().enumerate() {
             let p = self.priorities[base + i];
-            let p = if config[i] == self.goals[i] {
+            let p = if c == self.goals[i] {
                 p - p.floor()
             } else {
                 p + 1.0
@@ -333,7 +343,11 @@ impl<'a> Search<'a> {
             edges: Vec::new(),
             tree: VecDeque::from([0]),
         });
+        // Joint moves are reversible (the separation of two straight motions is the same
+        // run backwards), so the edge is kept both ways, priced in each direction.
+        let back = self.edge_cost(config, self.table.get(parent));
         self.nodes[parent as usize].edges.push((id, cost));
+        self.nodes[id as usize].edges.push((parent, back));
         if self.beats_goal(id) {
             self.open.push(id);
         }

@@ -1,0 +1,185 @@
+//! LaCAM*: complete (a plan wherever the brute-force oracle finds one, `infeasible` after
+//! exhausting the configurations wherever it proves none), optimal when its search is
+//! exhausted with a plan, deterministic, and fast at scale under the separation rule.
+
+mod common;
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Duration;
+
+use common::oracle::{OracleObjective, optimum};
+use marrt::rng::{below, chance, rng_for};
+use marrt::{
+    Agent, Grid, Instance, Objective, Problem, Settings, Status, load_scenario, solve_by_name,
+};
+
+fn settings(ms: u64) -> Settings {
+    Settings {
+        time_limit: Duration::from_millis(ms),
+        ..Settings::default()
+    }
+}
+
+/// Tiny instances at four separations, dense enough that some are infeasible although every
+/// goal is reachable alone.
+fn tiny_instances() -> Vec<Instance> {
+    let mut out = Vec::new();
+    for k in 0..200u64 {
+        let mut rng = rng_for(77, &[k]);
+        let (w, h) = [(3, 3), (4, 3), (4, 4), (5, 3), (5, 4)][k as usize % 5];
+        let n = 2 + (k / 5 % 2) as usize;
+        let sep = [0.5, 0.8, 1.0, 1.5][(k / 10 % 4) as usize];
+        let grid = Arc::new(Grid::new(w, h, |_, _| !chance(&mut rng, 0.2)));
+        let free = grid.free_cells().to_vec();
+        let mut pick = || free[below(&mut rng, free.len() as u64) as usize];
+        let agents: Vec<Agent> = (0..n)
+            .map(|_| Agent {
+                start: pick(),
+                goal: pick(),
+            })
+            .collect();
+        // Draws whose starts or goals are too close are not instances; skip them.
+        if let Ok(inst) = Instance::new(format!("tiny-{k}"), grid, agents, sep)
+            && !Problem::new(inst.clone()).is_trivially_infeasible()
+        {
+            out.push(inst);
+        }
+    }
+    out
+}
+
+#[test]
+fn complete_and_optimal_when_exhausted_against_the_oracle() {
+    let (mut solved, mut proved_optimal, mut infeasible) = (0, 0, 0);
+    for inst in tiny_instances() {
+        let best = optimum(&inst, OracleObjective::Cost, 2_000_000);
+        let p = Problem::new(inst);
+        let r = solve_by_name(&p, "lacam", &settings(20_000)).unwrap();
+        match best {
+            Some(opt) => {
+                assert_eq!(r.status, Status::Solved, "{}: {:?}", r.name, r.error);
+                let cost = r.cost.unwrap();
+                assert!(
+                    cost >= opt,
+                    "{}: cost {cost} below the optimum {opt}",
+                    r.name
+                );
+                // Ample time on a tiny space: the search ends exhausted, so it proves.
+                assert!(r.optimal, "{}: did not exhaust in {} ms", r.name, r.time_ms);
+                assert_eq!(
+                    cost, opt,
+                    "{}: claimed optimal at {cost}, optimum {opt}",
+                    r.name
+                );
+                solved += 1;
+                proved_optimal += usize::from(r.lower_bound != Some(opt));
+            }
+            None => {
+                assert_eq!(r.status, Status::Infeasible, "{}: {:?}", r.name, r.error);
+                infeasible += 1;
+            }
+        }
+    }
+    assert!(solved >= 60, "only {solved} solvable instances");
+    assert!(infeasible >= 5, "only {infeasible} infeasible instances");
+    assert!(
+        proved_optimal >= 20,
+        "only {proved_optimal} optima above the lower bound proved"
+    );
+}
+
+#[test]
+fn a_swap_in_a_corridor_is_infeasible_and_a_pocket_makes_it_solvable() {
+    let corridor = Arc::new(Grid::new(4, 1, |_, _| true));
+    let swap = [([0, 0], [3, 0]), ([3, 0], [0, 0])];
+    let inst = Instance::from_coords("corridor", corridor, &swap, 0.5).unwrap();
+    let r = solve_by_name(&Problem::new(inst), "lacam", &settings(5_000)).unwrap();
+    assert_eq!(r.status, Status::Infeasible);
+
+    // . . . .
+    // @ . @ @
+    let pocket = Arc::new(Grid::new(4, 2, |x, y| y == 0 || x == 1));
+    for sep in [0.5, 0.8] {
+        let inst = Instance::from_coords("pocket", pocket.clone(), &swap, sep).unwrap();
+        let best = optimum(&inst, OracleObjective::Cost, 100_000).unwrap();
+        let r = solve_by_name(&Problem::new(inst), "lacam", &settings(5_000)).unwrap();
+        assert_eq!(r.status, Status::Solved, "sep {sep}");
+        assert!(r.optimal, "sep {sep}");
+        assert_eq!(r.cost, Some(best), "sep {sep}");
+    }
+}
+
+#[test]
+fn soc_plans_are_priced_by_soc_and_never_beat_its_optimum() {
+    let mut compared = 0;
+    for inst in tiny_instances().into_iter().take(60) {
+        let Some(opt) = optimum(&inst, OracleObjective::Soc, 2_000_000) else {
+            continue;
+        };
+        let s = Settings {
+            objective: Objective::Soc,
+            ..settings(2_000)
+        };
+        let r = solve_by_name(&Problem::new(inst), "lacam", &s).unwrap();
+        assert_eq!(r.status, Status::Solved, "{}", r.name);
+        assert!(r.soc.unwrap() >= opt, "{}", r.name);
+        assert_eq!(r.trace.last().map(|t| t.1), r.soc, "{}", r.name);
+        compared += 1;
+    }
+    assert!(compared >= 20);
+}
+
+fn scenario(map: &str, agents: usize, sep: f64) -> Problem {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/movingai")
+        .join(map);
+    let inst = load_scenario(
+        &dir.join(format!("{map}.map")),
+        &dir.join(format!("{map}-random-1.scen")),
+        agents,
+        sep,
+    )
+    .unwrap();
+    Problem::new(inst)
+}
+
+#[test]
+fn hundreds_of_agents_at_both_rules_and_the_same_plan_for_the_same_seed() {
+    for (map, agents, sep) in [
+        ("random-32-32-10", 300, 0.5),
+        ("warehouse-10-20-10-2-1", 300, 0.5),
+        ("random-32-32-10", 50, 0.8),
+        ("random-32-32-20", 10, 1.0),
+        ("random-32-32-20", 10, 1.5),
+    ] {
+        let p = scenario(map, agents, sep);
+        let s = Settings {
+            max_iterations: Some(3_000),
+            ..settings(30_000)
+        };
+        let a = solve_by_name(&p, "lacam", &s).unwrap();
+        assert_eq!(
+            a.status,
+            Status::Solved,
+            "{map} {agents} {sep}: {:?}",
+            a.error
+        );
+        assert!(a.cost.unwrap() >= a.lower_bound.unwrap());
+        let b = solve_by_name(&p, "lacam", &s).unwrap();
+        assert_eq!(
+            (a.cost, &a.paths),
+            (b.cost, &b.paths),
+            "{map}: not deterministic"
+        );
+    }
+}
+
+#[test]
+fn the_time_limit_holds_at_a_thousand_agents_including_the_tables() {
+    let p = scenario("warehouse-10-20-10-2-1", 1000, 0.8);
+    let r = solve_by_name(&p, "lacam", &settings(300)).unwrap();
+    // Generous: the machine may be busy. The tables are built inside the limit.
+    assert!(r.time_ms < 300.0 + 150.0, "took {} ms", r.time_ms);
+    assert!(p.has_distance(999));
+}
