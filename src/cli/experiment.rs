@@ -51,9 +51,10 @@ pub struct ExperimentArgs {
     /// Time limit per solve, overriding the scale's (`5s`, `250ms`).
     #[arg(long, value_parser = marrt::units::parse_duration)]
     pub time_limit: Option<Duration>,
-    /// Algorithms, comma-separated (registered names, see `marrt algorithms`).
-    #[arg(long, value_delimiter = ',', default_value = "ja,oa,marrt,ismarrt")]
-    pub algorithms: Vec<String>,
+    /// Algorithms, comma-separated (registered names, see `marrt algorithms`; default
+    /// ja,oa,marrt,ismarrt, and lacam for `--suite movingai`).
+    #[arg(long, value_delimiter = ',')]
+    pub algorithms: Option<Vec<String>>,
     /// Square grid sides, comma-separated (default: the paper's 10,30,50,70,90).
     #[arg(long, value_delimiter = ',')]
     pub sizes: Option<Vec<u32>>,
@@ -73,21 +74,39 @@ pub struct ExperimentArgs {
     /// then `marrt report` over all the shards' results files), `--progress`.
     #[command(flatten)]
     pub output: super::args::OutputArgs,
+    /// `--suite` and the options of the Moving AI scale experiment.
+    #[command(flatten)]
+    pub movingai: super::scale::MovingAiArgs,
 }
 
 /// Runs `marrt experiment`.
-pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+pub fn run(mut args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+    if args.movingai.suite == super::scale::Suite::Movingai {
+        let (a, o) = (args.algorithms.as_deref(), &args.output);
+        return super::scale::run(
+            &args.movingai,
+            a,
+            args.time_limit,
+            args.seed,
+            args.threads,
+            &args.out,
+            o,
+        );
+    }
+    let algorithms = args
+        .algorithms
+        .take()
+        .unwrap_or_else(|| ["ja", "oa", "marrt", "ismarrt"].map(String::from).to_vec());
     let (per_cell, limit) = args.scale.defaults();
     let per_cell = args.per_cell.unwrap_or(per_cell);
     let limit = args.time_limit.unwrap_or(limit);
     if per_cell == 0 {
         bail!("--per-cell must be at least 1");
     }
-    if args.algorithms.is_empty() {
+    if algorithms.is_empty() {
         bail!("--algorithms: name at least one");
     }
-    let missing: Vec<&str> = args
-        .algorithms
+    let missing: Vec<&str> = algorithms
         .iter()
         .map(String::as_str)
         .filter(|a| marrt::solvers::find(a).is_err())
@@ -115,9 +134,9 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     };
     // Instance-major order: a killed run has whole instances done, and each generated
     // instance is built once for all algorithms while it is cached.
-    let mut tasks = Vec::with_capacity(sources.len() * args.algorithms.len());
+    let mut tasks = Vec::with_capacity(sources.len() * algorithms.len());
     for src in &sources {
-        for alg in &args.algorithms {
+        for alg in &algorithms {
             tasks.push(Task::new(src.clone(), alg.clone(), None, settings.clone()));
         }
     }
@@ -130,7 +149,7 @@ pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         "marrt experiment: {} instances × {} algorithms = {} solves{}, {} s each, {threads} threads \
          (at most about {:.0} s)",
         sources.len(),
-        args.algorithms.len(),
+        algorithms.len(),
         tasks.len(),
         args.output
             .shard

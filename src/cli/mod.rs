@@ -12,6 +12,7 @@ pub mod generate;
 pub mod render;
 pub mod report;
 pub mod run;
+pub mod scale;
 pub mod solve;
 pub mod stream;
 pub mod validate;

@@ -25,7 +25,7 @@ pub const OKABE_ITO: [RGBColor; 7] = [
 ];
 
 /// Dash patterns `(dash, gap)` in pixels, one per series (0 = solid).
-const DASHES: [(u32, u32); 4] = [(0, 0), (10, 4), (3, 3), (14, 4)];
+pub(super) const DASHES: [(u32, u32); 4] = [(0, 0), (10, 4), (3, 3), (14, 4)];
 
 /// The figures' size in pixels.
 const SIZE: (u32, u32) = (860, 520);
@@ -33,13 +33,13 @@ const SIZE: (u32, u32) = (860, 520);
 /// The floor of the log time axis: a rounded first-solution time of 0 ms is drawn here.
 const MIN_MS: f64 = 1e-3;
 
-type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
+pub(super) type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
 
-fn font(size: u32) -> TextStyle<'static> {
+pub(super) fn font(size: u32) -> TextStyle<'static> {
     ("sans-serif", size).into_font().color(&BLACK)
 }
 
-fn colour(i: usize) -> RGBColor {
+pub(super) fn colour(i: usize) -> RGBColor {
     OKABE_ITO[i % OKABE_ITO.len()]
 }
 

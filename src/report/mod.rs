@@ -7,6 +7,7 @@
 
 pub mod figures;
 pub mod render;
+pub mod scale;
 pub mod stats;
 pub mod summary;
 pub mod table;
