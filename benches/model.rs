@@ -65,7 +65,8 @@ fn bfs_90x90(b: divan::Bencher) {
     b.bench(|| DistanceTable::new(black_box(inst.grid()), goal));
 }
 
-/// A whole problem (10 BFS tables, lower bound, separation table) on 90×90.
+/// A whole problem on 90×90 (the separation table and the component labelling; the 10 BFS
+/// tables are built on first read).
 #[divan::bench]
 fn problem_90x90_n10(b: divan::Bencher) {
     let inst = paper_90();

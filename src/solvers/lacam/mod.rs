@@ -25,8 +25,8 @@ mod pibt;
 mod search;
 mod table;
 
-use crate::model::Problem;
-use crate::rng::rng_for;
+use crate::model::{Cell, Problem};
+use crate::rng::{Rng, rng_for};
 use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver, StopCheck};
 
 use search::{Outcome, Search};
@@ -115,5 +115,33 @@ impl Solver for Lacam {
             }
         }
         Ok(())
+    }
+}
+
+/// PIBT steps on their own, outside a search: what `benches/scale.rs` times, and a way to
+/// watch the successor generator work.
+pub struct PibtStepper<'a> {
+    pibt: pibt::Pibt<'a>,
+    order: Vec<u32>,
+    rng: Rng,
+}
+
+impl<'a> PibtStepper<'a> {
+    /// A stepper on `problem` (building every agent's distance table) with agents in index
+    /// order of priority.
+    pub fn new(problem: &'a Problem, seed: u64) -> PibtStepper<'a> {
+        let dist = (0..problem.num_agents())
+            .map(|i| problem.distance(i))
+            .collect();
+        PibtStepper {
+            pibt: pibt::Pibt::new(problem.grid(), problem.rule(), dist),
+            order: (0..problem.num_agents() as u32).collect(),
+            rng: rng_for(seed, &[STREAM]),
+        }
+    }
+
+    /// One step of every agent from `from` into `out`; false when PIBT found no legal one.
+    pub fn step(&mut self, from: &[Cell], out: &mut Vec<Cell>) -> bool {
+        self.pibt.step(from, &self.order, &[], &mut self.rng, out)
     }
 }

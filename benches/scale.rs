@@ -1,0 +1,112 @@
+//! Benchmarks at scale: distance tables for a thousand agents, one PIBT step, LaCAM's first
+//! plan on Moving AI maps.
+//!
+//! Run: `cargo bench --bench scale`. `cargo bench -- --test` runs each once (the smoke mode).
+
+use std::hint::black_box;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Duration;
+
+use marrt::solvers::lacam::PibtStepper;
+use marrt::{
+    Agent, DistanceTable, Grid, Instance, Problem, Settings, load_scenario, solve_by_name,
+};
+
+fn main() {
+    divan::main();
+}
+
+/// A 256×256 map with about 10 % of its cells blocked (a fixed hash, no file) and 1000
+/// agents with distinct starts and goals spread over it.
+fn map_256_n1000() -> Instance {
+    let h = |x: u32, y: u32| (x.wrapping_mul(0x9E37_79B9) ^ y.wrapping_mul(0x85EB_CA6B)) % 10;
+    let grid = Arc::new(Grid::new(256, 256, |x, y| h(x, y) != 0));
+    let free = grid.free_cells();
+    let agents = (0..1000)
+        .map(|k| Agent {
+            start: free[k * 37 % free.len()],
+            goal: free[(k * 53 + 11_111) % free.len()],
+        })
+        .collect();
+    Instance::new("map-256-n1000", grid, agents, 0.5).unwrap()
+}
+
+fn scenario(map: &str, agents: usize, sep: f64) -> Problem {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/movingai")
+        .join(map);
+    let inst = load_scenario(
+        &dir.join(format!("{map}.map")),
+        &dir.join(format!("{map}-random-1.scen")),
+        agents,
+        sep,
+    )
+    .unwrap();
+    Problem::new(inst)
+}
+
+/// `Problem::new` for 1000 agents on 256×256: the separation table and one labelling of the
+/// map's components (the distance tables come on first read).
+#[divan::bench]
+fn problem_new_256_n1000(b: divan::Bencher) {
+    let inst = map_256_n1000();
+    b.bench(|| Problem::new(black_box(inst.clone())));
+}
+
+/// One BFS distance table on the 256×256 map.
+#[divan::bench]
+fn table_256(b: divan::Bencher) {
+    let inst = map_256_n1000();
+    let goal = inst.agents()[0].goal;
+    b.bench(|| DistanceTable::new(black_box(inst.grid()), goal));
+}
+
+/// All 1000 tables and the lower bound on the warehouse map (161×63), as a solve builds
+/// them inside its time limit.
+#[divan::bench(sample_count = 10)]
+fn tables_warehouse_n1000(b: divan::Bencher) {
+    let p = scenario("warehouse-10-20-10-2-1", 1000, 0.5);
+    b.with_inputs(|| Problem::new(p.instance().clone()))
+        .bench_values(|p| p.lower_bound());
+}
+
+/// One PIBT step of every agent from the starts.
+#[divan::bench(args = [
+    ("random-32-32-10", 400, 0.5),
+    ("random-32-32-10", 200, 0.8),
+    ("warehouse-10-20-10-2-1", 1000, 0.5),
+    ("den312d", 1000, 0.5),
+])]
+fn pibt_step(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
+    let p = scenario(map, n, sep);
+    let mut stepper = PibtStepper::new(&p, 1);
+    let from: Vec<_> = (0..n).map(|i| p.start(i)).collect();
+    let mut out = Vec::with_capacity(n);
+    b.bench_local(|| stepper.step(black_box(&from), &mut out));
+}
+
+/// A whole solve that stops at LaCAM's first plan, tables included (a fresh problem each
+/// time), at the classic rule and at 0.8.
+#[divan::bench(
+    args = [
+        ("random-32-32-10", 400, 0.5),
+        ("random-32-32-10", 100, 0.8),
+        ("warehouse-10-20-10-2-1", 500, 0.5),
+    ],
+    sample_count = 10
+)]
+fn lacam_first_plan(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
+    let p = scenario(map, n, sep);
+    let mut s = Settings {
+        time_limit: Duration::from_secs(30),
+        ..Settings::default()
+    };
+    s.params.insert("anytime".into(), "false".into());
+    b.with_inputs(|| Problem::new(p.instance().clone()))
+        .bench_values(|p| {
+            let r = solve_by_name(&p, "lacam", &s).unwrap();
+            assert!(r.cost.is_some(), "{map} {n}: {:?}", r.status);
+            r.cost
+        });
+}
