@@ -107,6 +107,7 @@ impl Solver for Lacam {
         run.set_stat("pibt_failures_stuck", stuck);
         run.set_stat("pibt_failures_invalid", invalid);
         run.set_stat("rewired", search.counters.rewired);
+        run.set_stat("min_h", search.counters.min_h);
         if outcome == Outcome::Exhausted {
             match search.goal_cost() {
                 None => run.prove_infeasible(),

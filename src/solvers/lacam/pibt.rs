@@ -119,7 +119,7 @@ impl<'a> Pibt<'a> {
             for &i in order {
                 if self.next[i as usize] == Cell::NONE {
                     self.near.clear();
-                    if !self.decide(from, i as usize) {
+                    if !self.decide(from, i as usize, Cell::NONE) {
                         self.fails[1] += 1;
                         ok = false;
                         break;
@@ -205,9 +205,9 @@ impl<'a> Pibt<'a> {
         }
     }
 
-    /// Decides agent `i`'s move (it is unfixed); false when it had to stay without a legal
-    /// move of its own.
-    fn decide(&mut self, from: &[Cell], i: usize) -> bool {
+    /// Decides agent `i`'s move (it is unfixed), never to `forbid`; false when it had to
+    /// stay without a legal move of its own.
+    fn decide(&mut self, from: &[Cell], i: usize, forbid: Cell) -> bool {
         let a = from[i];
         let base = self.near.len();
         self.collect_near(from, i);
@@ -239,7 +239,7 @@ impl<'a> Pibt<'a> {
         self.deciding[i] = true;
         let mut decided = false;
         for (rank, &(_, u)) in cand.iter().enumerate() {
-            if !self.legal(from, i, u, base) {
+            if u == forbid || !self.legal(from, i, u, base) {
                 continue;
             }
             self.fix(i, u);
@@ -253,6 +253,10 @@ impl<'a> Pibt<'a> {
                 break;
             }
             self.unfix(i);
+            if rank == 0 && swap == NO_AGENT && self.wait_and_clear(from, i, u, base) {
+                decided = true;
+                break;
+            }
         }
         if !decided {
             self.fix(i, a);
@@ -260,6 +264,31 @@ impl<'a> Pibt<'a> {
         self.deciding[i] = false;
         self.near.truncate(base);
         decided
+    }
+
+    /// From separation √½ on, an agent may enter an occupied cell only behind an occupant
+    /// leaving straight ahead. When agent `i`'s best cell `u` is held by an agent that could
+    /// not leave that way (it fell back to waiting), `i` waits instead and the occupant
+    /// leaves `u` in whatever legal direction suits it best, so that `u` is free next step
+    /// (without this, a high-priority agent walks around every resting agent in its way).
+    fn wait_and_clear(&mut self, from: &[Cell], i: usize, u: Cell, base: usize) -> bool {
+        let a = from[i];
+        let j = self.occupied[u.index()];
+        if !self.no_following_undecided
+            || u == a
+            || j == NO_AGENT
+            || self.deciding[j as usize]
+            || self.next[j as usize] != u
+            || forbid_wait(self.dist[i], a, u)
+            || !self.legal(from, i, a, base)
+        {
+            return false;
+        }
+        self.unfix(j as usize);
+        self.fix(i, a);
+        self.deciding[i] = false;
+        self.decide(from, j as usize, u);
+        true
     }
 
     /// The swap emulation of lacam3's PIBT (after push and swap), below separation 1: when
@@ -377,7 +406,7 @@ impl<'a> Pibt<'a> {
         if self.local {
             let j = self.occupied[u.index()];
             if j != NO_AGENT && j as usize != i && self.next[j as usize] == Cell::NONE {
-                self.decide(from, j as usize);
+                self.decide(from, j as usize, Cell::NONE);
             }
         } else {
             for q in base..end {
@@ -385,7 +414,7 @@ impl<'a> Pibt<'a> {
                 if self.next[j] == Cell::NONE
                     && self.rule.conflict(self.grid, a, u, from[j], from[j])
                 {
-                    self.decide(from, j);
+                    self.decide(from, j, Cell::NONE);
                 }
             }
         }
@@ -421,6 +450,12 @@ impl<'a> Pibt<'a> {
         }
         true
     }
+}
+
+/// Whether waiting is no better for an agent than stepping from `a` to `u`: then clearing
+/// `u` is not worth a wait.
+fn forbid_wait(dist: &DistanceTable, a: Cell, u: Cell) -> bool {
+    dist.get(u) >= dist.get(a)
 }
 
 #[cfg(test)]

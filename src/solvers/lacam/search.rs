@@ -65,6 +65,7 @@ pub(super) struct Counters {
     pub expansions: u64,
     pub pibt_failures: u64,
     pub rewired: u64,
+    pub min_h: u64,
 }
 
 /// The state of one LaCAM* search.
@@ -336,6 +337,9 @@ impl<'a> Search<'a> {
         }
         let g = self.nodes[parent as usize].g + u64::from(cost);
         let h = self.h(config);
+        if self.counters.min_h == 0 || h < self.counters.min_h {
+            self.counters.min_h = h;
+        }
         self.nodes.push(Node {
             parent,
             g,
