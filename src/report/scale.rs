@@ -120,6 +120,9 @@ pub fn markdown(maps: &BTreeMap<String, MapCells>) -> String {
     s
 }
 
+/// What a figure plots of a cell.
+type CellValue<'a> = &'a dyn Fn(&ScaleCell) -> Option<f64>;
+
 /// The two figures' file names.
 pub const FIGURES: [&str; 2] = ["scale-success.svg", "scale-cost.svg"];
 
@@ -131,7 +134,7 @@ pub fn write(results: &[SolveResult], dir: &Path) -> std::io::Result<String> {
     std::fs::write(dir.join("scale.md"), &table)?;
     let success = |c: &ScaleCell| Some(c.solved as f64 / c.attempted.max(1) as f64 * 100.0);
     let cost = |c: &ScaleCell| c.cost_ratio;
-    let figures: [(&str, &str, &dyn Fn(&ScaleCell) -> Option<f64>); 2] = [
+    let figures: [(&str, &str, CellValue); 2] = [
         ("success rate within the limit (%)", FIGURES[0], &success),
         ("cost / lower bound (solved)", FIGURES[1], &cost),
     ];
@@ -150,7 +153,7 @@ fn draw_panels(
     svg: &mut String,
     maps: &BTreeMap<String, MapCells>,
     y_desc: &str,
-    value: &dyn Fn(&ScaleCell) -> Option<f64>,
+    value: CellValue,
 ) -> DrawResult<()> {
     let cols = maps.len().clamp(1, 4);
     let rows = maps.len().div_ceil(cols).max(1);
