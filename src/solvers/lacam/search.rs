@@ -76,8 +76,10 @@ pub(super) struct Search<'a> {
     dist: Vec<&'a DistanceTable>,
     table: ConfigTable,
     nodes: Vec<Node>,
-    /// PIBT priorities, `n` per node.
-    priorities: Vec<f32>,
+    /// PIBT's dynamic priority of agent `i` in a node is `waited + frac[i]`: the steps
+    /// since it was last on its goal (`n` per node, saturating) plus a fixed fraction.
+    waited: Vec<u16>,
+    frac: Vec<f32>,
     constraints: Vec<Constraint>,
     pibt: Pibt<'a>,
     rng: Rng,
@@ -87,6 +89,9 @@ pub(super) struct Search<'a> {
     /// Scratch: the order of the node `order_of` was last computed for.
     order: Vec<u32>,
     order_of: u32,
+    /// Scratch: the configuration of node `current_of`.
+    current: Vec<Cell>,
+    current_of: u32,
     fixed: Vec<(u32, Cell)>,
     succ: Vec<Cell>,
     queue: VecDeque<u32>,
@@ -110,9 +115,12 @@ impl<'a> Search<'a> {
             grid: problem.grid(),
             n,
             pibt: Pibt::new(problem.grid(), problem.rule(), dist.clone()),
-            table: ConfigTable::new(n),
+            table: ConfigTable::new(n, problem.grid().len()),
+            current: Vec::with_capacity(n),
+            current_of: NONE,
             nodes: Vec::new(),
-            priorities: starts
+            waited: vec![0; n],
+            frac: starts
                 .iter()
                 .zip(&dist)
                 .map(|(&c, d)| d.get(c) as f32 / cells)
@@ -192,7 +200,9 @@ impl<'a> Search<'a> {
         let mut k = self.goal?;
         let mut states = Vec::new();
         while k != NONE {
-            states.push(self.table.get(k));
+            let mut c = Vec::with_capacity(self.n);
+            self.table.read(k, &mut c);
+            states.push(c);
             k = self.nodes[k as usize].parent;
         }
         states.reverse();
@@ -236,10 +246,14 @@ impl<'a> Search<'a> {
             };
             self.counters.expansions += 1;
             self.compute_order(k);
+            if self.current_of != k {
+                self.table.read(k, &mut self.current);
+                self.current_of = k;
+            }
             let c = self.constraints[l as usize];
             if (c.depth as usize) < self.n {
                 let i = self.order[c.depth as usize];
-                let at = self.table.get(k)[i as usize];
+                let at = self.current[i as usize];
                 let mut choices = *self.grid.steps(at);
                 // Shuffled so that no direction is always tried first.
                 for a in (1..5).rev() {
@@ -267,9 +281,8 @@ impl<'a> Search<'a> {
                 q = c.parent;
             }
             self.fixed.reverse();
-            let from = self.table.get(k);
             if !self.pibt.step(
-                from,
+                &self.current,
                 &self.order,
                 &self.fixed,
                 &mut self.rng,
@@ -278,7 +291,7 @@ impl<'a> Search<'a> {
                 self.counters.pibt_failures += 1;
                 continue;
             }
-            let cost = self.edge_cost(self.table.get(k), &self.succ);
+            let cost = self.edge_cost(&self.current, &self.succ);
             let succ = std::mem::take(&mut self.succ);
             let (id, new) = self.table.find_or_insert(&succ);
             if new {
@@ -292,7 +305,7 @@ impl<'a> Search<'a> {
                 }
             } else {
                 if !self.nodes[k as usize].edges.iter().any(|&(t, _)| t == id) {
-                    let back = self.edge_cost(&succ, self.table.get(k));
+                    let back = self.edge_cost(&succ, &self.current);
                     self.nodes[k as usize].edges.push((id, cost));
                     self.nodes[id as usize].edges.push((k, back));
                 }
@@ -324,16 +337,15 @@ impl<'a> Search<'a> {
     /// Adds node `id` (configuration `config`, just stored) reached from `parent`.
     fn insert(&mut self, parent: u32, id: u32, cost: u32, config: &[Cell]) {
         debug_assert_eq!(id as usize, self.nodes.len());
-        let n = self.n;
-        let base = parent as usize * n;
+        let base = parent as usize * self.n;
         for (i, &c) in config.iter().enumerate() {
-            let p = self.priorities[base + i];
-            let p = if c == self.goals[i] {
-                p - p.floor()
+            let w = self.waited[base + i];
+            let w = if c == self.goals[i] {
+                0
             } else {
-                p + 1.0
+                w.saturating_add(1)
             };
-            self.priorities.push(p);
+            self.waited.push(w);
         }
         let g = self.nodes[parent as usize].g + u64::from(cost);
         let h = self.h(config);
@@ -349,7 +361,8 @@ impl<'a> Search<'a> {
         });
         // Joint moves are reversible (the separation of two straight motions is the same
         // run backwards), so the edge is kept both ways, priced in each direction.
-        let back = self.edge_cost(config, self.table.get(parent));
+        debug_assert_eq!(parent, self.current_of);
+        let back = self.edge_cost(config, &self.current);
         self.nodes[parent as usize].edges.push((id, cost));
         self.nodes[id as usize].edges.push((parent, back));
         if self.beats_goal(id) {
@@ -387,11 +400,12 @@ impl<'a> Search<'a> {
         if self.order_of == k {
             return;
         }
-        let p = &self.priorities[k as usize * self.n..(k as usize + 1) * self.n];
+        let w = &self.waited[k as usize * self.n..(k as usize + 1) * self.n];
+        let p = |i: u32| f32::from(w[i as usize]) + self.frac[i as usize];
         self.order.clear();
         self.order.extend(0..self.n as u32);
         self.order
-            .sort_by(|&a, &b| p[b as usize].total_cmp(&p[a as usize]).then(a.cmp(&b)));
+            .sort_by(|&a, &b| p(b).total_cmp(&p(a)).then(a.cmp(&b)));
         self.order_of = k;
     }
 }

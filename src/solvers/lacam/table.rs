@@ -1,10 +1,11 @@
 //! LaCAM's configuration table: every configuration the search has reached, stored once in a
 //! flat arena and found again by its hash.
 //!
-//! A configuration is one cell per agent. At a thousand agents a configuration is 4 kB, so
-//! the table keeps them back to back in one vector (no allocation per configuration) and an
-//! open-addressing index of ids over their hashes; a configuration's id is also its search
-//! node's id.
+//! A configuration is one cell per agent. At a thousand agents it is thousands of bytes, so
+//! the table keeps configurations back to back in one vector (no allocation per
+//! configuration), each cell in one 16-bit word when the map has fewer than 65 536 cells (two
+//! otherwise), and an open-addressing index of ids over their hashes; a configuration's id is
+//! also its search node's id.
 
 use std::hash::Hasher;
 
@@ -14,29 +15,29 @@ use crate::model::Cell;
 
 /// The configurations seen so far, by id in order of insertion.
 pub(super) struct ConfigTable {
-    agents: usize,
-    cells: Vec<Cell>,
+    /// Words per configuration.
+    stride: usize,
+    /// Whether a cell takes two words.
+    wide: bool,
+    words: Vec<u16>,
     hashes: Vec<u64>,
     /// Open addressing with linear probing: `id + 1`, or 0 for an empty slot.
     slots: Vec<u32>,
-}
-
-fn hash_of(config: &[Cell]) -> u64 {
-    let mut h = FxHasher::default();
-    for c in config {
-        h.write_u32(c.0);
-    }
-    h.finish()
+    /// The configuration being looked up, encoded.
+    key: Vec<u16>,
 }
 
 impl ConfigTable {
-    /// An empty table of configurations of `agents` agents.
-    pub fn new(agents: usize) -> ConfigTable {
+    /// An empty table of configurations of `agents` agents on a map of `cells` cells.
+    pub fn new(agents: usize, cells: usize) -> ConfigTable {
+        let wide = cells > u16::MAX as usize;
         ConfigTable {
-            agents,
-            cells: Vec::new(),
+            stride: agents * if wide { 2 } else { 1 },
+            wide,
+            words: Vec::new(),
             hashes: Vec::new(),
             slots: vec![0; 1024],
+            key: Vec::new(),
         }
     }
 
@@ -45,17 +46,40 @@ impl ConfigTable {
         self.hashes.len()
     }
 
-    /// Configuration `id`.
-    #[inline]
-    pub fn get(&self, id: u32) -> &[Cell] {
-        let i = id as usize * self.agents;
-        &self.cells[i..i + self.agents]
+    fn words(&self, id: u32) -> &[u16] {
+        let i = id as usize * self.stride;
+        &self.words[i..i + self.stride]
+    }
+
+    /// Configuration `id`, into `out`.
+    pub fn read(&self, id: u32, out: &mut Vec<Cell>) {
+        out.clear();
+        let w = self.words(id);
+        if self.wide {
+            out.extend(
+                w.chunks_exact(2)
+                    .map(|p| Cell(u32::from(p[0]) | u32::from(p[1]) << 16)),
+            );
+        } else {
+            out.extend(w.iter().map(|&c| Cell(u32::from(c))));
+        }
     }
 
     /// The id of `config`, inserting it if it is new; the flag says whether it was.
     pub fn find_or_insert(&mut self, config: &[Cell]) -> (u32, bool) {
-        debug_assert_eq!(config.len(), self.agents);
-        let h = hash_of(config);
+        self.key.clear();
+        for c in config {
+            self.key.push(c.0 as u16);
+            if self.wide {
+                self.key.push((c.0 >> 16) as u16);
+            }
+        }
+        debug_assert_eq!(self.key.len(), self.stride);
+        let mut h = FxHasher::default();
+        for &w in &self.key {
+            h.write_u16(w);
+        }
+        let h = h.finish();
         let mask = self.slots.len() - 1;
         let mut s = h as usize & mask;
         loop {
@@ -63,7 +87,7 @@ impl ConfigTable {
                 0 => break,
                 k => {
                     let id = k - 1;
-                    if self.hashes[id as usize] == h && self.get(id) == config {
+                    if self.hashes[id as usize] == h && self.words(id) == self.key.as_slice() {
                         return (id, false);
                     }
                 }
@@ -71,7 +95,7 @@ impl ConfigTable {
             s = (s + 1) & mask;
         }
         let id = self.hashes.len() as u32;
-        self.cells.extend_from_slice(config);
+        self.words.extend_from_slice(&self.key);
         self.hashes.push(h);
         self.slots[s] = id + 1;
         if 2 * self.hashes.len() > self.slots.len() {
@@ -99,17 +123,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn finds_what_it_stored_across_growth() {
-        let mut t = ConfigTable::new(3);
-        for k in 0..3000u32 {
-            let c = [Cell(k), Cell(k + 1), Cell(k / 2)];
-            assert_eq!(t.find_or_insert(&c), (k, true));
+    fn finds_what_it_stored_across_growth_in_both_widths() {
+        for cells in [60_000, 70_000] {
+            let mut t = ConfigTable::new(3, cells);
+            let config = |k: u32| [Cell(k), Cell(k * 7 % cells as u32), Cell(k / 2)];
+            for k in 0..3000u32 {
+                assert_eq!(t.find_or_insert(&config(k)), (k, true));
+            }
+            let mut out = Vec::new();
+            for k in (0..3000u32).rev() {
+                assert_eq!(t.find_or_insert(&config(k)), (k, false));
+                t.read(k, &mut out);
+                assert_eq!(out, config(k));
+            }
+            assert_eq!(t.len(), 3000);
         }
-        for k in (0..3000u32).rev() {
-            let c = [Cell(k), Cell(k + 1), Cell(k / 2)];
-            assert_eq!(t.find_or_insert(&c), (k, false));
-            assert_eq!(t.get(k), &c);
-        }
-        assert_eq!(t.len(), 3000);
     }
 }
