@@ -183,3 +183,72 @@ fn the_time_limit_holds_at_a_thousand_agents_including_the_tables() {
     assert!(r.time_ms < 300.0 + 150.0, "took {} ms", r.time_ms);
     assert!(p.has_distance(999));
 }
+
+/// The validator checks only nearby pairs beyond 64 agents (what keeps a 1000-agent result
+/// line inside the time limit); it must report exactly what checking every pair reports.
+#[test]
+fn the_validators_bucketed_pair_check_agrees_with_all_pairs() {
+    use marrt::model::separation::conflicts_exact;
+    use marrt::model::separation_violation;
+    let mut differing_outcomes = [0; 2];
+    for seed in 0..40u64 {
+        let mut rng = rng_for(seed, &[5]);
+        let side = 30 + (seed % 4) as i64 * 10;
+        let sep = [0.5, 0.8, 1.0, 2.2][(seed % 4) as usize];
+        // Even seeds: agents on a lattice 6 apart, short walks (often valid); odd seeds:
+        // anywhere in a small square (conflicts).
+        let spread = seed % 2 == 0;
+        let paths: Vec<Vec<[i64; 2]>> = (0..80)
+            .map(|k| {
+                let mut p = if spread {
+                    [6 * (k % 10), 6 * (k / 10)]
+                } else {
+                    [
+                        below(&mut rng, side as u64) as i64,
+                        below(&mut rng, side as u64) as i64,
+                    ]
+                };
+                let mut path = vec![p];
+                for _ in 0..below(&mut rng, if spread { 3 } else { 12 }) {
+                    let (dx, dy) =
+                        [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)][below(&mut rng, 5) as usize];
+                    p = [p[0] + dx, p[1] + dy];
+                    path.push(p);
+                }
+                path
+            })
+            .collect();
+        let horizon = paths.iter().map(|p| p.len() - 1).max().unwrap();
+        let at = |p: &Vec<[i64; 2]>, t: usize| p[t.min(p.len() - 1)];
+        let mut expected = None;
+        'outer: for t in 0..horizon.max(1) {
+            for j in 0..paths.len() {
+                for i in 0..j {
+                    let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
+                    let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
+                    let r = (a0[0] - b0[0], a0[1] - b0[1]);
+                    let v = (
+                        (a1[0] - a0[0]) - (b1[0] - b0[0]),
+                        (a1[1] - a0[1]) - (b1[1] - b0[1]),
+                    );
+                    if conflicts_exact(r, v, sep * sep) {
+                        expected = Some((i, j, t));
+                        break 'outer;
+                    }
+                }
+            }
+        }
+        let got = separation_violation(&paths, sep).map(|e| match e {
+            marrt::PlanError::Conflict {
+                first, second, t, ..
+            } => (first, second, t),
+            other => panic!("{other}"),
+        });
+        assert_eq!(got, expected, "seed {seed}");
+        differing_outcomes[usize::from(got.is_some())] += 1;
+    }
+    assert!(
+        differing_outcomes.iter().all(|&k| k > 0),
+        "{differing_outcomes:?}"
+    );
+}

@@ -188,33 +188,72 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
 
 /// The first pair of agents and second at which raw paths (each non-empty, agents resting on
 /// their last cell) come not more than `separation` apart, in order of time, then agents.
+///
+/// Two agents more than `⌊separation⌋ + 2` apart along x or y at the start of a second cannot
+/// come within the separation during it (each moves at most 1), so beyond a few dozen agents
+/// only pairs in neighbouring buckets of that size are checked: linear work per second
+/// instead of quadratic, with the same answer.
 pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<PlanError> {
     let sep_sq = separation * separation;
     let horizon = paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
     let at = |p: &Vec<[i64; 2]>, t: usize| p[t.min(p.len() - 1)];
+    let conflict = |i: usize, j: usize, t: usize| {
+        let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
+        let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
+        let r = (a0[0] - b0[0], a0[1] - b0[1]);
+        let v = (
+            (a1[0] - a0[0]) - (b1[0] - b0[0]),
+            (a1[1] - a0[1]) - (b1[1] - b0[1]),
+        );
+        conflicts_exact(r, v, sep_sq)
+    };
+    let report = |i: usize, j: usize, t: usize| {
+        let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
+        let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
+        let f = |p: [i64; 2]| [p[0] as f64, p[1] as f64];
+        let distance = min_distance_sq(f(a0), f(a1), f(b0), f(b1)).sqrt();
+        Some(PlanError::Conflict {
+            first: i,
+            second: j,
+            t,
+            distance,
+            separation,
+        })
+    };
+    let side = separation.floor() as i64 + 3;
+    let mut buckets: rustc_hash::FxHashMap<(i64, i64), Vec<usize>> = Default::default();
     // A horizon of 0 still has one instant to check: everyone standing at the start.
     for t in 0..horizon.max(1) {
-        for j in 0..paths.len() {
-            for i in 0..j {
-                let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
-                let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
-                let r = (a0[0] - b0[0], a0[1] - b0[1]);
-                let v = (
-                    (a1[0] - a0[0]) - (b1[0] - b0[0]),
-                    (a1[1] - a0[1]) - (b1[1] - b0[1]),
-                );
-                if conflicts_exact(r, v, sep_sq) {
-                    let f = |p: [i64; 2]| [p[0] as f64, p[1] as f64];
-                    let distance = min_distance_sq(f(a0), f(a1), f(b0), f(b1)).sqrt();
-                    return Some(PlanError::Conflict {
-                        first: i,
-                        second: j,
-                        t,
-                        distance,
-                        separation,
-                    });
+        if paths.len() <= 64 {
+            for j in 0..paths.len() {
+                for i in 0..j {
+                    if conflict(i, j, t) {
+                        return report(i, j, t);
+                    }
                 }
             }
+            continue;
+        }
+        buckets.values_mut().for_each(Vec::clear);
+        for (k, p) in paths.iter().enumerate() {
+            let c = at(p, t);
+            let key = (c[0].div_euclid(side), c[1].div_euclid(side));
+            buckets.entry(key).or_default().push(k);
+        }
+        let mut first: Option<(usize, usize)> = None;
+        for (&(bx, by), members) in &buckets {
+            for &j in members {
+                for (dx, dy) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (dx, dy))) {
+                    for &i in buckets.get(&(bx + dx, by + dy)).into_iter().flatten() {
+                        if i < j && first.is_none_or(|f| (j, i) < f) && conflict(i, j, t) {
+                            first = Some((j, i));
+                        }
+                    }
+                }
+            }
+        }
+        if let Some((j, i)) = first {
+            return report(i, j, t);
         }
     }
     None
