@@ -191,8 +191,8 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
 ///
 /// Two agents more than `⌊separation⌋ + 2` apart along x or y at the start of a second cannot
 /// come within the separation during it (each moves at most 1), so beyond a few dozen agents
-/// only pairs in neighbouring buckets of that size are checked: linear work per second
-/// instead of quadratic, with the same answer.
+/// (and when the paths' bounding box is not vastly larger than the team) only pairs that
+/// close are checked: linear work per second instead of quadratic, with the same answer.
 pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<PlanError> {
     let sep_sq = separation * separation;
     let horizon = paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
@@ -220,11 +220,26 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
             separation,
         })
     };
-    let side = separation.floor() as i64 + 3;
-    let mut buckets: rustc_hash::FxHashMap<(i64, i64), Vec<usize>> = Default::default();
+    let reach = separation.floor() as i64 + 2;
+    // Agents bucketed by cell over the paths' bounding box, as linked lists in flat arrays
+    // (head per cell, next per agent), rebuilt every second; each agent looks at the cells
+    // within `reach` of its own.
+    let (mut lo, mut hi) = ([i64::MAX; 2], [i64::MIN; 2]);
+    for c in paths.iter().flatten() {
+        for d in 0..2 {
+            lo[d] = lo[d].min(c[d]);
+            hi[d] = hi[d].max(c[d]);
+        }
+    }
+    let (bw, bh) = ((hi[0] - lo[0] + 1) as usize, (hi[1] - lo[1] + 1) as usize);
+    const END: u32 = u32::MAX;
+    let bucketed = paths.len() > 64 && bw.saturating_mul(bh) <= (4 * paths.len() + 1) << 20;
+    let mut head = vec![END; if bucketed { bw * bh } else { 0 }];
+    let mut next = vec![END; paths.len()];
+    let mut cell = vec![(0usize, 0usize); paths.len()];
     // A horizon of 0 still has one instant to check: everyone standing at the start.
     for t in 0..horizon.max(1) {
-        if paths.len() <= 64 {
+        if !bucketed {
             for j in 0..paths.len() {
                 for i in 0..j {
                     if conflict(i, j, t) {
@@ -234,19 +249,38 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
             }
             continue;
         }
-        buckets.values_mut().for_each(Vec::clear);
         for (k, p) in paths.iter().enumerate() {
             let c = at(p, t);
-            let key = (c[0].div_euclid(side), c[1].div_euclid(side));
-            buckets.entry(key).or_default().push(k);
+            cell[k] = ((c[0] - lo[0]) as usize, (c[1] - lo[1]) as usize);
+            head[cell[k].1 * bw + cell[k].0] = END;
         }
+        for (k, &(x, y)) in cell.iter().enumerate() {
+            next[k] = head[y * bw + x];
+            head[y * bw + x] = k as u32;
+        }
+        // An agent at rest on its last cell keeps its position, so a pair of resting agents
+        // is checked once, when the later of them comes to rest: at each second only pairs
+        // with an `active` agent (not yet past its last cell) are checked, from its side.
+        let active = |k: usize| t < paths[k].len();
+        let r = reach as usize;
         let mut first: Option<(usize, usize)> = None;
-        for (&(bx, by), members) in &buckets {
-            for &j in members {
-                for (dx, dy) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (dx, dy))) {
-                    for &i in buckets.get(&(bx + dx, by + dy)).into_iter().flatten() {
-                        if i < j && first.is_none_or(|f| (j, i) < f) && conflict(i, j, t) {
-                            first = Some((j, i));
+        for (j, &(x, y)) in cell.iter().enumerate() {
+            if !active(j) {
+                continue;
+            }
+            for yy in y.saturating_sub(r)..(y + r + 1).min(bh) {
+                for xx in x.saturating_sub(r)..(x + r + 1).min(bw) {
+                    let mut i = head[yy * bw + xx];
+                    while i != END {
+                        let iu = i as usize;
+                        i = next[iu];
+                        let pair = (j.max(iu), j.min(iu));
+                        if iu != j
+                            && (iu < j || !active(iu))
+                            && first.is_none_or(|f| pair < f)
+                            && conflict(pair.1, pair.0, t)
+                        {
+                            first = Some(pair);
                         }
                     }
                 }
