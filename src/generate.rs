@@ -1,6 +1,14 @@
-//! The paper's instance generator (SPEC §5): random obstacles, random starts and goals.
+//! The paper's instance generator: random obstacles, random starts and goals.
 //!
-//! The one idea: an instance is a pure function of the master seed and its coordinates in
+//! The paper's set: grid sizes 10×10, 30×30, 50×50, 70×70 and 90×90; 1 to 10 agents; 120
+//! instances for each of the 50 combinations (6000 in all; `per_cell` chooses how many). In
+//! each instance `round(0.1 · width · height)` distinct cells, chosen uniformly at random, are
+//! obstacles; then each agent gets a start and a goal drawn uniformly from the free cells,
+//! redrawn until its start differs from all earlier starts, its goal from all earlier goals,
+//! and its goal is reachable from its start. The separation is 0.8. Each solver runs on each
+//! instance with a 5 s limit.
+//!
+//! An instance is a pure function of the master seed and its coordinates in
 //! the set (grid size, number of agents, index), through [`crate::rng::rng_for`]. So the set
 //! can be generated in any order, on any number of threads or machines, and every instance is
 //! byte-identical everywhere; adding instances to a cell never changes the ones before.
@@ -11,6 +19,10 @@ use rayon::prelude::*;
 
 use crate::model::{Cell, Grid, Instance};
 use crate::rng::{Rng, below, rng_for};
+
+/// The largest grid side generated: 4096 × 4096 is 16 M cells, about half a gigabyte of
+/// tables; a larger size (a typo, usually) would exhaust memory instead.
+pub const MAX_SIZE: u32 = 4096;
 
 /// What to generate. [`SetSpec::paper`] is the paper's set.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,9 +100,9 @@ pub fn paper_instance(
     index: usize,
     spec: &SetSpec,
 ) -> Result<Instance, GenerateError> {
-    if size == 0 || size > crate::model::grid::MAX_SIDE {
+    if size == 0 || size > MAX_SIZE {
         return Err(GenerateError::Impossible(format!(
-            "grid size {size} is out of range"
+            "grid size {size} is out of range 1..={MAX_SIZE}"
         )));
     }
     if !(0.0..1.0).contains(&spec.obstacles) {

@@ -58,10 +58,12 @@ fn scenario_size(scen: &Path) -> anyhow::Result<usize> {
         .count())
 }
 
-/// Five even steps up to `size`, rounded down to tens (at least 10).
+/// Five even steps up to `size`, rounded down to tens (at least 10), the last the whole
+/// scenario.
 fn default_ladder(size: usize) -> Vec<usize> {
-    let mut v: Vec<usize> = (1..=5)
+    let mut v: Vec<usize> = (1..5)
         .map(|k| (size * k / 5 / 10 * 10).max(10).min(size))
+        .chain([size])
         .collect();
     v.dedup();
     v
@@ -172,7 +174,7 @@ mod tests {
     #[test]
     fn the_default_ladder_reaches_the_scenario_size_in_tens() {
         assert_eq!(default_ladder(1000), [200, 400, 600, 800, 1000]);
-        assert_eq!(default_ladder(461), [90, 180, 270, 360, 460]);
+        assert_eq!(default_ladder(461), [90, 180, 270, 360, 461]);
         assert_eq!(default_ladder(12), [10, 12]);
     }
 }

@@ -1,8 +1,9 @@
 //! Job files (`marrt run JOB.json`): instance sources × solver configurations × seeds.
 //!
-//! The one idea: a job file is only a compact way to write a list of [`Task`]s, so it is read
-//! strictly — every unknown field is an error naming it, every configuration is checked
-//! against its solver before anything runs — and then handed to [`super::run_batch`] like
+//! A job file is only a compact way to write a list of [`Task`]s, so it is read
+//! strictly — every unknown field is an error naming it, every configuration is built by
+//! the command line's [`SettingsBuilder`] and checked against its solver before anything
+//! runs — and then handed to [`super::run_batch`] like
 //! any batch. Relative paths in the file are relative to the file's own directory, so a job
 //! runs the same from any working directory; and instance keys are the paths as written in
 //! the file, so `--resume` and `--shard` agree wherever the job is run from.
@@ -44,7 +45,11 @@ use serde_json::Value;
 
 use super::{EngineError, Parallel, Source, Task, sources_in_dir};
 use crate::generate::SetSpec;
-use crate::solver::{Objective, Settings, check_settings};
+use crate::solver::{Objective, Settings, SettingsBuilder};
+
+/// The most tasks a job may expand to: ten million result lines is far beyond any one
+/// experiment, and a typo (`"repetitions": 1e9`) is refused before it exhausts memory.
+pub const MAX_TASKS: u64 = 10_000_000;
 
 /// A job file read and expanded.
 #[derive(Clone, Debug)]
@@ -179,7 +184,18 @@ pub fn load_job(path: &Path) -> Result<Job, EngineError> {
 
 /// Expands the job text `text`, whose relative paths are relative to `base`.
 pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
-    let job: JobFile = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    let job: JobFile = serde_json::from_str(text).map_err(|e| {
+        if e.is_syntax() || e.is_eof() {
+            let problem = crate::format::instance_json::json_problem(&e);
+            format!(
+                "line {}, column {}: invalid JSON: {problem}",
+                e.line(),
+                e.column()
+            )
+        } else {
+            e.to_string()
+        }
+    })?;
     if job.sources.is_empty() {
         return Err("`sources` is empty".into());
     }
@@ -196,6 +212,11 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
             let (seed, reps) = (seed.unwrap_or(1), reps.unwrap_or(1));
             if reps == 0 {
                 return Err("`repetitions` must be at least 1".into());
+            }
+            if reps > MAX_TASKS {
+                return Err(format!(
+                    "`repetitions` {reps} is above the most tasks a job may have, {MAX_TASKS}"
+                ));
             }
             (seed..seed.saturating_add(reps)).collect()
         }
@@ -227,7 +248,14 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
     }
     let mut tasks = Vec::new();
     for (i, s) in job.sources.iter().enumerate() {
-        for source in sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))? {
+        let found = sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))?;
+        let total = (tasks.len() + found.len() * configs.len() * seeds.len()) as u64;
+        if total > MAX_TASKS {
+            return Err(format!(
+                "sources[{i}]: the job expands to more than {MAX_TASKS} tasks"
+            ));
+        }
+        for source in found {
             for (label, algorithm, settings) in &configs {
                 for &seed in &seeds {
                     let settings = Settings {
@@ -259,27 +287,21 @@ fn config(
     default_limit: Option<Duration>,
 ) -> Result<(String, String, Settings), String> {
     let solver = crate::solvers::find(&c.algorithm).map_err(|e| format!("algorithm: {e}"))?;
-    let mut s = Settings::default();
-    if let Some(d) = c
-        .time_limit
-        .as_ref()
-        .map(|d| d.get("time_limit"))
-        .transpose()?
-    {
-        s.time_limit = d;
-    } else if let Some(d) = default_limit {
-        s.time_limit = d;
-    }
-    s.max_iterations = c.max_iterations;
-    s.max_nodes = c.max_nodes;
-    s.restarts = c.restarts.unwrap_or(1);
-    if s.restarts == 0 {
-        return Err("restarts: must be at least 1".into());
-    }
-    s.objective = match c.objective.as_deref() {
-        None | Some("cost") => Objective::Cost,
-        Some("soc") => Objective::Soc,
-        Some(o) => return Err(format!("objective: `{o}` is not `cost` or `soc`")),
+    let mut b = SettingsBuilder {
+        time_limit: match &c.time_limit {
+            Some(d) => Some(d.get("time_limit")?),
+            None => default_limit,
+        },
+        max_iterations: c.max_iterations,
+        max_nodes: c.max_nodes,
+        restarts: c.restarts,
+        objective: c
+            .objective
+            .as_deref()
+            .map(str::parse::<Objective>)
+            .transpose()
+            .map_err(|e| format!("objective: {e}"))?,
+        ..SettingsBuilder::default()
     };
     for (k, v) in &c.params {
         let text = match v {
@@ -287,9 +309,9 @@ fn config(
             Value::Number(_) | Value::Bool(_) => v.to_string(),
             _ => return Err(format!("params.{k}: must be a string, number or boolean")),
         };
-        s.params.insert(k.clone(), text);
+        b.param(k.as_str(), text);
     }
-    check_settings(solver, &s).map_err(|e| e.to_string())?;
+    let s = b.build(solver).map_err(|e| e.to_string())?;
     let label = c.label.clone().unwrap_or_else(|| c.algorithm.clone());
     Ok((label, c.algorithm.clone(), s))
 }
@@ -336,6 +358,14 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
         }
         if spec.per_cell == 0 || spec.sizes.is_empty() || spec.agents.is_empty() {
             return Err("paper: `per_cell`, `sizes` and `agents` must not be empty".into());
+        }
+        let count = (spec.per_cell as u64)
+            .saturating_mul(spec.sizes.len() as u64)
+            .saturating_mul(spec.agents.len() as u64);
+        if count > MAX_TASKS {
+            return Err(format!(
+                "paper: {count} instances is above the most tasks a job may have, {MAX_TASKS}"
+            ));
         }
         // Generated names are unique only within one seed; the seed keeps keys distinct
         // when a job holds two paper sets.

@@ -1,8 +1,15 @@
 //! Moving AI MAPF benchmark files (Stern et al. 2019): `.map` grids and `.scen` scenarios.
 //!
-//! The one idea: a scenario names agents by line, so "the first `k` agents of a scenario" is
-//! an instance; its width and height must match the map's. The scenario's last column is an
-//! 8-connected optimal length and is deliberately ignored: our motion is 4-connected.
+//! A `.map` file is a header — `type octile`, `height H`, `width W`, `map` — followed by `H`
+//! rows of `W` characters: `.` `G` `S` free, `@` `O` `T` `W` blocked. A `.scen` file is an
+//! optional `version` line, then one agent per line, tab-separated:
+//! `bucket map width height start_x start_y goal_x goal_y optimal_length`, coordinates as in
+//! [`crate::model`] (`x` the column, `y` the row from the top).
+//!
+//! A scenario names agents by line, so "the first `k` agents of a scenario" is an instance
+//! (named `<scen stem>-k<k>`, at the separation given, 0.8 by default); the scenario's width
+//! and height must match the map's. Its last column is an 8-connected optimal length and is
+//! deliberately ignored: the motion here is 4-connected.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -229,6 +236,20 @@ pub fn parse_scen(text: &str, source: &str) -> Result<Vec<ScenAgent>, FormatErro
 pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
     std::fs::read_to_string(path)
         .map_err(|e| FormatError::whole(path.display().to_string(), format!("cannot read: {e}")))
+}
+
+/// The grid as a Moving AI `.map` file (`.` free, `@` blocked), as [`parse_map`] reads it.
+pub fn map_to_text(grid: &Grid) -> String {
+    let mut s = format!(
+        "type octile\nheight {}\nwidth {}\nmap\n",
+        grid.height(),
+        grid.width()
+    );
+    for row in grid.to_rows() {
+        s.push_str(&row);
+        s.push('\n');
+    }
+    s
 }
 
 /// Loads a Moving AI `.map` file.

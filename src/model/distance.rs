@@ -3,9 +3,9 @@
 //! With static obstacles, the distance from any cell to an agent's goal on the free grid
 //! (other agents ignored) never changes, so it is computed by one breadth-first search from
 //! the goal into a flat array indexed by cell id, and every solver reads it: A*'s heuristic,
-//! the greedy extensions of MA-RRT*, PIBT's preference order, the lower bound of
-//! [`crate::model::Problem::lower_bound`]. A [`crate::model::Problem`] builds each agent's table
-//! the first time a solver asks for it, so building them is part of the timed solve.
+//! the greedy extensions of MA-RRT*, PIBT's preference order, and the lower bound (see
+//! [the costs](crate::model#costs)). A [`crate::model::Problem`] builds each agent's table the
+//! first time a solver asks for it, so building them is part of the timed solve.
 
 use super::grid::{Cell, Grid};
 

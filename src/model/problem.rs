@@ -2,10 +2,11 @@
 //!
 //! The derived data — the tabulated separation rule, one BFS distance table per agent, the
 //! lower bound, whether some goal is unreachable — is shared, read-only, by every solver,
-//! every restart and every thread. Building it is cheap up front (the rule and one labelling
-//! of the map's connected components, linear in the map); the distance tables, which cost one
-//! BFS over the map each, are built the first time a solver reads them, so at a thousand
-//! agents that work happens inside the timed solve rather than before its clock starts.
+//! every restart and every thread; it is what OMPL calls the problem definition. Building it
+//! is cheap up front (the rule and one labelling of the map's connected components, linear in
+//! the map); the distance tables, which cost one BFS over the map each, are built the first
+//! time a solver reads them, so at a thousand agents that work happens inside the timed solve
+//! rather than before its clock starts.
 
 use std::sync::OnceLock;
 
@@ -119,8 +120,9 @@ impl Problem {
         (0..self.num_agents()).map(|i| self.distance(i)).collect()
     }
 
-    /// The lower bound: the sum of the agents' single-agent distances (builds every table
-    /// on the first call). `None` when the problem is infeasible.
+    /// The lower bound (see [the costs](crate::model#costs)): the sum of the agents'
+    /// single-agent distances (builds every table on the first call). `None` when the problem
+    /// is infeasible.
     pub fn lower_bound(&self) -> Option<u64> {
         *self.lower_bound.get_or_init(|| match self.unreachable {
             Some(_) => None,

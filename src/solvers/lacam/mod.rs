@@ -27,7 +27,7 @@ mod table;
 
 use crate::model::{Cell, Problem};
 use crate::rng::{Rng, rng_for};
-use crate::solver::{Objective, Param, Run, Settings, SolveError, Solver, StopCheck};
+use crate::solver::{Capabilities, Objective, Param, Run, Settings, SolveError, Solver, StopCheck};
 
 use search::{Outcome, Search};
 
@@ -69,6 +69,19 @@ impl Solver for Lacam {
 
     fn objectives(&self) -> &'static [Objective] {
         &[Objective::Cost, Objective::Soc]
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            // Only by exhausting the configurations: in reach on tiny instances alone.
+            proves_optimality: true,
+            anytime: true,
+            fast_first_plan: true,
+            // Beyond the paper's ten agents, where the joint-space and optimal searches stop
+            // reaching; below, those prove optima that lacam's search only proves on tiny maps.
+            meant_for: (11, usize::MAX),
+            ..Capabilities::DEFAULT
+        }
     }
 
     fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
