@@ -27,8 +27,8 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &cbs::Cbs,
     &rrt::Marrt,
     &rrt::IsMarrt,
-    &pp::Pp,
     &lacam::Lacam,
+    &pp::Pp,
     &auto::Auto,
     &sequential::Sequential,
 ];
