@@ -1,6 +1,6 @@
 //! The search tree: an arena of joint-state vertices in flat arrays.
 //!
-//! The one idea: a vertex is an index, and everything about it lives in parallel arrays
+//! A vertex is an index, and everything about it lives in parallel arrays
 //! (structure of arrays) — parent, cost, first child, next sibling, its edge's moves, and its
 //! joint state as `n` contiguous cells in one flat vector. Adding a vertex appends to each
 //! array, so the hot loop never allocates per vertex, and [`Tree::reset`] keeps the capacity
