@@ -143,6 +143,22 @@ impl<'a> PathTable<'a> {
         }
     }
 
+    /// Appends to `out` every agent in the table whose move during step `t` conflicts with
+    /// `from → to` (an agent may appear more than once): who blocks that move.
+    pub fn conflicting(&self, from: Cell, to: Cell, t: u32, out: &mut Vec<u32>) {
+        self.any_conflict(from, to, t, |b| {
+            out.push(b);
+            false
+        });
+    }
+
+    /// Appends to `out` every agent whose path visits `cell` at some time, resting there
+    /// included (an agent may appear more than once).
+    pub fn visitors(&self, cell: Cell, out: &mut Vec<u32>) {
+        out.extend(self.timeline[cell.index()].iter().map(|&(_, b)| b));
+        out.extend(self.rest[cell.index()].iter().map(|&(_, b)| b));
+    }
+
     /// Calls `f(agent)` for every agent in the table whose move during step `t` conflicts
     /// with `from → to`, until `f` returns true; returns whether it did.
     #[inline]
