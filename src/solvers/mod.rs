@@ -9,6 +9,7 @@ pub mod auto;
 pub mod cbs;
 pub mod id;
 pub mod ja;
+pub mod lns;
 pub mod oa;
 pub mod od;
 pub mod pp;
@@ -28,6 +29,7 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &rrt::Marrt,
     &rrt::IsMarrt,
     &pp::Pp,
+    &lns::Lns,
     &auto::Auto,
     &sequential::Sequential,
 ];

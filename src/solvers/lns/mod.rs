@@ -1,0 +1,360 @@
+//! Large neighbourhood search (`lns`): anytime improvement of a first plan by replanning a few
+//! agents at a time against everyone else — what turns a quick plan into a good one at scale.
+//!
+//! After Li et al., *Anytime Multi-Agent Path Finding via Large Neighborhood Search* (IJCAI
+//! 2021). A warm start gives the first plan: pp's first plan by default, or the first plan of
+//! any registered solver named by `warm_start` (`lacam`, say), or the run's incumbent when
+//! the run already holds one (as a portfolio member). Then, until the run stops, each
+//! iteration picks a neighbourhood of `size` agents ([`neighbourhood`]: random, around a
+//! delayed agent, or around an intersection, chosen adaptively), replans them one by one in a
+//! random order with the space-time planner in SIPP mode against the paths of all the others,
+//! and keeps the new paths when the plan's objective is lower ([`worker`]). Every plan it
+//! offers is valid by construction: SIPP honours the separation rule against every reserved
+//! path, an agent's rest on its goal included (see [`crate::model::separation`]).
+//!
+//! **Parallel.** With `threads > 1` each thread runs its own copy of the plan with its own
+//! random stream. Every `sync_every` iterations the threads meet: each replays the changes
+//! the others accepted in that round onto its own plan, in thread order, keeping each change
+//! whose new paths still fit and cost less than its own paths of those agents. So an
+//! improvement found by any thread reaches all of them, and two threads find about twice as
+//! many per second as one. The meetings happen after fixed numbers of iterations, so with an
+//! iteration cap (`max_iterations`, counted per thread) the result depends only on the
+//! instance, the settings and the seed; under a time limit the number of rounds does too.
+
+mod neighbourhood;
+mod worker;
+
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Barrier};
+use std::time::{Duration, Instant};
+
+use parking_lot::Mutex;
+
+use crate::model::{Objective, Plan, Problem, validate};
+use crate::rng::rng_for;
+use crate::solver::{Param, Run, Settings, SolveError, Solver, StopCheck, check_settings};
+
+pub use neighbourhood::Kind;
+use neighbourhood::Picker;
+use worker::{Change, Step, Worker};
+
+/// Large neighbourhood search, warm-started, parallel over threads.
+pub struct Lns;
+
+/// The solver whose first plan LNS improves.
+const WARM_START: Param = Param {
+    name: "warm_start",
+    default: "pp",
+    help: "the registered solver whose first plan LNS starts from (`pp`, `lacam`, …); the \
+           run's incumbent, when there is one, takes precedence",
+};
+
+/// How neighbourhoods are chosen.
+const NEIGHBOURHOOD: Param = Param {
+    name: "neighbourhood",
+    default: "adaptive",
+    help: "destroy heuristic: `random`, `agent` (a delayed agent and those blocking it), \
+           `map` (agents around an intersection) or `adaptive` (weighted by past gains)",
+};
+
+/// Agents per neighbourhood.
+const SIZE: Param = Param {
+    name: "size",
+    default: "8",
+    help: "agents replanned per iteration (at least 2)",
+};
+
+/// Iterations between two meetings of the threads.
+const SYNC_EVERY: Param = Param {
+    name: "sync_every",
+    default: "16",
+    help: "iterations each thread runs between two exchanges of improvements (threads > 1)",
+};
+
+const PARAMS: &[Param] = &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY];
+
+/// The random streams of LNS under the master seed, one per thread.
+const STREAM: u64 = 0x1a5;
+
+/// How often the warm start's sub-run is checked for its first plan.
+const POLL: Duration = Duration::from_millis(1);
+
+impl Solver for Lns {
+    fn name(&self) -> &'static str {
+        "lns"
+    }
+
+    fn description(&self) -> &'static str {
+        "large neighbourhood search: replans a few agents at a time with SIPP from a warm \
+         start (pp or lacam); anytime, parallel over threads"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+        let warm: String = WARM_START.read(settings)?;
+        let kind: Kind = NEIGHBOURHOOD.read(settings)?;
+        let size: usize = SIZE.read(settings)?;
+        let sync_every: u64 = SYNC_EVERY.read(settings)?;
+        if size < 2 {
+            return Err(SolveError::Settings(format!(
+                "parameter `size`: {size} is below 2"
+            )));
+        }
+        if sync_every == 0 {
+            return Err(SolveError::Settings(
+                "parameter `sync_every`: must be at least 1".into(),
+            ));
+        }
+        let Some(plan) = warm_start(problem, settings, run, &warm)? else {
+            return Ok(()); // no first plan before the run had to stop
+        };
+        validate(problem.instance(), &plan).map_err(|e| {
+            SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
+        })?;
+        run.set_stat("warm_start_cost", run.objective_of(&plan));
+        let threads = match settings.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            t => t,
+        };
+        run.set_stat("threads", threads);
+        let cfg = Config {
+            problem,
+            settings,
+            run,
+            plan: &plan,
+            kind,
+            size,
+            sync_every,
+            threads,
+        };
+        cfg.improve();
+        Ok(())
+    }
+}
+
+/// The first plan: the run's incumbent, else the first plan of the solver named `name`
+/// (offered to the run, tagged with its name). `None` when it found none before the run had
+/// to stop.
+fn warm_start(
+    problem: &Problem,
+    settings: &Settings,
+    run: &Run,
+    name: &str,
+) -> Result<Option<Plan>, SolveError> {
+    if let Some(plan) = run.best_plan() {
+        run.set_stat("warm_start", "incumbent");
+        return Ok(Some(plan));
+    }
+    let solver = crate::solvers::find(name)?;
+    if solver.name() == "lns" {
+        return Err(SolveError::Settings(
+            "parameter `warm_start`: lns cannot warm-start itself".into(),
+        ));
+    }
+    run.set_stat("warm_start", solver.name());
+    let plan = if solver.name() == "pp" {
+        // pp's fixed first order, deterministic and unoffered.
+        crate::solvers::pp::first_plan(problem, run, settings)
+    } else {
+        first_plan_of(solver, problem, settings, run)?
+    };
+    if let Some(p) = &plan {
+        run.offer_tagged(p.clone(), solver.name());
+    }
+    Ok(plan)
+}
+
+/// The first plan `solver` offers on a sub-run with this run's deadline, with its default
+/// parameters (`anytime=false` when it declares that parameter); the sub-run is cancelled as
+/// soon as it holds a plan.
+fn first_plan_of(
+    solver: &'static dyn Solver,
+    problem: &Problem,
+    settings: &Settings,
+    run: &Run,
+) -> Result<Option<Plan>, SolveError> {
+    let mut s = settings.clone();
+    s.params.clear();
+    if solver.params().iter().any(|p| p.name == "anytime") {
+        s.params.insert("anytime".into(), "false".into());
+    }
+    s.threads = 1;
+    s.restarts = 1;
+    s.time_limit = run.deadline().saturating_duration_since(Instant::now());
+    check_settings(solver, &s)?;
+    let sub = Run::new(problem, &s, Arc::new(AtomicBool::new(false)));
+    let outcome = std::thread::scope(|scope| {
+        let handle = scope.spawn(|| solver.solve(problem, &s, &sub));
+        while !handle.is_finished() {
+            if sub.best_cost().is_some() || run.should_stop() {
+                sub.cancel();
+            }
+            std::thread::sleep(POLL);
+        }
+        handle.join()
+    });
+    match outcome {
+        Ok(result) => result?,
+        Err(_) => {
+            return Err(SolveError::Internal(format!(
+                "the warm start `{}` panicked",
+                solver.name()
+            )));
+        }
+    }
+    if sub.proof() == crate::solver::Proof::Infeasible {
+        run.prove_infeasible();
+    }
+    Ok(sub.best_plan())
+}
+
+/// What every thread of one LNS solve shares.
+struct Config<'a> {
+    problem: &'a Problem,
+    settings: &'a Settings,
+    run: &'a Run,
+    plan: &'a Plan,
+    kind: Kind,
+    size: usize,
+    sync_every: u64,
+    threads: usize,
+}
+
+/// One thread's deposit at a meeting: the changes it accepted, and whether it must stop.
+type Slot = Mutex<(Vec<Change>, bool)>;
+
+/// What a thread reports when it ends.
+struct Outcome {
+    total: u64,
+    plan: Plan,
+    iterations: u64,
+    merged: u64,
+    used: [u64; 3],
+    improved: [u64; 3],
+    weights: [f64; 3],
+}
+
+impl Config<'_> {
+    /// Runs the threads until the run stops and offers the best final plan.
+    fn improve(&self) {
+        let n = self.threads;
+        let barrier = Barrier::new(n);
+        // Two sets of slots, alternating by round: a thread may deposit its next round's
+        // changes while a slower one still reads this round's.
+        let slots: [Vec<Slot>; 2] =
+            std::array::from_fn(|_| (0..n).map(|_| Mutex::new((Vec::new(), false))).collect());
+        let outcomes: Vec<Outcome> = if n == 1 {
+            vec![self.thread(0, &barrier, &slots)]
+        } else {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..n)
+                    .map(|w| {
+                        let (barrier, slots) = (&barrier, &slots);
+                        scope.spawn(move || self.thread(w, barrier, slots))
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("an LNS thread panicked"))
+                    .collect()
+            })
+        };
+        // In thread order, so that equal costs resolve the same way every time.
+        for o in &outcomes {
+            if self.run.best_cost().is_none_or(|b| o.total < b) {
+                self.run.offer_tagged(o.plan.clone(), "lns");
+            }
+        }
+        let sum = |f: &dyn Fn(&Outcome) -> u64| outcomes.iter().map(f).sum::<u64>();
+        let run = self.run;
+        run.add_stat("lns_iterations", sum(&|o| o.iterations));
+        run.add_stat("lns_merged", sum(&|o| o.merged));
+        let by = |f: &dyn Fn(&Outcome) -> [u64; 3]| -> Vec<u64> {
+            (0..3).map(|h| outcomes.iter().map(|o| f(o)[h]).sum()).collect()
+        };
+        run.set_stat("lns_neighbourhoods", by(&|o| o.used));
+        run.set_stat("lns_improving", by(&|o| o.improved));
+        run.set_stat(
+            "lns_weights",
+            outcomes[0]
+                .weights
+                .iter()
+                .map(|w| (w * 1e3).round() / 1e3)
+                .collect::<Vec<f64>>(),
+        );
+    }
+
+    /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
+    /// are other threads) and, on thread 0, an offer of any improvement.
+    fn thread(&self, w: usize, barrier: &Barrier, slots: &[Vec<Slot>; 2]) -> Outcome {
+        let problem = self.problem;
+        let max_nodes = self
+            .settings
+            .max_nodes
+            .map_or(usize::MAX, |m| m.min(usize::MAX as u64) as usize);
+        let rng = rng_for(self.settings.seed, &[STREAM, w as u64]);
+        let picker = Picker::new(problem, self.kind, self.size);
+        let mut worker = Worker::new(
+            problem,
+            self.settings.objective,
+            self.plan,
+            picker,
+            rng,
+            max_nodes,
+        );
+        let mut stop = StopCheck::new(self.run, self.settings.max_iterations);
+        let mut round = 0usize;
+        loop {
+            let mut stopped = false;
+            for _ in 0..self.sync_every {
+                if stop.now() {
+                    stopped = true;
+                    break;
+                }
+                let h = worker.picker.draw(&mut worker.rng);
+                if worker.iterate(h, &mut stop) == Step::Stopped {
+                    stopped = true;
+                    break;
+                }
+            }
+            let log = worker.take_log();
+            if self.threads > 1 {
+                let set = &slots[round % 2];
+                *set[w].lock() = (log, stopped);
+                barrier.wait();
+                for (v, slot) in set.iter().enumerate() {
+                    let slot = slot.lock();
+                    stopped |= slot.1;
+                    if v != w {
+                        for change in &slot.0 {
+                            worker.replay(change);
+                        }
+                    }
+                }
+            }
+            if w == 0 && self.run.best_cost().is_none_or(|b| worker.total() < b) {
+                self.run.offer_tagged(worker.plan(), "lns");
+            }
+            if stopped {
+                break;
+            }
+            round += 1;
+        }
+        Outcome {
+            total: worker.total(),
+            plan: worker.plan(),
+            iterations: worker.iterations,
+            merged: worker.merged,
+            used: worker.picker.used,
+            improved: worker.picker.improved,
+            weights: worker.picker.weights(),
+        }
+    }
+}

@@ -1,0 +1,279 @@
+//! One LNS worker: a plan, its paths in a [`PathTable`], and the destroy–repair iteration on
+//! them; also the replay of another worker's accepted changes onto this plan.
+//!
+//! An iteration takes the neighbourhood's paths out of the table, replans its agents one by
+//! one in a random order with SIPP against every other path (the ones already replanned
+//! included), and keeps the new paths when they cost strictly less in total; otherwise the
+//! old paths go back. Each agent's search is bounded by what the old total leaves once the
+//! agents replanned so far and the shortest distances of those still to come are paid, so a
+//! repair that cannot win is cut off early (branch and bound, as in pp).
+
+use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
+use crate::rng::Rng;
+use crate::solver::StopCheck;
+use crate::solvers::spacetime::{
+    Free, HardConstraints, Mode, PathOutcome, PathQuery, PathTable, Planner,
+};
+
+use super::neighbourhood::{Picker, shuffle};
+
+/// Accepted new paths for some agents: what one worker hands the others.
+#[derive(Clone)]
+pub struct Change {
+    /// The agents, in the order they were replanned.
+    pub agents: Vec<u32>,
+    /// Their new paths, in the same order.
+    pub paths: Vec<Vec<Cell>>,
+}
+
+/// How one iteration ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Step {
+    /// The neighbourhood got cheaper paths: the cost fell by this much.
+    Improved(u64),
+    /// No cheaper repair was found; the plan is unchanged.
+    Kept,
+    /// The run must stop; the plan is unchanged.
+    Stopped,
+}
+
+/// One worker's plan and buffers.
+pub struct Worker<'a> {
+    problem: &'a Problem,
+    objective: Objective,
+    /// The current plan's paths (trailing goal waits trimmed) and per-agent costs.
+    paths: Vec<Vec<Cell>>,
+    costs: Vec<u64>,
+    /// Per agent: cost beyond its shortest distance.
+    delays: Vec<u64>,
+    total: u64,
+    table: PathTable<'a>,
+    planner: Planner,
+    max_nodes: usize,
+    pub(super) rng: Rng,
+    pub(super) picker: Picker,
+    neighbourhood: Vec<u32>,
+    fresh: Vec<Vec<Cell>>,
+    /// The changes accepted since the last [`Worker::take_log`].
+    log: Vec<Change>,
+    /// Counters: iterations run, and changes of other workers replayed and kept.
+    pub(super) iterations: u64,
+    pub(super) merged: u64,
+}
+
+impl<'a> Worker<'a> {
+    /// A worker starting from `plan` (a valid plan of `problem`).
+    pub fn new(
+        problem: &'a Problem,
+        objective: Objective,
+        plan: &Plan,
+        picker: Picker,
+        rng: Rng,
+        max_nodes: usize,
+    ) -> Worker<'a> {
+        let n = problem.num_agents();
+        let mut w = Worker {
+            problem,
+            objective,
+            paths: vec![Vec::new(); n],
+            costs: vec![0; n],
+            delays: vec![0; n],
+            total: 0,
+            table: PathTable::new(problem.grid(), problem.rule()),
+            planner: Planner::new(),
+            max_nodes,
+            rng,
+            picker,
+            neighbourhood: Vec::new(),
+            fresh: Vec::new(),
+            log: Vec::new(),
+            iterations: 0,
+            merged: 0,
+        };
+        for (i, p) in plan.paths.iter().enumerate() {
+            let mut p = p.clone();
+            trim_final_waits(&mut p);
+            w.set_path(i, p);
+            w.table.insert(i, &w.paths[i]);
+        }
+        w
+    }
+
+    /// The plan's objective value.
+    pub fn total(&self) -> u64 {
+        self.total
+    }
+
+    /// The current plan.
+    pub fn plan(&self) -> Plan {
+        Plan::new(self.paths.clone())
+    }
+
+    /// The changes accepted since the last call.
+    pub fn take_log(&mut self) -> Vec<Change> {
+        std::mem::take(&mut self.log)
+    }
+
+    fn set_path(&mut self, i: usize, path: Vec<Cell>) {
+        let p = self.problem;
+        let cost = self.objective.path_cost(&path, p.goal(i));
+        self.total = self.total - self.costs[i] + cost;
+        self.costs[i] = cost;
+        self.delays[i] = cost.saturating_sub(p.distance(i).get(p.start(i)) as u64);
+        self.paths[i] = path;
+    }
+
+    /// One destroy–repair iteration with a neighbourhood of the heuristic `h`.
+    pub fn iterate(&mut self, h: usize, stop: &mut StopCheck<'_>) -> Step {
+        self.iterations += 1;
+        let mut nb = std::mem::take(&mut self.neighbourhood);
+        self.picker.pick(
+            h,
+            self.problem,
+            &self.paths,
+            &self.delays,
+            &self.table,
+            &mut self.rng,
+            &mut nb,
+        );
+        shuffle(&mut nb, &mut self.rng);
+        let step = self.repair(&nb, stop);
+        if step != Step::Stopped {
+            let gain = match step {
+                Step::Improved(g) => g,
+                _ => 0,
+            };
+            self.picker.feedback(h, nb.len(), gain);
+        }
+        self.neighbourhood = nb;
+        step
+    }
+
+    /// Replans the agents of `nb` in that order against everyone else.
+    fn repair(&mut self, nb: &[u32], stop: &mut StopCheck<'_>) -> Step {
+        let p = self.problem;
+        let old: u64 = nb.iter().map(|&a| self.costs[a as usize]).sum();
+        let mut remaining: u64 = nb
+            .iter()
+            .map(|&a| p.distance(a as usize).get(p.start(a as usize)) as u64)
+            .sum();
+        for &a in nb {
+            self.table.remove(a as usize);
+        }
+        self.fresh.resize_with(nb.len(), Vec::new);
+        let mut partial = 0u64;
+        let mut outcome = None;
+        for (j, &a) in nb.iter().enumerate() {
+            let a = a as usize;
+            let dist = p.distance(a);
+            remaining -= dist.get(p.start(a)) as u64;
+            // The total must end strictly below `old`.
+            let Some(bound) = old.checked_sub(partial + remaining).filter(|&b| b > 0) else {
+                outcome = Some(Step::Kept);
+                break;
+            };
+            let q = PathQuery {
+                grid: p.grid(),
+                rule: p.rule(),
+                dist,
+                start: p.start(a),
+                goal: p.goal(a),
+                objective: self.objective,
+                finish_min: 0,
+                bound: bound.min(u32::MAX as u64) as u32,
+                max_nodes: self.max_nodes,
+            };
+            match self
+                .planner
+                .search(Mode::Sipp, &q, &self.table, &Free, stop)
+            {
+                PathOutcome::Found { .. } => {
+                    let path = &mut self.fresh[j];
+                    path.clone_from(&self.planner.path);
+                    trim_final_waits(path);
+                    partial += self.objective.path_cost(path, p.goal(a));
+                    self.table.insert(a, path);
+                }
+                PathOutcome::Stopped => {
+                    outcome = Some(Step::Stopped);
+                    break;
+                }
+                PathOutcome::NoPath | PathOutcome::Pruned | PathOutcome::NodeLimit => {
+                    outcome = Some(Step::Kept);
+                    break;
+                }
+            }
+        }
+        if outcome.is_none() && partial < old {
+            self.accept(nb);
+            return Step::Improved(old - partial);
+        }
+        for &a in nb {
+            self.table.insert(a as usize, &self.paths[a as usize]);
+        }
+        outcome.unwrap_or(Step::Kept)
+    }
+
+    /// Makes `fresh[..nb.len()]` (already in the table) the paths of `nb`, and logs it.
+    fn accept(&mut self, nb: &[u32]) {
+        let mut change = Change {
+            agents: nb.to_vec(),
+            paths: Vec::with_capacity(nb.len()),
+        };
+        for (j, &a) in nb.iter().enumerate() {
+            let path = std::mem::take(&mut self.fresh[j]);
+            change.paths.push(path.clone());
+            self.set_path(a as usize, path);
+        }
+        self.log.push(change);
+    }
+
+    /// Applies another worker's `change` when its paths are valid against this plan and
+    /// cheaper than this plan's paths of the same agents; returns whether it was applied.
+    pub fn replay(&mut self, change: &Change) -> bool {
+        let p = self.problem;
+        let old: u64 = change.agents.iter().map(|&a| self.costs[a as usize]).sum();
+        let new: u64 = change
+            .agents
+            .iter()
+            .zip(&change.paths)
+            .map(|(&a, path)| self.objective.path_cost(path, p.goal(a as usize)))
+            .sum();
+        if new >= old {
+            return false;
+        }
+        for &a in &change.agents {
+            self.table.remove(a as usize);
+        }
+        let mut inserted = 0;
+        for (&a, path) in change.agents.iter().zip(&change.paths) {
+            if !fits(&self.table, path, p.goal(a as usize)) {
+                break;
+            }
+            self.table.insert(a as usize, path);
+            inserted += 1;
+        }
+        if inserted < change.agents.len() {
+            for &a in &change.agents {
+                self.table.insert(a as usize, &self.paths[a as usize]);
+            }
+            return false;
+        }
+        for (&a, path) in change.agents.iter().zip(&change.paths) {
+            self.set_path(a as usize, path.clone());
+        }
+        self.merged += 1;
+        true
+    }
+}
+
+/// Whether `path` (ending on `goal`, where the agent then rests) breaks no constraint of
+/// `table`.
+fn fits(table: &PathTable<'_>, path: &[Cell], goal: Cell) -> bool {
+    path.last() == Some(&goal)
+        && path
+            .windows(2)
+            .enumerate()
+            .all(|(t, w)| table.allows(w[0], w[1], t as u32))
+        && table.rest_from(goal) <= path.len() as u32 - 1
+}
