@@ -227,8 +227,18 @@ struct Config<'a> {
     threads: usize,
 }
 
-/// One thread's deposit at a meeting: the changes it accepted, and whether it must stop.
-type Slot = Mutex<(Vec<Change>, bool)>;
+/// One thread's deposit at a meeting.
+#[derive(Default)]
+struct Deposit {
+    /// The changes it accepted this round, in order.
+    log: Vec<Change>,
+    /// Whether it must stop.
+    stopped: bool,
+    /// Its plan's objective value.
+    total: u64,
+}
+
+type Slot = Mutex<Deposit>;
 
 /// What a thread reports when it ends.
 struct Outcome {
@@ -249,7 +259,7 @@ impl Config<'_> {
         // Two sets of slots, alternating by round: a thread may deposit its next round's
         // changes while a slower one still reads this round's.
         let slots: [Vec<Slot>; 2] =
-            std::array::from_fn(|_| (0..n).map(|_| Mutex::new((Vec::new(), false))).collect());
+            std::array::from_fn(|_| (0..n).map(|_| Mutex::new(Deposit::default())).collect());
         let outcomes: Vec<Outcome> = if n == 1 {
             vec![self.thread(0, &barrier, &slots)]
         } else {
@@ -275,7 +285,8 @@ impl Config<'_> {
         let sum = |f: &dyn Fn(&Outcome) -> u64| outcomes.iter().map(f).sum::<u64>();
         let run = self.run;
         run.add_stat("lns_iterations", sum(&|o| o.iterations));
-        run.add_stat("lns_merged", sum(&|o| o.merged));
+        // Every thread replays the same changes: thread 0's count is the number kept.
+        run.add_stat("lns_merged", outcomes[0].merged);
         let by = |f: &dyn Fn(&Outcome) -> [u64; 3]| -> Vec<u64> {
             (0..3).map(|h| outcomes.iter().map(|o| f(o)[h]).sum()).collect()
         };
@@ -291,6 +302,39 @@ impl Config<'_> {
         );
     }
 
+    /// The meeting of thread `w` with the others' deposits in `set`: its plan becomes the
+    /// cheapest thread's (ties to the lowest index) with every other thread's changes
+    /// replayed on it in thread order — the same plan on every thread. Returns whether any
+    /// thread must stop.
+    fn meet(&self, worker: &mut Worker<'_>, w: usize, set: &[Slot]) -> bool {
+        let (mut best, mut best_total) = (0, u64::MAX);
+        let mut stopped = false;
+        for (v, slot) in set.iter().enumerate() {
+            let d = slot.lock();
+            stopped |= d.stopped;
+            if d.total < best_total {
+                (best, best_total) = (v, d.total);
+            }
+        }
+        if w != best {
+            // Every thread began the round on the same plan: back to it, then the best's.
+            for change in set[w].lock().log.iter().rev() {
+                worker.undo(change);
+            }
+            for change in &set[best].lock().log {
+                worker.redo(change);
+            }
+        }
+        for (v, slot) in set.iter().enumerate() {
+            if v != best {
+                for change in &slot.lock().log {
+                    worker.replay(change);
+                }
+            }
+        }
+        stopped
+    }
+
     /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
     /// are other threads) and, on thread 0, an offer of any improvement.
     fn thread(&self, w: usize, barrier: &Barrier, slots: &[Vec<Slot>; 2]) -> Outcome {
@@ -300,7 +344,7 @@ impl Config<'_> {
             .max_nodes
             .map_or(usize::MAX, |m| m.min(usize::MAX as u64) as usize);
         let rng = rng_for(self.settings.seed, &[STREAM, w as u64]);
-        let picker = Picker::new(problem, self.kind, self.size);
+        let picker = Picker::new(problem, self.kind, self.size, (w, self.threads));
         let mut worker = Worker::new(
             problem,
             self.settings.objective,
@@ -327,17 +371,13 @@ impl Config<'_> {
             let log = worker.take_log();
             if self.threads > 1 {
                 let set = &slots[round % 2];
-                *set[w].lock() = (log, stopped);
+                *set[w].lock() = Deposit {
+                    log,
+                    stopped,
+                    total: worker.total(),
+                };
                 barrier.wait();
-                for (v, slot) in set.iter().enumerate() {
-                    let slot = slot.lock();
-                    stopped |= slot.1;
-                    if v != w {
-                        for change in &slot.0 {
-                            worker.replay(change);
-                        }
-                    }
-                }
+                stopped |= self.meet(&mut worker, w, set);
             }
             if w == 0 && self.run.best_cost().is_none_or(|b| worker.total() < b) {
                 self.run.offer_tagged(worker.plan(), "lns");

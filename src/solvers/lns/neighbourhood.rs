@@ -84,6 +84,7 @@ pub struct Picker {
     /// Cells of degree ≥ 3 (every free cell when the map has none).
     intersections: Vec<Cell>,
     tabu: Vec<bool>,
+    part: (usize, usize),
     /// Membership of the neighbourhood being built.
     chosen: Vec<bool>,
     seen_cell: Vec<u32>,
@@ -97,8 +98,10 @@ pub struct Picker {
 }
 
 impl Picker {
-    /// A picker of neighbourhoods of `size` agents by `kind` on `problem`.
-    pub fn new(problem: &Problem, kind: Kind, size: usize) -> Picker {
+    /// A picker of neighbourhoods of `size` agents by `kind` on `problem`, for thread
+    /// `part.0` of `part.1`: its agent-based neighbourhoods centre on the agents whose index
+    /// is `part.0` modulo `part.1`, so that threads do not all replan the same delayed agent.
+    pub fn new(problem: &Problem, kind: Kind, size: usize, part: (usize, usize)) -> Picker {
         let grid = problem.grid();
         let mut intersections: Vec<Cell> = grid
             .free_cells()
@@ -115,6 +118,7 @@ impl Picker {
             weights: [1.0; 3],
             intersections,
             tabu: vec![false; problem.num_agents()],
+            part,
             chosen: vec![false; problem.num_agents()],
             seen_cell: vec![0; grid.len()],
             generation: 0,
@@ -232,8 +236,10 @@ impl Picker {
         rng: &mut Rng,
         out: &mut Vec<u32>,
     ) {
+        let (first, step) = self.part;
         let pick = |tabu: &[bool]| {
-            (0..delays.len())
+            (first..delays.len())
+                .step_by(step)
                 .filter(|&i| delays[i] > 0 && !tabu[i])
                 .max_by_key(|&i| (delays[i], std::cmp::Reverse(i)))
         };

@@ -24,6 +24,8 @@ pub struct Change {
     pub agents: Vec<u32>,
     /// Their new paths, in the same order.
     pub paths: Vec<Vec<Cell>>,
+    /// Their paths before, in the same order.
+    pub old: Vec<Vec<Cell>>,
 }
 
 /// How one iteration ended.
@@ -219,13 +221,35 @@ impl<'a> Worker<'a> {
         let mut change = Change {
             agents: nb.to_vec(),
             paths: Vec::with_capacity(nb.len()),
+            old: Vec::with_capacity(nb.len()),
         };
         for (j, &a) in nb.iter().enumerate() {
             let path = std::mem::take(&mut self.fresh[j]);
             change.paths.push(path.clone());
+            change.old.push(std::mem::replace(&mut self.paths[a as usize], Vec::new()));
             self.set_path(a as usize, path);
         }
         self.log.push(change);
+    }
+
+    /// Takes back `change`, the last change made to this plan not yet taken back.
+    pub fn undo(&mut self, change: &Change) {
+        self.put(&change.agents, &change.old);
+    }
+
+    /// Makes `change` (made on this very plan by another worker) without checking it.
+    pub fn redo(&mut self, change: &Change) {
+        self.put(&change.agents, &change.paths);
+    }
+
+    fn put(&mut self, agents: &[u32], paths: &[Vec<Cell>]) {
+        for &a in agents {
+            self.table.remove(a as usize);
+        }
+        for (&a, path) in agents.iter().zip(paths) {
+            self.table.insert(a as usize, path);
+            self.set_path(a as usize, path.clone());
+        }
     }
 
     /// Applies another worker's `change` when its paths are valid against this plan and
