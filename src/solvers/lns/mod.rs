@@ -288,7 +288,9 @@ impl Config<'_> {
         // Every thread replays the same changes: thread 0's count is the number kept.
         run.add_stat("lns_merged", outcomes[0].merged);
         let by = |f: &dyn Fn(&Outcome) -> [u64; 3]| -> Vec<u64> {
-            (0..3).map(|h| outcomes.iter().map(|o| f(o)[h]).sum()).collect()
+            (0..3)
+                .map(|h| outcomes.iter().map(|o| f(o)[h]).sum())
+                .collect()
         };
         run.set_stat("lns_neighbourhoods", by(&|o| o.used));
         run.set_stat("lns_improving", by(&|o| o.improved));
@@ -306,7 +308,13 @@ impl Config<'_> {
     /// cheapest thread's (ties to the lowest index) with every other thread's changes
     /// replayed on it in thread order — the same plan on every thread. Returns whether any
     /// thread must stop.
-    fn meet(&self, worker: &mut Worker<'_>, w: usize, set: &[Slot]) -> bool {
+    fn meet(
+        &self,
+        worker: &mut Worker<'_>,
+        w: usize,
+        set: &[Slot],
+        replays: &mut StopCheck<'_>,
+    ) -> bool {
         let (mut best, mut best_total) = (0, u64::MAX);
         let mut stopped = false;
         for (v, slot) in set.iter().enumerate() {
@@ -325,14 +333,17 @@ impl Config<'_> {
                 worker.redo(change);
             }
         }
+        if stopped {
+            return true; // the best plan is all that is left to give
+        }
         for (v, slot) in set.iter().enumerate() {
             if v != best {
                 for change in &slot.lock().log {
-                    worker.replay(change);
+                    worker.replay(change, replays);
                 }
             }
         }
-        stopped
+        false
     }
 
     /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
@@ -354,6 +365,15 @@ impl Config<'_> {
             max_nodes,
         );
         let mut stop = StopCheck::new(self.run, self.settings.max_iterations);
+        // Replays must end the same way on every thread, whatever each one's clock or
+        // iteration count, so they poll a run that never stops (their searches are bounded
+        // by the cost of the paths they would replace).
+        let unbounded = Settings {
+            time_limit: Duration::from_secs(86_400),
+            ..Settings::default()
+        };
+        let never = Run::new(problem, &unbounded, Arc::new(AtomicBool::new(false)));
+        let mut replays = StopCheck::new(&never, None);
         let mut round = 0usize;
         loop {
             let mut stopped = false;
@@ -377,7 +397,7 @@ impl Config<'_> {
                     total: worker.total(),
                 };
                 barrier.wait();
-                stopped |= self.meet(&mut worker, w, set);
+                stopped |= self.meet(&mut worker, w, set, &mut replays);
             }
             if w == 0 && self.run.best_cost().is_none_or(|b| worker.total() < b) {
                 self.run.offer_tagged(worker.plan(), "lns");

@@ -77,7 +77,8 @@ const REACTION: f64 = 0.01;
 const WALK_STEPS_PER_AGENT: usize = 16;
 
 /// One worker's neighbourhood picker: the heuristic weights, the tabu list and the buffers.
-pub struct Picker {
+pub struct Picker<'a> {
+    problem: &'a Problem,
     kind: Kind,
     size: usize,
     weights: [f64; 3],
@@ -97,11 +98,11 @@ pub struct Picker {
     pub improved: [u64; 3],
 }
 
-impl Picker {
+impl<'a> Picker<'a> {
     /// A picker of neighbourhoods of `size` agents by `kind` on `problem`, for thread
     /// `part.0` of `part.1`: its agent-based neighbourhoods centre on the agents whose index
     /// is `part.0` modulo `part.1`, so that threads do not all replan the same delayed agent.
-    pub fn new(problem: &Problem, kind: Kind, size: usize, part: (usize, usize)) -> Picker {
+    pub fn new(problem: &'a Problem, kind: Kind, size: usize, part: (usize, usize)) -> Picker<'a> {
         let grid = problem.grid();
         let mut intersections: Vec<Cell> = grid
             .free_cells()
@@ -113,6 +114,7 @@ impl Picker {
             intersections = grid.free_cells().to_vec();
         }
         Picker {
+            problem,
             kind,
             size: size.min(problem.num_agents()),
             weights: [1.0; 3],
@@ -176,7 +178,6 @@ impl Picker {
     pub fn pick(
         &mut self,
         h: usize,
-        problem: &Problem,
         paths: &[Vec<Cell>],
         delays: &[u64],
         table: &PathTable<'_>,
@@ -186,8 +187,8 @@ impl Picker {
         out.clear();
         self.chosen.iter_mut().for_each(|c| *c = false);
         match Kind::HEURISTICS[h] {
-            Kind::Agent => self.agent_based(problem, paths, delays, table, rng, out),
-            Kind::Map => self.map_based(problem, table, rng, out),
+            Kind::Agent => self.agent_based(paths, delays, table, rng, out),
+            Kind::Map => self.map_based(table, rng, out),
             _ => {}
         }
         // Too small a neighbourhood cannot improve anything: fill it at random.
@@ -229,7 +230,6 @@ impl Picker {
 
     fn agent_based(
         &mut self,
-        problem: &Problem,
         paths: &[Vec<Cell>],
         delays: &[u64],
         table: &PathTable<'_>,
@@ -255,6 +255,7 @@ impl Picker {
         };
         self.tabu[a] = true;
         self.add(a as u32, out);
+        let problem = self.problem;
         let grid = problem.grid();
         let goal = problem.goal(a);
         // Who blocks its shortest path, walked without waiting from time 0 on.
@@ -281,9 +282,9 @@ impl Picker {
             }
             let from = out[below(rng, out.len() as u64) as usize] as usize;
             let path = &paths[from];
-            let mut t = below(rng, path.len() as u64) as u32;
-            let mut c = path[t as usize];
-            for _ in 0..self.size {
+            let t0 = below(rng, path.len() as u64) as u32;
+            let mut c = path[t0 as usize];
+            for t in t0..t0 + self.size as u32 {
                 let steps = grid.steps(c);
                 let next = steps[below(rng, 5) as usize];
                 let next = if next == Cell::NONE { c } else { next };
@@ -293,19 +294,12 @@ impl Picker {
                     return;
                 }
                 c = next;
-                t += 1;
             }
         }
     }
 
-    fn map_based(
-        &mut self,
-        problem: &Problem,
-        table: &PathTable<'_>,
-        rng: &mut Rng,
-        out: &mut Vec<u32>,
-    ) {
-        let grid = problem.grid();
+    fn map_based(&mut self, table: &PathTable<'_>, rng: &mut Rng, out: &mut Vec<u32>) {
+        let grid = self.problem.grid();
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
             self.seen_cell.iter_mut().for_each(|s| *s = 0);

@@ -53,9 +53,11 @@ pub struct Worker<'a> {
     planner: Planner,
     max_nodes: usize,
     pub(super) rng: Rng,
-    pub(super) picker: Picker,
+    pub(super) picker: Picker<'a>,
     neighbourhood: Vec<u32>,
     fresh: Vec<Vec<Cell>>,
+    /// Per agent of the neighbourhood: whether its path is already in the table.
+    placed: Vec<bool>,
     /// The changes accepted since the last [`Worker::take_log`].
     log: Vec<Change>,
     /// Counters: iterations run, and changes of other workers replayed and kept.
@@ -69,7 +71,7 @@ impl<'a> Worker<'a> {
         problem: &'a Problem,
         objective: Objective,
         plan: &Plan,
-        picker: Picker,
+        picker: Picker<'a>,
         rng: Rng,
         max_nodes: usize,
     ) -> Worker<'a> {
@@ -88,6 +90,7 @@ impl<'a> Worker<'a> {
             picker,
             neighbourhood: Vec::new(),
             fresh: Vec::new(),
+            placed: Vec::new(),
             log: Vec::new(),
             iterations: 0,
             merged: 0,
@@ -131,7 +134,6 @@ impl<'a> Worker<'a> {
         let mut nb = std::mem::take(&mut self.neighbourhood);
         self.picker.pick(
             h,
-            self.problem,
             &self.paths,
             &self.delays,
             &self.table,
@@ -139,7 +141,7 @@ impl<'a> Worker<'a> {
             &mut nb,
         );
         shuffle(&mut nb, &mut self.rng);
-        let step = self.repair(&nb, stop);
+        let step = self.repair(&nb, None, true, stop);
         if step != Step::Stopped {
             let gain = match step {
                 Step::Improved(g) => g,
@@ -151,21 +153,42 @@ impl<'a> Worker<'a> {
         step
     }
 
-    /// Replans the agents of `nb` in that order against everyone else.
-    fn repair(&mut self, nb: &[u32], stop: &mut StopCheck<'_>) -> Step {
+    /// Replans the agents of `nb` in that order against everyone else; with `hints` (one
+    /// path per agent of `nb`), each hint that fits is taken as it is and only the others
+    /// are searched. A cheaper result is kept, and logged when `log` says so.
+    fn repair(
+        &mut self,
+        nb: &[u32],
+        hints: Option<&[Vec<Cell>]>,
+        log: bool,
+        stop: &mut StopCheck<'_>,
+    ) -> Step {
         let p = self.problem;
+        let lb = |a: u32| p.distance(a as usize).get(p.start(a as usize)) as u64;
         let old: u64 = nb.iter().map(|&a| self.costs[a as usize]).sum();
-        let mut remaining: u64 = nb
-            .iter()
-            .map(|&a| p.distance(a as usize).get(p.start(a as usize)) as u64)
-            .sum();
+        let mut remaining: u64 = nb.iter().map(|&a| lb(a)).sum();
         for &a in nb {
             self.table.remove(a as usize);
         }
         self.fresh.resize_with(nb.len(), Vec::new);
+        self.placed.clear();
+        self.placed.resize(nb.len(), false);
         let mut partial = 0u64;
+        for (j, hint) in hints.into_iter().flatten().enumerate() {
+            let a = nb[j] as usize;
+            if fits(&self.table, hint, p.goal(a)) {
+                self.fresh[j].clone_from(hint);
+                self.table.insert(a, hint);
+                partial += self.objective.path_cost(hint, p.goal(a));
+                remaining -= lb(nb[j]);
+                self.placed[j] = true;
+            }
+        }
         let mut outcome = None;
         for (j, &a) in nb.iter().enumerate() {
+            if self.placed[j] {
+                continue;
+            }
             let a = a as usize;
             let dist = p.distance(a);
             remaining -= dist.get(p.start(a)) as u64;
@@ -207,7 +230,7 @@ impl<'a> Worker<'a> {
             }
         }
         if outcome.is_none() && partial < old {
-            self.accept(nb);
+            self.accept(nb, log);
             return Step::Improved(old - partial);
         }
         for &a in nb {
@@ -216,8 +239,8 @@ impl<'a> Worker<'a> {
         outcome.unwrap_or(Step::Kept)
     }
 
-    /// Makes `fresh[..nb.len()]` (already in the table) the paths of `nb`, and logs it.
-    fn accept(&mut self, nb: &[u32]) {
+    /// Makes `fresh[..nb.len()]` (already in the table) the paths of `nb`, logged or not.
+    fn accept(&mut self, nb: &[u32], log: bool) {
         let mut change = Change {
             agents: nb.to_vec(),
             paths: Vec::with_capacity(nb.len()),
@@ -226,10 +249,12 @@ impl<'a> Worker<'a> {
         for (j, &a) in nb.iter().enumerate() {
             let path = std::mem::take(&mut self.fresh[j]);
             change.paths.push(path.clone());
-            change.old.push(std::mem::replace(&mut self.paths[a as usize], Vec::new()));
+            change.old.push(std::mem::take(&mut self.paths[a as usize]));
             self.set_path(a as usize, path);
         }
-        self.log.push(change);
+        if log {
+            self.log.push(change);
+        }
     }
 
     /// Takes back `change`, the last change made to this plan not yet taken back.
@@ -252,42 +277,17 @@ impl<'a> Worker<'a> {
         }
     }
 
-    /// Applies another worker's `change` when its paths are valid against this plan and
-    /// cheaper than this plan's paths of the same agents; returns whether it was applied.
-    pub fn replay(&mut self, change: &Change) -> bool {
-        let p = self.problem;
-        let old: u64 = change.agents.iter().map(|&a| self.costs[a as usize]).sum();
-        let new: u64 = change
-            .agents
-            .iter()
-            .zip(&change.paths)
-            .map(|(&a, path)| self.objective.path_cost(path, p.goal(a as usize)))
-            .sum();
-        if new >= old {
-            return false;
-        }
-        for &a in &change.agents {
-            self.table.remove(a as usize);
-        }
-        let mut inserted = 0;
-        for (&a, path) in change.agents.iter().zip(&change.paths) {
-            if !fits(&self.table, path, p.goal(a as usize)) {
-                break;
-            }
-            self.table.insert(a as usize, path);
-            inserted += 1;
-        }
-        if inserted < change.agents.len() {
-            for &a in &change.agents {
-                self.table.insert(a as usize, &self.paths[a as usize]);
-            }
-            return false;
-        }
-        for (&a, path) in change.agents.iter().zip(&change.paths) {
-            self.set_path(a as usize, path.clone());
-        }
-        self.merged += 1;
-        true
+    /// Applies another worker's `change` to this plan: its paths where they still fit, the
+    /// rest of its agents replanned around them, kept when cheaper than this plan's paths of
+    /// those agents (unlogged: every worker replays the same changes). Returns whether it
+    /// was kept.
+    pub fn replay(&mut self, change: &Change, stop: &mut StopCheck<'_>) -> bool {
+        let kept = matches!(
+            self.repair(&change.agents, Some(&change.paths), false, stop),
+            Step::Improved(_)
+        );
+        self.merged += u64::from(kept);
+        kept
     }
 }
 
@@ -299,5 +299,5 @@ fn fits(table: &PathTable<'_>, path: &[Cell], goal: Cell) -> bool {
             .windows(2)
             .enumerate()
             .all(|(t, w)| table.allows(w[0], w[1], t as u32))
-        && table.rest_from(goal) <= path.len() as u32 - 1
+        && table.rest_from(goal) < path.len() as u32
 }
