@@ -374,11 +374,16 @@ impl Config<'_> {
         };
         let never = Run::new(problem, &unbounded, Arc::new(AtomicBool::new(false)));
         let mut replays = StopCheck::new(&never, None);
+        let lb: u64 = (0..problem.num_agents())
+            .map(|i| problem.distance(i).get(problem.start(i)) as u64)
+            .sum();
         let mut round = 0usize;
         loop {
             let mut stopped = false;
             for _ in 0..self.sync_every {
-                if stop.now() {
+                // An iteration counts against the cap even when its repair is cut off before
+                // any search; a plan at the sum of distances cannot improve.
+                if stop.iteration() || stop.now() || worker.total() <= lb {
                     stopped = true;
                     break;
                 }

@@ -1,0 +1,213 @@
+//! Large neighbourhood search: valid plans, never worse than the warm start, real
+//! improvements of a bad warm start (checked against proved optima), determinism under an
+//! iteration cap with one and two threads, and parameter errors.
+
+mod common;
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use marrt::{Instance, Objective, Problem, Run, Settings, SolveResult, Status, solve_by_name};
+
+fn settings(ms: u64, params: &[(&str, &str)]) -> Settings {
+    Settings {
+        time_limit: Duration::from_millis(ms),
+        params: params
+            .iter()
+            .map(|&(k, v)| (k.to_owned(), v.to_owned()))
+            .collect(),
+        ..Settings::default()
+    }
+}
+
+fn stat(r: &SolveResult, key: &str) -> u64 {
+    r.stats
+        .get(key)
+        .and_then(|v| v.as_u64())
+        .unwrap_or_else(|| panic!("no stat `{key}` in {:?}", r.stats))
+}
+
+/// The cost of pp's first plan, the default warm start, computed on its own.
+fn pp_first_cost(problem: &Problem, s: &Settings) -> Option<u64> {
+    let run = Run::new(problem, s, Arc::new(AtomicBool::new(false)));
+    marrt::solvers::pp::first_plan(problem, &run, s).map(|p| run.objective_of(&p))
+}
+
+fn movingai(map: &str, agents: usize, sep: f64) -> Instance {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/movingai")
+        .join(map);
+    marrt::load_scenario(
+        &dir.join(format!("{map}.map")),
+        &dir.join(format!("{map}-random-1.scen")),
+        agents,
+        sep,
+    )
+    .unwrap()
+}
+
+#[test]
+fn small_instances_give_valid_plans_never_worse_than_pp_nor_below_the_optimum() {
+    let mut solved = 0;
+    for inst in common::small_instances(40, 11) {
+        let problem = Problem::new(inst.clone());
+        for objective in Objective::ALL {
+            let s = Settings {
+                objective,
+                max_iterations: Some(20_000),
+                ..settings(5_000, &[])
+            };
+            let r = solve_by_name(&problem, "lns", &s).unwrap();
+            let cbs = solve_by_name(&problem, "cbs", &settings(2_000, &[])).unwrap();
+            match r.status {
+                Status::Solved => {
+                    solved += 1;
+                    let value = match objective {
+                        Objective::Cost => r.cost.unwrap(),
+                        Objective::Soc => r.soc.unwrap(),
+                    };
+                    let warm = pp_first_cost(&problem, &s).expect("lns solved without pp");
+                    assert_eq!(stat(&r, "warm_start_cost"), warm, "{}", inst.name());
+                    assert!(value <= warm, "{}: lns {value} > pp {warm}", inst.name());
+                    if cbs.status == Status::Solved && cbs.optimal && objective == Objective::Cost {
+                        assert!(value >= cbs.cost.unwrap(), "{}: below cbs", inst.name());
+                    }
+                }
+                Status::Infeasible => assert_eq!(cbs.status, Status::Infeasible),
+                // No warm start (pp is incomplete): nothing to improve.
+                Status::Timeout => assert!(pp_first_cost(&problem, &s).is_none()),
+                Status::Error => panic!("{}: {:?}", inst.name(), r.error),
+            }
+        }
+    }
+    assert!(solved >= 50, "only {solved} solved");
+}
+
+#[test]
+fn a_bad_warm_start_is_improved_towards_the_proved_optimum() {
+    // `seq` moves one agent at a time: valid where it works, and far from optimal.
+    let (mut improvable, mut improved, mut optimal) = (0, 0, 0);
+    for inst in common::small_instances(60, 23) {
+        if inst.num_agents() < 2 {
+            continue;
+        }
+        let problem = Problem::new(inst.clone());
+        let seq = solve_by_name(&problem, "seq", &settings(1_000, &[])).unwrap();
+        let cbs = solve_by_name(&problem, "cbs", &settings(2_000, &[])).unwrap();
+        if seq.status != Status::Solved || !cbs.optimal {
+            continue;
+        }
+        let (bad, opt) = (seq.cost.unwrap(), cbs.cost.unwrap());
+        let s = Settings {
+            max_iterations: Some(50_000),
+            ..settings(10_000, &[("warm_start", "seq")])
+        };
+        let r = solve_by_name(&problem, "lns", &s).unwrap();
+        assert_eq!(r.status, Status::Solved, "{}: {:?}", inst.name(), r.error);
+        assert_eq!(stat(&r, "warm_start_cost"), bad, "{}", inst.name());
+        let cost = r.cost.unwrap();
+        assert!(cost >= opt && cost <= bad, "{}", inst.name());
+        if bad > opt {
+            improvable += 1;
+            improved += usize::from(cost < bad);
+            optimal += usize::from(cost == opt);
+        }
+    }
+    assert!(improvable >= 10, "only {improvable} improvable warm starts");
+    // Every warm start above the optimum got strictly cheaper; most reached it.
+    assert_eq!(improved, improvable);
+    assert!(optimal * 4 >= improvable * 3, "{optimal} of {improvable}");
+}
+
+#[test]
+fn moving_ai_plans_are_valid_and_improve_pp_at_both_separations() {
+    for sep in [0.5, 0.8] {
+        let problem = Problem::new(movingai("random-32-32-10", 60, sep));
+        for threads in [1, 2] {
+            let s = Settings {
+                threads,
+                max_iterations: Some(400_000),
+                ..settings(60_000, &[])
+            };
+            let r = solve_by_name(&problem, "lns", &s).unwrap();
+            assert_eq!(r.status, Status::Solved, "sep {sep}: {:?}", r.error);
+            let warm = stat(&r, "warm_start_cost");
+            assert!(
+                r.cost.unwrap() < warm,
+                "sep {sep}, {threads} threads: {} not below pp's {warm}",
+                r.cost.unwrap()
+            );
+        }
+    }
+}
+
+#[test]
+fn each_neighbourhood_alone_improves_a_warehouse_plan() {
+    let problem = Problem::new(movingai("warehouse-10-20-10-2-1", 80, 0.8));
+    for kind in ["random", "agent", "map", "adaptive"] {
+        let s = Settings {
+            max_iterations: Some(300_000),
+            ..settings(60_000, &[("neighbourhood", kind)])
+        };
+        let r = solve_by_name(&problem, "lns", &s).unwrap();
+        assert_eq!(r.status, Status::Solved, "{kind}: {:?}", r.error);
+        assert!(r.cost.unwrap() < stat(&r, "warm_start_cost"), "{kind}");
+        let used: Vec<u64> = serde_json::from_value(r.stats["lns_neighbourhoods"].clone()).unwrap();
+        let only = ["random", "agent", "map"].iter().position(|&k| k == kind);
+        if let Some(h) = only {
+            assert!(used.iter().enumerate().all(|(i, &u)| (i == h) == (u > 0)));
+        } else {
+            assert!(used.iter().all(|&u| u > 0), "adaptive drew {used:?}");
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_plan_under_an_iteration_cap_and_two_threads_buy_more() {
+    let problem = Problem::new(movingai("random-32-32-10", 100, 0.5));
+    let run = |threads: usize, seed: u64| {
+        let s = Settings {
+            threads,
+            seed,
+            max_iterations: Some(150_000),
+            ..settings(120_000, &[])
+        };
+        solve_by_name(&problem, "lns", &s).unwrap()
+    };
+    let mut costs = Vec::new();
+    for threads in [1, 2] {
+        let a = run(threads, 7);
+        let b = run(threads, 7);
+        assert_eq!(a.status, Status::Solved);
+        assert_eq!(a.paths, b.paths, "{threads} threads: not deterministic");
+        assert_eq!(a.trace.len(), b.trace.len());
+        costs.push(a.cost.unwrap());
+    }
+    // Each thread has the cap to itself, so two threads do twice the work: it must show.
+    assert!(
+        costs[1] < costs[0],
+        "2 threads {} vs 1 thread {}",
+        costs[1],
+        costs[0]
+    );
+}
+
+#[test]
+fn bad_parameters_are_errors_naming_the_parameter() {
+    let problem = Problem::new(common::random_instance(3, 8, 8, 3, 0.1, 0.5));
+    for (param, value, expect) in [
+        ("size", "1", "size"),
+        ("size", "many", "size"),
+        ("neighbourhood", "nearby", "neighbourhood"),
+        ("sync_every", "0", "sync_every"),
+        ("warm_start", "lns", "warm_start"),
+        ("warm_start", "nosuch", "nosuch"),
+    ] {
+        let r = solve_by_name(&problem, "lns", &settings(1_000, &[(param, value)])).unwrap();
+        assert_eq!(r.status, Status::Error, "{param}={value}");
+        let msg = r.error.unwrap();
+        assert!(msg.contains(expect), "{param}={value}: {msg}");
+    }
+}
