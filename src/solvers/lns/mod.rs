@@ -21,8 +21,8 @@
 //! iteration cap (`max_iterations`, counted per thread) the result depends only on the
 //! instance, the settings and the seed; under a time limit the number of rounds does too.
 
-mod neighbourhood;
-mod worker;
+pub mod neighbourhood;
+pub mod worker;
 
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Barrier};
@@ -387,8 +387,7 @@ impl Config<'_> {
                     stopped = true;
                     break;
                 }
-                let h = worker.picker.draw(&mut worker.rng);
-                if worker.iterate(h, &mut stop) == Step::Stopped {
+                if worker.step(&mut stop) == Step::Stopped {
                     stopped = true;
                     break;
                 }

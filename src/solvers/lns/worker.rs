@@ -52,7 +52,7 @@ pub struct Worker<'a> {
     table: PathTable<'a>,
     planner: Planner,
     max_nodes: usize,
-    pub(super) rng: Rng,
+    rng: Rng,
     pub(super) picker: Picker<'a>,
     neighbourhood: Vec<u32>,
     fresh: Vec<Vec<Cell>>,
@@ -128,7 +128,14 @@ impl<'a> Worker<'a> {
         self.paths[i] = path;
     }
 
-    /// One destroy–repair iteration with a neighbourhood of the heuristic `h`.
+    /// One destroy–repair iteration, its heuristic drawn by the picker.
+    pub fn step(&mut self, stop: &mut StopCheck<'_>) -> Step {
+        let h = self.picker.draw(&mut self.rng);
+        self.iterate(h, stop)
+    }
+
+    /// One destroy–repair iteration with a neighbourhood of the heuristic `h` (0 random, 1
+    /// agent-based, 2 map-based).
     pub fn iterate(&mut self, h: usize, stop: &mut StopCheck<'_>) -> Step {
         self.iterations += 1;
         let mut nb = std::mem::take(&mut self.neighbourhood);

@@ -1,0 +1,63 @@
+//! Benchmarks of large neighbourhood search: one destroy–repair iteration (a neighbourhood of
+//! 8 agents replanned with SIPP) on a plan of a Moving AI instance, starting from pp's first
+//! plan and improving as the benchmark runs.
+//!
+//! Run: `cargo bench --bench lns`. CI runs every benchmark once with `cargo bench -- --test`.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use marrt::rng::rng_for;
+use marrt::solver::StopCheck;
+use marrt::solvers::lns::neighbourhood::{Kind, Picker};
+use marrt::solvers::lns::worker::Worker;
+use marrt::solvers::pp::first_plan;
+use marrt::{Objective, Problem, Run, Settings, load_scenario};
+
+fn main() {
+    divan::main();
+}
+
+fn problem(map: &str, agents: usize, sep: f64) -> Problem {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/movingai")
+        .join(map);
+    let inst = load_scenario(
+        &dir.join(format!("{map}.map")),
+        &dir.join(format!("{map}-random-1.scen")),
+        agents,
+        sep,
+    )
+    .unwrap();
+    Problem::new(inst)
+}
+
+/// One adaptive LNS iteration; `case` is `map:agents:separation`.
+#[divan::bench(args = ["random-32-32-10:200:0.5", "random-32-32-10:100:0.8", "warehouse-10-20-10-2-1:150:0.8"])]
+fn iteration(b: divan::Bencher, case: &str) {
+    let parts: Vec<&str> = case.split(':').collect();
+    let problem = problem(
+        parts[0],
+        parts[1].parse().unwrap(),
+        parts[2].parse().unwrap(),
+    );
+    let settings = Settings {
+        time_limit: Duration::from_secs(3600),
+        ..Settings::default()
+    };
+    let run = Run::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+    let plan = first_plan(&problem, &run, &settings).expect("pp plans this instance");
+    let picker = Picker::new(&problem, Kind::Adaptive, 8, (0, 1));
+    let mut worker = Worker::new(
+        &problem,
+        Objective::Cost,
+        &plan,
+        picker,
+        rng_for(1, &[0]),
+        usize::MAX,
+    );
+    let mut stop = StopCheck::new(&run, None);
+    b.bench_local(|| worker.step(&mut stop));
+}
