@@ -9,6 +9,7 @@ pub mod auto;
 pub mod cbs;
 pub mod id;
 pub mod ja;
+pub mod lacam;
 pub mod lns;
 pub mod oa;
 pub mod od;
@@ -29,6 +30,7 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &rrt::Marrt,
     &rrt::IsMarrt,
     &pp::Pp,
+    &lacam::Lacam,
     &lns::Lns,
     &auto::Auto,
     &sequential::Sequential,
