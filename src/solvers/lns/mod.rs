@@ -13,13 +13,13 @@
 //! path, an agent's rest on its goal included (see [`crate::model::separation`]).
 //!
 //! **Parallel.** With `threads > 1` each thread runs its own copy of the plan with its own
-//! random stream. Every `sync_every` iterations the threads meet: each replays the changes
-//! the others accepted in that round onto its own plan, in thread order, keeping each change
-//! whose new paths still fit and cost less than its own paths of those agents. So an
-//! improvement found by any thread reaches all of them, and two threads find about twice as
-//! many per second as one. The meetings happen after fixed numbers of iterations, so with an
-//! iteration cap (`max_iterations`, counted per thread) the result depends only on the
-//! instance, the settings and the seed; under a time limit the number of rounds does too.
+//! random stream (and its own share of the agents as agent-based centres). Every
+//! `sync_every` iterations the threads meet: all take the plan of the cheapest thread and
+//! replay on it, in thread order, the changes the others accepted in that round — each change
+//! whose paths all still fit, kept when cheaper than the plan's paths of those agents. Every
+//! thread does the same replays, so all continue from one merged plan. The meetings happen
+//! after fixed numbers of iterations, so with an iteration cap (`max_iterations`, counted per
+//! thread) the result depends only on the instance, the settings and the seed.
 
 pub mod neighbourhood;
 pub mod worker;
@@ -313,7 +313,7 @@ impl Config<'_> {
         worker: &mut Worker<'_>,
         w: usize,
         set: &[Slot],
-        replays: &mut StopCheck<'_>,
+        stop: &mut StopCheck<'_>,
     ) -> bool {
         let (mut best, mut best_total) = (0, u64::MAX);
         let mut stopped = false;
@@ -339,7 +339,7 @@ impl Config<'_> {
         for (v, slot) in set.iter().enumerate() {
             if v != best {
                 for change in &slot.lock().log {
-                    worker.replay(change, replays);
+                    worker.replay(change, stop);
                 }
             }
         }
@@ -365,15 +365,6 @@ impl Config<'_> {
             max_nodes,
         );
         let mut stop = StopCheck::new(self.run, self.settings.max_iterations);
-        // Replays must end the same way on every thread, whatever each one's clock or
-        // iteration count, so they poll a run that never stops (their searches are bounded
-        // by the cost of the paths they would replace).
-        let unbounded = Settings {
-            time_limit: Duration::from_secs(86_400),
-            ..Settings::default()
-        };
-        let never = Run::new(problem, &unbounded, Arc::new(AtomicBool::new(false)));
-        let mut replays = StopCheck::new(&never, None);
         let lb: u64 = (0..problem.num_agents())
             .map(|i| problem.distance(i).get(problem.start(i)) as u64)
             .sum();
@@ -401,7 +392,7 @@ impl Config<'_> {
                     total: worker.total(),
                 };
                 barrier.wait();
-                stopped |= self.meet(&mut worker, w, set, &mut replays);
+                stopped |= self.meet(&mut worker, w, set, &mut stop);
             }
             if w == 0 && self.run.best_cost().is_none_or(|b| worker.total() < b) {
                 self.run.offer_tagged(worker.plan(), "lns");

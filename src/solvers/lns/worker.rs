@@ -160,9 +160,9 @@ impl<'a> Worker<'a> {
         step
     }
 
-    /// Replans the agents of `nb` in that order against everyone else; with `hints` (one
-    /// path per agent of `nb`), each hint that fits is taken as it is and only the others
-    /// are searched. A cheaper result is kept, and logged when `log` says so.
+    /// Replans the agents of `nb` in that order against everyone else, or, with `hints` (one
+    /// path per agent of `nb`), takes those paths if they all fit. A cheaper result is kept,
+    /// and logged when `log` says so.
     fn repair(
         &mut self,
         nb: &[u32],
@@ -195,6 +195,11 @@ impl<'a> Worker<'a> {
         for (j, &a) in nb.iter().enumerate() {
             if self.placed[j] {
                 continue;
+            }
+            if hints.is_some() {
+                // A replay searches nothing: a change that no longer fits is dropped.
+                outcome = Some(Step::Kept);
+                break;
             }
             let a = a as usize;
             let dist = p.distance(a);
@@ -284,10 +289,10 @@ impl<'a> Worker<'a> {
         }
     }
 
-    /// Applies another worker's `change` to this plan: its paths where they still fit, the
-    /// rest of its agents replanned around them, kept when cheaper than this plan's paths of
-    /// those agents (unlogged: every worker replays the same changes). Returns whether it
-    /// was kept.
+    /// Applies another worker's `change` to this plan when its paths all still fit and cost
+    /// less than this plan's paths of those agents (unlogged: every worker replays the same
+    /// changes). Returns whether it was kept. Replanning the agents of a change that no
+    /// longer fits would cost each thread a search that every other thread repeats.
     pub fn replay(&mut self, change: &Change, stop: &mut StopCheck<'_>) -> bool {
         let kept = matches!(
             self.repair(&change.agents, Some(&change.paths), false, stop),
