@@ -14,6 +14,12 @@ use crate::model::{Cell, Grid, Move, SeparationRule, cell_at};
 
 use super::{HardConstraints, SoftConstraints};
 
+/// A `(time, agent)` pair of a cell's lists.
+type Entry = (u32, u32);
+
+/// Up to this many agents, a check tries each agent instead of reading the timelines.
+const SCAN_MAX: usize = 8;
+
 /// The paths of some agents, each stored under its agent's index.
 pub struct PathTable<'a> {
     grid: &'a Grid,
@@ -22,16 +28,22 @@ pub struct PathTable<'a> {
     paths: Vec<Vec<Cell>>,
     /// The agents in the table.
     agents: Vec<u32>,
-    /// Per cell: `(t, agent)` for each time `t` before the agent's arrival that it is here.
-    timeline: Vec<Vec<(u32, u32)>>,
-    /// Per cell: `(arrival, agent)` of the agents resting here from `arrival` on.
-    rest: Vec<Vec<(u32, u32)>>,
+    /// Per cell: `1 +` the index of its lists in `lines` and `rests`, 0 for none yet (a
+    /// table on a big map costs only the cells its paths visit).
+    slot: Vec<u32>,
+    /// Per visited cell: `(t, agent)` for each time `t` before the agent's arrival that it is
+    /// here, sorted.
+    lines: Vec<Vec<(u32, u32)>>,
+    /// Per visited cell: `(arrival, agent)` of the agents resting here from `arrival` on.
+    rests: Vec<Vec<(u32, u32)>>,
     /// How many agents arrive at each time; the horizon is the last nonzero one.
     arrivals: Vec<u32>,
     horizon: u32,
     /// Per move of the asking agent: where another agent's cell must be, relative to the
     /// asking agent's, for some move of it to conflict.
     offsets: [Vec<(i32, i32)>; 5],
+    /// Whether the separation is below 1, where conflicting moves always share a cell.
+    sharing_rule: bool,
 }
 
 impl<'a> PathTable<'a> {
@@ -58,11 +70,13 @@ impl<'a> PathTable<'a> {
             rule,
             paths: Vec::new(),
             agents: Vec::new(),
-            timeline: vec![Vec::new(); grid.len()],
-            rest: vec![Vec::new(); grid.len()],
+            slot: vec![0; grid.len()],
+            lines: Vec::new(),
+            rests: Vec::new(),
             arrivals: Vec::new(),
             horizon: 0,
             offsets,
+            sharing_rule: rule.separation() < 1.0,
         }
     }
 
@@ -97,11 +111,13 @@ impl<'a> PathTable<'a> {
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
         for (t, &c) in path[..arrival as usize].iter().enumerate() {
-            let line = &mut self.timeline[c.index()];
+            let k = self.slot_of(c);
+            let line = &mut self.lines[k];
             let at = line.partition_point(|&e| e < (t as u32, a));
             line.insert(at, (t as u32, a));
         }
-        self.rest[path[arrival as usize].index()].push((arrival, a));
+        let k = self.slot_of(path[arrival as usize]);
+        self.rests[k].push((arrival, a));
         if self.arrivals.len() <= arrival as usize {
             self.arrivals.resize(arrival as usize + 1, 0);
         }
@@ -118,12 +134,12 @@ impl<'a> PathTable<'a> {
         let a = agent as u32;
         let arrival = path.len() as u32 - 1;
         for (t, &c) in path[..arrival as usize].iter().enumerate() {
-            let line = &mut self.timeline[c.index()];
+            let line = &mut self.lines[self.slot[c.index()] as usize - 1];
             if let Ok(at) = line.binary_search(&(t as u32, a)) {
                 line.remove(at);
             }
         }
-        let rest = &mut self.rest[path[arrival as usize].index()];
+        let rest = &mut self.rests[self.slot[path[arrival as usize].index()] as usize - 1];
         rest.retain(|&(_, b)| b != a);
         self.arrivals[arrival as usize] -= 1;
         while self.horizon > 0 && self.arrivals[self.horizon as usize] == 0 {
@@ -134,6 +150,26 @@ impl<'a> PathTable<'a> {
         // Keep the buffer for the next path of this agent.
         self.paths[agent] = path;
         self.paths[agent].clear();
+    }
+
+    /// The index of `c`'s lists, made on first use.
+    fn slot_of(&mut self, c: Cell) -> usize {
+        let s = &mut self.slot[c.index()];
+        if *s == 0 {
+            self.lines.push(Vec::new());
+            self.rests.push(Vec::new());
+            *s = self.lines.len() as u32;
+        }
+        *s as usize - 1
+    }
+
+    /// `c`'s timeline and resting agents (empty for a cell no path visited).
+    #[inline(always)]
+    fn lists(&self, c: Cell) -> (&[Entry], &[Entry]) {
+        match self.slot[c.index()] {
+            0 => (&[], &[]),
+            s => (&self.lines[s as usize - 1], &self.rests[s as usize - 1]),
+        }
     }
 
     /// Empties the table.
@@ -163,7 +199,55 @@ impl<'a> PathTable<'a> {
     /// with `from → to`, until `f` returns true; returns whether it did.
     #[inline]
     fn any_conflict(&self, from: Cell, to: Cell, t: u32, mut f: impl FnMut(u32) -> bool) -> bool {
-        if self.agents.is_empty() {
+        if self.sharing_rule {
+            // Below separation 1 two moves conflict only when one agent's cell before or
+            // after the step is one of the other's: four timeline reads. An agent on several
+            // of the four is checked from the first only.
+            let slots = [(from, t), (to, t), (from, t + 1), (to, t + 1)];
+            for (k, &(c, time)) in slots.iter().enumerate() {
+                if (k == 1 || k == 3) && from == to {
+                    continue;
+                }
+                let (line, rest) = self.lists(c);
+                let mut i = line.partition_point(|&(tb, _)| tb < time);
+                let mut r = 0;
+                loop {
+                    let b = if i < line.len() && line[i].0 == time {
+                        i += 1;
+                        line[i - 1].1
+                    } else if r < rest.len() {
+                        r += 1;
+                        if rest[r - 1].0 > time {
+                            continue;
+                        }
+                        rest[r - 1].1
+                    } else {
+                        break;
+                    };
+                    let p = &self.paths[b as usize];
+                    let (b0, b1) = (cell_at(p, t as usize), cell_at(p, t as usize + 1));
+                    let earlier = match k {
+                        0 => false,
+                        1 => b0 == from,
+                        2 => b0 == from || b0 == to,
+                        _ => b0 == from || b0 == to || b1 == from,
+                    };
+                    if !earlier && self.rule.conflict(self.grid, from, to, b0, b1) && f(b) {
+                        return true;
+                    }
+                }
+            }
+            return false;
+        }
+        if self.agents.len() <= SCAN_MAX {
+            // A few agents: checking each is cheaper than reading the timelines.
+            for &b in &self.agents {
+                let p = &self.paths[b as usize];
+                let (b0, b1) = (cell_at(p, t as usize), cell_at(p, t as usize + 1));
+                if self.rule.conflict(self.grid, from, to, b0, b1) && f(b) {
+                    return true;
+                }
+            }
             return false;
         }
         let m = self
@@ -180,7 +264,7 @@ impl<'a> PathTable<'a> {
             else {
                 continue;
             };
-            let line = &self.timeline[c.index()];
+            let (line, rest) = self.lists(c);
             if !line.is_empty() {
                 let mut i = line.partition_point(|&(tb, _)| tb < t);
                 while i < line.len() && line[i].0 == t {
@@ -192,7 +276,7 @@ impl<'a> PathTable<'a> {
                     i += 1;
                 }
             }
-            for &(arrival, b) in &self.rest[c.index()] {
+            for &(arrival, b) in rest {
                 if arrival <= t && self.rule.conflict(self.grid, from, to, c, c) && f(b) {
                     return true;
                 }
@@ -239,13 +323,14 @@ impl HardConstraints for PathTable<'_> {
             else {
                 continue;
             };
-            for &(t, b) in &self.timeline[c.index()] {
+            let (line, rest) = self.lists(c);
+            for &(t, b) in line {
                 let next = cell_at(&self.paths[b as usize], t as usize + 1);
                 if self.rule.conflict(self.grid, cell, cell, c, next) {
                     out.push(t);
                 }
             }
-            for &(arrival, _) in &self.rest[c.index()] {
+            for &(arrival, _) in rest {
                 if self.rule.conflict(self.grid, cell, cell, c, c) {
                     dead = dead.min(arrival);
                 }
