@@ -191,8 +191,8 @@ impl<'a> PathTable<'a> {
     /// Appends to `out` every agent whose path visits `cell` at some time, resting there
     /// included (an agent may appear more than once).
     pub fn visitors(&self, cell: Cell, out: &mut Vec<u32>) {
-        out.extend(self.timeline[cell.index()].iter().map(|&(_, b)| b));
-        out.extend(self.rest[cell.index()].iter().map(|&(_, b)| b));
+        let (line, rest) = self.lists(cell);
+        out.extend(line.iter().chain(rest).map(|&(_, b)| b));
     }
 
     /// Calls `f(agent)` for every agent in the table whose move during step `t` conflicts
