@@ -1,6 +1,6 @@
 //! The command line: clap definitions and one module per subcommand.
 //!
-//! The one idea: the binary is a thin layer. Every subcommand parses its arguments into the
+//! The binary is a thin layer. Every subcommand parses its arguments into the
 //! library's types ([`marrt::Settings`], instances) and calls the library; what it adds is
 //! only the edge's concerns — files, exit codes, messages a person reads.
 
@@ -8,6 +8,7 @@ pub mod algorithms;
 pub mod args;
 pub mod batch;
 pub mod experiment;
+pub mod export;
 pub mod generate;
 pub mod render;
 pub mod report;
@@ -24,7 +25,7 @@ use clap::{Parser, Subcommand};
 /// marrt — cooperative pathfinding with Multi-agent RRT* and its baselines.
 ///
 /// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
-/// cost (SPEC.md). Results are JSON lines, one per solve.
+/// cost (README, "The problem"). Results are JSON lines, one per solve.
 #[derive(Parser, Debug)]
 #[command(name = "marrt", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
@@ -55,7 +56,8 @@ pub enum Command {
     /// Run an experiment job file: instance sources × solver configurations.
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
     Run(run::RunArgs),
-    /// Generate the paper's instance set (SPEC §5) or a variant of it.
+    /// Generate the paper's instance set (README, "Re-running the paper's experiment") or a
+    /// variant of it.
     #[command(
         after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
         marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"
@@ -80,6 +82,13 @@ pub enum Command {
     /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
     #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]
     Render(render::RenderArgs),
+    /// Write one solution as a plan file for the MAPF tools (lacam's output format, which
+    /// mapf-visualizer draws); `marrt validate` reads such files back.
+    #[command(
+        after_help = "Example:\n  marrt export instance.json result.jsonl --out plan.txt\n  \
+        mapf-visualizer map.map plan.txt"
+    )]
+    Export(export::ExportArgs),
     /// List the algorithms: what each does, its objectives and its `-P` parameters.
     #[command(after_help = "Examples:\n  marrt algorithms\n  marrt algorithms ismarrt")]
     Algorithms(algorithms::AlgorithmsArgs),
@@ -88,6 +97,12 @@ pub enum Command {
 /// Runs the command line and returns the process's exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if matches!(
+        cli.command,
+        Command::Batch(_) | Command::Run(_) | Command::Experiment(_) | Command::Solve(_)
+    ) {
+        catch_interrupts();
+    }
     let outcome = match cli.command {
         Command::Solve(a) => solve::run(a),
         Command::Gen(a) => generate::run(a),
@@ -98,6 +113,7 @@ pub fn main() -> ExitCode {
         Command::Experiment(a) => experiment::run(a),
         Command::Report(a) => report::run(a),
         Command::Render(a) => render::run(a),
+        Command::Export(a) => export::run(a),
         Command::Algorithms(a) => algorithms::run(a),
     };
     match outcome {
@@ -107,4 +123,32 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// On SIGINT or SIGTERM, stops the solves in flight and starts no more (the engine drops
+/// their results, so the output holds only whole, finished lines and `--resume` completes
+/// the rest); a second signal ends the process at once. If the handler cannot be installed
+/// the default (immediate exit) stays, which loses nothing either.
+fn catch_interrupts() {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        for sig in signals.forever() {
+            if marrt::engine::interrupted().is_some() {
+                std::process::exit(128 + sig);
+            }
+            eprintln!("marrt: interrupted: stopping the solves in flight (again to quit at once)");
+            marrt::engine::interrupt(sig);
+        }
+    });
+}
+
+/// The exit code of a run that was interrupted (`128 + signal`: 130 for SIGINT, 143 for
+/// SIGTERM), after saying what became of it (`then`: how to finish it).
+pub fn interrupted_exit(what: &str, then: &str) -> Option<ExitCode> {
+    let sig = marrt::engine::interrupted()?;
+    eprintln!("marrt {what}: interrupted; {then}");
+    Some(ExitCode::from((128 + sig).clamp(0, 255) as u8))
 }

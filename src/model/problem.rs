@@ -119,7 +119,7 @@ impl Problem {
         (0..self.num_agents()).map(|i| self.distance(i)).collect()
     }
 
-    /// The lower bound: the sum of the agents' single-agent distances (builds every table
+    /// The lower bound (see [the costs](crate::model#costs)): the sum of the agents' single-agent distances (builds every table
     /// on the first call). `None` when the problem is infeasible.
     pub fn lower_bound(&self) -> Option<u64> {
         *self.lower_bound.get_or_init(|| match self.unreachable {

@@ -32,7 +32,9 @@ use parking_lot::Mutex;
 
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
-use crate::solver::{Param, Run, Settings, SolveError, Solver, StopCheck, check_settings};
+use crate::solver::{
+    Capabilities, Incumbent, Param, Run, Settings, SolveError, Solver, StopCheck, check_settings,
+};
 
 pub use neighbourhood::Kind;
 use neighbourhood::Picker;
@@ -91,6 +93,16 @@ impl Solver for Lns {
 
     fn params(&self) -> &'static [Param] {
         PARAMS
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            anytime: true,
+            incumbent: Incumbent::WarmStarts(&[]),
+            // Below a few dozen agents pp's orders and the optimal searches do better.
+            meant_for: (32, usize::MAX),
+            ..Capabilities::DEFAULT
+        }
     }
 
     fn objectives(&self) -> &'static [Objective] {
