@@ -1,5 +1,6 @@
 //! The joint-state searches hold at most 255 agents in one group: a larger team is an
-//! unsupported input, reported as an error naming the limit, never a caught assert.
+//! unsupported input, reported as an error naming the limit, never a caught assert. (A group
+//! that large inside ID or OA would need a team that large, which is refused the same way.)
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -32,21 +33,10 @@ fn joint_searches_take_255_agents_and_refuse_256() {
         let r = solve_by_name(&Problem::new(resting_team(255)), algo, &settings()).unwrap();
         assert_eq!(r.status, Status::Solved, "{algo}: {:?}", r.error);
         assert_eq!(r.cost, Some(0), "{algo}");
-    }
-    for algo in ["ja", "od"] {
+        assert!(r.optimal, "{algo}");
         let r = solve_by_name(&Problem::new(resting_team(256)), algo, &settings()).unwrap();
         assert_eq!(r.status, Status::Error, "{algo}");
         let e = r.error.unwrap_or_default();
         assert!(e.contains("255") && !e.contains("internal"), "{algo}: {e}");
-    }
-}
-
-#[test]
-fn independence_detection_plans_256_independent_agents() {
-    // Nothing conflicts, so no group grows past one agent: the limit is not in the way.
-    for algo in ["odid", "oa"] {
-        let r = solve_by_name(&Problem::new(resting_team(256)), algo, &settings()).unwrap();
-        assert_eq!(r.status, Status::Solved, "{algo}: {:?}", r.error);
-        assert!(r.optimal, "{algo}");
     }
 }

@@ -450,7 +450,7 @@ impl Solver for OdId {
         crate::solver::Capabilities {
             proves_optimality: true,
             meant_for: (1, 64),
-            max_agents: Some(255),
+            max_agents: Some(astar::MAX_GROUP),
             superseded_by: Some("oa"),
             ..crate::solver::Capabilities::DEFAULT
         }

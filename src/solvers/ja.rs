@@ -26,7 +26,7 @@ impl Solver for JointAStar {
         crate::solver::Capabilities {
             proves_optimality: true,
             meant_for: (1, 4),
-            max_agents: Some(255),
+            max_agents: Some(astar::MAX_GROUP),
             superseded_by: Some("od"),
             ..crate::solver::Capabilities::DEFAULT
         }

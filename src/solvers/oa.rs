@@ -35,7 +35,7 @@ impl Solver for OptimalAnytime {
             proves_optimality: true,
             anytime: true,
             meant_for: (1, 64),
-            max_agents: Some(255),
+            max_agents: Some(astar::MAX_GROUP),
             ..crate::solver::Capabilities::DEFAULT
         }
     }

@@ -27,7 +27,7 @@ impl Solver for OperatorDecomposition {
         crate::solver::Capabilities {
             proves_optimality: true,
             meant_for: (1, 8),
-            max_agents: Some(255),
+            max_agents: Some(astar::MAX_GROUP),
             superseded_by: Some("odid"),
             ..crate::solver::Capabilities::DEFAULT
         }
