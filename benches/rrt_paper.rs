@@ -1,6 +1,6 @@
 //! Success rate and first-solution times of `marrt` / `ismarrt` on the paper's instance set.
 //!
-//! The one idea: the paper's success measure is "first solution within the limit", so each
+//! The paper's success measure is "first solution within the limit", so each
 //! instance is run with `stop_at_first=true` until its first solution or the limit, through
 //! `marrt::solve` (which validates the plan). One instance at a time, one thread each.
 //!
