@@ -10,6 +10,7 @@ pub mod cbs;
 pub mod id;
 pub mod ja;
 pub mod lacam;
+pub mod lns;
 pub mod oa;
 pub mod od;
 pub mod pp;
@@ -30,6 +31,7 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &rrt::IsMarrt,
     &lacam::Lacam,
     &pp::Pp,
+    &lns::Lns,
     &auto::Auto,
     &sequential::Sequential,
 ];
