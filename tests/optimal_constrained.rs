@@ -9,28 +9,11 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use marrt::solvers::astar::{Budget, Context, Expansion, GroupSearch, Outcome, Query};
+use marrt::solvers::astar::{Budget, Expansion, GroupSearch, Outcome, Query};
+use marrt::solvers::spacetime::PathTable;
 use marrt::{Cell, Instance, Plan, Problem, Run, Settings, validate};
 
-/// Whether two unit-time straight motions come within `sep`: the closest approach of
-/// `r + s·v` over `s ∈ [0, 1]`, in plain floating point (not the library's table).
-fn too_close(g: &marrt::Grid, a0: Cell, a1: Cell, b0: Cell, b1: Cell, sep: f64) -> bool {
-    let p = |c: Cell| {
-        let (x, y) = g.xy(c);
-        (x as f64, y as f64)
-    };
-    let (a0, a1, b0, b1) = (p(a0), p(a1), p(b0), p(b1));
-    let r = (a0.0 - b0.0, a0.1 - b0.1);
-    let v = ((a1.0 - a0.0) - (b1.0 - b0.0), (a1.1 - a0.1) - (b1.1 - b0.1));
-    let vv = v.0 * v.0 + v.1 * v.1;
-    let s = if vv == 0.0 {
-        0.0
-    } else {
-        (-(r.0 * v.0 + r.1 * v.1) / vv).clamp(0.0, 1.0)
-    };
-    let d = (r.0 + s * v.0, r.1 + s * v.1);
-    d.0 * d.0 + d.1 * d.1 <= sep * sep + 1e-9
-}
+use common::too_close;
 
 /// The optimal cost of moving `group` from its starts to its goals without conflicting with
 /// `fixed` paths, by Dijkstra over (cells, time clamped to when the fixed paths end).
@@ -114,8 +97,11 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
                 .unwrap()
         })
         .collect();
-    let mut ctx = Context::default();
-    ctx.set_hard(fixed.iter().map(|p| p.as_slice()));
+    let mut hard = PathTable::new(problem.grid(), problem.rule());
+    for (k, p) in fixed.iter().enumerate() {
+        hard.insert(k, p);
+    }
+    let soft = PathTable::new(problem.grid(), problem.rule());
     let run = Run::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
     let mut budget = Budget::new(&run, None);
     let mut search = GroupSearch::new(&problem);
@@ -125,7 +111,7 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
         cost_cap: None,
         node_cap: 1_000_000,
     };
-    let outcome = search.search(&query, &ctx, &mut budget);
+    let outcome = search.search(&query, &hard, &soft, &mut budget);
     let expected = reference(inst, group, &fixed);
     match outcome {
         Outcome::Found(f) => {

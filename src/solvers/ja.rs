@@ -1,6 +1,6 @@
 //! JA: A\* in the joint state space of all agents, the paper's first baseline.
 //!
-//! The one idea: one state is every agent's cell (with the paper's cost and static obstacles
+//! One state is every agent's cell (with the paper's cost and static obstacles
 //! no time is needed), and one expansion generates every combination of the agents' five
 //! primitives that keeps the separation, depth-first agent by agent so that a partial joint
 //! move is dropped at its first conflict. The machinery is [`super::astar`]'s.
@@ -26,7 +26,7 @@ impl Solver for JointAStar {
         crate::solver::Capabilities {
             proves_optimality: true,
             meant_for: (1, 4),
-            max_agents: Some(255),
+            max_agents: Some(astar::MAX_GROUP),
             superseded_by: Some("od"),
             ..crate::solver::Capabilities::DEFAULT
         }

@@ -9,11 +9,14 @@ pub mod auto;
 pub mod cbs;
 pub mod id;
 pub mod ja;
+pub mod lacam;
+pub mod lns;
 pub mod oa;
 pub mod od;
 pub mod pp;
 pub mod rrt;
 pub mod sequential;
+pub mod spacetime;
 
 use crate::solver::{SolveError, Solver};
 
@@ -26,7 +29,9 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &cbs::Cbs,
     &rrt::Marrt,
     &rrt::IsMarrt,
+    &lacam::Lacam,
     &pp::Pp,
+    &lns::Lns,
     &auto::Auto,
     &sequential::Sequential,
 ];

@@ -1,6 +1,6 @@
 //! Conflicts between two agents' paths under the project's separation rule, and their split.
 //!
-//! The one idea: a conflict is a pair of moves made in the same second whose closest approach
+//! A conflict is a pair of moves made in the same second whose closest approach
 //! is not greater than the separation (`problem.rule()`: vertex, swap and, at 0.8, the
 //! right-angle following conflict). A valid joint plan cannot contain both moves, so forbidding
 //! agent i's move in one child and agent j's in the other loses no valid plan. Where the two
@@ -8,7 +8,7 @@
 //! conflicts, so the stronger vertex constraints are used instead; the unit tests check both
 //! splits exhaustively.
 
-use crate::model::{Cell, Grid, SeparationRule};
+use crate::model::{Cell, Grid, SeparationRule, cell_at as at};
 
 use super::constraint::Constraint;
 
@@ -82,12 +82,6 @@ pub fn split(
             },
         )
     }
-}
-
-/// The agent's cell at time `t`; it rests on its last cell after its path ends.
-#[inline(always)]
-pub fn at(path: &[Cell], t: usize) -> Cell {
-    path[t.min(path.len() - 1)]
 }
 
 /// The first step at which paths `pi` (agent `i`) and `pj` (agent `j`) conflict, if any.
