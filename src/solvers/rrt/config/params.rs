@@ -134,7 +134,7 @@ pub const WARM_START: Param = Param {
 pub const PRESET: Param = Param {
     name: "preset",
     default: "default",
-    help: "`default`, or `original`: the authors' code's choices as defaults (radius near set, gamma = 1.2 W N, Manhattan steering, no reseeding, informed sampling, goal rewiring and shortcuts off)",
+    help: "`default`, or `original`: the authors' code's choices as defaults (radius near set, gamma = 1.2 W N, Manhattan steering, no reseeding, informed sampling, goal rewiring, goal connection and shortcuts off)",
 };
 
 /// Every parameter of `marrt`.
