@@ -14,7 +14,7 @@ use marrt::solver::StopCheck;
 use marrt::solvers::lns::neighbourhood::{Kind, Picker};
 use marrt::solvers::lns::worker::Worker;
 use marrt::solvers::pp::first_plan;
-use marrt::{Objective, Problem, Run, Settings, load_scenario};
+use marrt::{Objective, Problem, Settings, SolveContext, load_scenario};
 
 fn main() {
     divan::main();
@@ -47,7 +47,7 @@ fn iteration(b: divan::Bencher, case: &str) {
         time_limit: Duration::from_secs(3600),
         ..Settings::default()
     };
-    let run = Run::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+    let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
     let plan = first_plan(&problem, &run, &settings).expect("pp plans this instance");
     let picker = Picker::new(&problem, Kind::Adaptive, 8, (0, 1));
     let mut worker = Worker::new(

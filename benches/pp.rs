@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use marrt::generate::{SetSpec, paper_instance};
 use marrt::solvers::pp::first_plan;
-use marrt::{Problem, Run, Settings};
+use marrt::{Problem, Settings, SolveContext};
 
 fn main() {
     divan::main();
@@ -24,7 +24,7 @@ fn first_plan_10_agents(b: divan::Bencher, size: u32) {
         ..Settings::default()
     };
     b.bench(|| {
-        let run = Run::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+        let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
         first_plan(&problem, &run, &settings)
     });
 }

@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 use marrt::model::DistanceTable;
 use marrt::solver::StopCheck;
 use marrt::solvers::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
-use marrt::{Cell, Grid, Instance, Objective, Problem, Run, Settings};
+use marrt::{Cell, Grid, Instance, Objective, Problem, Settings, SolveContext};
 
 fn main() {
     divan::main();
@@ -84,7 +84,7 @@ fn query(b: divan::Bencher, n: usize, mode: Mode) {
         bound: u32::MAX,
         max_nodes: usize::MAX,
     };
-    let run = Run::new(
+    let run = SolveContext::new(
         &problem,
         &Settings::default(),
         Arc::new(AtomicBool::new(false)),
@@ -160,7 +160,7 @@ fn door(b: divan::Bencher, mode: Mode) {
         bound: u32::MAX,
         max_nodes: usize::MAX,
     };
-    let run = Run::new(&problem, &no_limit(), Arc::new(AtomicBool::new(false)));
+    let run = SolveContext::new(&problem, &no_limit(), Arc::new(AtomicBool::new(false)));
     let mut planner = Planner::new();
     b.bench_local(|| {
         let mut stop = StopCheck::new(&run, None);

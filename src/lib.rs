@@ -18,7 +18,7 @@
 //!   and what is wrong.
 //! - [`solver`] — the [`Solver`] trait and the [`Capabilities`](solver::Capabilities) a solver
 //!   declares, its [`Settings`] (built by the one [`SettingsBuilder`](solver::SettingsBuilder)),
-//!   the termination condition, and the [`Run`] a solver reports into; [`solve`] turns any
+//!   the termination condition, and the [`SolveContext`] a solver reports into; [`solve`] turns any
 //!   solver's search into a checked result line.
 //! - [`solvers`] — the implementations, one module each, and the registry by name.
 //! - [`generate`] — the paper's seeded instance generator.
@@ -91,7 +91,7 @@ pub use model::{
     Agent, Cell, DistanceTable, Grid, Instance, InstanceError, Metrics, Move, Plan, PlanError,
     Problem, SeparationRule, validate, validate_coords,
 };
-pub use solver::{Objective, Param, Proof, Run, Settings, SolveError, Solver, solve};
+pub use solver::{Objective, Param, Proof, Settings, SolveContext, SolveError, Solver, solve};
 
 /// README's code examples, compiled and run by `cargo test --doc` so that they stay true.
 #[cfg(doctest)]

@@ -9,7 +9,9 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use marrt::{Instance, Objective, Problem, Run, Settings, SolveResult, Status, solve_by_name};
+use marrt::{
+    Instance, Objective, Problem, Settings, SolveContext, SolveResult, Status, solve_by_name,
+};
 
 fn settings(ms: u64, params: &[(&str, &str)]) -> Settings {
     Settings {
@@ -31,7 +33,7 @@ fn stat(r: &SolveResult, key: &str) -> u64 {
 
 /// The cost of pp's first plan, the default warm start, computed on its own.
 fn pp_first_cost(problem: &Problem, s: &Settings) -> Option<u64> {
-    let run = Run::new(problem, s, Arc::new(AtomicBool::new(false)));
+    let run = SolveContext::new(problem, s, Arc::new(AtomicBool::new(false)));
     marrt::solvers::pp::first_plan(problem, &run, s).map(|p| run.objective_of(&p))
 }
 

@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use marrt::solvers::astar::{Budget, Expansion, GroupSearch, Outcome, Query};
 use marrt::solvers::spacetime::PathTable;
-use marrt::{Cell, Instance, Plan, Problem, Run, Settings, validate};
+use marrt::{Cell, Instance, Plan, Problem, Settings, SolveContext, validate};
 
 use common::too_close;
 
@@ -102,7 +102,7 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
         hard.insert(k, p);
     }
     let soft = PathTable::new(problem.grid(), problem.rule());
-    let run = Run::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
+    let run = SolveContext::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
     let mut budget = Budget::new(&run, None);
     let mut search = GroupSearch::new(&problem);
     let query = Query {

@@ -8,7 +8,8 @@ use std::time::Duration;
 use common::oracle::{OracleObjective, optimum};
 use marrt::solvers::rrt::{self, config::Sampling};
 use marrt::{
-    Grid, Instance, Param, Plan, Problem, Run, Settings, SolveError, SolveResult, Solver, Status,
+    Grid, Instance, Param, Plan, Problem, Settings, SolveContext, SolveError, SolveResult, Solver,
+    Status,
 };
 
 fn settings(iterations: u64) -> Settings {
@@ -357,7 +358,12 @@ impl Solver for FromPlan {
     fn params(&self) -> &'static [Param] {
         rrt::config::ISMARRT_PARAMS
     }
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         rrt::solve_from(problem, settings, run, Sampling::Informed, Some(&self.0))
     }
 }
@@ -376,7 +382,12 @@ impl Solver for OfferThenIsMarrt {
     fn params(&self) -> &'static [Param] {
         rrt::config::ISMARRT_PARAMS
     }
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         run.offer(self.0.clone());
         rrt::solve_from(problem, settings, run, Sampling::Informed, None)
     }

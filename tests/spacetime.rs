@@ -14,7 +14,7 @@ use common::too_close;
 use marrt::model::separation::min_distance_sq;
 use marrt::solver::StopCheck;
 use marrt::solvers::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
-use marrt::{Cell, Grid, Instance, Move, Objective, Problem, Run, Settings};
+use marrt::{Cell, Grid, Instance, Move, Objective, Problem, Settings, SolveContext};
 
 /// splitmix64: the test's own random numbers.
 struct Rng(u64);
@@ -203,7 +203,7 @@ fn plan(case: &Case, mode: Mode) -> (PathOutcome, Vec<Cell>) {
         bound: u32::MAX,
         max_nodes: usize::MAX,
     };
-    let run = Run::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
+    let run = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
     let mut stop = StopCheck::new(&run, None);
     let mut planner = Planner::new();
     let out = planner.search(mode, &q, &table, &Free, &mut stop);
@@ -286,7 +286,7 @@ fn a_bound_prunes_and_a_node_cap_stops() {
                 bound: opt,
                 max_nodes: usize::MAX,
             };
-            let run = Run::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
+            let run = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
             let mut stop = StopCheck::new(&run, None);
             let mut planner = Planner::new();
             // Only paths cheaper than the optimum are wanted: there are none.

@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use marrt::generate::{SetSpec, paper_instance};
-use marrt::{Problem, Run, Settings, Status, solve_by_name};
+use marrt::{Problem, Settings, SolveContext, Status, solve_by_name};
 
 #[test]
 fn a_pp_warm_start_is_the_first_trace_point_and_is_only_improved() {
@@ -18,7 +18,7 @@ fn a_pp_warm_start_is_the_first_trace_point_and_is_only_improved() {
             max_iterations: Some(2000),
             ..Settings::default()
         };
-        let run = Run::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+        let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
         let pp_cost = marrt::solvers::pp::first_plan(&problem, &run, &settings)
             .map(|p| p.cost(&problem.instance().goals()));
         settings.params.insert("warm_start".into(), "pp".into());

@@ -1,29 +1,29 @@
-//! The solver interface: the [`Solver`] trait, the [`Settings`] it reads, the [`Run`] it
+//! The solver interface: the [`Solver`] trait, the [`Settings`] it reads, the [`SolveContext`] it
 //! reports into, and [`solve`], which turns any solver's search into a checked result line.
 //!
 //! After OMPL's planner architecture, a solver is only the search. What it is given — the
 //! [`Problem`] (instance plus derived tables), the [`Settings`] and a
-//! [`Run`] holding the termination condition — and what it produces — improvements offered
-//! to the [`Run`], proofs of optimality or infeasibility, counters — are pieces shared by all
+//! [`SolveContext`] holding the termination condition — and what it produces — improvements offered
+//! to the [`SolveContext`], proofs of optimality or infeasibility, counters — are pieces shared by all
 //! solvers, one module each:
 //!
 //! - [`settings`] — [`Settings`], the parameters solvers declare ([`Param`]) and the one
 //!   [`SettingsBuilder`] every front end uses;
 //! - [`termination`] — when a solve ends (deadline, cancel flag, caps) and [`StopCheck`], the
 //!   one way a search polls it;
-//! - [`run`] — [`Run`], the shared state of one solve: incumbent, trace, proofs, stats;
+//! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
 //! - [`capabilities`] — what a solver declares about itself ([`Capabilities`]);
 //! - [`result`] — [`solve`]: from settings to the result line.
 
 pub mod capabilities;
+pub mod context;
 pub mod result;
-pub mod run;
 pub mod settings;
 pub mod termination;
 
 pub use capabilities::{Capabilities, Incumbent};
+pub use context::{Proof, SolveContext, TracePoint};
 pub use result::{round_ms, solve, solve_with_cancel};
-pub use run::{Proof, Run, TracePoint};
 pub use settings::{Param, Settings, SettingsBuilder};
 pub use termination::{CHECK_EVERY, StopCheck, Termination};
 
@@ -72,10 +72,15 @@ pub trait Solver: Send + Sync {
         Capabilities::DEFAULT
     }
 
-    /// Searches until done or [`Run::should_stop`], offering every improvement to `run` and
+    /// Searches until done or [`SolveContext::should_stop`], offering every improvement to `run` and
     /// declaring what it proves. The problem is feasible as far as its distance tables tell
     /// (every goal reachable alone); a solver that proves more declares it.
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError>;
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError>;
 }
 
 /// Checks that `solver` accepts every parameter and the objective in `settings`, and that the

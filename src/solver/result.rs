@@ -7,8 +7,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use super::run::Gathered;
-use super::{Proof, Run, Settings, SolveError, Solver, check_settings};
+use super::context::Gathered;
+use super::{Proof, Settings, SolveContext, SolveError, Solver, check_settings};
 use crate::format::result::{SolveResult, Status};
 use crate::model::{Instance, Objective, Plan, Problem, validate};
 
@@ -47,7 +47,7 @@ pub fn solve_with_cancel(
         return result;
     }
     // The clock starts before the lower bound, which builds the distance tables: they count.
-    let run = Run::new(problem, settings, cancel);
+    let run = SolveContext::new(problem, settings, cancel);
     result.lower_bound = problem.lower_bound();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;

@@ -20,14 +20,14 @@
 //!
 //! Searches poll through a [`StopCheck`], which reads the clock once per [`CHECK_EVERY`]
 //! units of work; code between coarse steps (one agent order, one restart) may call
-//! [`crate::solver::Run::should_stop`] directly. That is the whole protocol: no solver has its
+//! [`crate::solver::SolveContext::should_stop`] directly. That is the whole protocol: no solver has its
 //! own polling interval or its own meaning of a cap.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use super::Run;
+use super::SolveContext;
 
 /// The clock and flags of one run: when it began, when it must end, and what can end it early.
 pub struct Termination {
@@ -103,7 +103,7 @@ pub const CHECK_EVERY: u32 = 256;
 /// per [`CHECK_EVERY`] units of work, and the iteration cap (see the [module docs](self)).
 /// Once it says stop it keeps saying so.
 pub struct StopCheck<'r> {
-    run: &'r Run,
+    run: &'r SolveContext,
     ticks: u32,
     iterations_left: u64,
     stopped: bool,
@@ -111,7 +111,7 @@ pub struct StopCheck<'r> {
 
 impl<'r> StopCheck<'r> {
     /// A check of `run`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
-    pub fn new(run: &'r Run, max_iterations: Option<u64>) -> StopCheck<'r> {
+    pub fn new(run: &'r SolveContext, max_iterations: Option<u64>) -> StopCheck<'r> {
         StopCheck {
             run,
             ticks: 0,
@@ -121,7 +121,7 @@ impl<'r> StopCheck<'r> {
     }
 
     /// The run being checked.
-    pub fn run(&self) -> &'r Run {
+    pub fn run(&self) -> &'r SolveContext {
         self.run
     }
 

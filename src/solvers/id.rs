@@ -17,7 +17,7 @@
 use rustc_hash::FxHashSet;
 
 use crate::model::{Cell, Objective, Plan, Problem, cell_at, trim_final_waits};
-use crate::solver::{Run, Settings, SolveError, Solver};
+use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
 use super::astar::{self, Budget, Expansion, GroupSearch, Outcome, Query};
 use super::spacetime::{Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
@@ -425,7 +425,7 @@ impl<'p> Independence<'p> {
     }
 
     /// Writes the counters into the run's `stats`.
-    pub fn report(&self, run: &Run) {
+    pub fn report(&self, run: &SolveContext) {
         run.set_stat("merges", self.stats.merges);
         run.set_stat("same_cost_replans", self.stats.same_cost_replans);
         run.set_stat("avoid_replans", self.stats.avoid_replans);
@@ -456,7 +456,12 @@ impl Solver for OdId {
         }
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         astar::check(settings)?;
         let mut budget = Budget::new(run, settings.max_iterations);
         let mut id = Independence::new(problem, astar::node_cap(settings));

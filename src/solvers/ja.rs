@@ -6,7 +6,7 @@
 //! move is dropped at its first conflict. The machinery is [`super::astar`]'s.
 
 use crate::model::Problem;
-use crate::solver::{Run, Settings, SolveError, Solver};
+use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
 use super::astar::{self, Expansion};
 
@@ -32,7 +32,12 @@ impl Solver for JointAStar {
         }
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         astar::solve_whole(problem, settings, run, Expansion::Joint)
     }
 }

@@ -13,7 +13,7 @@
 //! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal.
 
 use crate::model::Problem;
-use crate::solver::{Run, Settings, SolveError, Solver};
+use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
 use super::astar::{self, Budget};
 use super::id::{End, Independence};
@@ -40,7 +40,12 @@ impl Solver for OptimalAnytime {
         }
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         astar::check(settings)?;
         let mut budget = Budget::new(run, settings.max_iterations);
         let mut id = Independence::new(problem, astar::node_cap(settings));

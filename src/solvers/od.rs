@@ -7,7 +7,7 @@
 //! Only successors with a low `f` are ever generated, which is the whole gain.
 
 use crate::model::Problem;
-use crate::solver::{Run, Settings, SolveError, Solver};
+use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
 use super::astar::{self, Expansion};
 
@@ -33,7 +33,12 @@ impl Solver for OperatorDecomposition {
         }
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         astar::solve_whole(problem, settings, run, Expansion::Decomposed)
     }
 }

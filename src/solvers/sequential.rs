@@ -14,7 +14,7 @@
 
 use crate::model::{Cell, Plan, Problem, validate};
 use crate::rng::{below, rng_for};
-use crate::solver::{Capabilities, Objective, Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
 
 /// The sequential baseline (see the module docs).
 pub struct Sequential;
@@ -50,7 +50,12 @@ impl Solver for Sequential {
         &[Objective::Cost, Objective::Soc]
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let orderings: u64 = ORDERINGS.read(settings)?;
         let limit = orderings.min(settings.max_iterations.unwrap_or(u64::MAX));
         let n = problem.num_agents();

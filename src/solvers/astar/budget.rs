@@ -4,7 +4,7 @@
 //! cancel flag and the expansion budget (`settings.max_iterations`) belong to the solve: one
 //! [`Budget`] is threaded through all of them, polling the run's [`StopCheck`].
 
-use crate::solver::{Run, StopCheck};
+use crate::solver::{SolveContext, StopCheck};
 
 /// Counters of a solve's searches, reported in `stats`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -25,7 +25,7 @@ pub struct Stats {
 /// [`StopCheck`] (deadline, cancel, `settings.max_iterations` counting expansions) — plus the
 /// counters and the closed set's growth estimate.
 pub struct Budget<'r> {
-    pub(super) run: &'r Run,
+    pub(super) run: &'r SolveContext,
     stop: StopCheck<'r>,
     /// Set when a closed-set growth would overrun the deadline.
     pub(super) stopped: bool,
@@ -37,7 +37,7 @@ pub struct Budget<'r> {
 
 impl<'r> Budget<'r> {
     /// The budget of a run, with at most `max_expansions` expansions in all.
-    pub fn new(run: &'r Run, max_expansions: Option<u64>) -> Budget<'r> {
+    pub fn new(run: &'r SolveContext, max_expansions: Option<u64>) -> Budget<'r> {
         Budget {
             run,
             stop: StopCheck::new(run, max_expansions),
@@ -48,7 +48,7 @@ impl<'r> Budget<'r> {
     }
 
     /// The run.
-    pub fn run(&self) -> &'r Run {
+    pub fn run(&self) -> &'r SolveContext {
         self.run
     }
 

@@ -54,7 +54,7 @@ pub fn check(settings: &Settings) -> Result<(), SolveError> {
 pub fn solve_whole(
     problem: &crate::Problem,
     settings: &Settings,
-    run: &crate::Run,
+    run: &crate::SolveContext,
     expansion: Expansion,
 ) -> Result<(), SolveError> {
     check(settings)?;

@@ -15,9 +15,9 @@
 //!
 //! ## How it runs
 //! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
-//!    its first plan ([`Run::ending_at_first_plan`]), which is offered to the portfolio: the
+//!    its first plan ([`SolveContext::ending_at_first_plan`]), which is offered to the portfolio: the
 //!    members that warm-start from the incumbent start from it.
-//! 2. Each member runs on its own sub-[`Run`] that shares the portfolio's cancel flag and
+//! 2. Each member runs on its own sub-[`SolveContext`] that shares the portfolio's cancel flag and
 //!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
 //!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
 //!    than the portfolio is that member's find and is offered to the portfolio tagged with
@@ -52,7 +52,8 @@ use serde_json::{Map, Value};
 
 use crate::model::Problem;
 use crate::solver::{
-    Capabilities, Incumbent, Objective, Param, Run, Settings, SolveError, Solver, check_settings,
+    Capabilities, Incumbent, Objective, Param, Settings, SolveContext, SolveError, Solver,
+    check_settings,
 };
 use portfolio::portfolio;
 
@@ -101,7 +102,12 @@ impl Solver for Auto {
         &[Objective::Cost, Objective::Soc]
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let spec: String = MEMBERS.read(settings)?;
         let slice_ms: u64 = SLICE_MS.read(settings)?;
         let mut skipped = Map::new();

@@ -9,7 +9,7 @@ use serde_json::{Map, Value};
 
 use super::Member;
 use crate::model::Problem;
-use crate::solver::{Proof, Run, Settings, SolveError, round_ms};
+use crate::solver::{Proof, Settings, SolveContext, SolveError, round_ms};
 
 /// How often the coordinator forwards improvements between the members' runs.
 const POLL: Duration = Duration::from_millis(1);
@@ -19,7 +19,7 @@ const POLL: Duration = Duration::from_millis(1);
 pub(super) fn portfolio(
     problem: &Problem,
     settings: &Settings,
-    run: &Run,
+    run: &SolveContext,
     members: &[Member],
     skipped: Map<String, Value>,
     slice_ms: u64,
@@ -118,7 +118,7 @@ pub(super) fn portfolio(
 /// The coordinator's view of one portfolio solve.
 struct Portfolio<'a> {
     problem: &'a Problem,
-    run: &'a Run,
+    run: &'a SolveContext,
     best_by: Option<&'static str>,
     proved_by: Option<&'static str>,
     errors: Map<String, Value>,
@@ -127,11 +127,11 @@ struct Portfolio<'a> {
 impl Portfolio<'_> {
     /// A sub-run of `member` ending at `deadline`, sharing the cancel flag and starting from
     /// the incumbent. `round` varies the seed of a re-run member.
-    fn sub_run(&self, member: &Member, round: u64, deadline: Instant) -> (Run, Settings) {
+    fn sub_run(&self, member: &Member, round: u64, deadline: Instant) -> (SolveContext, Settings) {
         let mut s = member.settings.clone();
         s.time_limit = deadline.saturating_duration_since(Instant::now());
         s.seed = s.seed.wrapping_add(round);
-        let sub = Run::new(self.problem, &s, self.run.cancel_flag().clone());
+        let sub = SolveContext::new(self.problem, &s, self.run.cancel_flag().clone());
         if let Some(plan) = self.run.best_plan()
             && self.run.objective_of(&plan) > self.run.lower_bound()
         {
@@ -148,7 +148,8 @@ impl Portfolio<'_> {
             .run
             .deadline()
             .saturating_duration_since(Instant::now());
-        let sub = Run::new(self.problem, &s, self.run.cancel_flag().clone()).ending_at_first_plan();
+        let sub = SolveContext::new(self.problem, &s, self.run.cancel_flag().clone())
+            .ending_at_first_plan();
         let name = member.solver.name();
         let outcome = catch_unwind(AssertUnwindSafe(|| {
             member.solver.solve(self.problem, &s, &sub)
@@ -169,7 +170,7 @@ impl Portfolio<'_> {
 
     /// Offers every sub-run's improvement to the portfolio and the portfolio's incumbent to
     /// every sub-run that lacks it.
-    fn forward(&mut self, subs: &[(Run, Settings)], members: &[(&Member, u64)]) {
+    fn forward(&mut self, subs: &[(SolveContext, Settings)], members: &[(&Member, u64)]) {
         for ((sub, _), (m, _)) in subs.iter().zip(members) {
             if let Some(c) = sub.best_cost()
                 && self.run.best_cost().is_none_or(|b| c < b)
@@ -198,7 +199,7 @@ impl Portfolio<'_> {
     /// shared stop), forwarding improvements. Returns, per member, whether it ended on its
     /// own before its deadline without a proof (it has nothing more to give).
     fn run_batch(&mut self, batch: &[(&Member, u64)], deadline: Instant) -> Vec<bool> {
-        let subs: Vec<(Run, Settings)> = batch
+        let subs: Vec<(SolveContext, Settings)> = batch
             .iter()
             .map(|&(m, round)| self.sub_run(m, round, deadline))
             .collect();

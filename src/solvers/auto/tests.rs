@@ -36,7 +36,7 @@ struct Stub {
     name: &'static str,
     caps: Capabilities,
     objectives: &'static [Objective],
-    search: fn(&Problem, &Run) -> Result<(), SolveError>,
+    search: fn(&Problem, &SolveContext) -> Result<(), SolveError>,
 }
 
 impl Solver for Stub {
@@ -52,13 +52,16 @@ impl Solver for Stub {
     fn objectives(&self) -> &'static [Objective] {
         self.objectives
     }
-    fn solve(&self, problem: &Problem, _: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(&self, problem: &Problem, _: &Settings, run: &SolveContext) -> Result<(), SolveError> {
         (self.search)(problem, run)
     }
 }
 
 /// A member declaring nothing, minimising `cost`, searching with `search`.
-const fn stub(name: &'static str, search: fn(&Problem, &Run) -> Result<(), SolveError>) -> Stub {
+const fn stub(
+    name: &'static str,
+    search: fn(&Problem, &SolveContext) -> Result<(), SolveError>,
+) -> Stub {
     Stub {
         name,
         caps: Capabilities::DEFAULT,
@@ -116,7 +119,12 @@ impl Solver for Fixed {
     fn description(&self) -> &'static str {
         "test portfolio"
     }
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let m = members(settings, &self.0);
         portfolio(problem, settings, run, &m, Map::new(), self.1)
     }

@@ -18,7 +18,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use crate::model::{Cell, Objective, Plan, Problem};
-use crate::solver::{Run, SolveError, StopCheck};
+use crate::solver::{SolveContext, SolveError, StopCheck};
 use crate::solvers::spacetime::{
     Free, Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner,
 };
@@ -132,7 +132,7 @@ impl<'a> Search<'a> {
     /// Runs the search until it proves the optimum, exhausts the tree or must stop.
     pub fn run(
         &mut self,
-        run: &Run,
+        run: &SolveContext,
         max_nodes: Option<u64>,
         max_expansions: Option<u64>,
     ) -> Result<End, SolveError> {
@@ -143,7 +143,7 @@ impl<'a> Search<'a> {
 
     fn search(
         &mut self,
-        run: &Run,
+        run: &SolveContext,
         max_nodes: Option<u64>,
         max_expansions: Option<u64>,
     ) -> Result<End, SolveError> {
@@ -240,7 +240,7 @@ impl<'a> Search<'a> {
     fn expand(
         &mut self,
         id: usize,
-        run: &Run,
+        run: &SolveContext,
         stop: &mut StopCheck<'_>,
     ) -> Result<bool, SolveError> {
         loop {
@@ -350,7 +350,7 @@ impl<'a> Search<'a> {
     }
 
     /// Pushes a node; a conflict-free one is a valid plan and is offered at once.
-    fn add_node(&mut self, node: Node, run: &Run) {
+    fn add_node(&mut self, node: Node, run: &SolveContext) {
         let id = self.nodes.len();
         let valid = node.conflicts.is_empty();
         self.nodes.push(node);
@@ -372,7 +372,7 @@ impl<'a> Search<'a> {
         self.open.push(Reverse(key));
     }
 
-    fn offer(&self, id: usize, run: &Run) {
+    fn offer(&self, id: usize, run: &SolveContext) {
         let paths = self.nodes[id]
             .paths
             .iter()
@@ -543,7 +543,7 @@ impl<'a> Search<'a> {
         min_vertex_cover(&edges) as u64
     }
 
-    fn report(&self, run: &Run) {
+    fn report(&self, run: &SolveContext) {
         let n = &self.n;
         run.set_stat("ct_generated", n.generated);
         run.set_stat("ct_expanded", n.expanded);

@@ -167,7 +167,7 @@ impl MddBuilder {
 mod tests {
     use super::*;
     use crate::model::{DistanceTable, Grid, SeparationRule};
-    use crate::solver::{Run, Settings, StopCheck};
+    use crate::solver::{Settings, SolveContext, StopCheck};
     use crate::solvers::cbs::constraint::Constraint;
     use crate::solvers::spacetime::{Free, Mode, PathOutcome, Planner};
 
@@ -204,7 +204,7 @@ mod tests {
         )
         .unwrap();
         let problem = crate::Problem::new(inst);
-        let run = Run::new(&problem, &Settings::default(), Default::default());
+        let run = SolveContext::new(&problem, &Settings::default(), Default::default());
         let mut planner = Planner::new();
         let mut stop = StopCheck::new(&run, None);
         let PathOutcome::Found { cost, .. } =

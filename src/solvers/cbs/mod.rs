@@ -29,7 +29,7 @@ pub mod high_level;
 pub mod mdd;
 
 use crate::model::{Objective, Problem};
-use crate::solver::{Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
 use high_level::{End, Options, Search};
 
@@ -125,7 +125,12 @@ impl Solver for Cbs {
         &[Objective::Cost, Objective::Soc]
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let opts = Cbs::options(settings)?;
         let mut search = Search::new(problem, settings.objective, opts);
         match search.run(run, settings.max_nodes, settings.max_iterations)? {

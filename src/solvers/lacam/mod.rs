@@ -27,7 +27,9 @@ mod table;
 
 use crate::model::{Cell, Problem};
 use crate::rng::{Rng, rng_for};
-use crate::solver::{Capabilities, Objective, Param, Run, Settings, SolveError, Solver, StopCheck};
+use crate::solver::{
+    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
+};
 
 use search::{Outcome, Search};
 
@@ -84,7 +86,12 @@ impl Solver for Lacam {
         }
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let anytime: bool = ANYTIME.read(settings)?;
         let restart_rate: f64 = RESTART_RATE.read(settings)?;
         if !(0.0..=1.0).contains(&restart_rate) {

@@ -33,7 +33,8 @@ use parking_lot::Mutex;
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
 use crate::solver::{
-    Capabilities, Incumbent, Param, Run, Settings, SolveError, Solver, StopCheck, check_settings,
+    Capabilities, Incumbent, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
+    check_settings,
 };
 
 pub use neighbourhood::Kind;
@@ -109,7 +110,12 @@ impl Solver for Lns {
         &[Objective::Cost, Objective::Soc]
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let warm: String = WARM_START.read(settings)?;
         let kind: Kind = NEIGHBOURHOOD.read(settings)?;
         let size: usize = SIZE.read(settings)?;
@@ -157,7 +163,7 @@ impl Solver for Lns {
 fn warm_start(
     problem: &Problem,
     settings: &Settings,
-    run: &Run,
+    run: &SolveContext,
     name: &str,
 ) -> Result<Option<Plan>, SolveError> {
     if let Some(plan) = run.best_plan() {
@@ -190,7 +196,7 @@ fn first_plan_of(
     solver: &'static dyn Solver,
     problem: &Problem,
     settings: &Settings,
-    run: &Run,
+    run: &SolveContext,
 ) -> Result<Option<Plan>, SolveError> {
     let mut s = settings.clone();
     s.params.clear();
@@ -201,7 +207,7 @@ fn first_plan_of(
     s.restarts = 1;
     s.time_limit = run.deadline().saturating_duration_since(Instant::now());
     check_settings(solver, &s)?;
-    let sub = Run::new(problem, &s, Arc::new(AtomicBool::new(false)));
+    let sub = SolveContext::new(problem, &s, Arc::new(AtomicBool::new(false)));
     let outcome = std::thread::scope(|scope| {
         let handle = scope.spawn(|| solver.solve(problem, &s, &sub));
         while !handle.is_finished() {
@@ -231,7 +237,7 @@ fn first_plan_of(
 struct Config<'a> {
     problem: &'a Problem,
     settings: &'a Settings,
-    run: &'a Run,
+    run: &'a SolveContext,
     plan: &'a Plan,
     kind: Kind,
     size: usize,

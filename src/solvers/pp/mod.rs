@@ -41,7 +41,7 @@
 mod orders;
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
-use crate::solver::{Param, Run, Settings, SolveError, Solver, StopCheck};
+use crate::solver::{Param, Settings, SolveContext, SolveError, Solver, StopCheck};
 
 use super::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
 use orders::{Best, Feedback, Orders};
@@ -86,7 +86,12 @@ impl Solver for Pp {
         &[Objective::Cost, Objective::Soc]
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         let mut planner = Planner::new(problem, settings, SEARCH.read(settings)?);
         planner.anytime(run, false);
         planner.report(run);
@@ -100,7 +105,7 @@ impl Solver for Pp {
 ///
 /// This is what a warm start needs: isMA-RRT*'s `--warm-start pp` and the `auto` portfolio.
 /// The searches run in pp's default mode (`settings` are the caller's, not pp's).
-pub fn first_plan(problem: &Problem, run: &Run, settings: &Settings) -> Option<Plan> {
+pub fn first_plan(problem: &Problem, run: &SolveContext, settings: &Settings) -> Option<Plan> {
     let mut planner = Planner::new(problem, settings, Mode::default());
     let plan = planner.anytime(run, true);
     planner.report(run);
@@ -166,7 +171,7 @@ impl<'a> Planner<'a> {
 
     /// Tries orders until the run stops or every order has been tried, offering each
     /// improvement to `run` — or, with `first_only`, returning the first plan unoffered.
-    fn anytime(&mut self, run: &Run, first_only: bool) -> Option<Plan> {
+    fn anytime(&mut self, run: &SolveContext, first_only: bool) -> Option<Plan> {
         let mut stop = StopCheck::new(run, self.max_iterations);
         let mut order = self.orders.first(self.problem);
         loop {
@@ -266,7 +271,7 @@ impl<'a> Planner<'a> {
     }
 
     /// Adds this run's counters to the run's `stats`.
-    fn report(&self, run: &Run) {
+    fn report(&self, run: &SolveContext) {
         run.add_stat("orders_tried", self.orders.tried() as u64);
         run.add_stat("orders_planned", self.planned);
         run.add_stat("orders_failed", self.failed);

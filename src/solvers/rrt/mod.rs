@@ -46,7 +46,7 @@ use parking_lot::{Condvar, Mutex};
 use rayon::prelude::*;
 
 use crate::model::{Plan, Problem, validate};
-use crate::solver::{Param, Run, Settings, SolveError, Solver};
+use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
 use config::{Config, Sampling, WarmStart};
 use planner::{Counters, Planner, Share};
@@ -85,7 +85,12 @@ impl Solver for Marrt {
         config::MARRT_PARAMS
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         solve_from(problem, settings, run, Sampling::Uniform, None)
     }
 }
@@ -112,7 +117,12 @@ impl Solver for IsMarrt {
         config::ISMARRT_PARAMS
     }
 
-    fn solve(&self, problem: &Problem, settings: &Settings, run: &Run) -> Result<(), SolveError> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        run: &SolveContext,
+    ) -> Result<(), SolveError> {
         solve_from(problem, settings, run, Sampling::Informed, None)
     }
 }
@@ -124,7 +134,7 @@ impl Solver for IsMarrt {
 pub fn solve_from(
     problem: &Problem,
     settings: &Settings,
-    run: &Run,
+    run: &SolveContext,
     sampling: Sampling,
     initial: Option<&Plan>,
 ) -> Result<(), SolveError> {
@@ -314,7 +324,11 @@ impl Rounds {
 
     /// Ends a batch for one worker's restarts (`(restart, plan, done)` each) and returns the
     /// cost the next batch prunes against.
-    fn end_round(&self, run: &Run, deposits: &mut Vec<(usize, Option<Plan>, bool)>) -> u64 {
+    fn end_round(
+        &self,
+        run: &SolveContext,
+        deposits: &mut Vec<(usize, Option<Plan>, bool)>,
+    ) -> u64 {
         let mut s = self.state.lock();
         for (r, plan, done) in deposits.drain(..) {
             if plan.is_some() {

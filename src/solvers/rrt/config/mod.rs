@@ -1,4 +1,4 @@
-//! The planner's parameters: each declared once (name, default, help) in [`params`], read
+//! The planner's parameters: each declared once (name, default, help) in [`params`](mod@params), read
 //! with [`Param::read`](crate::solver::Param::read) into a plain [`Config`] before the search
 //! starts, and echoed in `stats`.
 //!

@@ -17,7 +17,7 @@
 
 use crate::model::{Cell, Plan, Problem};
 use crate::rng::{Rng, rng_for};
-use crate::solver::{Run, StopCheck};
+use crate::solver::{SolveContext, StopCheck};
 
 use super::config::{Config, Neighbours, Rewire};
 use super::index::Index;
@@ -62,7 +62,7 @@ pub struct Counters {
 pub enum Share<'r> {
     /// Straight to the run: every plan offered at once, the run's best cost read every
     /// iteration (restarts on other threads see each other's plans at once).
-    Live(&'r Run),
+    Live(&'r SolveContext),
     /// Through the batch boundaries: the bound is fixed for the batch (the best cost when it
     /// began), and the cheapest plan of the batch waits in `found` for the boundary. Results
     /// then depend only on the seed, not on how restarts are spread over threads.
@@ -118,7 +118,7 @@ impl<'a> Planner<'a> {
         problem: &'a Problem,
         cfg: &'a Config,
         sampler: &'a Sampler,
-        run: &'a Run,
+        run: &'a SolveContext,
         seed: u64,
         restart: u64,
         max_iterations: Option<u64>,

@@ -1,7 +1,7 @@
 //! The shared state of one solve: its termination condition, the incumbent plan, the trace of
 //! improvements, what has been proved, and the counters that go into `stats`.
 //!
-//! A [`Run`] is `Sync`: parallel restarts and portfolio members share one, so the best cost is
+//! A [`SolveContext`] is `Sync`: parallel restarts and portfolio members share one, so the best cost is
 //! common knowledge (an atomic read) and the first proof of optimality stops them all.
 
 use std::sync::Arc;
@@ -39,9 +39,9 @@ pub(super) struct Gathered {
 }
 
 /// The shared state of one solve: termination condition, incumbent, trace, proofs, counters.
-pub struct Run {
+pub struct SolveContext {
     termination: Termination,
-    /// Whether the first plan offered ends this run (see [`Run::ending_at_first_plan`]).
+    /// Whether the first plan offered ends this run (see [`SolveContext::ending_at_first_plan`]).
     first_plan_ends: bool,
     /// The incumbent's cost, `u64::MAX` before the first plan: read lock-free by every thread.
     best_cost: AtomicU64,
@@ -51,10 +51,10 @@ pub struct Run {
     state: Mutex<Gathered>,
 }
 
-impl Run {
+impl SolveContext {
     /// A run of `problem` that must end by `start + time_limit` or when `cancel` is raised.
-    pub fn new(problem: &Problem, settings: &Settings, cancel: Arc<AtomicBool>) -> Run {
-        Run {
+    pub fn new(problem: &Problem, settings: &Settings, cancel: Arc<AtomicBool>) -> SolveContext {
+        SolveContext {
             termination: Termination::new(settings.time_limit, cancel),
             first_plan_ends: false,
             best_cost: AtomicU64::new(u64::MAX),
@@ -74,7 +74,7 @@ impl Run {
     /// This run, ending as soon as a plan is offered to it (without raising the shared cancel
     /// flag): a solver's first plan, through the same [`Solver::solve`](super::Solver::solve)
     /// as its whole search.
-    pub fn ending_at_first_plan(mut self) -> Run {
+    pub fn ending_at_first_plan(mut self) -> SolveContext {
         self.first_plan_ends = true;
         self
     }
@@ -142,7 +142,7 @@ impl Run {
         self.offer_tagged(plan, "")
     }
 
-    /// [`Run::offer`] recording which part of a composite solver (a restart, a portfolio
+    /// [`SolveContext::offer`] recording which part of a composite solver (a restart, a portfolio
     /// member) found the plan; the tags appear in `stats.trace_by`.
     pub fn offer_tagged(&self, plan: Plan, tag: &'static str) -> bool {
         let cost = self.objective_of(&plan);
