@@ -4,41 +4,30 @@
 //!
 //! Run: `cargo bench --bench lns`. CI runs every benchmark once with `cargo bench -- --test`.
 
-use std::path::Path;
+#[path = "../tests/common/bundled.rs"]
+mod bundled;
+
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+use bundled::movingai_problem;
 use marrt::rng::rng_for;
 use marrt::solver::StopCheck;
 use marrt::solvers::lns::neighbourhood::{Kind, Picker};
 use marrt::solvers::lns::worker::Worker;
 use marrt::solvers::pp::first_plan;
-use marrt::{Objective, Problem, Settings, SolveContext, load_scenario};
+use marrt::{Objective, Settings, SolveContext};
 
 fn main() {
     divan::main();
-}
-
-fn problem(map: &str, agents: usize, sep: f64) -> Problem {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data/movingai")
-        .join(map);
-    let inst = load_scenario(
-        &dir.join(format!("{map}.map")),
-        &dir.join(format!("{map}-random-1.scen")),
-        agents,
-        sep,
-    )
-    .unwrap();
-    Problem::new(inst)
 }
 
 /// One adaptive LNS iteration; `case` is `map:agents:separation`.
 #[divan::bench(args = ["random-32-32-10:200:0.5", "random-32-32-10:100:0.8", "warehouse-10-20-10-2-1:150:0.8"])]
 fn iteration(b: divan::Bencher, case: &str) {
     let parts: Vec<&str> = case.split(':').collect();
-    let problem = problem(
+    let problem = movingai_problem(
         parts[0],
         parts[1].parse().unwrap(),
         parts[2].parse().unwrap(),

@@ -3,15 +3,16 @@
 //!
 //! Run: `cargo bench --bench scale`. `cargo bench -- --test` runs each once (the smoke mode).
 
+#[path = "../tests/common/bundled.rs"]
+mod bundled;
+
 use std::hint::black_box;
-use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
+use bundled::movingai_problem;
 use marrt::solvers::lacam::PibtStepper;
-use marrt::{
-    Agent, DistanceTable, Grid, Instance, Problem, Settings, load_scenario, solve_by_name,
-};
+use marrt::{Agent, DistanceTable, Grid, Instance, Problem, Settings, solve_by_name};
 
 fn main() {
     divan::main();
@@ -30,20 +31,6 @@ fn map_256_n1000() -> Instance {
         })
         .collect();
     Instance::new("map-256-n1000", grid, agents, 0.5).unwrap()
-}
-
-fn scenario(map: &str, agents: usize, sep: f64) -> Problem {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data/movingai")
-        .join(map);
-    let inst = load_scenario(
-        &dir.join(format!("{map}.map")),
-        &dir.join(format!("{map}-random-1.scen")),
-        agents,
-        sep,
-    )
-    .unwrap();
-    Problem::new(inst)
 }
 
 /// `Problem::new` for 1000 agents on 256×256: the separation table and one labelling of the
@@ -66,7 +53,7 @@ fn table_256(b: divan::Bencher) {
 /// them inside its time limit.
 #[divan::bench(sample_count = 10)]
 fn tables_warehouse_n1000(b: divan::Bencher) {
-    let p = scenario("warehouse-10-20-10-2-1", 1000, 0.5);
+    let p = movingai_problem("warehouse-10-20-10-2-1", 1000, 0.5);
     b.with_inputs(|| Problem::new(p.instance().clone()))
         .bench_values(|p| p.lower_bound());
 }
@@ -79,7 +66,7 @@ fn tables_warehouse_n1000(b: divan::Bencher) {
     ("den312d", 1000, 0.5),
 ])]
 fn pibt_step(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
-    let p = scenario(map, n, sep);
+    let p = movingai_problem(map, n, sep);
     let mut stepper = PibtStepper::new(&p, 1);
     let from: Vec<_> = (0..n).map(|i| p.start(i)).collect();
     let mut out = Vec::with_capacity(n);
@@ -97,7 +84,7 @@ fn pibt_step(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
     sample_count = 10
 )]
 fn lacam_first_plan(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
-    let p = scenario(map, n, sep);
+    let p = movingai_problem(map, n, sep);
     let mut s = Settings {
         time_limit: Duration::from_secs(30),
         ..Settings::default()

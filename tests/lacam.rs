@@ -4,15 +4,13 @@
 
 mod common;
 
-use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
+use common::bundled::movingai_problem;
 use common::oracle::{OracleObjective, optimum};
 use marrt::rng::{below, chance, rng_for};
-use marrt::{
-    Agent, Grid, Instance, Objective, Problem, Settings, Status, load_scenario, solve_by_name,
-};
+use marrt::{Agent, Grid, Instance, Objective, Problem, Settings, Status, solve_by_name};
 
 fn settings(ms: u64) -> Settings {
     Settings {
@@ -130,20 +128,6 @@ fn soc_plans_are_priced_by_soc_and_never_beat_its_optimum() {
     assert!(compared >= 20);
 }
 
-fn scenario(map: &str, agents: usize, sep: f64) -> Problem {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data/movingai")
-        .join(map);
-    let inst = load_scenario(
-        &dir.join(format!("{map}.map")),
-        &dir.join(format!("{map}-random-1.scen")),
-        agents,
-        sep,
-    )
-    .unwrap();
-    Problem::new(inst)
-}
-
 #[test]
 fn hundreds_of_agents_at_both_rules_and_the_same_plan_for_the_same_seed() {
     for (map, agents, sep) in [
@@ -153,7 +137,7 @@ fn hundreds_of_agents_at_both_rules_and_the_same_plan_for_the_same_seed() {
         ("random-32-32-20", 10, 1.0),
         ("random-32-32-20", 10, 1.5),
     ] {
-        let p = scenario(map, agents, sep);
+        let p = movingai_problem(map, agents, sep);
         let s = Settings {
             max_iterations: Some(3_000),
             ..settings(30_000)
@@ -177,7 +161,7 @@ fn hundreds_of_agents_at_both_rules_and_the_same_plan_for_the_same_seed() {
 
 #[test]
 fn the_time_limit_holds_at_a_thousand_agents_including_the_tables() {
-    let p = scenario("warehouse-10-20-10-2-1", 1000, 0.8);
+    let p = movingai_problem("warehouse-10-20-10-2-1", 1000, 0.8);
     let r = solve_by_name(&p, "lacam", &settings(300)).unwrap();
     // Generous: the machine may be busy. The tables are built inside the limit.
     assert!(r.time_ms < 300.0 + 150.0, "took {} ms", r.time_ms);

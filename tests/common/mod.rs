@@ -2,6 +2,7 @@
 
 #![allow(dead_code)]
 
+pub mod bundled;
 pub mod oracle;
 
 use std::sync::Arc;
