@@ -9,7 +9,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use marrt::solvers::astar::{Budget, Expansion, GroupSearch, Outcome, Query};
+use marrt::solvers::astar::{Budget, Expansion, GroupOutcome, GroupQuery, GroupSearch};
 use marrt::solvers::spacetime::PathTable;
 use marrt::{Cell, Instance, Plan, Problem, Settings, SolveContext, validate};
 
@@ -105,7 +105,7 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
     let run = SolveContext::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
     let mut budget = Budget::new(&run, None);
     let mut search = GroupSearch::new(&problem);
-    let query = Query {
+    let query = GroupQuery {
         agents: group,
         expansion,
         cost_cap: None,
@@ -114,7 +114,7 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
     let outcome = search.search(&query, &hard, &soft, &mut budget);
     let expected = reference(inst, group, &fixed);
     match outcome {
-        Outcome::Found(f) => {
+        GroupOutcome::Found(f) => {
             assert_eq!(Some(f.cost), expected, "{} group {group:?}", inst.name());
             // The group's paths with the fixed ones form a plan the validator accepts, as
             // far as the group is concerned: check each group agent against everything.
@@ -160,7 +160,7 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
             assert_eq!(m.cost, f.cost);
             Some(f.cost)
         }
-        Outcome::Exhausted => {
+        GroupOutcome::Exhausted => {
             assert_eq!(expected, None, "{} group {group:?}", inst.name());
             None
         }

@@ -19,7 +19,7 @@ use rustc_hash::FxHashSet;
 use crate::model::{Cell, Objective, Plan, Problem, cell_at, trim_final_waits};
 use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
-use super::astar::{self, Budget, Expansion, GroupSearch, Outcome, Query};
+use super::astar::{self, Budget, Expansion, GroupOutcome, GroupQuery, GroupSearch};
 use super::spacetime::{Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
 
 /// One independence group: agents planned together.
@@ -36,7 +36,7 @@ pub struct Group {
 
 /// How a run of [`Independence::resolve`] ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum End {
+pub enum Resolution {
     /// The groups' paths are conflict-free.
     Solved,
     /// A group's whole space was exhausted without a plan: the instance has none.
@@ -119,15 +119,15 @@ impl<'p> Independence<'p> {
 
     /// Plans every agent alone, in order, avoiding conflicts with those planned before it
     /// where that costs nothing.
-    pub fn init(&mut self, budget: &mut Budget) -> Result<(), End> {
+    pub fn init(&mut self, budget: &mut Budget) -> Result<(), Resolution> {
         for i in 0..self.problem.num_agents() {
             let planned: Vec<usize> = (0..i).collect();
             match self.plan(i, &[], &planned, None, self.node_cap, budget) {
-                Outcome::Found(f) => self.install(i, f),
-                Outcome::Exhausted => return Err(End::Infeasible),
-                Outcome::Stopped => return Err(End::Stopped),
-                Outcome::NodeLimit => return Err(End::NodeLimit),
-                Outcome::TooLarge => return Err(End::TooLarge(1)),
+                GroupOutcome::Found(f) => self.install(i, f),
+                GroupOutcome::Exhausted => return Err(Resolution::Infeasible),
+                GroupOutcome::Stopped => return Err(Resolution::Stopped),
+                GroupOutcome::NodeLimit => return Err(Resolution::NodeLimit),
+                GroupOutcome::TooLarge => return Err(Resolution::TooLarge(1)),
             }
         }
         self.stats.largest_group = 1;
@@ -144,7 +144,7 @@ impl<'p> Independence<'p> {
         cost_cap: Option<u64>,
         node_cap: usize,
         budget: &mut Budget,
-    ) -> Outcome {
+    ) -> GroupOutcome {
         let n = self.paths.len();
         let mut want = vec![false; n];
         for &h in hard {
@@ -174,7 +174,7 @@ impl<'p> Independence<'p> {
         if let [agent] = agents[..] {
             return self.plan_single(agent, cost_cap, node_cap, budget);
         }
-        let query = Query {
+        let query = GroupQuery {
             agents,
             expansion: Expansion::Decomposed,
             cost_cap,
@@ -190,7 +190,7 @@ impl<'p> Independence<'p> {
         cost_cap: Option<u64>,
         node_cap: usize,
         budget: &mut Budget,
-    ) -> Outcome {
+    ) -> GroupOutcome {
         let p = self.problem;
         let q = PathQuery {
             grid: p.grid(),
@@ -216,15 +216,15 @@ impl<'p> Independence<'p> {
             PathOutcome::Found { cost, conflicts } => {
                 let mut path = self.single.path.clone();
                 trim_final_waits(&mut path);
-                Outcome::Found(astar::Found {
+                GroupOutcome::Found(astar::Found {
                     paths: vec![path],
                     cost: u64::from(cost),
                     conflicts: u64::from(conflicts),
                 })
             }
-            PathOutcome::NoPath | PathOutcome::Pruned => Outcome::Exhausted,
-            PathOutcome::Stopped => Outcome::Stopped,
-            PathOutcome::NodeLimit => Outcome::NodeLimit,
+            PathOutcome::NoPath | PathOutcome::Pruned => GroupOutcome::Exhausted,
+            PathOutcome::Stopped => GroupOutcome::Stopped,
+            PathOutcome::NodeLimit => GroupOutcome::NodeLimit,
         }
     }
 
@@ -288,18 +288,18 @@ impl<'p> Independence<'p> {
 
     /// Plans group `gid` optimally on its own (ties towards fewer conflicts) and records its
     /// cost as its proved optimum.
-    fn plan_optimally(&mut self, gid: usize, budget: &mut Budget) -> Result<(), End> {
+    fn plan_optimally(&mut self, gid: usize, budget: &mut Budget) -> Result<(), Resolution> {
         let soft = self.others(gid, &[]);
         match self.plan(gid, &[], &soft, None, self.node_cap, budget) {
-            Outcome::Found(f) => {
+            GroupOutcome::Found(f) => {
                 self.groups[gid].lb = f.cost;
                 self.install(gid, f);
                 Ok(())
             }
-            Outcome::Exhausted => Err(End::Infeasible),
-            Outcome::Stopped => Err(End::Stopped),
-            Outcome::NodeLimit => Err(End::NodeLimit),
-            Outcome::TooLarge => Err(End::TooLarge(self.groups[gid].agents.len())),
+            GroupOutcome::Exhausted => Err(Resolution::Infeasible),
+            GroupOutcome::Stopped => Err(Resolution::Stopped),
+            GroupOutcome::NodeLimit => Err(Resolution::NodeLimit),
+            GroupOutcome::TooLarge => Err(Resolution::TooLarge(self.groups[gid].agents.len())),
         }
     }
 
@@ -312,35 +312,35 @@ impl<'p> Independence<'p> {
         cost_cap: Option<u64>,
         node_cap: usize,
         budget: &mut Budget,
-    ) -> Result<bool, End> {
+    ) -> Result<bool, Resolution> {
         let soft = self.others(x, &[y]);
         match self.plan(x, &[y], &soft, cost_cap, node_cap, budget) {
-            Outcome::Found(f) => {
+            GroupOutcome::Found(f) => {
                 self.install(x, f);
                 Ok(true)
             }
-            Outcome::Exhausted | Outcome::NodeLimit => Ok(false),
-            Outcome::Stopped => Err(End::Stopped),
-            Outcome::TooLarge => Err(End::TooLarge(self.groups[x].agents.len())),
+            GroupOutcome::Exhausted | GroupOutcome::NodeLimit => Ok(false),
+            GroupOutcome::Stopped => Err(Resolution::Stopped),
+            GroupOutcome::TooLarge => Err(Resolution::TooLarge(self.groups[x].agents.len())),
         }
     }
 
     /// Resolves conflicts until none is left, merging groups of up to `cap` agents; a pair
     /// that may not merge is resolved by replanning one around the other at any cost.
-    pub fn resolve(&mut self, cap: usize, budget: &mut Budget) -> End {
+    pub fn resolve(&mut self, cap: usize, budget: &mut Budget) -> Resolution {
         match self.resolve_inner(cap, budget) {
-            Ok(()) => End::Solved,
+            Ok(()) => Resolution::Solved,
             Err(e) => e,
         }
     }
 
-    fn resolve_inner(&mut self, cap: usize, budget: &mut Budget) -> Result<(), End> {
+    fn resolve_inner(&mut self, cap: usize, budget: &mut Budget) -> Result<(), Resolution> {
         // Capped resolution may cycle (x avoids y, then y avoids x …): give it a budget.
         let avoid_limit = 10 * self.paths.len() as u64 + 20;
         let mut avoids = 0;
         'conflicts: loop {
             if budget.stopped() {
-                return Err(End::Stopped);
+                return Err(Resolution::Stopped);
             }
             let Some((a, b)) = self.first_conflict() else {
                 return Ok(());
@@ -361,7 +361,7 @@ impl<'p> Independence<'p> {
             }
             avoids += 1;
             if avoids > avoid_limit {
-                return Err(End::CapTooSmall);
+                return Err(Resolution::CapTooSmall);
             }
             // A bounded search: around another group's paths, the time-extended space of a
             // group that cannot avoid them may be large, and failing is an answer here.
@@ -372,7 +372,7 @@ impl<'p> Independence<'p> {
             for (x, y) in [(a, b), (b, a)] {
                 let soft = self.others(x, &[y]);
                 match self.plan(x, &[y], &soft, None, cap_nodes, budget) {
-                    Outcome::Found(f) => {
+                    GroupOutcome::Found(f) => {
                         let increase = f.cost - self.groups[x].cost.min(f.cost);
                         if best
                             .as_ref()
@@ -381,13 +381,15 @@ impl<'p> Independence<'p> {
                             best = Some((increase, f.conflicts, x, f));
                         }
                     }
-                    Outcome::Exhausted | Outcome::NodeLimit => {}
-                    Outcome::Stopped => return Err(End::Stopped),
-                    Outcome::TooLarge => return Err(End::TooLarge(self.groups[x].agents.len())),
+                    GroupOutcome::Exhausted | GroupOutcome::NodeLimit => {}
+                    GroupOutcome::Stopped => return Err(Resolution::Stopped),
+                    GroupOutcome::TooLarge => {
+                        return Err(Resolution::TooLarge(self.groups[x].agents.len()));
+                    }
                 }
             }
             let Some((_, _, x, found)) = best else {
-                return Err(End::CapTooSmall);
+                return Err(Resolution::CapTooSmall);
             };
             self.install(x, found);
             self.stats.avoid_replans += 1;
@@ -395,7 +397,7 @@ impl<'p> Independence<'p> {
     }
 
     /// Replans optimally every group whose cost exceeds its proved optimum.
-    pub fn reoptimise(&mut self, budget: &mut Budget) -> Result<(), End> {
+    pub fn reoptimise(&mut self, budget: &mut Budget) -> Result<(), Resolution> {
         for gid in 0..self.groups.len() {
             if self.groups[gid].alive && self.groups[gid].cost > self.groups[gid].lb {
                 self.plan_optimally(gid, budget)?;
@@ -472,15 +474,15 @@ impl Solver for OdId {
         budget.report();
         id.report(run);
         match end {
-            End::Solved => {
+            Resolution::Solved => {
                 debug_assert_eq!(id.cost(), id.lower_bound());
                 run.offer(id.plan_now());
                 run.prove_optimal();
             }
-            End::Infeasible => run.prove_infeasible(),
-            End::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
-            End::TooLarge(n) => return Err(astar::too_large(n)),
-            End::CapTooSmall | End::Stopped => {}
+            Resolution::Infeasible => run.prove_infeasible(),
+            Resolution::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+            Resolution::TooLarge(n) => return Err(astar::too_large(n)),
+            Resolution::CapTooSmall | Resolution::Stopped => {}
         }
         Ok(())
     }

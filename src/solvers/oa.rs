@@ -16,7 +16,7 @@ use crate::model::Problem;
 use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
 use super::astar::{self, Budget};
-use super::id::{End, Independence};
+use super::id::{Independence, Resolution};
 
 /// The optimal anytime algorithm (`--algorithm oa`).
 pub struct OptimalAnytime;
@@ -52,13 +52,13 @@ impl Solver for OptimalAnytime {
         let n = problem.num_agents();
         let mut cap = 1;
         let mut end = match id.init(&mut budget) {
-            Ok(()) => End::Solved,
+            Ok(()) => Resolution::Solved,
             Err(e) => e,
         };
-        while end == End::Solved || end == End::CapTooSmall {
+        while end == Resolution::Solved || end == Resolution::CapTooSmall {
             end = id.resolve(cap, &mut budget);
             run.set_stat("group_cap", cap as u64);
-            if end == End::Solved {
+            if end == Resolution::Solved {
                 run.offer(id.plan_now());
                 if id.cost() == id.lower_bound() {
                     run.prove_optimal();
@@ -66,7 +66,9 @@ impl Solver for OptimalAnytime {
                 }
             }
             // Groups beyond what the joint-state search holds are never formed.
-            if !matches!(end, End::Solved | End::CapTooSmall) || cap >= n.min(astar::MAX_GROUP) {
+            if !matches!(end, Resolution::Solved | Resolution::CapTooSmall)
+                || cap >= n.min(astar::MAX_GROUP)
+            {
                 break;
             }
             cap += 1;
@@ -77,9 +79,9 @@ impl Solver for OptimalAnytime {
         budget.report();
         id.report(run);
         match end {
-            End::Infeasible => run.prove_infeasible(),
-            End::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
-            End::TooLarge(n) => return Err(astar::too_large(n)),
+            Resolution::Infeasible => run.prove_infeasible(),
+            Resolution::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+            Resolution::TooLarge(n) => return Err(astar::too_large(n)),
             _ => {}
         }
         Ok(())

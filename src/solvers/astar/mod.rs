@@ -22,7 +22,7 @@ pub mod search;
 pub mod table;
 
 pub use budget::{Budget, Stats};
-pub use search::{Expansion, Found, GroupSearch, MAX_GROUP, Outcome, Query};
+pub use search::{Expansion, Found, GroupOutcome, GroupQuery, GroupSearch, MAX_GROUP};
 
 use crate::solvers::spacetime::PathTable;
 
@@ -61,7 +61,7 @@ pub fn solve_whole(
     let agents: Vec<usize> = (0..problem.num_agents()).collect();
     let mut search = GroupSearch::new(problem);
     let mut budget = Budget::new(run, settings.max_iterations);
-    let query = Query {
+    let query = GroupQuery {
         agents: &agents,
         expansion,
         cost_cap: None,
@@ -71,14 +71,14 @@ pub fn solve_whole(
     let outcome = search.search(&query, &none, &none, &mut budget);
     budget.report();
     match outcome {
-        Outcome::Found(found) => {
+        GroupOutcome::Found(found) => {
             run.offer(crate::Plan::new(found.paths));
             run.prove_optimal();
         }
-        Outcome::Exhausted => run.prove_infeasible(),
-        Outcome::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
-        Outcome::Stopped => {}
-        Outcome::TooLarge => return Err(too_large(agents.len())),
+        GroupOutcome::Exhausted => run.prove_infeasible(),
+        GroupOutcome::NodeLimit => run.set_stat("stopped_by", "max_nodes"),
+        GroupOutcome::Stopped => {}
+        GroupOutcome::TooLarge => return Err(too_large(agents.len())),
     }
     Ok(())
 }

@@ -36,14 +36,14 @@ pub enum Expansion {
 
 /// One search: which agents, how, and within what.
 #[derive(Clone, Copy, Debug)]
-pub struct Query<'a> {
+pub struct GroupQuery<'a> {
     /// The group's agents, as indices into the problem's agents.
     pub agents: &'a [usize],
     /// How states are expanded.
     pub expansion: Expansion,
     /// Prune every state whose `f` exceeds this (ID's "replan at the same cost").
     pub cost_cap: Option<u64>,
-    /// Give up (as [`Outcome::NodeLimit`]) when this many states are stored.
+    /// Give up (as [`GroupOutcome::NodeLimit`]) when this many states are stored.
     pub node_cap: usize,
 }
 
@@ -60,7 +60,7 @@ pub struct Found {
 
 /// How a search ended.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Outcome {
+pub enum GroupOutcome {
     /// An optimal plan.
     Found(Found),
     /// No plan exists within the constraints and the cost cap: the space is exhausted.
@@ -169,19 +169,19 @@ impl<'p> GroupSearch<'p> {
     /// the `hard` paths, minimising cost and then conflicts with the `soft` paths.
     pub fn search<'t>(
         &mut self,
-        query: &Query,
+        query: &GroupQuery,
         hard: &'t PathTable<'t>,
         soft: &'t PathTable<'t>,
         budget: &mut Budget,
-    ) -> Outcome {
+    ) -> GroupOutcome {
         let problem = self.problem;
         let n = query.agents.len();
         if n == 0 || n > MAX_GROUP {
-            return Outcome::TooLarge;
+            return GroupOutcome::TooLarge;
         }
         let horizon = HardConstraints::horizon(hard) as usize;
         if horizon > MAX_TAU {
-            return Outcome::TooLarge;
+            return GroupOutcome::TooLarge;
         }
         let move_words = match query.expansion {
             Expansion::Joint => 0,
@@ -218,7 +218,7 @@ impl<'p> GroupSearch<'p> {
         }
         self.child[n..].fill(0);
         if h0 > env.cap {
-            return Outcome::Exhausted;
+            return GroupOutcome::Exhausted;
         }
         let root = Node {
             g: 0,
@@ -238,7 +238,7 @@ impl<'p> GroupSearch<'p> {
         outcome
     }
 
-    fn run_loop(&mut self, env: &Env, query: &Query, budget: &mut Budget) -> Outcome {
+    fn run_loop(&mut self, env: &Env, query: &GroupQuery, budget: &mut Budget) -> GroupOutcome {
         let n = env.n;
         while let Some(Reverse(key)) = self.open.pop() {
             let id = key as u32;
@@ -268,10 +268,10 @@ impl<'p> GroupSearch<'p> {
                 (k, (meta >> K_BITS) as usize)
             };
             if k == 0 && tau == env.horizon && self.pre == self.goals {
-                return Outcome::Found(self.reconstruct(id, n));
+                return GroupOutcome::Found(self.reconstruct(id, n));
             }
             if budget.expand() {
-                return Outcome::Stopped;
+                return GroupOutcome::Stopped;
             }
             let parent = Parent {
                 id,
@@ -295,21 +295,21 @@ impl<'p> GroupSearch<'p> {
                 Expansion::Joint => {
                     if self.joint(env, 0, parent, 0, 0, 0, budget) {
                         return if self.table.len() >= env.node_cap {
-                            Outcome::NodeLimit
+                            GroupOutcome::NodeLimit
                         } else {
-                            Outcome::Stopped
+                            GroupOutcome::Stopped
                         };
                     }
                 }
             }
             if self.table.len() >= query.node_cap {
-                return Outcome::NodeLimit;
+                return GroupOutcome::NodeLimit;
             }
             if self.table.wants_growth() && !self.grow(budget) {
-                return Outcome::Stopped;
+                return GroupOutcome::Stopped;
             }
         }
-        Outcome::Exhausted
+        GroupOutcome::Exhausted
     }
 
     /// Grows the closed set unless that would overrun the deadline (a rehash of millions of

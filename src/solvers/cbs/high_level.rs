@@ -102,7 +102,7 @@ enum LowLevel {
 }
 
 /// How a search ended.
-pub enum End {
+pub enum TreeOutcome {
     /// The optimum was found, offered and proved.
     Optimal,
     /// The constraint tree ran out: no plan exists.
@@ -135,7 +135,7 @@ impl<'a> Search<'a> {
         run: &SolveContext,
         max_nodes: Option<u64>,
         max_expansions: Option<u64>,
-    ) -> Result<End, SolveError> {
+    ) -> Result<TreeOutcome, SolveError> {
         let end = self.search(run, max_nodes, max_expansions);
         self.report(run);
         end
@@ -146,7 +146,7 @@ impl<'a> Search<'a> {
         run: &SolveContext,
         max_nodes: Option<u64>,
         max_expansions: Option<u64>,
-    ) -> Result<End, SolveError> {
+    ) -> Result<TreeOutcome, SolveError> {
         let k = self.problem.num_agents();
         let mut stop = StopCheck::new(run, max_expansions);
         let stop = &mut stop;
@@ -161,7 +161,7 @@ impl<'a> Search<'a> {
                         "agent {i} has no path alone though its goal is reachable"
                     )));
                 }
-                LowLevel::Stopped => return Ok(End::Stopped),
+                LowLevel::Stopped => return Ok(TreeOutcome::Stopped),
             };
             root_paths.push(pid);
         }
@@ -173,7 +173,7 @@ impl<'a> Search<'a> {
         for i in 0..k {
             // All pairs of hundreds of long paths take milliseconds: keep the deadline.
             if stop.now() {
-                return Ok(End::Stopped);
+                return Ok(TreeOutcome::Stopped);
             }
             for j in i + 1..k {
                 if let Some(c) = self.conflict_between(i, j, &root_paths) {
@@ -200,14 +200,14 @@ impl<'a> Search<'a> {
         );
         while let Some(Reverse((f, _, key))) = self.open.pop() {
             if stop.now() {
-                return Ok(End::Stopped);
+                return Ok(TreeOutcome::Stopped);
             }
             let id = (u32::MAX - key) as usize;
             if self.nodes[id].conflicts.is_empty() {
                 // The cheapest node has a valid plan: it is optimal.
                 self.offer(id, run);
                 run.prove_optimal();
-                return Ok(End::Optimal);
+                return Ok(TreeOutcome::Optimal);
             }
             if self.opts.cg && !self.nodes[id].h_done {
                 let h = self.cg_heuristic(id);
@@ -223,17 +223,17 @@ impl<'a> Search<'a> {
                 }
             }
             if stop.iteration() {
-                return Ok(End::Stopped);
+                return Ok(TreeOutcome::Stopped);
             }
             self.n.expanded += 1;
             if !self.expand(id, run, stop)? {
-                return Ok(End::Stopped);
+                return Ok(TreeOutcome::Stopped);
             }
             if max_nodes.is_some_and(|m| self.nodes.len() as u64 >= m) {
-                return Ok(End::Stopped);
+                return Ok(TreeOutcome::Stopped);
             }
         }
-        Ok(End::Exhausted)
+        Ok(TreeOutcome::Exhausted)
     }
 
     /// Splits one conflict of node `id` (after any bypasses). False when the run must stop.

@@ -31,7 +31,7 @@ pub mod mdd;
 use crate::model::{Objective, Problem};
 use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
-use high_level::{End, Options, Search};
+use high_level::{Options, Search, TreeOutcome};
 
 /// Conflict-Based Search, registered as `cbs`.
 pub struct Cbs;
@@ -134,8 +134,8 @@ impl Solver for Cbs {
         let opts = Cbs::options(settings)?;
         let mut search = Search::new(problem, settings.objective, opts);
         match search.run(run, settings.max_nodes, settings.max_iterations)? {
-            End::Optimal | End::Stopped => {}
-            End::Exhausted => run.prove_infeasible(),
+            TreeOutcome::Optimal | TreeOutcome::Stopped => {}
+            TreeOutcome::Exhausted => run.prove_infeasible(),
         }
         Ok(())
     }

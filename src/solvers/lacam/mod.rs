@@ -31,7 +31,7 @@ use crate::solver::{
     Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
 };
 
-use search::{Outcome, Search};
+use search::{Search, SearchOutcome};
 
 /// LaCAM\*: configuration search with PIBT successors, complete and anytime.
 pub struct Lacam;
@@ -128,7 +128,7 @@ impl Solver for Lacam {
         run.set_stat("pibt_failures_invalid", invalid);
         run.set_stat("rewired", search.counters.rewired);
         run.set_stat("min_h", search.counters.min_h);
-        if outcome == Outcome::Exhausted {
+        if outcome == SearchOutcome::Exhausted {
             match search.goal_cost() {
                 None => run.prove_infeasible(),
                 Some(_) if settings.objective == Objective::Cost => run.prove_optimal(),

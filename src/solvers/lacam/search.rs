@@ -52,7 +52,7 @@ struct Constraint {
 
 /// How a search ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Outcome {
+pub(super) enum SearchOutcome {
     /// Every reachable configuration that could lead to a cheaper plan was expanded.
     Exhausted,
     /// The termination condition (deadline, cancel, caps) stopped it.
@@ -217,21 +217,21 @@ impl<'a> Search<'a> {
         stop: &mut StopCheck,
         max_nodes: usize,
         mut on_plan: impl FnMut(&Self) -> bool,
-    ) -> Outcome {
+    ) -> SearchOutcome {
         if self.goal.is_some() && !on_plan(self) {
-            return Outcome::Stopped;
+            return SearchOutcome::Stopped;
         }
         // Large configurations make each expansion long: read the clock every time then.
         let clock_every_time = self.n >= 64;
         loop {
             if stop.iteration() || (clock_every_time && stop.now()) {
-                return Outcome::Stopped;
+                return SearchOutcome::Stopped;
             }
             if self.table.len() >= max_nodes {
-                return Outcome::Stopped;
+                return SearchOutcome::Stopped;
             }
             let Some(&k) = self.open.last() else {
-                return Outcome::Exhausted;
+                return SearchOutcome::Exhausted;
             };
             let node = &self.nodes[k as usize];
             if let Some(g) = self.goal
@@ -300,7 +300,7 @@ impl<'a> Search<'a> {
                     self.goal = Some(id);
                     if !on_plan(self) {
                         self.succ = succ;
-                        return Outcome::Stopped;
+                        return SearchOutcome::Stopped;
                     }
                 }
             } else {
@@ -313,7 +313,7 @@ impl<'a> Search<'a> {
                 self.rewire(k);
                 if self.goal_cost() < before && !on_plan(self) {
                     self.succ = succ;
-                    return Outcome::Stopped;
+                    return SearchOutcome::Stopped;
                 }
                 let back = if chance(&mut self.rng, self.restart_rate) {
                     0

@@ -259,7 +259,7 @@ struct Deposit {
 type Slot = Mutex<Deposit>;
 
 /// What a thread reports when it ends.
-struct Outcome {
+struct GroupOutcome {
     total: u64,
     plan: Plan,
     iterations: u64,
@@ -278,7 +278,7 @@ impl Config<'_> {
         // changes while a slower one still reads this round's.
         let slots: [Vec<Slot>; 2] =
             std::array::from_fn(|_| (0..n).map(|_| Mutex::new(Deposit::default())).collect());
-        let outcomes: Vec<Outcome> = if n == 1 {
+        let outcomes: Vec<GroupOutcome> = if n == 1 {
             vec![self.thread(0, &barrier, &slots)]
         } else {
             std::thread::scope(|scope| {
@@ -300,12 +300,12 @@ impl Config<'_> {
                 self.run.offer_tagged(o.plan.clone(), "lns");
             }
         }
-        let sum = |f: &dyn Fn(&Outcome) -> u64| outcomes.iter().map(f).sum::<u64>();
+        let sum = |f: &dyn Fn(&GroupOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
         let run = self.run;
         run.add_stat("lns_iterations", sum(&|o| o.iterations));
         // Every thread replays the same changes: thread 0's count is the number kept.
         run.add_stat("lns_merged", outcomes[0].merged);
-        let by = |f: &dyn Fn(&Outcome) -> [u64; 3]| -> Vec<u64> {
+        let by = |f: &dyn Fn(&GroupOutcome) -> [u64; 3]| -> Vec<u64> {
             (0..3)
                 .map(|h| outcomes.iter().map(|o| f(o)[h]).sum())
                 .collect()
@@ -366,7 +366,7 @@ impl Config<'_> {
 
     /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
     /// are other threads) and, on thread 0, an offer of any improvement.
-    fn thread(&self, w: usize, barrier: &Barrier, slots: &[Vec<Slot>; 2]) -> Outcome {
+    fn thread(&self, w: usize, barrier: &Barrier, slots: &[Vec<Slot>; 2]) -> GroupOutcome {
         let problem = self.problem;
         let max_nodes = self
             .settings
@@ -420,7 +420,7 @@ impl Config<'_> {
             }
             round += 1;
         }
-        Outcome {
+        GroupOutcome {
             total: worker.total(),
             plan: worker.plan(),
             iterations: worker.iterations,

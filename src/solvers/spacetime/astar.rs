@@ -131,11 +131,7 @@ impl AStar {
                 return PathOutcome::NodeLimit;
             }
         }
-        if pruned {
-            PathOutcome::Pruned
-        } else {
-            PathOutcome::NoPath
-        }
+        PathOutcome::exhausted(pruned)
     }
 
     #[allow(clippy::too_many_arguments)]

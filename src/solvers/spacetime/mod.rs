@@ -187,6 +187,18 @@ pub enum PathOutcome {
     NodeLimit,
 }
 
+impl PathOutcome {
+    /// The end of a search whose open list ran empty: no path at all, or none under the
+    /// bound when a successor was `pruned` by it.
+    fn exhausted(pruned: bool) -> PathOutcome {
+        if pruned {
+            PathOutcome::Pruned
+        } else {
+            PathOutcome::NoPath
+        }
+    }
+}
+
 /// The planner: both modes' buffers, reused by every query so that searches do not allocate
 /// once they have grown.
 #[derive(Default)]

@@ -210,11 +210,7 @@ impl Sipp {
                 return PathOutcome::NodeLimit;
             }
         }
-        if pruned {
-            PathOutcome::Pruned
-        } else {
-            PathOutcome::NoPath
-        }
+        PathOutcome::exhausted(pruned)
     }
 
     /// Adds the label unless one in the same interval dominates it; kills those it dominates.
