@@ -65,3 +65,19 @@ fn algorithms_lists_the_registry() {
     assert_eq!(code, 1);
     assert!(err.contains("unknown algorithm `nonesuch`"), "{err}");
 }
+
+/// A reader that stops early (`marrt algorithms | head -1`) closes the pipe: the commands that
+/// print to stdout end quietly with success, never with a panic (exit 101).
+#[test]
+fn a_closed_stdout_ends_printing_commands_quietly() {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader); // every write now fails with a broken pipe
+    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .arg("algorithms")
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

@@ -18,16 +18,18 @@ pub fn run(args: AlgorithmsArgs) -> anyhow::Result<ExitCode> {
         Some(n) => vec![marrt::solvers::find(n)?],
         None => marrt::solvers::REGISTRY.to_vec(),
     };
+    let mut text = String::new();
     for s in solvers {
         let objectives: Vec<&str> = s.objectives().iter().map(|o| o.name()).collect();
-        println!("{:<8} {}", s.name(), s.description());
-        println!("         capabilities: {}", s.capabilities());
-        println!("         objectives: {}", objectives.join(", "));
+        text += &format!("{:<8} {}\n", s.name(), s.description());
+        text += &format!("         capabilities: {}\n", s.capabilities());
+        text += &format!("         objectives: {}\n", objectives.join(", "));
         for p in s.params() {
             let setting = format!("{}={}", p.name, p.default);
-            println!("         -P {setting:<26} {}", p.help);
+            text += &format!("         -P {setting:<26} {}\n", p.help);
         }
-        println!();
+        text += "\n";
     }
+    super::print_stdout(&text)?;
     Ok(ExitCode::SUCCESS)
 }

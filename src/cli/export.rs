@@ -80,7 +80,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<ExitCode> {
     ];
     let text = write_plan_text(&header, paths);
     if args.out.as_os_str() == "-" {
-        print!("{text}");
+        super::print_stdout(&text)?;
     } else {
         std::fs::write(&args.out, text)
             .with_context(|| format!("cannot write {}", args.out.display()))?;

@@ -152,3 +152,17 @@ pub fn interrupted_exit(what: &str, then: &str) -> Option<ExitCode> {
     eprintln!("marrt {what}: interrupted; {then}");
     Some(ExitCode::from((128 + sig).clamp(0, 255) as u8))
 }
+
+/// Writes `text` to stdout. A closed stdout (`marrt algorithms | head`) is not an error — the
+/// reader has what it wanted — so the command ends quietly instead of panicking as `print!`
+/// does; any other write error is reported.
+pub fn print_stdout(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::Error::new(e).context("cannot write to stdout"))
+        }
+        _ => Ok(()),
+    }
+}

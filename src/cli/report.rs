@@ -34,7 +34,7 @@ pub fn write_and_print(
     };
     let analysis = write_report(results, out, &opts)
         .with_context(|| format!("cannot write the report into {}", out.display()))?;
-    println!("{}", table::terminal(&analysis.summary));
+    super::print_stdout(&format!("{}\n", table::terminal(&analysis.summary)))?;
     for w in &analysis.summary.warnings {
         eprintln!("marrt report: WARNING: {w}");
     }

@@ -157,7 +157,7 @@ pub fn run(
     let results = read_results(&results_path)?;
     let table = marrt::report::scale::write(&results, out)
         .with_context(|| format!("cannot write the report into {}", out.display()))?;
-    println!("{table}");
+    super::print_stdout(&format!("{table}\n"))?;
     eprintln!(
         "marrt experiment: wrote {}, {} and {}",
         out.join("scale.md").display(),

@@ -118,14 +118,15 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     let text = std::fs::read_to_string(&results)
         .map_err(|e| FormatError::whole(&file, format!("cannot read: {e}")))?;
     let (mut ok, mut bad) = (0usize, 0usize);
+    let mut verdicts = String::new();
     let mut verdict = |at: String, v: Result<String, String>| match v {
         Ok(v) => {
             ok += 1;
-            println!("{at}: {v}");
+            verdicts += &format!("{at}: {v}\n");
         }
         Err(v) => {
             bad += 1;
-            println!("{at}: INVALID: {v}");
+            verdicts += &format!("{at}: INVALID: {v}\n");
         }
     };
     let first = text.lines().map(str::trim).find(|l| !l.is_empty());
@@ -147,6 +148,7 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
             verdict(format!("{file} line {}", i + 1), v);
         }
     }
+    super::print_stdout(&verdicts)?;
     eprintln!("marrt validate: {ok} valid, {bad} invalid");
     Ok(if bad == 0 && ok > 0 {
         ExitCode::SUCCESS
