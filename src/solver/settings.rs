@@ -51,20 +51,6 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// Reads parameter `name` as a `T`, or `default` when unset. Prefer [`Param::read`],
-    /// which takes the default from the parameter's declaration.
-    pub fn param<T: std::str::FromStr>(&self, name: &str, default: T) -> Result<T, SolveError> {
-        match self.params.get(name) {
-            None => Ok(default),
-            Some(text) => text.trim().parse().map_err(|_| {
-                SolveError::Settings(format!(
-                    "parameter `{name}`: cannot read `{text}` as {}",
-                    std::any::type_name::<T>()
-                ))
-            }),
-        }
-    }
-
     /// The settings as `stats` entries (the common ones; solvers add their own).
     pub fn to_stats(&self) -> Map<String, Value> {
         let mut m = Map::new();
