@@ -24,9 +24,9 @@
 pub mod neighbourhood;
 pub mod worker;
 
-use std::sync::atomic::AtomicBool;
-use std::sync::{Arc, Barrier};
-use std::time::{Duration, Instant};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Barrier;
+use std::time::Instant;
 
 use parking_lot::Mutex;
 
@@ -78,9 +78,6 @@ const PARAMS: &[Param] = &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY];
 
 /// The random streams of LNS under the master seed, one per thread.
 const STREAM: u64 = 0x1a5;
-
-/// How often the warm start's sub-run is checked for its first plan.
-const POLL: Duration = Duration::from_millis(1);
 
 impl Solver for Lns {
     fn name(&self) -> &'static str {
@@ -189,9 +186,9 @@ fn warm_start(
     Ok(plan)
 }
 
-/// The first plan `solver` offers on a sub-run with this run's deadline, with its default
-/// parameters (`anytime=false` when it declares that parameter); the sub-run is cancelled as
-/// soon as it holds a plan.
+/// The first plan `solver` offers, with its default parameters (`anytime=false` when it
+/// declares that parameter), found on the calling thread by its own search on a sub-run that
+/// ends at its first plan and shares this run's deadline and cancel flag.
 fn first_plan_of(
     solver: &'static dyn Solver,
     problem: &Problem,
@@ -207,18 +204,8 @@ fn first_plan_of(
     s.restarts = 1;
     s.time_limit = run.deadline().saturating_duration_since(Instant::now());
     check_settings(solver, &s)?;
-    let sub = SolveContext::new(problem, &s, Arc::new(AtomicBool::new(false)));
-    let outcome = std::thread::scope(|scope| {
-        let handle = scope.spawn(|| solver.solve(problem, &s, &sub));
-        while !handle.is_finished() {
-            if sub.best_cost().is_some() || run.should_stop() {
-                sub.cancel();
-            }
-            std::thread::sleep(POLL);
-        }
-        handle.join()
-    });
-    match outcome {
+    let sub = SolveContext::new(problem, &s, run.cancel_flag().clone()).ending_at_first_plan();
+    match catch_unwind(AssertUnwindSafe(|| solver.solve(problem, &s, &sub))) {
         Ok(result) => result?,
         Err(_) => {
             return Err(SolveError::Internal(format!(
