@@ -134,13 +134,26 @@ pub fn write(results: &[SolveResult], dir: &Path) -> std::io::Result<String> {
     std::fs::write(dir.join("scale.md"), &table)?;
     let success = |c: &ScaleCell| Some(c.solved as f64 / c.attempted.max(1) as f64 * 100.0);
     let cost = |c: &ScaleCell| c.cost_ratio;
-    let figures: [(&str, &str, CellValue); 2] = [
-        ("success rate within the limit (%)", FIGURES[0], &success),
-        ("cost / lower bound (solved)", FIGURES[1], &cost),
+    // (title, y axis, file, value, whether the value is a percentage)
+    let figures: [(&str, &str, &str, CellValue, bool); 2] = [
+        (
+            "success rate within the limit (%)",
+            "solved (%)",
+            FIGURES[0],
+            &success,
+            true,
+        ),
+        (
+            "cost / lower bound (solved)",
+            "cost / LB",
+            FIGURES[1],
+            &cost,
+            false,
+        ),
     ];
-    for (y_desc, file, value) in figures {
+    for (title, y_desc, file, value, percent) in figures {
         let mut svg = String::new();
-        if let Err(e) = draw_panels(&mut svg, &maps, y_desc, value) {
+        if let Err(e) = draw_panels(&mut svg, &maps, (title, y_desc, percent), value) {
             // plotters' SVG backend writes into a String and cannot fail on I/O; a bug.
             panic!("drawing {file} failed: {e}");
         }
@@ -149,10 +162,25 @@ pub fn write(results: &[SolveResult], dir: &Path) -> std::io::Result<String> {
     Ok(table)
 }
 
+/// A line sample of series `k` from `(x, y)`, 24 px long: the legend's key.
+fn legend_key<DB: DrawingBackend>(
+    k: usize,
+    (x, y): (i32, i32),
+) -> DynElement<'static, DB, (i32, i32)> {
+    let style = colour(k).stroke_width(2);
+    let (dash, gap) = DASHES[k % DASHES.len()];
+    let pts = vec![(x, y), (x + 24, y)];
+    if dash == 0 {
+        PathElement::new(pts, style).into_dyn()
+    } else {
+        DashedPathElement::new(pts, dash, gap, style).into_dyn()
+    }
+}
+
 fn draw_panels(
     svg: &mut String,
     maps: &BTreeMap<String, MapCells>,
-    y_desc: &str,
+    (title_text, y_desc, percent): (&str, &str, bool),
     value: CellValue,
 ) -> DrawResult<()> {
     let cols = maps.len().clamp(1, 4);
@@ -162,7 +190,7 @@ fn draw_panels(
     root.fill(&WHITE)?;
     let (title, body) = root.split_vertically(40);
     title.draw_text(
-        &format!("{y_desc} against the number of agents"),
+        &format!("{title_text} against the number of agents"),
         &font(20),
         (16, 10),
     )?;
@@ -172,6 +200,15 @@ fn draw_panels(
         a.dedup();
         a
     };
+    // One legend for the whole figure, right-aligned in the title row: every panel has the
+    // same series, and a legend inside a panel hides the points of a map whose curve runs
+    // through that corner (a success rate of 0 at every rung, say).
+    let mut x = title.dim_in_pixel().0 as i32 - 16;
+    for (k, alg) in algs.iter().enumerate().rev() {
+        x -= 24 + 6 + 8 * alg.chars().count() as i32 + 18;
+        title.draw(&legend_key(k, (x, 20)))?;
+        title.draw_text(alg, &font(14), (x + 30, 12))?;
+    }
     for (panel, (map, cells)) in body.split_evenly((rows, cols)).iter().zip(maps) {
         let series: Vec<(usize, Vec<(f64, f64)>)> = cells
             .iter()
@@ -194,16 +231,8 @@ fn draw_panels(
             .iter()
             .flat_map(|(_, p)| p.iter().map(|q| q.1))
             .fold(1.0f64, f64::max);
-        let y_top = if y_desc.starts_with("success") {
-            105.0
-        } else {
-            y_max * 1.1
-        };
-        let y_bottom = if y_desc.starts_with("success") {
-            0.0
-        } else {
-            1.0
-        };
+        let y_top = if percent { 105.0 } else { y_max * 1.1 };
+        let y_bottom = if percent { 0.0 } else { 1.0 };
         let mut chart = ChartBuilder::on(panel)
             .caption(map, font(16))
             .margin(10)
@@ -213,6 +242,16 @@ fn draw_panels(
         chart
             .configure_mesh()
             .x_desc("agents")
+            .y_desc(y_desc)
+            .x_labels(6)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| {
+                if percent {
+                    format!("{v:.0}")
+                } else {
+                    format!("{v:.2}")
+                }
+            })
             .label_style(font(12))
             .axis_desc_style(font(13))
             .light_line_style(WHITE.mix(0.0))
@@ -221,28 +260,13 @@ fn draw_panels(
         for (k, pts) in series {
             let style = colour(k).stroke_width(2);
             let (dash, gap) = DASHES[k % DASHES.len()];
-            let anno = if dash == 0 {
-                chart.draw_series(LineSeries::new(pts.clone(), style))?
+            if dash == 0 {
+                chart.draw_series(LineSeries::new(pts.clone(), style))?;
             } else {
-                chart.draw_series(DashedLineSeries::new(pts.clone(), dash, gap, style))?
-            };
-            anno.label(algs[k].as_str()).legend(move |(x, y)| {
-                let pts = vec![(x, y), (x + 24, y)];
-                if dash == 0 {
-                    PathElement::new(pts, style).into_dyn()
-                } else {
-                    DashedPathElement::new(pts, dash, gap, style).into_dyn()
-                }
-            });
+                chart.draw_series(DashedLineSeries::new(pts.clone(), dash, gap, style))?;
+            }
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour(k).filled())))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .label_font(font(12))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.4))
-            .draw()?;
     }
     root.present()?;
     Ok(())
@@ -318,5 +342,72 @@ mod tests {
             "{table}"
         );
         assert!(table.contains("| den312d | 200 | 0/1 | – | – |"), "{table}");
+    }
+
+    #[test]
+    fn a_figure_has_one_legend_and_whole_agent_counts_on_its_axis() {
+        let results = [
+            line(
+                "den312d-random-1-k250",
+                "auto",
+                250,
+                Status::Solved,
+                300,
+                250,
+            ),
+            line(
+                "den312d-random-1-k750",
+                "auto",
+                750,
+                Status::Timeout,
+                0,
+                750,
+            ),
+            line(
+                "den312d-random-1-k250",
+                "lacam",
+                250,
+                Status::Solved,
+                400,
+                250,
+            ),
+            line(
+                "maze-32-32-2-random-1-k50",
+                "auto",
+                50,
+                Status::Solved,
+                60,
+                50,
+            ),
+            line(
+                "maze-32-32-2-random-1-k50",
+                "lacam",
+                50,
+                Status::Solved,
+                70,
+                50,
+            ),
+        ];
+        let maps = analyse(&results);
+        let mut svg = String::new();
+        let rate = |c: &ScaleCell| Some(c.solved as f64 / c.attempted as f64 * 100.0);
+        draw_panels(&mut svg, &maps, ("success", "solved (%)", true), &rate).unwrap();
+        let texts: Vec<&str> = svg
+            .split("</text>")
+            .filter_map(|t| Some(t.rsplit_once('>')?.1.trim()))
+            .collect();
+        // Two panels, two series, but each name once: the figure's legend, not one per panel.
+        assert_eq!(texts.iter().filter(|t| **t == "lacam").count(), 1);
+        assert_eq!(texts.iter().filter(|t| **t == "auto").count(), 1);
+        assert!(texts.contains(&"den312d") && texts.contains(&"maze-32-32-2"));
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.parse::<u32>().is_ok_and(|n| n >= 250))
+        );
+        assert!(
+            !texts.iter().any(|t| t.ends_with(".0")),
+            "tick labels are whole numbers: {texts:?}"
+        );
     }
 }
