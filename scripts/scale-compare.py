@@ -27,7 +27,11 @@ separation, DIR/marrt-SEP/ holding results.jsonl without the plans' paths (the p
 1000-agent ladder run to hundreds of MB; re-run the protocol to get them) and the
 experiment's scale.md and SVG figures.
 
+With --lacam3-summary FILE, lacam3's side comes from a lacam3.jsonl a --publish wrote (the
+repository's data/reports/scale/lacam3.jsonl) instead of OUT_DIR/lacam3/.
+
 Usage: scripts/scale-compare.py OUT_DIR [--validate] [--marrt BIN] [--publish DIR]
+                                [--lacam3-summary FILE]
 """
 
 import argparse
@@ -78,6 +82,16 @@ def read_lacam3(root):
                     with open(wall) as fh:
                         fields["wall_s"] = float(fh.read().strip() or "nan")
                 runs[(map_name, k, n)] = fields
+    return runs
+
+
+def read_lacam3_summary(path):
+    """The same as read_lacam3, from the lines publish() wrote."""
+    runs = {}
+    with open(path) as fh:
+        for raw in fh:
+            f = json.loads(raw)
+            runs[(f.pop("map"), f.pop("scenario"), f.pop("agents"))] = f
     return runs
 
 
@@ -221,8 +235,10 @@ def compare(lacam3, by_sep, checked):
     measured = f"status counts {statuses}; {len(errors)} error lines"
     if checked is not None:
         measured += f"; `marrt validate` re-checked every solved line: {len(checked)} rejected"
+    if not by_sep:
+        measured = "no marrt results"
     row("every marrt plan passes the validator", measured,
-        not errors and (checked is None or not checked))
+        bool(by_sep) and not errors and (checked is None or not checked))
     for s, name, e in errors:
         w(f"- error at {s}: {name}: {e}")
     for line in checked or []:
@@ -230,7 +246,7 @@ def compare(lacam3, by_sep, checked):
     return "\n".join(out) + "\n"
 
 
-def publish(root, dest, table, lacam3, files):
+def publish(dest, table, lacam3, files):
     os.makedirs(dest, exist_ok=True)
     with open(os.path.join(dest, "compare.md"), "w") as fh:
         fh.write(table)
@@ -262,10 +278,12 @@ def main():
                     help="marrt binary for --validate (default target/release/marrt)")
     ap.add_argument("--publish", metavar="DIR",
                     help="also write compare.md, lacam3.jsonl and marrt-SEP/ into DIR")
+    ap.add_argument("--lacam3-summary", metavar="FILE",
+                    help="read lacam3's side from this lacam3.jsonl instead of OUT_DIR/lacam3/")
     a = ap.parse_args()
     if not os.path.isdir(a.out_dir):
         sys.exit(f"scale-compare.py: {a.out_dir}: no such directory")
-    lacam3 = read_lacam3(a.out_dir)
+    lacam3 = read_lacam3_summary(a.lacam3_summary) if a.lacam3_summary else read_lacam3(a.out_dir)
     by_sep, files = read_marrt(a.out_dir)
     if not lacam3 and not by_sep:
         sys.exit(f"scale-compare.py: {a.out_dir} holds neither lacam3/ nor marrt-SEP/results.jsonl")
@@ -273,7 +291,7 @@ def main():
     table = compare(lacam3, by_sep, checked)
     sys.stdout.write(table)
     if a.publish:
-        publish(a.out_dir, a.publish, table, lacam3, files)
+        publish(a.publish, table, lacam3, files)
 
 
 if __name__ == "__main__":
