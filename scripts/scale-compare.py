@@ -19,7 +19,9 @@ each criterion of the scale target:
 Criterion 5: marrt's solve validates every plan before it reports it (a rejected plan becomes
 `status: "error"`), so the table counts error lines and lines missing from a results file.
 With --validate it also re-checks every solved line independently with `marrt validate
---map --scen --agents --separation` (paths, the separation rule and the reported costs).
+--map --scen --agents --separation` (paths, the separation rule and the reported costs), and
+lacam3's plans too, at 0.5, reported with its `sum_of_loss` as their cost: a pass confirms
+both that they are valid under marrt's rule and that the two costs compared are one quantity.
 
 With --publish DIR it also writes what the repository keeps (data/reports/scale/):
 DIR/compare.md (this output), DIR/lacam3.jsonl (one summary line per lacam3 run) and, per
@@ -122,25 +124,64 @@ def read_marrt(root):
     return by_sep, files
 
 
+def check(marrt, tmp, line, key, sep):
+    """`marrt validate` of one result line on its instance: None, or why it was rejected."""
+    map_name, k, n = key
+    one = os.path.join(tmp, "line.jsonl")
+    with open(one, "w") as fh:
+        fh.write(json.dumps(line) + "\n")
+    d = os.path.join(DATA, map_name)
+    cmd = [marrt, "validate", "--map", os.path.join(d, f"{map_name}.map"),
+           "--scen", os.path.join(d, f"{map_name}-random-{k}.scen"),
+           "--agents", str(n), "--separation", sep, one]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    return None if p.returncode == 0 else (p.stdout + p.stderr).strip()
+
+
 def validate(marrt, by_sep):
-    """Re-checks every solved line with `marrt validate`; returns the failures as text."""
+    """Re-checks every solved marrt line; returns the rejections as text."""
     bad = []
     with tempfile.TemporaryDirectory() as tmp:
         for sep, lines in by_sep.items():
-            for (map_name, k, n), r in sorted(lines.items()):
-                if r["status"] != "solved":
-                    continue
-                one = os.path.join(tmp, "line.jsonl")
-                with open(one, "w") as fh:
-                    fh.write(json.dumps(r) + "\n")
-                d = os.path.join(DATA, map_name)
-                cmd = [marrt, "validate", "--map", os.path.join(d, f"{map_name}.map"),
-                       "--scen", os.path.join(d, f"{map_name}-random-{k}.scen"),
-                       "--agents", str(n), "--separation", sep, one]
-                p = subprocess.run(cmd, capture_output=True, text=True)
-                if p.returncode != 0:
-                    bad.append(f"{sep} {r['name']}: {(p.stdout + p.stderr).strip()}")
+            for key, r in sorted(lines.items()):
+                if r["status"] == "solved":
+                    e = check(marrt, tmp, r, key, sep)
+                    if e:
+                        bad.append(f"{sep} {r['name']}: {e}")
     return bad
+
+
+def lacam3_line(root, key, fields):
+    """lacam3's plan as a marrt result line reporting `sum_of_loss` as its `cost`."""
+    map_name, k, n = key
+    paths = [[] for _ in range(n)]
+    with open(os.path.join(root, "lacam3", map_name, f"random-{k}", f"{n}.txt")) as fh:
+        plan = False
+        for line in fh:
+            if plan:
+                cells = re.findall(r"\((\d+),(\d+)\)", line.partition(":")[2])
+                for path, (x, y) in zip(paths, cells):
+                    path.append([int(x), int(y)])
+            plan = plan or line.startswith("solution=")
+    return {"name": f"{map_name}-random-{k}-k{n}", "algorithm": "lacam3", "status": "solved",
+            "optimal": False, "cost": fields["sum_of_loss"], "soc": fields["soc"],
+            "makespan": fields["makespan"], "lower_bound": None, "first_cost": None,
+            "first_solution_ms": None, "best_solution_ms": None, "time_ms": 0.0,
+            "paths": paths, "trace": [], "seed": 0, "num_agents": n, "width": None,
+            "height": None, "stats": {}, "error": None}
+
+
+def validate_lacam3(marrt, root, lacam3):
+    """Checks lacam3's solved plans at separation 0.5 with `marrt validate`, which also
+    confirms that its `sum_of_loss` and `soc` are marrt's `cost` and `soc` of the same plan
+    (the comparison's premise); returns (how many were checked, the rejections as text)."""
+    bad, solved = [], [(k, f) for k, f in sorted(lacam3.items()) if f.get("solved") == 1]
+    with tempfile.TemporaryDirectory() as tmp:
+        for key, f in solved:
+            e = check(marrt, tmp, lacam3_line(root, key, f), key, BASE_SEP)
+            if e:
+                bad.append(f"lacam3 {key}: {e}")
+    return len(solved), bad
 
 
 def fmt(x, digits=0):
@@ -159,7 +200,7 @@ def solved_lacam3(f):
     return f is not None and f.get("solved") == 1
 
 
-def compare(lacam3, by_sep, checked):
+def compare(lacam3, by_sep, checked, lacam3_checked):
     base = by_sep.get(BASE_SEP, {})
     high = by_sep.get(HIGH_SEP, {})
     keys = sorted(set(lacam3) | set(base) | set(high))
@@ -239,6 +280,12 @@ def compare(lacam3, by_sep, checked):
         measured = "no marrt results"
     row("every marrt plan passes the validator", measured,
         bool(by_sep) and not errors and (checked is None or not checked))
+    if lacam3_checked is not None:
+        n, bad = lacam3_checked
+        row("lacam3's plans pass marrt's validator at 0.5, its sum_of_loss and soc being "
+            "marrt's cost and soc of them", f"{n - len(bad)} of {n} solved runs", not bad)
+        for line in bad:
+            w(f"- rejected: {line}")
     for s, name, e in errors:
         w(f"- error at {s}: {name}: {e}")
     for line in checked or []:
@@ -273,7 +320,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out_dir", help="the directory scripts/scale-protocol.sh wrote into")
     ap.add_argument("--validate", action="store_true",
-                    help="re-check every solved marrt line with `marrt validate`")
+                    help="re-check every solved marrt line, and lacam3's plans, with `marrt validate`")
     ap.add_argument("--marrt", default=os.path.join(HERE, "target", "release", "marrt"),
                     help="marrt binary for --validate (default target/release/marrt)")
     ap.add_argument("--publish", metavar="DIR",
@@ -288,7 +335,10 @@ def main():
     if not lacam3 and not by_sep:
         sys.exit(f"scale-compare.py: {a.out_dir} holds neither lacam3/ nor marrt-SEP/results.jsonl")
     checked = validate(a.marrt, by_sep) if a.validate else None
-    table = compare(lacam3, by_sep, checked)
+    lacam3_checked = None
+    if a.validate and not a.lacam3_summary:
+        lacam3_checked = validate_lacam3(a.marrt, a.out_dir, lacam3)
+    table = compare(lacam3, by_sep, checked, lacam3_checked)
     sys.stdout.write(table)
     if a.publish:
         publish(a.publish, table, lacam3, files)
