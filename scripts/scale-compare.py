@@ -212,7 +212,7 @@ def compare(lacam3, by_sep, checked, lacam3_checked):
     w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     cells = {}
     for key in keys:
-        cells.setdefault(key[0:1] + key[2:3], []).append(key)
+        cells.setdefault((key[0], key[2]), []).append(key)  # (map, agents)
     all_co = []
     for (map_name, n), ks in sorted(cells.items()):
         co = [k for k in ks if solved_lacam3(lacam3.get(k)) and solved_marrt(base.get(k))]
