@@ -331,6 +331,38 @@ fn parallel_restarts_share_one_run() {
     assert!(r.time_ms < 400.0, "overshot the limit: {} ms", r.time_ms);
 }
 
+/// The nice value of the calling thread, from `/proc/thread-self/stat` (field 19).
+#[cfg(target_os = "linux")]
+fn own_nice() -> i64 {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").expect("procfs");
+    // The command name (field 2) may hold spaces: count fields after its closing parenthesis.
+    let rest = &stat[stat.rfind(')').expect("comm") + 2..];
+    rest.split(' ')
+        .nth(16)
+        .expect("nice field")
+        .parse()
+        .expect("a number")
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_helper_thread_yields_the_cpu_and_only_it() {
+    let caller = own_nice();
+    let helper = std::thread::spawn(|| {
+        let before = own_nice();
+        rrt::restarts::spare_cpu_only();
+        (before, own_nice())
+    })
+    .join()
+    .unwrap();
+    assert_eq!(
+        helper,
+        (caller, 19),
+        "the helper ends at the lowest priority"
+    );
+    assert_eq!(own_nice(), caller, "the calling thread keeps its priority");
+}
+
 #[test]
 fn a_root_at_the_joint_goal_is_the_trivial_plan() {
     let grid = Arc::new(Grid::new(4, 4, |_, _| true));

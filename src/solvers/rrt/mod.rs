@@ -6,17 +6,18 @@
 //! scan, the greedy [`steer`]ing that both extends and connects, the [`planner`] loop that
 //! strings them into sample → nearest → extend → choose-parent → rewire, and the
 //! [`shortcut`] step that shortens each new best plan. This module adds what is around one
-//! run: parsing the [`config`], warm starts, and restarts spread over threads.
+//! run: parsing the [`config`], warm starts, and [`restarts`] spread over threads.
 //!
 //! ## Restarts and threads
 //! `settings.restarts` independent trees, restart `r` seeded with `rng_for(seed, &[r])`, are
 //! spread over `min(restarts, threads)` workers: worker `w` owns restarts `w, w + W, …` and
-//! runs them in turn, [`BATCH`] iterations at a time. Worker 0 is the calling thread, the
-//! others scoped threads spawned for the solve (no pool to build) — with live sharing (below)
-//! only after worker 0's first batch, so an instance solved by then never pays for a thread
-//! and a hard one starts at once; `threads = 0` means the
-//! caller's rayon pool, which is what a batch front end that already runs instances in
-//! parallel wants — no oversubscription.
+//! runs them in turn, [`BATCH`] iterations at a time, building each restart's tree just before
+//! its first batch. Worker 0 is the calling thread, the others scoped threads spawned for the
+//! solve (no pool to build) — with live sharing (below) only after worker 0's first batch, so
+//! an instance solved by then never pays for a thread and a hard one starts at once, and at
+//! the lowest priority ([`restarts::spare_cpu_only`]), so that on a loaded machine they take
+//! no CPU from worker 0; `threads = 0` means the caller's rayon pool, which is what a batch
+//! front end that already runs instances in parallel wants — no oversubscription.
 //!
 //! How restarts share the incumbent decides whether the thread count matters:
 //! - **With an iteration cap** (`settings.max_iterations`) and more than one restart, they
@@ -35,14 +36,14 @@
 pub mod config;
 pub mod index;
 pub mod planner;
+pub mod restarts;
 pub mod sampler;
 pub mod shortcut;
 pub mod steer;
 pub mod tree;
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-use parking_lot::{Condvar, Mutex};
 use rayon::prelude::*;
 
 use crate::model::{Plan, Problem, validate};
@@ -50,6 +51,7 @@ use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
 use config::{Config, Sampling, WarmStart};
 use planner::{Counters, Planner, Share};
+use restarts::{Rounds, spare_cpu_only};
 use sampler::Sampler;
 
 /// Iterations a restart runs between two batch boundaries: where a worker switches to its next
@@ -178,28 +180,37 @@ pub fn solve_from(
     let rounds = Rounds::new(restarts);
     let start = Instant::now();
     let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> Counters {
-        let mut mine: Vec<(usize, Planner)> = (w..restarts)
-            .step_by(workers)
-            .map(|r| {
-                let p = Planner::new(
-                    problem,
-                    &cfg,
-                    &sampler,
-                    run,
-                    settings.seed,
-                    r as u64,
-                    settings.max_iterations,
-                    settings.max_nodes,
-                    initial,
-                );
-                (r, p)
-            })
-            .collect();
+        // A restart's planner is built just before its first batch, so a worker's later
+        // restarts cost nothing (allocation, page faults) before its first one has had its go.
+        let mut mine: Vec<(usize, Option<Planner>)> =
+            (w..restarts).step_by(workers).map(|r| (r, None)).collect();
         let mut bound = run.best_cost().unwrap_or(u64::MAX);
         let mut deposits = Vec::new();
         let mut first_pass = true;
-        while mine.iter().any(|(_, p)| !p.done()) {
-            for (r, p) in mine.iter_mut().filter(|(_, p)| !p.done()) {
+        'passes: while mine
+            .iter()
+            .any(|(_, p)| p.as_ref().is_none_or(|p| !p.done()))
+        {
+            for (r, slot) in mine.iter_mut() {
+                if !batched && run.should_stop() {
+                    break 'passes;
+                }
+                let p = slot.get_or_insert_with(|| {
+                    Planner::new(
+                        problem,
+                        &cfg,
+                        &sampler,
+                        run,
+                        settings.seed,
+                        *r as u64,
+                        settings.max_iterations,
+                        settings.max_nodes,
+                        initial,
+                    )
+                });
+                if p.done() {
+                    continue;
+                }
                 if batched {
                     let mut share = Share::Batch { bound, found: None };
                     p.batch(BATCH, &mut share);
@@ -219,7 +230,7 @@ pub fn solve_from(
             }
         }
         let mut total = Counters::default();
-        for (_, p) in &mine {
+        for p in mine.iter().filter_map(|(_, p)| p.as_ref()) {
             add(&mut total, &p.counters);
         }
         total
@@ -234,23 +245,29 @@ pub fn solve_from(
     } else {
         // Live sharing spawns the other workers only after the calling thread's first batch:
         // an easy instance is solved (or proved) by then and pays for no thread at all, and a
-        // hard one starts its first tree without waiting for the spawns. Batch sharing needs
-        // every worker at the first boundary, so it spawns them first.
+        // hard one starts its first tree without waiting for the spawns; the helpers run on
+        // spare CPU only (see `spare_cpu_only`). Batch sharing needs every worker at the first
+        // boundary, so it spawns them first, at normal priority.
         std::thread::scope(|s| {
             let worker = &worker;
             let mut others = Vec::new();
-            let mut spawn = || {
+            let mut spawn = |helpers_yield: bool| {
                 if !run.should_stop() {
                     for w in 1..workers {
-                        others.push(s.spawn(move || worker(w, &mut || {})));
+                        others.push(s.spawn(move || {
+                            if helpers_yield {
+                                spare_cpu_only();
+                            }
+                            worker(w, &mut || {})
+                        }));
                     }
                 }
             };
             let mut v = if batched {
-                spawn();
+                spawn(false);
                 vec![worker(0, &mut || {})]
             } else {
-                vec![worker(0, &mut spawn)]
+                vec![worker(0, &mut || spawn(true))]
             };
             for h in others {
                 v.push(h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
@@ -290,77 +307,6 @@ pub fn solve_from(
         );
     }
     Ok(())
-}
-
-/// The batch boundaries of restarts that share their plans deterministically: every restart
-/// arrives with its batch's plan; the last to arrive offers them all in restart order and
-/// releases the others with the new best cost.
-struct Rounds {
-    state: Mutex<RoundState>,
-    turn: Condvar,
-}
-
-struct RoundState {
-    round: u64,
-    active: usize,
-    arrived: usize,
-    leaving: usize,
-    found: Vec<Option<Plan>>,
-}
-
-impl Rounds {
-    fn new(restarts: usize) -> Rounds {
-        Rounds {
-            state: Mutex::new(RoundState {
-                round: 0,
-                active: restarts,
-                arrived: 0,
-                leaving: 0,
-                found: vec![None; restarts],
-            }),
-            turn: Condvar::new(),
-        }
-    }
-
-    /// Ends a batch for one worker's restarts (`(restart, plan, done)` each) and returns the
-    /// cost the next batch prunes against.
-    fn end_round(
-        &self,
-        run: &SolveContext,
-        deposits: &mut Vec<(usize, Option<Plan>, bool)>,
-    ) -> u64 {
-        let mut s = self.state.lock();
-        for (r, plan, done) in deposits.drain(..) {
-            if plan.is_some() {
-                s.found[r] = plan;
-            }
-            s.arrived += 1;
-            s.leaving += usize::from(done);
-        }
-        if s.arrived >= s.active {
-            for f in s.found.iter_mut() {
-                if let Some(p) = f.take() {
-                    run.offer(p);
-                }
-            }
-            s.active -= s.leaving.min(s.active);
-            s.leaving = 0;
-            s.arrived = 0;
-            s.round += 1;
-            self.turn.notify_all();
-        } else {
-            let round = s.round;
-            // A worker that died (a panic is caught by `solve`) never arrives: once the run
-            // must stop, the others stop waiting for it.
-            while s.round == round {
-                let waited = self.turn.wait_for(&mut s, Duration::from_millis(5));
-                if waited.timed_out() && run.should_stop() {
-                    break;
-                }
-            }
-        }
-        run.best_cost().unwrap_or(u64::MAX)
-    }
 }
 
 fn add(total: &mut Counters, c: &Counters) {
