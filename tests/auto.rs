@@ -186,3 +186,28 @@ fn algorithms_prints_the_capabilities() {
         "{text}"
     );
 }
+
+/// With an iteration cap the members run one after another, each to the cap, so the plan
+/// is a function of the instance, the settings and the seed: the same on every run and
+/// whatever the number of threads.
+#[test]
+fn an_iteration_cap_makes_the_plan_independent_of_timing_and_threads() {
+    let problem = common::bundled::movingai_problem("random-32-32-10", 60, 0.5);
+    let run = |threads: usize| {
+        let s = Settings {
+            max_iterations: Some(20_000),
+            ..settings(120_000, threads)
+        };
+        solve_by_name(&problem, "auto", &s).unwrap()
+    };
+    let first = run(1);
+    assert_eq!(first.status, Status::Solved, "{:?}", first.error);
+    assert_eq!(first.stats["mode"], "sequential");
+    check_trace(&first);
+    // The improvers ran: the final plan is not the first one.
+    assert!(first.cost < first.first_cost, "{:?}", first.trace);
+    for threads in [1, 2] {
+        let again = run(threads);
+        assert_eq!(again.paths, first.paths, "{threads} threads: another plan");
+    }
+}

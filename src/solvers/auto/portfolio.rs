@@ -43,62 +43,46 @@ pub(super) fn portfolio(
         proved_by: None,
         errors: Map::new(),
     };
+    let limit = settings.time_limit;
+    let first_slice = match slice_ms {
+        0 => (limit / 64).max(Duration::from_millis(5)),
+        ms => Duration::from_millis(ms),
+    };
     for m in members.iter().filter(|m| m.caps.fast_first_plan) {
         if run.should_stop() {
             break;
         }
-        p.first_plan(m);
+        p.first_plan(m, first_slice);
     }
     let workers = match settings.threads {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         t => t,
     };
     run.set_stat("workers", workers.min(members.len()) as u64);
+    // The optimal searches go first, so that they may stop the others with a proof (and,
+    // in time slices, so that the round the deadline cuts short still gives them their
+    // longest slices; a first plan is the incumbent already).
+    let mut order: Vec<&Member> = members.iter().collect();
+    order.sort_by_key(|m| !m.caps.proves_optimality);
     if run.should_stop() {
         // A first plan met the lower bound.
+    } else if settings.max_iterations.is_some() {
+        run.set_stat("mode", "sequential");
+        run.set_stat("workers", 1u64);
+        for m in order {
+            if run.should_stop() {
+                break;
+            }
+            p.run_batch(&[(m, 0)], run.deadline());
+        }
     } else if workers >= members.len() {
         run.set_stat("mode", "concurrent");
         let batch: Vec<(&Member, u64)> = members.iter().map(|m| (m, 0)).collect();
         p.run_batch(&batch, run.deadline());
     } else {
         run.set_stat("mode", "sliced");
-        let limit = settings.time_limit;
-        let mut slice = match slice_ms {
-            0 => (limit / 64).max(Duration::from_millis(5)),
-            ms => Duration::from_millis(ms),
-        };
-        run.set_stat("first_slice_ms", slice.as_secs_f64() * 1e3);
-        let mut active: Vec<&Member> = members.iter().collect();
-        // The optimal searches go first in every round, so that the round the deadline cuts
-        // short still gives them their longest slices (a first plan is the incumbent already).
-        active.sort_by_key(|m| !m.caps.proves_optimality);
-        let mut round = 0u64;
-        'rounds: while !run.should_stop() && !active.is_empty() {
-            if active.len() <= workers {
-                // The members left fit the threads: no more turns, all run to the end.
-                run.set_stat("concurrent_from_ms", round_ms(run.elapsed_ms()));
-                let batch: Vec<(&Member, u64)> = active.iter().map(|&m| (m, round)).collect();
-                p.run_batch(&batch, run.deadline());
-                break;
-            }
-            let mut finished = Vec::new();
-            for chunk in active.chunks(workers) {
-                let deadline = (Instant::now() + slice).min(run.deadline());
-                let batch: Vec<(&Member, u64)> = chunk.iter().map(|&m| (m, round)).collect();
-                for (k, done_early) in p.run_batch(&batch, deadline).into_iter().enumerate() {
-                    if done_early {
-                        finished.push(chunk[k].solver.name());
-                    }
-                }
-                run.add_stat("slices", chunk.len() as u64);
-                if run.should_stop() {
-                    break 'rounds;
-                }
-            }
-            active.retain(|m| !finished.contains(&m.solver.name()));
-            slice *= 2;
-            round += 1;
-        }
+        run.set_stat("first_slice_ms", first_slice.as_secs_f64() * 1e3);
+        p.sliced(order, workers, first_slice);
     }
     if let Some(by) = p.best_by {
         run.set_stat("best_by", by);
@@ -113,6 +97,14 @@ pub(super) fn portfolio(
         run.set_stat("member_errors", p.errors);
     }
     Ok(())
+}
+
+/// How one member's run in a batch went.
+struct BatchOutcome {
+    /// It ended on its own before its deadline without a proof: nothing more to give.
+    done_early: bool,
+    /// It gave the portfolio a plan cheaper than the incumbent.
+    improved: bool,
 }
 
 /// The coordinator's view of one portfolio solve.
@@ -141,13 +133,16 @@ impl Portfolio<'_> {
     }
 
     /// `member`'s first plan, found on the calling thread by its own search on a run that
-    /// ends at its first plan, is offered to the portfolio.
-    fn first_plan(&mut self, member: &Member) {
+    /// ends at its first plan, is offered to the portfolio. Once there is an incumbent, the
+    /// search gets at most `slice` (without an iteration cap): a "fast" first plan that is
+    /// not fast on this instance (pp's on a crowded map) must not eat the improvers' time.
+    fn first_plan(&mut self, member: &Member, slice: Duration) {
         let mut s = member.settings.clone();
-        s.time_limit = self
-            .run
-            .deadline()
-            .saturating_duration_since(Instant::now());
+        let mut deadline = self.run.deadline();
+        if self.run.best_cost().is_some() && s.max_iterations.is_none() {
+            deadline = deadline.min(Instant::now() + slice);
+        }
+        s.time_limit = deadline.saturating_duration_since(Instant::now());
         let sub = SolveContext::new(self.problem, &s, self.run.cancel_flag().clone())
             .ending_at_first_plan();
         let name = member.solver.name();
@@ -168,16 +163,65 @@ impl Portfolio<'_> {
         }
     }
 
+    /// Members in `active` take turns in time slices, at most `workers` at once (see the
+    /// module docs): a member's slice starts at `first` and doubles every round, except an
+    /// anytime member's that improved nothing in its last slice, which stays as it was, so
+    /// the members that pay on this instance get the time.
+    fn sliced(&mut self, mut active: Vec<&Member>, workers: usize, first: Duration) {
+        let run = self.run;
+        let mut slices: Vec<Duration> = vec![first; active.len()];
+        let mut round = 0u64;
+        'rounds: while !run.should_stop() && !active.is_empty() {
+            if active.len() <= workers {
+                // The members left fit the threads: no more turns, all run to the end.
+                run.set_stat("concurrent_from_ms", round_ms(run.elapsed_ms()));
+                let batch: Vec<(&Member, u64)> = active.iter().map(|&m| (m, round)).collect();
+                self.run_batch(&batch, run.deadline());
+                break;
+            }
+            let mut finished = Vec::new();
+            for (k0, chunk) in active.chunks(workers).enumerate() {
+                let at = k0 * workers;
+                let longest = slices[at..at + chunk.len()].iter().max().copied();
+                let deadline = (Instant::now() + longest.unwrap_or(first)).min(run.deadline());
+                let batch: Vec<(&Member, u64)> = chunk.iter().map(|&m| (m, round)).collect();
+                for (k, out) in self.run_batch(&batch, deadline).into_iter().enumerate() {
+                    if out.done_early {
+                        finished.push(chunk[k].solver.name());
+                    }
+                    if out.improved || !chunk[k].caps.anytime {
+                        slices[at + k] *= 2;
+                    }
+                }
+                run.add_stat("slices", chunk.len() as u64);
+                if run.should_stop() {
+                    break 'rounds;
+                }
+            }
+            let mut keep = active.iter().map(|m| !finished.contains(&m.solver.name()));
+            slices.retain(|_| keep.next().unwrap_or(true));
+            active.retain(|m| !finished.contains(&m.solver.name()));
+            round += 1;
+        }
+    }
+
     /// Offers every sub-run's improvement to the portfolio and the portfolio's incumbent to
     /// every sub-run that lacks it.
-    fn forward(&mut self, subs: &[(SolveContext, Settings)], members: &[(&Member, u64)]) {
-        for ((sub, _), (m, _)) in subs.iter().zip(members) {
+    /// `improved` records, per member, whether it has given the portfolio a plan.
+    fn forward(
+        &mut self,
+        subs: &[(SolveContext, Settings)],
+        members: &[(&Member, u64)],
+        improved: &mut [bool],
+    ) {
+        for (((sub, _), (m, _)), gave) in subs.iter().zip(members).zip(improved) {
             if let Some(c) = sub.best_cost()
                 && self.run.best_cost().is_none_or(|b| c < b)
                 && let Some(plan) = sub.best_plan()
                 && self.run.offer_tagged(plan, m.solver.name())
             {
                 self.best_by = Some(m.solver.name());
+                *gave = true;
             }
         }
         // A plan at the lower bound has stopped everyone: passing it on would only make the
@@ -196,9 +240,9 @@ impl Portfolio<'_> {
     }
 
     /// Runs `batch` concurrently, each member on its own thread until `deadline` (or the
-    /// shared stop), forwarding improvements. Returns, per member, whether it ended on its
-    /// own before its deadline without a proof (it has nothing more to give).
-    fn run_batch(&mut self, batch: &[(&Member, u64)], deadline: Instant) -> Vec<bool> {
+    /// shared stop), forwarding improvements. Returns, per member, how its run went.
+    fn run_batch(&mut self, batch: &[(&Member, u64)], deadline: Instant) -> Vec<BatchOutcome> {
+        let mut improved = vec![false; batch.len()];
         let subs: Vec<(SolveContext, Settings)> = batch
             .iter()
             .map(|&(m, round)| self.sub_run(m, round, deadline))
@@ -226,7 +270,7 @@ impl Portfolio<'_> {
                 .collect();
             while !done.iter().all(|d| d.load(Ordering::Acquire)) {
                 std::thread::sleep(POLL);
-                self.forward(&subs, batch);
+                self.forward(&subs, batch, &mut improved);
             }
             handles
                 .into_iter()
@@ -236,7 +280,7 @@ impl Portfolio<'_> {
                 })
                 .collect()
         });
-        self.forward(&subs, batch);
+        self.forward(&subs, batch, &mut improved);
         let mut early = Vec::with_capacity(batch.len());
         for (((m, _), (sub, _)), outcome) in batch.iter().zip(&subs).zip(outcomes) {
             let name = m.solver.name();
@@ -270,7 +314,13 @@ impl Portfolio<'_> {
                 _ => {}
             }
             // A failed member is not run again either.
-            early.push(failed || (!sub.should_stop() && sub.proof() == Proof::None));
+            early.push(BatchOutcome {
+                done_early: failed || (!sub.should_stop() && sub.proof() == Proof::None),
+                improved: false,
+            });
+        }
+        for (out, gave) in early.iter_mut().zip(improved) {
+            out.improved = gave;
         }
         early
     }

@@ -250,6 +250,7 @@ struct GroupOutcome {
     total: u64,
     plan: Plan,
     iterations: u64,
+    expansions: u64,
     merged: u64,
     used: [u64; 3],
     improved: [u64; 3],
@@ -290,6 +291,7 @@ impl Config<'_> {
         let sum = |f: &dyn Fn(&GroupOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
         let run = self.run;
         run.add_stat("lns_iterations", sum(&|o| o.iterations));
+        run.add_stat("lns_expansions", sum(&|o| o.expansions));
         // Every thread replays the same changes: thread 0's count is the number kept.
         run.add_stat("lns_merged", outcomes[0].merged);
         let by = |f: &dyn Fn(&GroupOutcome) -> [u64; 3]| -> Vec<u64> {
@@ -411,6 +413,7 @@ impl Config<'_> {
             total: worker.total(),
             plan: worker.plan(),
             iterations: worker.iterations,
+            expansions: worker.expansions(),
             merged: worker.merged,
             used: worker.picker.used,
             improved: worker.picker.improved,

@@ -104,6 +104,11 @@ impl<'a> Worker<'a> {
         w
     }
 
+    /// SIPP expansions of every repair so far.
+    pub fn expansions(&self) -> u64 {
+        self.planner.expansions
+    }
+
     /// The plan's objective value.
     pub fn total(&self) -> u64 {
         self.total
