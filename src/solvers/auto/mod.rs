@@ -15,8 +15,10 @@
 //!
 //! ## How it runs
 //! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
-//!    its first plan ([`SolveContext::ending_at_first_plan`]), which is offered to the portfolio: the
-//!    members that warm-start from the incumbent start from it.
+//!    its first plan ([`SolveContext::ending_at_first_plan`]), which is offered to the
+//!    portfolio: the members that warm-start from the incumbent start from it. Once there
+//!    is an incumbent, a later member's first plan gets one time slice at most (pp's "fast"
+//!    first plan takes longer than the whole limit on den312d with 500 agents).
 //! 2. Each member runs on its own sub-[`SolveContext`] that shares the portfolio's cancel flag and
 //!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
 //!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
@@ -27,22 +29,32 @@
 //! 3. The first member to prove optimality (its sub-run's proof, or any cost equal to the
 //!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
 //!
-//! With at least as many threads as members (`Settings::threads`, 0 = all cores) every
-//! member runs on its own scoped thread until the deadline. (Scoped OS threads rather than a
-//! rayon pool: a pool with fewer threads than members would queue a member behind an anytime
-//! one that never yields, and the polling thread, asleep but for microseconds a
-//! millisecond, must not take a pool thread. Each member runs with `threads = 1` and
-//! `restarts = 1`: the portfolio owns the threads.) With fewer, members are
-//! interleaved in rounds of time slices, at most `threads` at once: each member runs for the
-//! round's slice (`slice_ms`, doubled every round) and is then stopped. A member cannot be
-//! resumed, so the next round runs it afresh with the doubled slice — for an optimal search
-//! that is iterative doubling, which at most doubles its work; an anytime member restarts
-//! from the portfolio's incumbent (with a new seed, so pp tries new orders), losing little.
-//! The optimal searches take their turns first in every round, so that the round the
-//! deadline cuts short still gives them their longest slices.
-//! A member that ends before its slice without being stopped (pp having tried every order)
-//! has nothing left to give and is not run again; once the members left fit the threads,
-//! they all run to the deadline without further turns (`stats.concurrent_from_ms`).
+//! Members run on scoped OS threads rather than a rayon pool: a pool with fewer threads than
+//! members would queue a member behind an anytime one that never yields, and the polling
+//! thread, asleep but for microseconds a millisecond, must not take a pool thread. Each
+//! member runs with `threads = 1` and `restarts = 1`: the portfolio owns the threads.
+//!
+//! - **With an iteration cap** (`Settings::max_iterations`; `stats.mode = sequential`) the
+//!   members run one after another on one thread, optimal searches first, each once until
+//!   its cap, each starting from the incumbent the ones before it left. The schedule is in
+//!   units of work, so the plan is a function of the instance, the settings and the seed,
+//!   the same whatever `threads` is — as long as the deadline does not come first.
+//! - **With at least as many threads as members** (`Settings::threads`, 0 = all cores;
+//!   `concurrent`) every member runs on its own thread until the deadline.
+//! - **With fewer** (`sliced`) members take turns in time slices on the threads: whenever a
+//!   thread is free it takes the member that has waited longest, for that member's slice
+//!   (`slice_ms` at first), and stops it when the slice ends. A member cannot be resumed, so
+//!   its next turn runs it afresh from the portfolio's incumbent (with a new seed, so pp
+//!   tries new orders). A slice doubles after every turn — for an optimal search that is
+//!   iterative doubling, which at most doubles its work — except an anytime member's that
+//!   improved nothing in its last turn, which stays as it was: the members that pay on this
+//!   instance (LNS at scale) get the time. The optimal searches take the first turns.
+//!   A member that ends before its slice without being stopped (pp having tried every order)
+//!   has nothing left to give and is not run again; once the members left fit the threads,
+//!   they all run to the deadline without further turns (`stats.concurrent_from_ms`).
+//!
+//! Without a cap, which member runs when depends on the wall clock, so two runs with the
+//! same seed may return different plans (README, "auto").
 
 mod portfolio;
 #[cfg(test)]

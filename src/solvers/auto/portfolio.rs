@@ -1,7 +1,9 @@
 //! The portfolio's coordinator: first plans, members on their threads or in time slices,
 //! improvements forwarded between their runs, proofs collected.
 
+use std::collections::VecDeque;
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -69,20 +71,14 @@ pub(super) fn portfolio(
     } else if settings.max_iterations.is_some() {
         run.set_stat("mode", "sequential");
         run.set_stat("workers", 1u64);
-        for m in order {
-            if run.should_stop() {
-                break;
-            }
-            p.run_batch(&[(m, 0)], run.deadline());
-        }
+        p.schedule(order, 1, Duration::ZERO, true);
     } else if workers >= members.len() {
         run.set_stat("mode", "concurrent");
-        let batch: Vec<(&Member, u64)> = members.iter().map(|m| (m, 0)).collect();
-        p.run_batch(&batch, run.deadline());
+        p.schedule(order, workers, Duration::ZERO, true);
     } else {
         run.set_stat("mode", "sliced");
         run.set_stat("first_slice_ms", first_slice.as_secs_f64() * 1e3);
-        p.sliced(order, workers, first_slice);
+        p.schedule(order, workers, first_slice, false);
     }
     if let Some(by) = p.best_by {
         run.set_stat("best_by", by);
@@ -97,14 +93,6 @@ pub(super) fn portfolio(
         run.set_stat("member_errors", p.errors);
     }
     Ok(())
-}
-
-/// How one member's run in a batch went.
-struct BatchOutcome {
-    /// It ended on its own before its deadline without a proof: nothing more to give.
-    done_early: bool,
-    /// It gave the portfolio a plan cheaper than the incumbent.
-    improved: bool,
 }
 
 /// The coordinator's view of one portfolio solve.
@@ -163,73 +151,117 @@ impl Portfolio<'_> {
         }
     }
 
-    /// Members in `active` take turns in time slices, at most `workers` at once (see the
-    /// module docs): a member's slice starts at `first` and doubles every round, except an
-    /// anytime member's that improved nothing in its last slice, which stays as it was, so
-    /// the members that pay on this instance get the time.
-    fn sliced(&mut self, mut active: Vec<&Member>, workers: usize, first: Duration) {
+    /// Runs the members in `order` on `workers` threads, forwarding improvements between
+    /// their runs; with `to_end`, each once, until the deadline (or its cap), in order.
+    /// Otherwise they take turns in time slices (see the module docs): whenever a thread is free it takes the member that has waited longest, for
+    /// that member's slice: it starts at `first` and doubles after every turn, except an
+    /// anytime member's that improved nothing in its last turn, which stays as it was. So
+    /// the members that pay on this instance get the time, and on two threads one improver
+    /// can run its long turns while the other thread cycles through the rest.
+    fn schedule(&mut self, order: Vec<&Member>, workers: usize, first: Duration, to_end: bool) {
         let run = self.run;
-        let mut slices: Vec<Duration> = vec![first; active.len()];
-        let mut round = 0u64;
-        'rounds: while !run.should_stop() && !active.is_empty() {
-            if active.len() <= workers {
-                // The members left fit the threads: no more turns, all run to the end.
-                run.set_stat("concurrent_from_ms", round_ms(run.elapsed_ms()));
-                let batch: Vec<(&Member, u64)> = active.iter().map(|&m| (m, round)).collect();
-                self.run_batch(&batch, run.deadline());
-                break;
-            }
-            let mut finished = Vec::new();
-            for (k0, chunk) in active.chunks(workers).enumerate() {
-                let at = k0 * workers;
-                let longest = slices[at..at + chunk.len()].iter().max().copied();
-                let deadline = (Instant::now() + longest.unwrap_or(first)).min(run.deadline());
-                let batch: Vec<(&Member, u64)> = chunk.iter().map(|&m| (m, round)).collect();
-                for (k, out) in self.run_batch(&batch, deadline).into_iter().enumerate() {
-                    if out.done_early {
-                        finished.push(chunk[k].solver.name());
+        let problem = self.problem;
+        let mut slices: Vec<Duration> = vec![first; order.len()];
+        let mut turns: Vec<u64> = vec![0; order.len()];
+        let mut retired: Vec<bool> = vec![false; order.len()];
+        let mut queue: VecDeque<usize> = (0..order.len()).collect();
+        let (mut sliced, mut concurrent_from) = (false, false);
+        std::thread::scope(|scope| {
+            let mut running: Vec<Turn<'_>> = Vec::new();
+            loop {
+                while running.len() < workers && !run.should_stop() {
+                    let Some(k) = queue.pop_front() else { break };
+                    let left = retired.iter().filter(|&&r| !r).count();
+                    // The members left fit the threads: no more turns, all run to the end.
+                    let last = to_end || left <= workers;
+                    let deadline = if last {
+                        if sliced && !concurrent_from {
+                            concurrent_from = true;
+                            run.set_stat("concurrent_from_ms", round_ms(run.elapsed_ms()));
+                        }
+                        run.deadline()
+                    } else {
+                        sliced = true;
+                        run.add_stat("slices", 1u64);
+                        (Instant::now() + slices[k]).min(run.deadline())
+                    };
+                    let (sub, settings) = self.sub_run(order[k], turns[k], deadline);
+                    let sub = Arc::new(sub);
+                    let done = Arc::new(AtomicBool::new(false));
+                    let (m, s2, flag) = (order[k], settings, done.clone());
+                    let sub2 = sub.clone();
+                    let handle = scope.spawn(move || {
+                        let r =
+                            catch_unwind(AssertUnwindSafe(|| m.solver.solve(problem, &s2, &sub2)));
+                        flag.store(true, Ordering::Release);
+                        r.map_err(panic_message)
+                    });
+                    turns[k] += 1;
+                    running.push(Turn {
+                        k,
+                        sub,
+                        done,
+                        handle,
+                        improved: false,
+                        last,
+                    });
+                }
+                if running.is_empty() {
+                    break;
+                }
+                std::thread::sleep(POLL);
+                for t in &mut running {
+                    t.improved |= self.take_improvement(&t.sub, order[t.k]);
+                }
+                self.pass_on(running.iter().map(|t| &*t.sub));
+                let mut i = 0;
+                while i < running.len() {
+                    if !running[i].done.load(Ordering::Acquire) {
+                        i += 1;
+                        continue;
                     }
-                    if out.improved || !chunk[k].caps.anytime {
-                        slices[at + k] *= 2;
+                    let t = running.swap_remove(i);
+                    let outcome = t
+                        .handle
+                        .join()
+                        .unwrap_or_else(|_| Err("member thread panicked".into()));
+                    let improved = t.improved | self.take_improvement(&t.sub, order[t.k]);
+                    let done_early = self.collect(order[t.k], &t.sub, outcome);
+                    if done_early || t.last {
+                        retired[t.k] = true;
+                    } else {
+                        if improved || !order[t.k].caps.anytime {
+                            slices[t.k] *= 2;
+                        }
+                        queue.push_back(t.k);
                     }
                 }
-                run.add_stat("slices", chunk.len() as u64);
-                if run.should_stop() {
-                    break 'rounds;
-                }
             }
-            let mut keep = active.iter().map(|m| !finished.contains(&m.solver.name()));
-            slices.retain(|_| keep.next().unwrap_or(true));
-            active.retain(|m| !finished.contains(&m.solver.name()));
-            round += 1;
-        }
+        });
     }
 
-    /// Offers every sub-run's improvement to the portfolio and the portfolio's incumbent to
-    /// every sub-run that lacks it.
-    /// `improved` records, per member, whether it has given the portfolio a plan.
-    fn forward(
-        &mut self,
-        subs: &[(SolveContext, Settings)],
-        members: &[(&Member, u64)],
-        improved: &mut [bool],
-    ) {
-        for (((sub, _), (m, _)), gave) in subs.iter().zip(members).zip(improved) {
-            if let Some(c) = sub.best_cost()
-                && self.run.best_cost().is_none_or(|b| c < b)
-                && let Some(plan) = sub.best_plan()
-                && self.run.offer_tagged(plan, m.solver.name())
-            {
-                self.best_by = Some(m.solver.name());
-                *gave = true;
-            }
+    /// Offers `sub`'s plan to the portfolio when it is cheaper, tagged with `member`'s
+    /// name; returns whether it was.
+    fn take_improvement(&mut self, sub: &SolveContext, member: &Member) -> bool {
+        if let Some(c) = sub.best_cost()
+            && self.run.best_cost().is_none_or(|b| c < b)
+            && let Some(plan) = sub.best_plan()
+            && self.run.offer_tagged(plan, member.solver.name())
+        {
+            self.best_by = Some(member.solver.name());
+            return true;
         }
+        false
+    }
+
+    /// Offers the portfolio's incumbent to every sub-run that lacks it.
+    fn pass_on<'s>(&self, subs: impl Iterator<Item = &'s SolveContext>) {
         // A plan at the lower bound has stopped everyone: passing it on would only make the
         // other sub-runs claim its proof.
         if let Some(best) = self.run.best_cost()
             && best > self.run.lower_bound()
         {
-            for (sub, _) in subs {
+            for sub in subs {
                 if sub.best_cost().is_none_or(|c| c > best)
                     && let Some(plan) = self.run.best_plan()
                 {
@@ -239,89 +271,66 @@ impl Portfolio<'_> {
         }
     }
 
-    /// Runs `batch` concurrently, each member on its own thread until `deadline` (or the
-    /// shared stop), forwarding improvements. Returns, per member, how its run went.
-    fn run_batch(&mut self, batch: &[(&Member, u64)], deadline: Instant) -> Vec<BatchOutcome> {
-        let mut improved = vec![false; batch.len()];
-        let subs: Vec<(SolveContext, Settings)> = batch
-            .iter()
-            .map(|&(m, round)| self.sub_run(m, round, deadline))
-            .collect();
-        let done: Vec<AtomicBool> = batch.iter().map(|_| AtomicBool::new(false)).collect();
-        let problem = self.problem;
-        let outcomes: Vec<Result<Result<(), SolveError>, String>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = batch
-                .iter()
-                .zip(&subs)
-                .zip(&done)
-                .map(|((&(m, _), (sub, s)), flag)| {
-                    scope.spawn(move || {
-                        let r = catch_unwind(AssertUnwindSafe(|| m.solver.solve(problem, s, sub)))
-                            .map_err(|p| {
-                                p.downcast_ref::<String>()
-                                    .cloned()
-                                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                                    .unwrap_or_else(|| "(no message)".into())
-                            });
-                        flag.store(true, Ordering::Release);
-                        r
-                    })
-                })
-                .collect();
-            while !done.iter().all(|d| d.load(Ordering::Acquire)) {
-                std::thread::sleep(POLL);
-                self.forward(&subs, batch, &mut improved);
+    /// Records how `member`'s run `sub` ended (its error, its proof); returns whether it
+    /// ended on its own before its deadline without a proof, or failed: either way it has
+    /// nothing more to give.
+    fn collect(
+        &mut self,
+        member: &Member,
+        sub: &SolveContext,
+        outcome: Result<Result<(), SolveError>, String>,
+    ) -> bool {
+        let name = member.solver.name();
+        let failed = match outcome {
+            Ok(Ok(())) => false,
+            Ok(Err(e)) => {
+                self.errors.insert(name.into(), e.to_string().into());
+                true
             }
-            handles
-                .into_iter()
-                .map(|h| {
-                    h.join()
-                        .unwrap_or_else(|_| Err("member thread panicked".into()))
-                })
-                .collect()
-        });
-        self.forward(&subs, batch, &mut improved);
-        let mut early = Vec::with_capacity(batch.len());
-        for (((m, _), (sub, _)), outcome) in batch.iter().zip(&subs).zip(outcomes) {
-            let name = m.solver.name();
-            let failed = match outcome {
-                Ok(Ok(())) => false,
-                Ok(Err(e)) => {
-                    self.errors.insert(name.into(), e.to_string().into());
-                    true
-                }
-                Err(panic) => {
-                    self.errors
-                        .insert(name.into(), format!("panicked: {panic}").into());
-                    true
-                }
-            };
-            match sub.proof() {
-                Proof::Optimal if self.proved_by.is_none() => {
-                    self.proved_by = Some(name);
-                    self.run.prove_optimal();
-                }
-                Proof::Infeasible if self.run.best_cost().is_none() => {
-                    self.proved_by = Some(name);
-                    self.run.prove_infeasible();
-                }
-                Proof::Infeasible => {
-                    self.errors.insert(
-                        name.into(),
-                        "claimed infeasibility although a plan is known".into(),
-                    );
-                }
-                _ => {}
+            Err(panic) => {
+                self.errors
+                    .insert(name.into(), format!("panicked: {panic}").into());
+                true
             }
-            // A failed member is not run again either.
-            early.push(BatchOutcome {
-                done_early: failed || (!sub.should_stop() && sub.proof() == Proof::None),
-                improved: false,
-            });
+        };
+        match sub.proof() {
+            Proof::Optimal if self.proved_by.is_none() => {
+                self.proved_by = Some(name);
+                self.run.prove_optimal();
+            }
+            Proof::Infeasible if self.run.best_cost().is_none() => {
+                self.proved_by = Some(name);
+                self.run.prove_infeasible();
+            }
+            Proof::Infeasible => {
+                self.errors.insert(
+                    name.into(),
+                    "claimed infeasibility although a plan is known".into(),
+                );
+            }
+            _ => {}
         }
-        for (out, gave) in early.iter_mut().zip(improved) {
-            out.improved = gave;
-        }
-        early
+        failed || (!sub.should_stop() && sub.proof() == Proof::None)
     }
+}
+
+/// One member's turn on a thread of [`Portfolio::schedule`].
+struct Turn<'s> {
+    /// The member's index in the schedule's order.
+    k: usize,
+    sub: Arc<SolveContext>,
+    done: Arc<AtomicBool>,
+    handle: std::thread::ScopedJoinHandle<'s, Result<Result<(), SolveError>, String>>,
+    /// Whether it has given the portfolio a plan during this turn.
+    improved: bool,
+    /// Whether this turn runs to the deadline (the member is not run again).
+    last: bool,
+}
+
+/// A panic's message.
+fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "(no message)".into())
 }

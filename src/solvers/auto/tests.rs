@@ -176,10 +176,11 @@ fn one_thread_interleaves_and_reruns_with_longer_slices() {
 #[test]
 fn members_that_fit_the_threads_stop_taking_turns() {
     let (p, _) = corridor();
-    // pp is done after its first slice; the prover then runs alone until it proves.
+    // pp is done after its first slice; the prover, whose turn comes next, is then the only
+    // member left, so it runs alone until it proves, without a slice of its own.
     let r = crate::solve(&p, &Fixed(vec![&SLOW], 20), &settings(1));
     assert_eq!(r.cost, Some(10));
-    assert_eq!(r.stats["slices"], 2, "{:?}", r.stats);
+    assert_eq!(r.stats["slices"], 1, "{:?}", r.stats);
     assert!(r.stats.contains_key("concurrent_from_ms"));
     assert_eq!(r.stats["proved_by"], "slow_prover");
 }
