@@ -8,6 +8,9 @@
 //! classic rule: the neighbour stands on the cell being entered); such neighbours inherit the
 //! priority and must move now. If one of them cannot, it stays, which breaks the move that
 //! pushed it, and the pusher tries its next cell. An agent with no legal cell stays.
+//! From √½ on, where a pushed agent can only leave straight ahead of its pusher, the pusher
+//! may instead wait and have the occupant step aside, so the cell is free the step after
+//! (see `wait_and_clear`).
 //!
 //! At separations below √½ this is exactly Okumura et al.'s PIBT (vertex and swap conflicts);
 //! at 0.8 it also refuses to enter a cell another agent leaves at a right angle; at 1 and
@@ -49,6 +52,8 @@ pub(super) struct Pibt<'a> {
     near: Vec<u32>,
     /// A random tie-breaker per cell, redrawn every step.
     tie: Vec<u32>,
+    /// How many more clearings (see [`Pibt::wait_and_clear`]) this step may make.
+    clears: usize,
     /// Failed steps by cause: a constraint breaks the separation, an agent has no legal
     /// move, the finished step breaks it.
     pub fails: [u64; 3],
@@ -70,6 +75,7 @@ impl<'a> Pibt<'a> {
             deciding: vec![false; n],
             near: Vec::new(),
             tie: vec![0; grid.len()],
+            clears: 0,
             fails: [0; 3],
         }
     }
@@ -96,6 +102,7 @@ impl<'a> Pibt<'a> {
             }
         }
         self.next.fill(Cell::NONE);
+        self.clears = 2 * from.len();
         let mut ok = true;
         for &(who, at) in constraints {
             let w = who as usize;
@@ -238,9 +245,18 @@ impl<'a> Pibt<'a> {
         }
         self.deciding[i] = true;
         let mut decided = false;
+        let mut first = true;
         for (rank, &(_, u)) in cand.iter().enumerate() {
             if u == forbid || !self.legal(from, i, u, base) {
                 continue;
+            }
+            // Asked to vacate (`forbid` is its own cell), an agent whose way out is blocked
+            // may still clear that way for the next step.
+            let clear = first && swap == NO_AGENT && (forbid == a || !forbid_wait(dist, a, u));
+            first = false;
+            if clear && self.head_on(from, i, u) && self.wait_and_clear(from, i, u, base) {
+                decided = true;
+                break;
             }
             self.fix(i, u);
             self.push_blocked(from, i, base, end);
@@ -253,7 +269,7 @@ impl<'a> Pibt<'a> {
                 break;
             }
             self.unfix(i);
-            if rank == 0 && swap == NO_AGENT && self.wait_and_clear(from, i, u, base) {
+            if clear && self.wait_and_clear(from, i, u, base) {
                 decided = true;
                 break;
             }
@@ -267,10 +283,13 @@ impl<'a> Pibt<'a> {
     }
 
     /// From separation √½ on, an agent may enter an occupied cell only behind an occupant
-    /// leaving straight ahead. When agent `i`'s best cell `u` is held by an agent that could
-    /// not leave that way (it fell back to waiting), `i` waits instead and the occupant
-    /// leaves `u` in whatever legal direction suits it best, so that `u` is free next step
-    /// (without this, a high-priority agent walks around every resting agent in its way).
+    /// leaving straight ahead. When agent `i`'s first choice `u` is held by an agent that
+    /// cannot leave that way (it fell back to waiting, or it meets `i` head on), `i` waits
+    /// instead and the occupant leaves `u` in whatever legal direction suits it best, so
+    /// that `u` is free next step: priority inheritance that vacates cells one step ahead
+    /// (without it, a high-priority agent walks around every resting agent in its way, and
+    /// two agents heading for each other's cells never pass). The waiting `i` stays on its
+    /// cell, so an agent pushing `i` sees its move fail and tries its next cell.
     fn wait_and_clear(&mut self, from: &[Cell], i: usize, u: Cell, base: usize) -> bool {
         let a = from[i];
         let j = self.occupied[u.index()];
@@ -278,17 +297,35 @@ impl<'a> Pibt<'a> {
             || u == a
             || j == NO_AGENT
             || self.deciding[j as usize]
-            || self.next[j as usize] != u
-            || forbid_wait(self.dist[i], a, u)
+            || (self.next[j as usize] != u && self.next[j as usize] != Cell::NONE)
+            || self.clears == 0
             || !self.legal(from, i, a, base)
         {
             return false;
         }
-        self.unfix(j as usize);
+        // Every clearing fixes one more wait; the budget bounds a step's work when clearings
+        // re-decide agents that earlier clearings fixed.
+        self.clears -= 1;
+        if self.next[j as usize] == u {
+            self.unfix(j as usize);
+        }
         self.fix(i, a);
         self.deciding[i] = false;
         self.decide(from, j as usize, u);
         true
+    }
+
+    /// Whether agent `i` stepping onto `u` meets the undecided occupant of `u` head on: the
+    /// occupant is heading for `i`'s cell. Pushing it straight ahead would only move the pair
+    /// along in the same order (from separation √½ on, a pushed agent can only go straight),
+    /// so the occupant must step aside while `i` waits.
+    fn head_on(&self, from: &[Cell], i: usize, u: Cell) -> bool {
+        let j = self.occupied[u.index()];
+        self.no_following_undecided
+            && j != NO_AGENT
+            && j as usize != i
+            && self.next[j as usize] == Cell::NONE
+            && self.dist[j as usize].get(from[i]) < self.dist[j as usize].get(u)
     }
 
     /// The swap emulation of lacam3's PIBT (after push and swap), below separation 1: when
