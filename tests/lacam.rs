@@ -108,6 +108,38 @@ fn a_swap_in_a_corridor_is_infeasible_and_a_pocket_makes_it_solvable() {
     }
 }
 
+/// At 0.8 a pushed agent can only leave straight ahead of its pusher, so two agents heading
+/// for each other's cells pass only when one waits while the other steps aside. On an open
+/// 10 × 10 grid with 32 adjacent pairs to swap, PIBT doing that itself reaches the first plan
+/// in a median of under 120 configurations over eight seeds (about 75; pushing the pair along
+/// straight instead, about 200).
+#[test]
+fn head_on_pairs_pass_at_separation_0_8_without_a_long_search() {
+    let grid = Arc::new(Grid::new(10, 10, |_, _| true));
+    let mut pairs = Vec::new();
+    for y in 1..9 {
+        for x in (1..8).step_by(2) {
+            pairs.push(([x, y], [x + 1, y]));
+            pairs.push(([x + 1, y], [x, y]));
+        }
+    }
+    let inst = Instance::from_coords("swaps", grid, &pairs, 0.8).unwrap();
+    let p = Problem::new(inst);
+    let mut configurations: Vec<u64> = (1..=8)
+        .map(|seed| {
+            let mut s = settings(20_000);
+            s.seed = seed;
+            s.params.insert("anytime".into(), "false".into());
+            let r = solve_by_name(&p, "lacam", &s).unwrap();
+            assert_eq!(r.status, Status::Solved, "seed {seed}: {:?}", r.error);
+            r.stats["configurations"].as_u64().unwrap()
+        })
+        .collect();
+    configurations.sort_unstable();
+    let median = (configurations[3] + configurations[4]) / 2;
+    assert!(median < 120, "configurations {configurations:?}");
+}
+
 #[test]
 fn soc_plans_are_priced_by_soc_and_never_beat_its_optimum() {
     let mut compared = 0;
