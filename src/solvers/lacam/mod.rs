@@ -52,6 +52,14 @@ const RESTART_RATE: Param = Param {
            configuration instead (diversifies the refinement)",
 };
 
+/// How many PIBT draws an expansion may make before the first plan.
+const ATTEMPTS: Param = Param {
+    name: "attempts",
+    default: "4",
+    help: "before the first plan, PIBT steps drawn per expansion (with fresh tie-breaks) \
+           while they only reach known configurations; 1 draws once",
+};
+
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
@@ -66,7 +74,7 @@ impl Solver for Lacam {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[ANYTIME, RESTART_RATE]
+        &[ANYTIME, RESTART_RATE, ATTEMPTS]
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -99,6 +107,12 @@ impl Solver for Lacam {
                 "parameter `restart_rate`: {restart_rate} is not a probability"
             )));
         }
+        let attempts: u32 = ATTEMPTS.read(settings)?;
+        if attempts == 0 {
+            return Err(SolveError::Settings(
+                "parameter `attempts`: must be at least 1".into(),
+            ));
+        }
         let mut stop = StopCheck::new(run, settings.max_iterations);
         // The tables are built here on first use; the clock is read between agents so a
         // thousand builds cannot run far past the deadline.
@@ -110,7 +124,7 @@ impl Solver for Lacam {
             dist.push(problem.distance(i));
         }
         let rng = rng_for(settings.seed, &[STREAM]);
-        let mut search = Search::new(problem, dist, rng, restart_rate);
+        let mut search = Search::new(problem, dist, rng, restart_rate, attempts);
         let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
         let outcome = search.run(&mut stop, max_nodes, |s| {
             if let Some(plan) = s.plan() {

@@ -84,6 +84,8 @@ pub(super) struct Search<'a> {
     pibt: Pibt<'a>,
     rng: Rng,
     restart_rate: f64,
+    /// PIBT draws per expansion while they only reach known configurations.
+    attempts: u32,
     open: Vec<u32>,
     goal: Option<u32>,
     /// Scratch: the order of the node `order_of` was last computed for.
@@ -106,6 +108,7 @@ impl<'a> Search<'a> {
         dist: Vec<&'a DistanceTable>,
         rng: Rng,
         restart_rate: f64,
+        attempts: u32,
     ) -> Self {
         let n = problem.num_agents();
         let goals: Vec<Cell> = (0..n).map(|i| problem.goal(i)).collect();
@@ -133,6 +136,7 @@ impl<'a> Search<'a> {
             }],
             rng,
             restart_rate,
+            attempts,
             open: vec![0],
             goal: None,
             order: Vec::with_capacity(n),
@@ -281,14 +285,32 @@ impl<'a> Search<'a> {
                 q = c.parent;
             }
             self.fixed.reverse();
-            if !self.pibt.step(
-                &self.current,
-                &self.order,
-                &self.fixed,
-                &mut self.rng,
-                &mut self.succ,
-            ) {
-                self.counters.pibt_failures += 1;
+            // Until the first plan, a step that only returns to a known configuration is
+            // drawn again, with fresh tie-breaks, up to `attempts` times: in jams PIBT's
+            // first answer often cycles. Refinement wants the known edges, so it draws once.
+            let attempts = if self.goal.is_none() {
+                self.attempts
+            } else {
+                1
+            };
+            let mut found = false;
+            for _ in 0..attempts {
+                if !self.pibt.step(
+                    &self.current,
+                    &self.order,
+                    &self.fixed,
+                    &mut self.rng,
+                    &mut self.succ,
+                ) {
+                    self.counters.pibt_failures += 1;
+                    continue;
+                }
+                found = true;
+                if self.table.find(&self.succ).is_none() {
+                    break;
+                }
+            }
+            if !found {
                 continue;
             }
             let cost = self.edge_cost(&self.current, &self.succ);

@@ -65,8 +65,30 @@ impl ConfigTable {
         }
     }
 
+    /// The id of `config`, if it is stored.
+    pub fn find(&mut self, config: &[Cell]) -> Option<u32> {
+        self.probe(config).2
+    }
+
     /// The id of `config`, inserting it if it is new; the flag says whether it was.
     pub fn find_or_insert(&mut self, config: &[Cell]) -> (u32, bool) {
+        let (h, s, found) = self.probe(config);
+        if let Some(id) = found {
+            return (id, false);
+        }
+        let id = self.hashes.len() as u32;
+        self.words.extend_from_slice(&self.key);
+        self.hashes.push(h);
+        self.slots[s] = id + 1;
+        if 2 * self.hashes.len() > self.slots.len() {
+            self.grow();
+        }
+        (id, true)
+    }
+
+    /// Encodes `config` into `key` and looks it up: its hash, the slot where it is or would
+    /// go, and its id if stored.
+    fn probe(&mut self, config: &[Cell]) -> (u64, usize, Option<u32>) {
         self.key.clear();
         for c in config {
             self.key.push(c.0 as u16);
@@ -84,24 +106,16 @@ impl ConfigTable {
         let mut s = h as usize & mask;
         loop {
             match self.slots[s] {
-                0 => break,
+                0 => return (h, s, None),
                 k => {
                     let id = k - 1;
                     if self.hashes[id as usize] == h && self.words(id) == self.key.as_slice() {
-                        return (id, false);
+                        return (h, s, Some(id));
                     }
                 }
             }
             s = (s + 1) & mask;
         }
-        let id = self.hashes.len() as u32;
-        self.words.extend_from_slice(&self.key);
-        self.hashes.push(h);
-        self.slots[s] = id + 1;
-        if 2 * self.hashes.len() > self.slots.len() {
-            self.grow();
-        }
-        (id, true)
     }
 
     fn grow(&mut self) {
@@ -128,7 +142,9 @@ mod tests {
             let mut t = ConfigTable::new(3, cells);
             let config = |k: u32| [Cell(k), Cell(k * 7 % cells as u32), Cell(k / 2)];
             for k in 0..3000u32 {
+                assert_eq!(t.find(&config(k)), None);
                 assert_eq!(t.find_or_insert(&config(k)), (k, true));
+                assert_eq!(t.find(&config(k)), Some(k));
             }
             let mut out = Vec::new();
             for k in (0..3000u32).rev() {
