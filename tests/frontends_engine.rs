@@ -172,3 +172,33 @@ fn experiment_reruns_reuse_results_and_other_settings_are_refused() {
     );
     assert!(err.contains("have 200"), "{err}");
 }
+
+/// One scenario at two separations is two tasks (two keys), and each result line says which
+/// separation it was solved at.
+#[test]
+fn a_scenario_at_two_separations_is_two_tasks() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut opts = BatchOptions::new(dir.path().join("r.jsonl"));
+    opts.progress = Progress::Off;
+    let scen = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/movingai/empty-8-8/empty-8-8-random-1.scen"
+    );
+    let t: Vec<Task> = [0.5, 0.8]
+        .into_iter()
+        .map(|d| {
+            let source = Source::scenario(None, scen, 4, Some(d));
+            Task::new(source, "pp", None, Settings::default())
+        })
+        .collect();
+    assert_ne!(t[0].key, t[1].key);
+    let s = run_batch(t, &opts).unwrap();
+    assert_eq!(s.error, 0);
+    let mut seps: Vec<f64> = read_results(&opts.out)
+        .unwrap()
+        .iter()
+        .map(|r| r.separation.unwrap())
+        .collect();
+    seps.sort_by(f64::total_cmp);
+    assert_eq!(seps, [0.5, 0.8]);
+}

@@ -412,7 +412,11 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
                 k,
                 s.separation,
             )
-            .with_key(format!("{}#k{k}", scen.display()))
+            .with_key(format!(
+                "{}#k{k}{}",
+                scen.display(),
+                super::source::separation_suffix(s.separation)
+            ))
         })
         .collect())
 }

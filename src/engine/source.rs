@@ -58,6 +58,11 @@ fn stem(path: &Path) -> String {
         .unwrap_or_else(|| path.display().to_string())
 }
 
+/// The key suffix of a separation override: empty without one.
+pub(crate) fn separation_suffix(separation: Option<f64>) -> String {
+    separation.map_or_else(String::new, |d| format!("@d{d}"))
+}
+
 impl Source {
     fn new(key: String, name: String, loader: Loader) -> Source {
         Source(Arc::new(Inner {
@@ -75,12 +80,13 @@ impl Source {
         Source::new(name.clone(), name, Loader::Ready(instance))
     }
 
-    /// An instance file (`.json`, see [`crate::format::instance_json`]), read when first needed; `separation` overrides
-    /// the file's own. Its key is the path as given.
+    /// An instance file (`.json`, see [`crate::format::instance_json`]), read when first
+    /// needed; `separation` overrides the file's own. Its key is the path as given, plus
+    /// `@d<separation>` when overridden, so one file at two separations is two tasks.
     pub fn file(path: impl Into<PathBuf>, separation: Option<f64>) -> Source {
         let path = path.into();
         Source::new(
-            path.display().to_string(),
+            format!("{}{}", path.display(), separation_suffix(separation)),
             stem(&path),
             Loader::File { path, separation },
         )
@@ -88,7 +94,7 @@ impl Source {
 
     /// The first `agents` agents of a Moving AI scenario. Without `map`, the map is the file
     /// the scenario's first line names, looked up next to the scenario. The separation
-    /// defaults to 0.8. Its key is `<scen path>#k<agents>`.
+    /// defaults to 0.8. Its key is `<scen path>#k<agents>`, plus `@d<separation>` when given.
     pub fn scenario(
         map: Option<PathBuf>,
         scen: impl Into<PathBuf>,
@@ -97,7 +103,11 @@ impl Source {
     ) -> Source {
         let scen = scen.into();
         Source::new(
-            format!("{}#k{agents}", scen.display()),
+            format!(
+                "{}#k{agents}{}",
+                scen.display(),
+                separation_suffix(separation)
+            ),
             format!("{}-k{agents}", stem(&scen)),
             Loader::Scenario {
                 map,

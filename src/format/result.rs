@@ -5,7 +5,7 @@
 //!  "optimal": false, "cost": 141, "soc": 143, "makespan": 44, "lower_bound": 137,
 //!  "first_cost": 152, "first_solution_ms": 0.41, "best_solution_ms": 212.7, "time_ms": 5000.3,
 //!  "paths": [[[0, 0], [1, 0], "..."], "..."], "trace": [[0.41, 152], [3.2, 147], [212.7, 141]],
-//!  "seed": 1, "num_agents": 5, "width": 30, "height": 30,
+//!  "seed": 1, "num_agents": 5, "width": 30, "height": 30, "separation": 0.8,
 //!  "stats": {"iterations": 81234, "tree_vertices": 40211}, "error": null}
 //! ```
 //!
@@ -111,6 +111,10 @@ pub struct SolveResult {
     /// Height of the instance's grid.
     #[serde(default)]
     pub height: Option<u32>,
+    /// The instance's separation (see [`crate::model::separation`]): results of one scenario
+    /// at two separations stay apart.
+    #[serde(default)]
+    pub separation: Option<f64>,
     /// The solver's settings and counters.
     pub stats: Map<String, Value>,
     /// What went wrong, for `status: "error"`.
@@ -142,6 +146,7 @@ impl SolveResult {
             num_agents: None,
             width: None,
             height: None,
+            separation: None,
             stats: Map::new(),
             error: None,
         }

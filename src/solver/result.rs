@@ -34,6 +34,7 @@ pub fn solve_with_cancel(
     result.num_agents = Some(instance.num_agents());
     result.width = Some(instance.grid().width());
     result.height = Some(instance.grid().height());
+    result.separation = Some(instance.separation());
     result.stats = settings.to_stats();
 
     let checked = check_settings(solver, settings).and_then(|()| {
