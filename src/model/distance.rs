@@ -1,47 +1,144 @@
 //! Single-agent shortest-path distances: the heuristic and the lower bound of every solver.
 //!
 //! With static obstacles, the distance from any cell to an agent's goal on the free grid
-//! (other agents ignored) never changes, so it is computed by one breadth-first search from
-//! the goal into a flat array indexed by cell id, and every solver reads it: A*'s heuristic,
-//! the greedy extensions of MA-RRT*, PIBT's preference order, and the lower bound (see
-//! [the costs](crate::model#costs)). A [`crate::model::Problem`] builds each agent's table the
-//! first time a solver asks for it, so building them is part of the timed solve.
+//! (other agents ignored) never changes, so it is one breadth-first search from the goal into
+//! a flat array indexed by cell id, and every solver reads it: A*'s heuristic, the greedy
+//! extensions of MA-RRT*, PIBT's preference order, and the lower bound (see
+//! [the costs](crate::model#costs)).
+//!
+//! At a thousand agents on a large map, whole tables cost more than the searches need: a
+//! search near the goals reads only the cells a few steps around the agents. So a table made
+//! by [`DistanceTable::lazy`] keeps its BFS frontier and resumes it only when a cell not yet
+//! reached is read, stopping as soon as that cell has its distance (BFS assigns a cell its
+//! final distance the moment it is discovered). The array holds atomics so that a table
+//! shared by every thread is read with plain loads; the frontier sits behind a mutex that
+//! only a read of an unreached cell takes. Values are stored in the narrowest integer that
+//! can hold every distance of the grid (`u16` while the free cells number at most 65 535,
+//! with `u16::MAX` kept as the "not reached" marker), which halves the memory of a thousand
+//! tables on a 256×256 map.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU16, AtomicU32, Ordering::*};
+
+use parking_lot::Mutex;
 
 use super::grid::{Cell, Grid};
 
-/// Distances to one cell from every cell of a grid (the motion graph is undirected).
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// The per-cell distances, in the narrowest type the grid allows. Every value equal to the
+/// type's maximum means "not reached (yet)".
+#[derive(Debug)]
+enum Cells {
+    Narrow(Box<[AtomicU16]>),
+    Wide(Box<[AtomicU32]>),
+}
+
+impl Cells {
+    /// An array of `len` unreached cells, `u16` when at most `free` distances must fit.
+    fn new(len: usize, free: usize) -> Cells {
+        if free <= usize::from(u16::MAX) {
+            Cells::Narrow((0..len).map(|_| AtomicU16::new(u16::MAX)).collect())
+        } else {
+            Cells::Wide((0..len).map(|_| AtomicU32::new(u32::MAX)).collect())
+        }
+    }
+
+    /// The value at `i`, widened; [`DistanceTable::UNREACHABLE`] when not reached.
+    #[inline(always)]
+    fn load(&self, i: usize) -> u32 {
+        match self {
+            Cells::Narrow(v) => {
+                let d = v[i].load(Relaxed);
+                if d == u16::MAX {
+                    DistanceTable::UNREACHABLE
+                } else {
+                    u32::from(d)
+                }
+            }
+            Cells::Wide(v) => v[i].load(Relaxed),
+        }
+    }
+
+    /// Stores `d` (always below the type's maximum: a distance is at most free cells − 1).
+    #[inline(always)]
+    fn store(&self, i: usize, d: u32) {
+        match self {
+            Cells::Narrow(v) => v[i].store(d as u16, Relaxed),
+            Cells::Wide(v) => v[i].store(d, Relaxed),
+        }
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Cells::Narrow(v) => v.len(),
+            Cells::Wide(v) => v.len(),
+        }
+    }
+
+    /// Bytes per cell.
+    fn width(&self) -> usize {
+        match self {
+            Cells::Narrow(_) => 2,
+            Cells::Wide(_) => 4,
+        }
+    }
+}
+
+/// Where a lazy table's BFS stopped: the cells discovered but not yet expanded, and the grid
+/// to expand them on. Gone once the search has covered the target's component.
+#[derive(Clone, Debug)]
+struct Frontier {
+    grid: Arc<Grid>,
+    queue: VecDeque<Cell>,
+}
+
+/// Distances to one cell from every cell of a grid (the motion graph is undirected), either
+/// complete ([`DistanceTable::new`]) or grown on demand ([`DistanceTable::lazy`]); both read
+/// the same through [`DistanceTable::get`]. `Send + Sync`.
+#[derive(Debug)]
 pub struct DistanceTable {
     target: Cell,
-    dist: Vec<u32>,
+    cells: Cells,
+    /// Set (Release) once every reachable cell has its distance and the frontier is gone.
+    complete: AtomicBool,
+    frontier: Mutex<Option<Frontier>>,
 }
 
 impl DistanceTable {
     /// The value of an unreachable (or blocked) cell.
     pub const UNREACHABLE: u32 = u32::MAX;
 
-    /// Breadth-first search from `target` over the free cells.
-    pub fn new(grid: &Grid, target: Cell) -> DistanceTable {
-        let mut dist = vec![Self::UNREACHABLE; grid.len()];
-        // A flat FIFO: every free cell enters at most once, so a vector with a read cursor
-        // is the whole queue.
-        let mut queue: Vec<Cell> = Vec::with_capacity(grid.free_cells().len());
+    /// A table that runs its BFS from `target` only as far as reads require.
+    pub fn lazy(grid: Arc<Grid>, target: Cell) -> DistanceTable {
+        let cells = Cells::new(grid.len(), grid.free_cells().len());
+        let mut queue = VecDeque::new();
         if grid.is_free(target) {
-            dist[target.index()] = 0;
-            queue.push(target);
+            cells.store(target.index(), 0);
+            queue.push_back(target);
         }
-        let mut head = 0;
-        while let Some(&c) = queue.get(head) {
-            head += 1;
-            let d = dist[c.index()] + 1;
-            for &n in &grid.steps(c)[1..] {
-                if n != Cell::NONE && dist[n.index()] == Self::UNREACHABLE {
-                    dist[n.index()] = d;
-                    queue.push(n);
-                }
-            }
+        DistanceTable {
+            target,
+            cells,
+            complete: AtomicBool::new(false),
+            frontier: Mutex::new(Some(Frontier { grid, queue })),
         }
-        DistanceTable { target, dist }
+    }
+
+    /// The whole table: breadth-first search from `target` over every reachable free cell.
+    pub fn new(grid: &Grid, target: Cell) -> DistanceTable {
+        let cells = Cells::new(grid.len(), grid.free_cells().len());
+        let mut queue = VecDeque::new();
+        if grid.is_free(target) {
+            cells.store(target.index(), 0);
+            queue.push_back(target);
+        }
+        expand(&cells, grid, &mut queue, Cell::NONE);
+        DistanceTable {
+            target,
+            cells,
+            complete: AtomicBool::new(true),
+            frontier: Mutex::new(None),
+        }
     }
 
     /// The cell the distances lead to.
@@ -49,21 +146,68 @@ impl DistanceTable {
         self.target
     }
 
-    /// Steps from `c` to the target, or [`Self::UNREACHABLE`].
+    /// Steps from `c` to the target, or [`Self::UNREACHABLE`]. A cell the BFS has not reached
+    /// yet resumes it (under the table's lock) until it does, or until the search is done.
     #[inline(always)]
     pub fn get(&self, c: Cell) -> u32 {
-        self.dist[c.index()]
+        let d = self.cells.load(c.index());
+        if d != Self::UNREACHABLE {
+            d
+        } else {
+            self.get_unreached(c)
+        }
     }
 
     /// Whether the target can be reached from `c`.
     #[inline(always)]
     pub fn reaches(&self, c: Cell) -> bool {
-        self.dist[c.index()] != Self::UNREACHABLE
+        self.get(c) != Self::UNREACHABLE
     }
 
-    /// The raw array, indexed by cell id.
-    pub fn as_slice(&self) -> &[u32] {
-        &self.dist
+    /// The read of a cell without a distance yet: unreachable if the search is complete, else
+    /// the search resumes until `c` is discovered.
+    #[cold]
+    #[inline(never)]
+    fn get_unreached(&self, c: Cell) -> u32 {
+        // Acquire pairs with the Release in `grow`: once complete, every store is visible.
+        if self.complete.load(Acquire) || self.grow(c) {
+            self.cells.load(c.index())
+        } else {
+            Self::UNREACHABLE
+        }
+    }
+
+    /// Resumes the search, under the table's lock, until `stop` has a distance (`true`) or
+    /// the search is done (`false`).
+    fn grow(&self, stop: Cell) -> bool {
+        let mut guard = self.frontier.lock();
+        // Another thread may have grown the table, or finished it, while this one waited.
+        let Some(f) = guard.as_mut() else {
+            return stop != Cell::NONE && self.cells.load(stop.index()) != Self::UNREACHABLE;
+        };
+        if expand(&self.cells, &f.grid, &mut f.queue, stop) {
+            return true;
+        }
+        *guard = None;
+        self.complete.store(true, Release);
+        false
+    }
+
+    /// Runs the search to the end (a no-op on a complete table).
+    pub fn complete(&self) {
+        if !self.complete.load(Acquire) {
+            self.grow(Cell::NONE);
+        }
+    }
+
+    /// Whether every reachable cell has its distance already.
+    pub fn is_complete(&self) -> bool {
+        self.complete.load(Acquire)
+    }
+
+    /// Bytes of the distance array (one value per cell of the grid, blocked ones included).
+    pub fn bytes(&self) -> usize {
+        self.cells.len() * self.cells.width()
     }
 
     /// One shortest path from `from` to the target, following the table downhill and, among
@@ -86,6 +230,59 @@ impl DistanceTable {
     }
 }
 
+/// Continues the BFS of `queue` on `grid` until `stop` has a distance (`true`) or the queue
+/// runs dry (`false`; with `stop == Cell::NONE` that is the whole search). The caller is the
+/// only writer (it holds the table's lock, or owns the table).
+fn expand(cells: &Cells, grid: &Grid, queue: &mut VecDeque<Cell>, stop: Cell) -> bool {
+    let reached = |c: Cell| c != Cell::NONE && cells.load(c.index()) != DistanceTable::UNREACHABLE;
+    if reached(stop) {
+        return true;
+    }
+    while let Some(c) = queue.pop_front() {
+        let d = cells.load(c.index()) + 1;
+        for &n in &grid.steps(c)[1..] {
+            if n != Cell::NONE && cells.load(n.index()) == DistanceTable::UNREACHABLE {
+                cells.store(n.index(), d);
+                queue.push_back(n);
+            }
+        }
+        if reached(stop) {
+            return true;
+        }
+    }
+    false
+}
+
+impl Clone for DistanceTable {
+    fn clone(&self) -> DistanceTable {
+        let frontier = self.frontier.lock();
+        let cells = match &self.cells {
+            Cells::Narrow(v) => Cells::Narrow(v.iter().map(|a| a.load(Relaxed).into()).collect()),
+            Cells::Wide(v) => Cells::Wide(v.iter().map(|a| a.load(Relaxed).into()).collect()),
+        };
+        DistanceTable {
+            target: self.target,
+            cells,
+            complete: AtomicBool::new(self.complete.load(Acquire)),
+            frontier: Mutex::new(frontier.clone()),
+        }
+    }
+}
+
+/// Two tables are equal when they lead to the same cell with the same distances everywhere
+/// (lazy ones are completed to compare).
+impl PartialEq for DistanceTable {
+    fn eq(&self, other: &DistanceTable) -> bool {
+        self.complete();
+        other.complete();
+        self.target == other.target
+            && self.cells.len() == other.cells.len()
+            && (0..self.cells.len()).all(|i| self.cells.load(i) == other.cells.load(i))
+    }
+}
+
+impl Eq for DistanceTable {}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,5 +299,38 @@ mod tests {
         let p = t.shortest_path(&g, g.cell_at(0, 0).unwrap()).unwrap();
         assert_eq!(p.len(), 7);
         assert!(p.windows(2).all(|w| g.manhattan(w[0], w[1]) == 1));
+    }
+
+    #[test]
+    fn a_lazy_table_grows_only_as_far_as_it_is_read() {
+        // A 1×9 corridor with the target at its left end.
+        let g = Arc::new(Grid::new(9, 1, |_, _| true));
+        let c = |x| g.cell_at(x, 0).unwrap();
+        let t = DistanceTable::lazy(Arc::clone(&g), c(0));
+        assert_eq!(t.get(c(2)), 2);
+        assert!(!t.is_complete());
+        // Cells beyond the read are still unreached in the array itself.
+        assert_eq!(t.cells.load(c(5).index()), DistanceTable::UNREACHABLE);
+        assert_eq!(t.get(c(8)), 8);
+        t.complete();
+        assert!(t.is_complete());
+        assert_eq!(t, DistanceTable::new(&g, c(0)));
+    }
+
+    #[test]
+    fn narrow_storage_up_to_65535_free_cells_and_wide_beyond() {
+        let small = Grid::new(255, 257, |_, _| true); // 65 535 free cells
+        let big = Grid::new(256, 256, |_, _| true); // 65 536
+        let ts = DistanceTable::new(&small, Cell(0));
+        let tb = DistanceTable::new(&big, Cell(0));
+        assert_eq!(ts.bytes(), 2 * small.len());
+        assert_eq!(tb.bytes(), 4 * big.len());
+        // The farthest cells: distances of 510 both, and the far corner of the 1×N extreme.
+        assert_eq!(ts.get(Cell(small.len() as u32 - 1)), 254 + 256);
+        assert_eq!(tb.get(Cell(big.len() as u32 - 1)), 255 + 255);
+        let line = Grid::new(65_535, 1, |_, _| true);
+        let tl = DistanceTable::new(&line, Cell(0));
+        assert_eq!(tl.bytes(), 2 * line.len());
+        assert_eq!(tl.get(Cell(65_534)), 65_534);
     }
 }

@@ -4,9 +4,9 @@
 //! lower bound, whether some goal is unreachable — is shared, read-only, by every solver,
 //! every restart and every thread; it is what OMPL calls the problem definition. Building it
 //! is cheap up front (the rule and one labelling of the map's connected components, linear in
-//! the map); the distance tables, which cost one BFS over the map each, are built the first
-//! time a solver reads them, so at a thousand agents that work happens inside the timed solve
-//! rather than before its clock starts.
+//! the map); each distance table is allocated the first time a solver asks for it and its BFS
+//! grows only as far as the solvers read (see [`DistanceTable::lazy`]), so at a thousand
+//! agents that work happens inside the timed solve, and only as much of it as the solve needs.
 
 use std::sync::OnceLock;
 
@@ -15,8 +15,8 @@ use super::grid::{Cell, Grid};
 use super::instance::Instance;
 use super::separation::SeparationRule;
 
-/// An instance with its derived tables. Immutable once built (tables appear on first read
-/// and never change), `Send + Sync`.
+/// An instance with its derived tables. Logically immutable once built (tables appear and
+/// grow on read, but a value once read never changes), `Send + Sync`.
 #[derive(Clone, Debug)]
 pub struct Problem {
     instance: Instance,
@@ -103,26 +103,27 @@ impl Problem {
         &self.rule
     }
 
-    /// Agent `i`'s distance-to-goal table, built by one BFS on the first call (concurrent
-    /// first callers wait for the one build). Hot loops should hold on to the reference.
+    /// Agent `i`'s distance-to-goal table, allocated on the first call and grown by its reads
+    /// (a lazy BFS from the goal). Hot loops should hold on to the reference.
     #[inline]
     pub fn distance(&self, i: usize) -> &DistanceTable {
-        self.distances[i].get_or_init(|| DistanceTable::new(self.grid(), self.goal(i)))
+        self.distances[i]
+            .get_or_init(|| DistanceTable::lazy(self.instance.grid_arc().clone(), self.goal(i)))
     }
 
-    /// Whether agent `i`'s table has been built yet.
+    /// Whether agent `i`'s table has been asked for yet.
     pub fn has_distance(&self, i: usize) -> bool {
         self.distances[i].get().is_some()
     }
 
-    /// All agents' distance-to-goal tables, building those not built yet.
+    /// All agents' distance-to-goal tables, allocating those not asked for yet.
     pub fn distances(&self) -> Vec<&DistanceTable> {
         (0..self.num_agents()).map(|i| self.distance(i)).collect()
     }
 
     /// The lower bound (see [the costs](crate::model#costs)): the sum of the agents'
-    /// single-agent distances (builds every table on the first call). `None` when the problem
-    /// is infeasible.
+    /// single-agent distances (grows every table as far as its agent's start on the first
+    /// call). `None` when the problem is infeasible.
     pub fn lower_bound(&self) -> Option<u64> {
         *self.lower_bound.get_or_init(|| match self.unreachable {
             Some(_) => None,
@@ -152,7 +153,7 @@ mod tests {
     use crate::model::Agent;
 
     #[test]
-    fn tables_are_built_on_first_read_and_agree_with_a_fresh_bfs() {
+    fn tables_appear_on_first_read_and_agree_with_a_fresh_bfs() {
         // . . @ .
         // . . @ .
         let grid = Grid::new(4, 2, |x, _| x != 2);

@@ -319,7 +319,9 @@ impl<'p> GroupSearch<'p> {
     fn grow(&mut self, budget: &mut Budget) -> bool {
         let now = std::time::Instant::now();
         let estimate = self.table.slot_count() as f64 * 8.0 * budget.grow_ns_per_slot;
-        if now + std::time::Duration::from_nanos(estimate as u64) >= budget.run.deadline() {
+        // An estimate beyond what an `Instant` can hold overruns any deadline.
+        let done = now.checked_add(std::time::Duration::from_nanos(estimate as u64));
+        if done.is_none_or(|t| t >= budget.run.deadline()) {
             budget.stopped = true;
             return false;
         }

@@ -13,7 +13,7 @@
 //! must reach its target exactly or fails. Both record the edge's moves and its cost under
 //! [`Objective::Cost`] (see [`crate::model::Objective`]).
 
-use crate::model::{Cell, Grid, Move, Objective, Problem, SeparationRule};
+use crate::model::{Cell, DistanceTable, Grid, Move, Objective, Problem, SeparationRule};
 
 use super::config::{Heuristic, SteerWait};
 use crate::rng::{Rng, below};
@@ -49,7 +49,7 @@ pub struct Steer<'a> {
     rule: &'a SeparationRule,
     n: usize,
     goals: Vec<u32>,
-    dist: Vec<&'a [u32]>,
+    dist: Vec<&'a DistanceTable>,
     true_distance: bool,
     wait: SteerWait,
     use_table: Vec<bool>,
@@ -69,7 +69,7 @@ impl<'a> Steer<'a> {
             rule: problem.rule(),
             n,
             goals: (0..n).map(|i| problem.goal(i).0).collect(),
-            dist: problem.distances().iter().map(|d| d.as_slice()).collect(),
+            dist: problem.distances(),
             true_distance: heuristic == Heuristic::Bfs,
             wait,
             use_table: vec![false; n],
@@ -150,7 +150,7 @@ impl<'a> Steer<'a> {
                 let table = self.dist[i];
                 let use_table = self.use_table[i];
                 let d = if use_table {
-                    table[c as usize]
+                    table.get(Cell(c))
                 } else {
                     self.grid.manhattan(Cell(c), Cell(t))
                 };
@@ -163,7 +163,7 @@ impl<'a> Steer<'a> {
                         continue;
                     }
                     let dd = if use_table {
-                        table[nc.index()]
+                        table.get(nc)
                     } else {
                         self.grid.manhattan(nc, Cell(t))
                     };
