@@ -1,5 +1,5 @@
 //! Benchmarks at scale: distance tables for a thousand agents, one PIBT step, LaCAM's first
-//! plan on Moving AI maps.
+//! plan on Moving AI maps and on a random 256×256 map with a thousand agents.
 //!
 //! Run: `cargo bench --bench scale`. `cargo bench -- --test` runs each once (the smoke mode).
 
@@ -11,6 +11,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bundled::movingai_problem;
+use marrt::rng::{below, rng_for};
 use marrt::solvers::lacam::PibtStepper;
 use marrt::{Agent, DistanceTable, Grid, Instance, Problem, Settings, solve_by_name};
 
@@ -96,4 +97,74 @@ fn lacam_first_plan(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
             assert!(r.cost.is_some(), "{map} {n}: {:?}", r.status);
             r.cost
         });
+}
+
+/// A 256×256 map with 20 % of its cells blocked at random (seed 1) and 1000 agents with
+/// distinct random starts and distinct random goals, all in one connected component.
+fn random_256_20_n1000() -> Instance {
+    let mut rng = rng_for(1, &[256, 20]);
+    let blocked: Vec<bool> = (0..256 * 256).map(|_| below(&mut rng, 100) < 20).collect();
+    let grid = Arc::new(Grid::new(256, 256, |x, y| !blocked[(y * 256 + x) as usize]));
+    // The component of the middle-most free cell: nearly all free cells at 20 %.
+    let free = grid.free_cells();
+    let centre = DistanceTable::new(&grid, free[free.len() / 2]);
+    let mut cells: Vec<_> = free
+        .iter()
+        .copied()
+        .filter(|&c| centre.reaches(c))
+        .collect();
+    let mut pick = |k: usize| {
+        // A partial Fisher–Yates shuffle: the first `k` cells become a random sample.
+        for i in 0..k {
+            let j = i + below(&mut rng, (cells.len() - i) as u64) as usize;
+            cells.swap(i, j);
+        }
+        cells[..k].to_vec()
+    };
+    let starts = pick(1000);
+    let goals = pick(1000);
+    let agents = starts
+        .into_iter()
+        .zip(goals)
+        .map(|(start, goal)| Agent { start, goal })
+        .collect();
+    Instance::new("random-256-256-20-n1000", grid, agents, 0.5).unwrap()
+}
+
+/// The tables of a solve's start on the random 256×256 map, 1000 agents: `lazy` is what a
+/// solve pays before its search (each table grown as far as its agent's start, for the lower
+/// bound), `whole` is one complete BFS per agent.
+#[divan::bench(args = ["lazy", "whole"], sample_count = 5)]
+fn tables_random_256_n1000(b: divan::Bencher, mode: &str) {
+    let inst = random_256_20_n1000();
+    b.with_inputs(|| inst.clone()).bench_values(|inst| {
+        let p = Problem::new(inst);
+        let lb = p.lower_bound();
+        if mode == "whole" {
+            p.distances().iter().for_each(|t| t.complete());
+        }
+        (lb, p)
+    });
+}
+
+/// From `Problem::new` to LaCAM's first plan on the random 256×256 map, 1000 agents, with
+/// the tables grown lazily by the search (`lazy`) or built whole first (`whole`): the
+/// difference is what lazy growth saves end to end.
+#[divan::bench(args = ["lazy", "whole"], sample_count = 3)]
+fn lacam_first_plan_random_256_n1000(b: divan::Bencher, mode: &str) {
+    let inst = random_256_20_n1000();
+    let mut s = Settings {
+        time_limit: Duration::from_secs(60),
+        ..Settings::default()
+    };
+    s.params.insert("anytime".into(), "false".into());
+    b.with_inputs(|| inst.clone()).bench_values(|inst| {
+        let p = Problem::new(inst);
+        if mode == "whole" {
+            p.distances().iter().for_each(|t| t.complete());
+        }
+        let r = solve_by_name(&p, "lacam", &s).unwrap();
+        assert!(r.cost.is_some(), "{:?}", r.status);
+        r.cost
+    });
 }
