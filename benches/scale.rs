@@ -50,8 +50,8 @@ fn table_256(b: divan::Bencher) {
     b.bench(|| DistanceTable::new(black_box(inst.grid()), goal));
 }
 
-/// All 1000 tables and the lower bound on the warehouse map (161×63), as a solve builds
-/// them inside its time limit.
+/// The lower bound of 1000 agents on the warehouse map (161×63): each table grown as far as
+/// its agent's start, as a solve does inside its time limit.
 #[divan::bench(sample_count = 10)]
 fn tables_warehouse_n1000(b: divan::Bencher) {
     let p = movingai_problem("warehouse-10-20-10-2-1", 1000, 0.5);

@@ -167,7 +167,7 @@ fn parse_progress(text: &str) -> Result<marrt::engine::Progress, String> {
     }
 }
 
-/// Prints a batch's summary line on stderr.
+/// Prints a batch's summary line on stderr: the one summary of `batch`, `run` and `experiment`.
 pub fn print_summary(what: &str, out: &std::path::Path, s: &marrt::engine::BatchSummary) {
     let skipped = if s.skipped > 0 {
         format!(", {} already done", s.skipped)

@@ -168,16 +168,7 @@ pub fn run(mut args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         progress: args.output.progress,
     };
     let batch = run_batch(tasks, &opts)?;
-    eprintln!(
-        "marrt experiment: {} solves in {:.1} s ({} skipped as already done): {} solved, {} timeout, {} infeasible, {} error",
-        batch.total - batch.skipped,
-        batch.elapsed.as_secs_f64(),
-        batch.skipped,
-        batch.solved,
-        batch.timeout,
-        batch.infeasible,
-        batch.error
-    );
+    super::args::print_summary("experiment", &results_path, &batch);
     if let Some(code) = super::interrupted_exit(
         "experiment",
         "the finished results are kept: rerun with --resume to do the rest",

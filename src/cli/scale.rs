@@ -145,15 +145,7 @@ pub fn run(
         progress: output.progress,
     };
     let batch = run_batch(tasks, &opts)?;
-    eprintln!(
-        "marrt experiment: {} solves in {:.1} s: {} solved, {} timeout, {} infeasible, {} error",
-        batch.total - batch.skipped,
-        batch.elapsed.as_secs_f64(),
-        batch.solved,
-        batch.timeout,
-        batch.infeasible,
-        batch.error
-    );
+    super::args::print_summary("experiment", &results_path, &batch);
     let results = read_results(&results_path)?;
     let table = marrt::report::scale::write(&results, out)
         .with_context(|| format!("cannot write the report into {}", out.display()))?;
