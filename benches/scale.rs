@@ -168,3 +168,28 @@ fn lacam_first_plan_random_256_n1000(b: divan::Bencher, mode: &str) {
         r.cost
     });
 }
+
+/// 64 Ki reads of one complete table on the random 256×256 map at random cells, through
+/// `DistanceTable::get` (`table`) against a plain `u32` array of the same values (`slice`):
+/// what the narrow, lazily grown storage costs a hot reader per lookup.
+#[divan::bench(args = ["table", "slice"])]
+fn table_reads_256(b: divan::Bencher, how: &str) {
+    let inst = random_256_20_n1000();
+    let grid = inst.grid();
+    let t = DistanceTable::new(grid, inst.agents()[0].goal);
+    let plain: Vec<u32> = (0..grid.len() as u32)
+        .map(|c| t.get(marrt::Cell(c)))
+        .collect();
+    let mut rng = rng_for(2, &[]);
+    let free = grid.free_cells();
+    let cells: Vec<_> = (0..1 << 16)
+        .map(|_| free[below(&mut rng, free.len() as u64) as usize])
+        .collect();
+    b.bench(|| match how {
+        "table" => cells.iter().map(|&c| u64::from(t.get(c))).sum::<u64>(),
+        _ => cells
+            .iter()
+            .map(|&c| u64::from(plain[c.index()]))
+            .sum::<u64>(),
+    });
+}

@@ -150,11 +150,16 @@ impl DistanceTable {
     /// yet resumes it (under the table's lock) until it does, or until the search is done.
     #[inline(always)]
     pub fn get(&self, c: Cell) -> u32 {
-        let d = self.cells.load(c.index());
-        if d != Self::UNREACHABLE {
-            d
-        } else {
-            self.get_unreached(c)
+        // One test of the stored value per arm: the marker leads to the cold path.
+        match &self.cells {
+            Cells::Narrow(v) => match v[c.index()].load(Relaxed) {
+                u16::MAX => self.get_unreached(c),
+                d => u32::from(d),
+            },
+            Cells::Wide(v) => match v[c.index()].load(Relaxed) {
+                u32::MAX => self.get_unreached(c),
+                d => d,
+            },
         }
     }
 
