@@ -13,7 +13,9 @@ use std::sync::atomic::AtomicBool;
 use common::too_close;
 use marrt::model::separation::min_distance_sq;
 use marrt::solver::StopCheck;
-use marrt::solvers::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
+use marrt::solvers::spacetime::{
+    Free, HardConstraints, Mode, PathOutcome, PathQuery, PathTable, Planner, SoftConstraints,
+};
 use marrt::{Cell, Grid, Instance, Move, Objective, Problem, Settings, SolveContext};
 
 /// splitmix64: the test's own random numbers.
@@ -317,4 +319,86 @@ fn a_bound_prunes_and_a_node_cap_stops() {
             }
         }
     }
+}
+
+/// The reservation table's three answers — is a move allowed, how many agents does it meet,
+/// which waits are unsafe — against the rule applied to every reserved path, with enough paths
+/// that the table's per-cell timelines (not its few-agents scan) answer, at separations on
+/// both sides of √½ and of 1.
+#[test]
+fn path_table_answers_match_the_rule_on_every_path() {
+    let mut rng = Rng(5);
+    let (mut blocked, mut dead_cells) = (0, 0);
+    for sep in [0.5, 0.6, 0.75, 0.8, 1.0, 1.5] {
+        for _ in 0..12 {
+            let w = 4 + rng.below(4) as u32;
+            let h = 4 + rng.below(4) as u32;
+            let grid = Grid::new(w, h, |_, _| rng.below(100) >= 15);
+            let free = grid.free_cells().to_vec();
+            if free.len() < 4 {
+                continue;
+            }
+            let rule = marrt::model::SeparationRule::new(sep);
+            let mut table = PathTable::new(&grid, &rule);
+            let reserved: Vec<Vec<Cell>> = (0..9 + rng.below(10))
+                .map(|_| {
+                    let mut p = vec![free[rng.below(free.len() as u64) as usize]];
+                    for _ in 0..rng.below(12) {
+                        let here = *p.last().unwrap();
+                        let m = Move::ALL[rng.below(5) as usize];
+                        p.push(grid.step(here, m).unwrap_or(here));
+                    }
+                    p
+                })
+                .collect();
+            for (k, p) in reserved.iter().enumerate() {
+                table.insert(k, p);
+            }
+            let horizon = reserved.iter().map(|p| p.len() as u32 - 1).max().unwrap();
+            let meets = |from: Cell, to: Cell, t: u32| {
+                let t = t as usize;
+                reserved
+                    .iter()
+                    .filter(|p| too_close(&grid, from, to, at(p, t), at(p, t + 1), sep))
+                    .count() as u32
+            };
+            for &from in &free {
+                for m in Move::ALL {
+                    let Some(to) = grid.step(from, m) else {
+                        continue;
+                    };
+                    for t in 0..horizon + 2 {
+                        let n = meets(from, to, t);
+                        let what = format!("sep {sep} {from:?}->{to:?} at {t}: {reserved:?}");
+                        assert_eq!(
+                            HardConstraints::allows(&table, from, to, t),
+                            n == 0,
+                            "{what}"
+                        );
+                        assert_eq!(SoftConstraints::count(&table, from, to, t), n, "{what}");
+                        blocked += usize::from(n > 0);
+                    }
+                }
+                let mut waits = Vec::new();
+                let dead = table.unsafe_waits(from, &mut waits);
+                let what = format!("sep {sep} waits on {from:?}: {reserved:?}");
+                for t in 0..horizon.min(dead) {
+                    assert_eq!(
+                        waits.contains(&t),
+                        meets(from, from, t) > 0,
+                        "{what} at {t}"
+                    );
+                }
+                assert_eq!(dead == u32::MAX, meets(from, from, horizon) == 0, "{what}");
+                if dead != u32::MAX {
+                    dead_cells += 1;
+                    assert!(
+                        (dead..horizon + 2).all(|t| meets(from, from, t) > 0),
+                        "{what}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(blocked > 1000 && dead_cells > 50, "{blocked} {dead_cells}");
 }

@@ -44,6 +44,9 @@ pub struct PathTable<'a> {
     offsets: [Vec<(i32, i32)>; 5],
     /// Whether the separation is below 1, where conflicting moves always share a cell.
     sharing_rule: bool,
+    /// Whether the separation is below √½, where the rule is the classic vertex + swap rule
+    /// (see [`crate::model::separation`]): a check needs no table look-ups.
+    classic_rule: bool,
     /// Below separation 1, while small enough: `who[t * cells + c]` is `1 +` the one agent
     /// moving from `c` at `t`, 0 for none, [`MULTI`] for several (then the timeline says).
     who: Vec<u32>,
@@ -93,6 +96,7 @@ impl<'a> PathTable<'a> {
             horizon: 0,
             offsets,
             sharing_rule: rule.separation() < 1.0,
+            classic_rule: rule.separation() < std::f64::consts::FRAC_1_SQRT_2,
             who: Vec::new(),
             who_on: false,
             inserts: 0,
@@ -261,10 +265,51 @@ impl<'a> PathTable<'a> {
         out.extend(line.iter().chain(rest).map(|&(_, b)| b));
     }
 
+    /// Calls `f(agent)` for every agent on `c` at `time` (moving through or resting), until
+    /// `f` returns true; returns whether it did.
+    #[inline(always)]
+    fn any_on(&self, c: Cell, time: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+        let (line, rest) = self.lists(c);
+        if line.is_empty() && rest.is_empty() {
+            return false;
+        }
+        let mut i = line.len();
+        if self.who_on {
+            let at = time as usize * self.grid.len() + c.index();
+            match self.who.get(at).copied().unwrap_or(0) {
+                0 => {}
+                MULTI => i = line.partition_point(|&(tb, _)| tb < time),
+                e => {
+                    if f(e - 1) {
+                        return true;
+                    }
+                }
+            }
+        } else if !line.is_empty() {
+            i = line.partition_point(|&(tb, _)| tb < time);
+        }
+        while i < line.len() && line[i].0 == time {
+            if f(line[i].1) {
+                return true;
+            }
+            i += 1;
+        }
+        rest.iter().any(|&(arrival, b)| arrival <= time && f(b))
+    }
+
     /// Calls `f(agent)` for every agent in the table whose move during step `t` conflicts
     /// with `from → to`, until `f` returns true; returns whether it did.
     #[inline]
     fn any_conflict(&self, from: Cell, to: Cell, t: u32, mut f: impl FnMut(u32) -> bool) -> bool {
+        if self.classic_rule {
+            // The vertex + swap rule: whoever is on `to` after the step, whoever is on `from`
+            // before it (unless counted already, having moved to `to`), and whoever swaps.
+            // Each agent is reported once, as the general check below does.
+            let next = |b: u32| cell_at(&self.paths[b as usize], t as usize + 1);
+            return self.any_on(to, t + 1, &mut f)
+                || self.any_on(from, t, |b| next(b) != to && f(b))
+                || (from != to && self.any_on(to, t, |b| next(b) == from && f(b)));
+        }
         if self.sharing_rule {
             // Below separation 1 two moves conflict only when one agent's cell before or
             // after the step is one of the other's: four timeline reads. An agent on several
@@ -392,6 +437,25 @@ impl HardConstraints for PathTable<'_> {
     fn unsafe_waits(&self, cell: Cell, out: &mut Vec<u32>) -> u32 {
         let mut dead = u32::MAX;
         if self.agents.is_empty() {
+            return dead;
+        }
+        if self.sharing_rule {
+            // Below separation 1 a wait conflicts only with an agent on the cell before or
+            // after the step, so the cell's own lists answer: each agent's times here and the
+            // step before each (it arrives then, from here or from a neighbour).
+            let (line, rest) = self.lists(cell);
+            for &(t, _) in line {
+                out.push(t);
+                if t > 0 {
+                    out.push(t - 1);
+                }
+            }
+            for &(arrival, _) in rest {
+                if arrival > 0 {
+                    out.push(arrival - 1);
+                }
+                dead = dead.min(arrival);
+            }
             return dead;
         }
         let (x, y) = self.grid.xy(cell);
