@@ -173,7 +173,11 @@ impl Sipp {
                 // Leaving later pays off only when waiting here is cheaper than there.
                 let every_time = stay < stay_to;
                 let (first, count) = self.intervals_of(to, hard, fold);
-                for k in first..first + count {
+                // Intervals left before this label's arrival cannot be reached: start at the
+                // first one still open at `l.t` (a busy cell has hundreds).
+                let ivs = &self.intervals[first as usize..(first + count) as usize];
+                let skip = ivs.partition_point(|v| v.end <= l.t && v.end != fold) as u32;
+                for k in first + skip..first + count {
                     let target = self.intervals[k as usize];
                     // Departure d during step d → d + 1, arriving at min(d + 1, fold).
                     let lo = l.t.max(target.start.saturating_sub(1));
