@@ -185,7 +185,9 @@ fn same_seed_same_plan_under_an_iteration_cap_and_two_threads_buy_more() {
         assert_eq!(a.status, Status::Solved);
         assert_eq!(a.paths, b.paths, "{threads} threads: not deterministic");
         assert_eq!(a.trace.len(), b.trace.len());
-        costs.push(a.cost.unwrap());
+        // Near the floor one seed's plans can tie either way: the sum over three cannot.
+        let others: u64 = [8, 9].iter().map(|&s| run(threads, s).cost.unwrap()).sum();
+        costs.push(a.cost.unwrap() + others);
     }
     // Each thread has the cap to itself, so two threads do twice the work: it must show.
     assert!(
