@@ -54,11 +54,18 @@ pub struct SolveContext {
 impl SolveContext {
     /// A run of `problem` that must end by `start + time_limit` or when `cancel` is raised.
     pub fn new(problem: &Problem, settings: &Settings, cancel: Arc<AtomicBool>) -> SolveContext {
+        let termination = Termination::new(settings.time_limit, cancel);
+        // Without the bound (the deadline passed while growing the tables) 0 is the trivial
+        // bound: only a cost-0 plan is then called optimal, which it is.
+        let lower_bound = problem
+            .lower_bound_before(termination.deadline())
+            .flatten()
+            .unwrap_or(0);
         SolveContext {
-            termination: Termination::new(settings.time_limit, cancel),
+            termination,
             first_plan_ends: false,
             best_cost: AtomicU64::new(u64::MAX),
-            lower_bound: problem.lower_bound().unwrap_or(0),
+            lower_bound,
             goals: problem.instance().goals(),
             objective: settings.objective,
             state: Mutex::new(Gathered {

@@ -47,9 +47,10 @@ pub fn solve_with_cancel(
         result.error = Some(e.to_string());
         return result;
     }
-    // The clock starts before the lower bound, which builds the distance tables: they count.
+    // The clock starts before the lower bound, which grows the distance tables: they count,
+    // and the bound gives up at the deadline (then the line's `lower_bound` is null, unless the
+    // solver's plan needed the tables anyway).
     let run = SolveContext::new(problem, settings, cancel);
-    result.lower_bound = problem.lower_bound();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;
         result
@@ -60,6 +61,7 @@ pub fn solve_with_cancel(
     }
     let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(problem, settings, &run)));
     result.time_ms = round_ms(run.elapsed_ms());
+    result.lower_bound = problem.known_lower_bound().flatten();
     let failure = match outcome {
         Ok(Ok(())) => None,
         Ok(Err(e)) => Some(e),
@@ -120,6 +122,7 @@ fn record_plan(
         }
     };
     result.status = Status::Solved;
+    result.lower_bound = problem.lower_bound();
     result.cost = Some(m.cost);
     result.soc = Some(m.soc);
     result.makespan = Some(m.makespan);

@@ -21,6 +21,11 @@ const WARM_SEARCHES: u32 = 32;
 /// The most keys kept in pages; larger state spaces use the hash map.
 const DENSE_MAX: usize = 1 << 28;
 
+/// Pages kept between searches (64 MiB): beyond it a new search starts from no pages, so
+/// a long run of searches over a large map and a long horizon does not keep every page any
+/// of them touched.
+const PAGES_KEPT: usize = 8 << 10;
+
 /// The map; keys are below the size given to [`Closed::reset`].
 #[derive(Default)]
 pub(super) struct Closed {
@@ -30,6 +35,8 @@ pub(super) struct Closed {
     use_dense: bool,
     sparse: FxHashMap<u64, u32>,
     searches: u32,
+    /// Pages allocated since the pages were last dropped.
+    allocated: usize,
 }
 
 impl Closed {
@@ -38,6 +45,10 @@ impl Closed {
         self.searches = self.searches.saturating_add(1);
         self.use_dense = keys <= DENSE_MAX && self.searches > WARM_SEARCHES;
         if self.use_dense {
+            if self.allocated > PAGES_KEPT {
+                self.pages = Vec::new();
+                self.allocated = 0;
+            }
             let pages = keys.div_ceil(1 << PAGE_BITS);
             if self.pages.len() < pages {
                 self.pages.resize_with(pages, Vec::new);
@@ -81,6 +92,7 @@ impl Closed {
             if page.is_empty() {
                 // Stamps of 0 are never current.
                 *page = vec![0; 1 << PAGE_BITS];
+                self.allocated += 1;
             }
             page[(key & ((1 << PAGE_BITS) - 1)) as usize] =
                 (u64::from(self.generation) << 32) | u64::from(v);
