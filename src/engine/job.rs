@@ -412,11 +412,7 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
                 k,
                 s.separation,
             )
-            .with_key(format!(
-                "{}#k{k}{}",
-                scen.display(),
-                super::source::separation_suffix(s.separation)
-            ))
+            .with_key(scen.display().to_string())
         })
         .collect())
 }

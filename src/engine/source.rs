@@ -58,15 +58,31 @@ fn stem(path: &Path) -> String {
         .unwrap_or_else(|| path.display().to_string())
 }
 
-/// The key suffix of a separation override: empty without one.
-pub(crate) fn separation_suffix(separation: Option<f64>) -> String {
-    separation.map_or_else(String::new, |d| format!("@d{d}"))
+impl Loader {
+    /// What a key adds to the instance's base identity: `#k<agents>` for a scenario, and
+    /// `@d<separation>` when the separation is overridden, so one file or scenario at two
+    /// separations is two tasks.
+    fn key_suffix(&self) -> String {
+        let (agents, separation) = match self {
+            Loader::File { separation, .. } => (None, *separation),
+            Loader::Scenario {
+                agents, separation, ..
+            } => (Some(*agents), *separation),
+            Loader::Ready(_) | Loader::Generated { .. } => (None, None),
+        };
+        let mut suffix = agents.map_or_else(String::new, |k| format!("#k{k}"));
+        if let Some(d) = separation {
+            suffix.push_str(&format!("@d{d}"));
+        }
+        suffix
+    }
 }
 
 impl Source {
-    fn new(key: String, name: String, loader: Loader) -> Source {
+    /// A source keyed `base` plus the loader's [`Loader::key_suffix`].
+    fn new(base: String, name: String, loader: Loader) -> Source {
         Source(Arc::new(Inner {
-            key,
+            key: base + &loader.key_suffix(),
             name,
             loader,
             problem: OnceLock::new(),
@@ -86,7 +102,7 @@ impl Source {
     pub fn file(path: impl Into<PathBuf>, separation: Option<f64>) -> Source {
         let path = path.into();
         Source::new(
-            format!("{}{}", path.display(), separation_suffix(separation)),
+            path.display().to_string(),
             stem(&path),
             Loader::File { path, separation },
         )
@@ -103,11 +119,7 @@ impl Source {
     ) -> Source {
         let scen = scen.into();
         Source::new(
-            format!(
-                "{}#k{agents}{}",
-                scen.display(),
-                separation_suffix(separation)
-            ),
+            scen.display().to_string(),
             format!("{}-k{agents}", stem(&scen)),
             Loader::Scenario {
                 map,
@@ -143,10 +155,12 @@ impl Source {
             .collect()
     }
 
-    /// The same source under another key (the identity shards and default task keys use).
-    /// A builder step: the copy starts unloaded, so call it before the problem is needed.
-    pub fn with_key(self, key: impl Into<String>) -> Source {
-        Source::new(key.into(), self.0.name.clone(), self.0.loader.clone())
+    /// The same source with its key rooted at `base` instead of the path as given (the
+    /// identity shards and default task keys use); the `#k<agents>` and `@d<separation>`
+    /// suffixes follow as in the constructors. A builder step: the copy starts unloaded, so
+    /// call it before the problem is needed.
+    pub fn with_key(self, base: impl Into<String>) -> Source {
+        Source::new(base.into(), self.0.name.clone(), self.0.loader.clone())
     }
 
     /// The stable identity of the instance: shards split by it.
@@ -277,8 +291,7 @@ pub fn sources_in_dir(
             Some("scen") => {
                 for &k in scen_agents {
                     out.push(
-                        Source::scenario(None, p.clone(), k, separation)
-                            .with_key(format!("{key}#k{k}")),
+                        Source::scenario(None, p.clone(), k, separation).with_key(key.clone()),
                     );
                 }
             }

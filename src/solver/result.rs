@@ -122,12 +122,14 @@ fn record_plan(
         }
     };
     result.status = Status::Solved;
+    // A plan's tables are grown to every start anyway, so the bound costs little here even
+    // when the deadline cut it short before the search.
     result.lower_bound = problem.lower_bound();
     result.cost = Some(m.cost);
     result.soc = Some(m.soc);
     result.makespan = Some(m.makespan);
     result.optimal = proof == Proof::Optimal
-        || (settings.objective == Objective::Cost && Some(m.cost) == problem.lower_bound());
+        || (settings.objective == Objective::Cost && Some(m.cost) == result.lower_bound);
     result.first_cost = trace.first().map(|t| t.1);
     result.first_solution_ms = trace.first().map(|t| t.0);
     result.best_solution_ms = trace.last().map(|t| t.0);

@@ -114,8 +114,9 @@ impl Solver for Lacam {
             ));
         }
         let mut stop = StopCheck::new(run, settings.max_iterations);
-        // The tables are built here on first use; the clock is read between agents so a
-        // thousand builds cannot run far past the deadline.
+        // Each table is allocated on first use (the run's lower bound has usually grown it
+        // to its start already); the clock is read between agents so a thousand allocations
+        // of a large map cannot run far past the deadline.
         let mut dist = Vec::with_capacity(problem.num_agents());
         for i in 0..problem.num_agents() {
             if stop.now() {
