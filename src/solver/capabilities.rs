@@ -29,6 +29,9 @@ pub struct Capabilities {
     pub fast_first_plan: bool,
     /// What it does with the run's incumbent.
     pub incumbent: Incumbent,
+    /// One run of it puts every thread it is given ([`super::Settings::threads`]) to work on
+    /// one search: a portfolio gives it all its threads at once.
+    pub parallel: bool,
     /// The agent counts it is meant for, inclusive: outside them a portfolio leaves it out
     /// unless it is named (it may still solve such instances, only not usefully).
     pub meant_for: (usize, usize),
@@ -47,6 +50,7 @@ impl Capabilities {
         anytime: false,
         fast_first_plan: false,
         incumbent: Incumbent::Ignored,
+        parallel: false,
         meant_for: (1, usize::MAX),
         max_agents: None,
         superseded_by: None,
@@ -96,6 +100,9 @@ impl fmt::Display for Capabilities {
                 let p: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 kinds.push(format!("warm-starts from the incumbent ({})", p.join(" ")));
             }
+        }
+        if self.parallel {
+            kinds.push("parallel".to_owned());
         }
         if kinds.is_empty() {
             kinds.push("one-shot".to_owned());

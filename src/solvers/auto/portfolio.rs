@@ -169,11 +169,28 @@ impl Portfolio<'_> {
         std::thread::scope(|scope| {
             let mut running: Vec<Turn<'_>> = Vec::new();
             loop {
-                while running.len() < workers && !run.should_stop() {
-                    let Some(k) = queue.pop_front() else { break };
+                while !run.should_stop() {
+                    let busy: usize = running.iter().map(|t| t.threads).sum();
+                    let Some(&k) = queue.front().filter(|_| busy < workers) else {
+                        break;
+                    };
+                    // A parallel member waits for the slices running to end and then takes
+                    // every free thread (those of members running to the deadline stay
+                    // theirs); the others take one.
+                    let parallel = order[k].caps.parallel;
+                    if parallel && running.iter().any(|t| !t.last) {
+                        break;
+                    }
+                    queue.pop_front();
                     let left = retired.iter().filter(|&&r| !r).count();
                     // The members left fit the threads: no more turns, all run to the end.
                     let last = to_end || left <= workers;
+                    // Running to the end, it leaves a thread to each member still to start.
+                    let threads = match (parallel, last) {
+                        (false, _) => 1,
+                        (true, false) => workers - busy,
+                        (true, true) => (workers - busy).saturating_sub(queue.len()).max(1),
+                    };
                     let deadline = if last {
                         if sliced && !concurrent_from {
                             concurrent_from = true;
@@ -185,7 +202,8 @@ impl Portfolio<'_> {
                         run.add_stat("slices", 1u64);
                         (Instant::now() + slices[k]).min(run.deadline())
                     };
-                    let (sub, settings) = self.sub_run(order[k], turns[k], deadline);
+                    let (sub, mut settings) = self.sub_run(order[k], turns[k], deadline);
+                    settings.threads = threads;
                     let sub = Arc::new(sub);
                     let done = Arc::new(AtomicBool::new(false));
                     let (m, s2, flag) = (order[k], settings, done.clone());
@@ -199,6 +217,7 @@ impl Portfolio<'_> {
                     turns[k] += 1;
                     running.push(Turn {
                         k,
+                        threads,
                         sub,
                         done,
                         handle,
@@ -318,6 +337,8 @@ impl Portfolio<'_> {
 struct Turn<'s> {
     /// The member's index in the schedule's order.
     k: usize,
+    /// The threads it runs on.
+    threads: usize,
     sub: Arc<SolveContext>,
     done: Arc<AtomicBool>,
     handle: std::thread::ScopedJoinHandle<'s, Result<Result<(), SolveError>, String>>,

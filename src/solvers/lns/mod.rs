@@ -97,6 +97,7 @@ impl Solver for Lns {
         Capabilities {
             anytime: true,
             incumbent: Incumbent::WarmStarts(&[]),
+            parallel: true,
             // Below a few dozen agents pp's orders and the optimal searches do better.
             meant_for: (32, usize::MAX),
             ..Capabilities::DEFAULT
@@ -127,12 +128,18 @@ impl Solver for Lns {
                 "parameter `sync_every`: must be at least 1".into(),
             ));
         }
-        let Some(plan) = warm_start(problem, settings, run, &warm)? else {
+        let Some((plan, from_incumbent)) = warm_start(problem, settings, run, &warm)? else {
             return Ok(()); // no first plan before the run had to stop
         };
-        validate(problem.instance(), &plan).map_err(|e| {
-            SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
-        })?;
+        // Every repair keeps the plan valid only if it starts valid. A warm-start solver's
+        // plan is checked here; the run's incumbent is not, again: a portfolio hands one to
+        // every turn of this member, and on a thousand agents the check takes a good part of
+        // a turn (the plan a run reports is validated when it is reported).
+        if !from_incumbent {
+            validate(problem.instance(), &plan).map_err(|e| {
+                SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
+            })?;
+        }
         run.set_stat("warm_start_cost", run.objective_of(&plan));
         let threads = match settings.threads {
             0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
@@ -154,18 +161,18 @@ impl Solver for Lns {
     }
 }
 
-/// The first plan: the run's incumbent, else the first plan of the solver named `name`
-/// (offered to the run, tagged with its name). `None` when it found none before the run had
-/// to stop.
+/// The first plan and whether it is the run's incumbent: that, else the first plan of the
+/// solver named `name` (offered to the run, tagged with its name). `None` when it found none
+/// before the run had to stop.
 fn warm_start(
     problem: &Problem,
     settings: &Settings,
     run: &SolveContext,
     name: &str,
-) -> Result<Option<Plan>, SolveError> {
+) -> Result<Option<(Plan, bool)>, SolveError> {
     if let Some(plan) = run.best_plan() {
         run.set_stat("warm_start", "incumbent");
-        return Ok(Some(plan));
+        return Ok(Some((plan, true)));
     }
     let solver = crate::solvers::find(name)?;
     if solver.name() == "lns" {
@@ -183,7 +190,7 @@ fn warm_start(
     if let Some(p) = &plan {
         run.offer_tagged(p.clone(), solver.name());
     }
-    Ok(plan)
+    Ok(plan.map(|p| (p, false)))
 }
 
 /// The first plan `solver` offers, with its default parameters (`anytime=false` when it

@@ -443,18 +443,34 @@ impl HardConstraints for PathTable<'_> {
             // Below separation 1 a wait conflicts only with an agent on the cell before or
             // after the step, so the cell's own lists answer: each agent's times here and the
             // step before each (it arrives then, from here or from a neighbour).
+            // The timeline is sorted by time, so the times come out sorted and once each
+            // (SIPP then need not sort them); of the resting agents only the first to arrive
+            // matters, as the cell is dead from then on.
             let (line, rest) = self.lists(cell);
+            dead = rest
+                .iter()
+                .map(|&(arrival, _)| arrival)
+                .min()
+                .unwrap_or(u32::MAX);
+            let before_dead = dead.checked_sub(1).filter(|_| dead != u32::MAX);
+            let mut next = 0; // the least time not yet written
+            let mut put = |u: u32, out: &mut Vec<u32>| {
+                if u >= next {
+                    if let Some(b) = before_dead.filter(|&b| b >= next && b < u) {
+                        out.push(b);
+                    }
+                    out.push(u);
+                    next = u + 1;
+                }
+            };
             for &(t, _) in line {
-                out.push(t);
                 if t > 0 {
-                    out.push(t - 1);
+                    put(t - 1, out);
                 }
+                put(t, out);
             }
-            for &(arrival, _) in rest {
-                if arrival > 0 {
-                    out.push(arrival - 1);
-                }
-                dead = dead.min(arrival);
+            if let Some(b) = before_dead.filter(|&b| b >= next) {
+                out.push(b);
             }
             return dead;
         }

@@ -19,7 +19,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::{HardConstraints, PathOutcome, PathQuery, fold_and_end, heuristic};
-use crate::model::{Cell, DistanceTable};
+use crate::model::{Cell, DistanceTable, Objective};
 use crate::solver::StopCheck;
 
 /// One safe interval of one cell.
@@ -60,8 +60,11 @@ pub struct Sipp {
     generation: u32,
     scratch: Vec<u32>,
     labels: Vec<Label>,
-    open: BinaryHeap<Reverse<(u32, u32, u32)>>,
+    open: BinaryHeap<Reverse<(u32, u32, u32, u32)>>,
     expansions: u64,
+    /// Under `cost`, before the agent may rest on its goal: `goal_busy[τ]` counts the steps
+    /// from `τ` on during which it cannot wait on the goal (see [`Sipp::goal_heuristic`]).
+    goal_busy: Vec<u32>,
 }
 
 impl Sipp {
@@ -80,8 +83,10 @@ impl Sipp {
         let dead = hard.unsafe_waits(cell, &mut self.scratch);
         let last = fold.min(dead);
         self.scratch.retain(|&t| t < last);
-        self.scratch.sort_unstable();
-        self.scratch.dedup();
+        if !self.scratch.is_sorted_by(|a, b| a < b) {
+            self.scratch.sort_unstable();
+            self.scratch.dedup();
+        }
         let first = self.intervals.len() as u32;
         let mut start = 0;
         for &u in &self.scratch {
@@ -133,15 +138,16 @@ impl Sipp {
         if q.dist.get(q.start) == DistanceTable::UNREACHABLE {
             return PathOutcome::NoPath;
         }
-        let h0 = heuristic(q, end_min, q.start, 0);
-        if h0 >= q.bound {
+        self.count_goal_busy(q, hard, fold, end_min);
+        let h0 = self.goal_heuristic(q, end_min, q.start, 0);
+        if h0.0 >= q.bound {
             return PathOutcome::Pruned;
         }
         // The first interval of a cell starts at time 0.
         let (first, _) = self.intervals_of(q.start, hard, fold);
         let mut pruned = false;
-        self.add(q.start, first, 0, 0, 0, NONE, h0);
-        while let Some(Reverse((_, _, idx))) = self.open.pop() {
+        self.add(q.start, first, (0, 0, 0), NONE, h0);
+        while let Some(Reverse((_, _, _, idx))) = self.open.pop() {
             let l = self.labels[idx as usize];
             if l.dead {
                 continue;
@@ -198,8 +204,8 @@ impl Sipp {
                         }
                         let t = (d + 1).min(fold);
                         let g = l.g + stay * (d - l.t) + step;
-                        let h = heuristic(q, end_min, to, t);
-                        if g.saturating_add(h) >= q.bound {
+                        let h = self.goal_heuristic(q, end_min, to, t);
+                        if g.saturating_add(h.0) >= q.bound {
                             pruned = true;
                         } else {
                             self.offer(to, k, t, g, d - l.t, idx, stay_to, h);
@@ -217,6 +223,53 @@ impl Sipp {
         PathOutcome::exhausted(pruned)
     }
 
+    /// Under `cost`, fills `goal_busy` for the times before `end_min`, when the agent may
+    /// first rest on its goal: from the goal's safe intervals, the steps during which waiting
+    /// on the goal breaks a constraint.
+    fn count_goal_busy<H: HardConstraints>(
+        &mut self,
+        q: &PathQuery<'_>,
+        hard: &H,
+        fold: u32,
+        end_min: u32,
+    ) {
+        self.goal_busy.clear();
+        if q.objective != Objective::Cost || end_min == 0 {
+            return;
+        }
+        let (first, count) = self.intervals_of(q.goal, hard, fold);
+        self.goal_busy.resize(end_min as usize + 1, 0);
+        // Mark the safe waiting steps, then count the others from the end.
+        for iv in &self.intervals[first as usize..(first + count) as usize] {
+            let safe_end = if iv.end == fold { end_min } else { iv.end };
+            for t in iv.start.min(end_min)..safe_end.min(end_min) {
+                self.goal_busy[t as usize] = 1;
+            }
+        }
+        let mut busy = 0;
+        for t in (0..end_min as usize).rev() {
+            busy += 1 - self.goal_busy[t];
+            self.goal_busy[t] = busy;
+        }
+        self.goal_busy[end_min as usize] = 0;
+    }
+
+    /// The heuristic of `(cell, t)` and the cell's distance to the goal. Under `cost` a step
+    /// is free only as a wait on the goal, and from the earliest arrival there, `t + d`, to
+    /// the first time it may rest there, the steps the goal is busy are not: the agent pays
+    /// them elsewhere, so they add to the distance (admissible, and consistent: one step
+    /// moves `t + d` by at most 2 and costs 1, except a wait on the goal, which skips no busy
+    /// step).
+    #[inline(always)]
+    fn goal_heuristic(&self, q: &PathQuery<'_>, end_min: u32, cell: Cell, t: u32) -> (u32, u32) {
+        let d = q.dist.get(cell);
+        let h = heuristic(q, end_min, cell, t);
+        match self.goal_busy.get(t.saturating_add(d) as usize) {
+            Some(&busy) => (h + busy, d),
+            None => (h, d),
+        }
+    }
+
     /// Adds the label unless one in the same interval dominates it; kills those it dominates.
     #[allow(clippy::too_many_arguments)]
     fn offer(
@@ -228,7 +281,7 @@ impl Sipp {
         waits: u32,
         parent: u32,
         stay: u32,
-        h: u32,
+        h: (u32, u32),
     ) {
         let mut at = self.intervals[k as usize].head;
         while at != NONE {
@@ -241,11 +294,18 @@ impl Sipp {
             }
             at = o.next;
         }
-        self.add(cell, k, t, g, waits, parent, h);
+        self.add(cell, k, (t, g, waits), parent, h);
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn add(&mut self, cell: Cell, k: u32, t: u32, g: u32, waits: u32, parent: u32, h: u32) {
+    fn add(
+        &mut self,
+        cell: Cell,
+        k: u32,
+        (t, g, waits): (u32, u32, u32),
+        parent: u32,
+        (h, near): (u32, u32),
+    ) {
         let idx = self.labels.len() as u32;
         let iv = &mut self.intervals[k as usize];
         self.labels.push(Label {
@@ -259,8 +319,11 @@ impl Sipp {
             dead: false,
         });
         iv.head = idx;
-        // Lowest f, then the deepest (highest g), then the oldest.
-        self.open.push(Reverse((g + h, u32::MAX - g, idx)));
+        // Lowest f, then the nearest the goal, then the deepest (highest g), then the oldest.
+        // Behind a goal that stays busy until late, every state that reaches it in time has
+        // the same f: going for the goal first crosses that plateau in a straight line
+        // instead of filling it.
+        self.open.push(Reverse((g + h, u32::MAX - g, near, idx)));
     }
 
     fn reconstruct(&self, mut idx: u32, path: &mut Vec<Cell>) {
