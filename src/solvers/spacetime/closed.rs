@@ -21,10 +21,10 @@ const WARM_SEARCHES: u32 = 32;
 /// The most keys kept in pages; larger state spaces use the hash map.
 const DENSE_MAX: usize = 1 << 28;
 
-/// Pages kept between searches (64 MiB): beyond it a new search starts from no pages, so
-/// a long run of searches over a large map and a long horizon does not keep every page any
-/// of them touched.
-const PAGES_KEPT: usize = 8 << 10;
+/// The most pages a planner allocates (16 MiB); keys on pages beyond them go to the hash
+/// map. One search on a large map with a long horizon touches a page for every few cells it
+/// reaches: pages without a bound came to hundreds of MB on a 256×256 map with 1000 agents.
+const PAGES_MAX: usize = 2 << 10;
 
 /// The map; keys are below the size given to [`Closed::reset`].
 #[derive(Default)]
@@ -35,7 +35,7 @@ pub(super) struct Closed {
     use_dense: bool,
     sparse: FxHashMap<u64, u32>,
     searches: u32,
-    /// Pages allocated since the pages were last dropped.
+    /// Pages allocated so far.
     allocated: usize,
 }
 
@@ -45,10 +45,6 @@ impl Closed {
         self.searches = self.searches.saturating_add(1);
         self.use_dense = keys <= DENSE_MAX && self.searches > WARM_SEARCHES;
         if self.use_dense {
-            if self.allocated > PAGES_KEPT {
-                self.pages = Vec::new();
-                self.allocated = 0;
-            }
             let pages = keys.div_ceil(1 << PAGE_BITS);
             if self.pages.len() < pages {
                 self.pages.resize_with(pages, Vec::new);
@@ -60,9 +56,8 @@ impl Closed {
                 }
                 self.generation = 1;
             }
-        } else {
-            self.sparse.clear();
         }
+        self.sparse.clear();
     }
 
     /// The value stored for `key`, or [`ABSENT`].
@@ -71,7 +66,11 @@ impl Closed {
         if self.use_dense {
             let page = &self.pages[(key >> PAGE_BITS) as usize];
             if page.is_empty() {
-                return ABSENT;
+                return if self.sparse.is_empty() {
+                    ABSENT
+                } else {
+                    self.sparse.get(&key).copied().unwrap_or(ABSENT)
+                };
             }
             let e = page[(key & ((1 << PAGE_BITS) - 1)) as usize];
             if (e >> 32) as u32 == self.generation {
@@ -90,6 +89,10 @@ impl Closed {
         if self.use_dense {
             let page = &mut self.pages[(key >> PAGE_BITS) as usize];
             if page.is_empty() {
+                if self.allocated >= PAGES_MAX {
+                    self.sparse.insert(key, v);
+                    return;
+                }
                 // Stamps of 0 are never current.
                 *page = vec![0; 1 << PAGE_BITS];
                 self.allocated += 1;
