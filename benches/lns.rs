@@ -15,6 +15,7 @@ use bundled::movingai_problem;
 use marrt::rng::rng_for;
 use marrt::solver::StopCheck;
 use marrt::solvers::lns::neighbourhood::{Kind, Picker};
+use marrt::solvers::lns::size::{Size, Sizer};
 use marrt::solvers::lns::worker::Worker;
 use marrt::solvers::pp::first_plan;
 use marrt::{Objective, Settings, SolveContext};
@@ -38,12 +39,13 @@ fn iteration(b: divan::Bencher, case: &str) {
     };
     let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
     let plan = first_plan(&problem, &run, &settings).expect("pp plans this instance");
-    let picker = Picker::new(&problem, Kind::Adaptive, 8, (0, 1));
+    let picker = Picker::new(&problem, Kind::Adaptive, (0, 1));
+    let sizer = Sizer::new(Size::Fixed(8), problem.num_agents());
     let mut worker = Worker::new(
         &problem,
         Objective::Cost,
         &plan,
-        picker,
+        (picker, sizer),
         rng_for(1, &[0]),
         usize::MAX,
     );

@@ -168,7 +168,8 @@ fn each_neighbourhood_alone_improves_a_warehouse_plan() {
 
 #[test]
 fn same_seed_same_plan_under_an_iteration_cap_and_two_threads_buy_more() {
-    let problem = Problem::new(movingai("random-32-32-10", 100, 0.5));
+    // Crowded enough that neither reaches the sum of distances within the cap.
+    let problem = Problem::new(movingai("random-32-32-10", 200, 0.5));
     let run = |threads: usize, seed: u64| {
         let s = Settings {
             threads,

@@ -22,6 +22,7 @@
 //! thread) the result depends only on the instance, the settings and the seed.
 
 pub mod neighbourhood;
+pub mod size;
 pub mod worker;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -39,6 +40,8 @@ use crate::solver::{
 
 pub use neighbourhood::Kind;
 use neighbourhood::Picker;
+pub use size::Size;
+use size::Sizer;
 use worker::{Change, Step, Worker};
 
 /// Large neighbourhood search, warm-started, parallel over threads.
@@ -63,8 +66,9 @@ const NEIGHBOURHOOD: Param = Param {
 /// Agents per neighbourhood.
 const SIZE: Param = Param {
     name: "size",
-    default: "8",
-    help: "agents replanned per iteration (at least 2)",
+    default: "adaptive",
+    help: "agents replanned per iteration: a number (at least 2), or `adaptive` (2, 4, 8, 16 \
+           or 32, drawn by the improvement each has bought per unit of search work)",
 };
 
 /// Iterations between two meetings of the threads.
@@ -116,13 +120,8 @@ impl Solver for Lns {
     ) -> Result<(), SolveError> {
         let warm: String = WARM_START.read(settings)?;
         let kind: Kind = NEIGHBOURHOOD.read(settings)?;
-        let size: usize = SIZE.read(settings)?;
+        let size: Size = SIZE.read(settings)?;
         let sync_every: u64 = SYNC_EVERY.read(settings)?;
-        if size < 2 {
-            return Err(SolveError::Settings(format!(
-                "parameter `size`: {size} is below 2"
-            )));
-        }
         if sync_every == 0 {
             return Err(SolveError::Settings(
                 "parameter `sync_every`: must be at least 1".into(),
@@ -234,7 +233,7 @@ struct Config<'a> {
     run: &'a SolveContext,
     plan: &'a Plan,
     kind: Kind,
-    size: usize,
+    size: Size,
     sync_every: u64,
     threads: usize,
 }
@@ -262,6 +261,8 @@ struct GroupOutcome {
     used: [u64; 3],
     improved: [u64; 3],
     weights: [f64; 3],
+    /// Iterations per size of [`Sizer::sizes`].
+    sizes: Vec<(usize, u64)>,
 }
 
 impl Config<'_> {
@@ -307,6 +308,15 @@ impl Config<'_> {
                 .collect()
         };
         run.set_stat("lns_neighbourhoods", by(&|o| o.used));
+        // Iterations per neighbourhood size, over all threads: `{"2": n, "4": m, …}`.
+        let mut sizes = serde_json::Map::new();
+        for o in &outcomes {
+            for &(size, n) in &o.sizes {
+                let e = sizes.entry(size.to_string()).or_insert(0u64.into());
+                *e = (e.as_u64().unwrap_or(0) + n).into();
+            }
+        }
+        run.set_stat("lns_sizes", sizes);
         run.set_stat("lns_improving", by(&|o| o.improved));
         run.set_stat(
             "lns_weights",
@@ -369,12 +379,13 @@ impl Config<'_> {
             .max_nodes
             .map_or(usize::MAX, |m| m.min(usize::MAX as u64) as usize);
         let rng = rng_for(self.settings.seed, &[STREAM, w as u64]);
-        let picker = Picker::new(problem, self.kind, self.size, (w, self.threads));
+        let picker = Picker::new(problem, self.kind, (w, self.threads));
+        let sizer = Sizer::new(self.size, problem.num_agents());
         let mut worker = Worker::new(
             problem,
             self.settings.objective,
             self.plan,
-            picker,
+            (picker, sizer),
             rng,
             max_nodes,
         );
@@ -423,6 +434,13 @@ impl Config<'_> {
             expansions: worker.expansions(),
             merged: worker.merged,
             used: worker.picker.used,
+            sizes: worker
+                .sizer
+                .sizes()
+                .iter()
+                .copied()
+                .zip(worker.sizer.tries())
+                .collect(),
             improved: worker.picker.improved,
             weights: worker.picker.weights(),
         }

@@ -80,6 +80,7 @@ const WALK_STEPS_PER_AGENT: usize = 16;
 pub struct Picker<'a> {
     problem: &'a Problem,
     kind: Kind,
+    /// The size of the neighbourhood being built.
     size: usize,
     weights: [f64; 3],
     /// Cells of degree ≥ 3 (every free cell when the map has none).
@@ -99,10 +100,10 @@ pub struct Picker<'a> {
 }
 
 impl<'a> Picker<'a> {
-    /// A picker of neighbourhoods of `size` agents by `kind` on `problem`, for thread
-    /// `part.0` of `part.1`: its agent-based neighbourhoods centre on the agents whose index
-    /// is `part.0` modulo `part.1`, so that threads do not all replan the same delayed agent.
-    pub fn new(problem: &'a Problem, kind: Kind, size: usize, part: (usize, usize)) -> Picker<'a> {
+    /// A picker of neighbourhoods by `kind` on `problem`, for thread `part.0` of `part.1`:
+    /// its agent-based neighbourhoods centre on the agents whose index is `part.0` modulo
+    /// `part.1`, so that threads do not all replan the same delayed agent.
+    pub fn new(problem: &'a Problem, kind: Kind, part: (usize, usize)) -> Picker<'a> {
         let grid = problem.grid();
         let mut intersections: Vec<Cell> = grid
             .free_cells()
@@ -116,7 +117,7 @@ impl<'a> Picker<'a> {
         Picker {
             problem,
             kind,
-            size: size.min(problem.num_agents()),
+            size: 2,
             weights: [1.0; 3],
             intersections,
             tabu: vec![false; problem.num_agents()],
@@ -173,11 +174,13 @@ impl<'a> Picker<'a> {
         self.weights
     }
 
-    /// Fills `out` with the neighbourhood of heuristic `h` for the plan in `paths` (with
-    /// per-agent `delays`) whose paths are all in `table`.
+    /// Fills `out` with a neighbourhood of `size` agents by heuristic `h` for the plan in
+    /// `paths` (with per-agent `delays`) whose paths are all in `table`.
+    #[allow(clippy::too_many_arguments)]
     pub fn pick(
         &mut self,
         h: usize,
+        size: usize,
         paths: &[Vec<Cell>],
         delays: &[u64],
         table: &PathTable<'_>,
@@ -185,6 +188,7 @@ impl<'a> Picker<'a> {
         out: &mut Vec<u32>,
     ) {
         out.clear();
+        self.size = size.min(self.problem.num_agents());
         self.chosen.iter_mut().for_each(|c| *c = false);
         match Kind::HEURISTICS[h] {
             Kind::Agent => self.agent_based(paths, delays, table, rng, out),

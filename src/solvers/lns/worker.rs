@@ -16,6 +16,7 @@ use crate::solvers::spacetime::{
 };
 
 use super::neighbourhood::{Picker, shuffle};
+use super::size::Sizer;
 
 /// Accepted new paths for some agents: what one worker hands the others.
 #[derive(Clone)]
@@ -54,6 +55,7 @@ pub struct Worker<'a> {
     max_nodes: usize,
     rng: Rng,
     pub(super) picker: Picker<'a>,
+    pub(super) sizer: Sizer,
     neighbourhood: Vec<u32>,
     fresh: Vec<Vec<Cell>>,
     /// Per agent of the neighbourhood: whether its path is already in the table.
@@ -71,7 +73,7 @@ impl<'a> Worker<'a> {
         problem: &'a Problem,
         objective: Objective,
         plan: &Plan,
-        picker: Picker<'a>,
+        (picker, sizer): (Picker<'a>, Sizer),
         rng: Rng,
         max_nodes: usize,
     ) -> Worker<'a> {
@@ -88,6 +90,7 @@ impl<'a> Worker<'a> {
             max_nodes,
             rng,
             picker,
+            sizer,
             neighbourhood: Vec::new(),
             fresh: Vec::new(),
             placed: Vec::new(),
@@ -133,19 +136,22 @@ impl<'a> Worker<'a> {
         self.paths[i] = path;
     }
 
-    /// One destroy–repair iteration, its heuristic drawn by the picker.
+    /// One destroy–repair iteration, its heuristic drawn by the picker and its size by the
+    /// sizer.
     pub fn step(&mut self, stop: &mut StopCheck<'_>) -> Step {
         let h = self.picker.draw(&mut self.rng);
-        self.iterate(h, stop)
+        let k = self.sizer.draw(&mut self.rng);
+        self.iterate(h, k, stop)
     }
 
     /// One destroy–repair iteration with a neighbourhood of the heuristic `h` (0 random, 1
-    /// agent-based, 2 map-based).
-    pub fn iterate(&mut self, h: usize, stop: &mut StopCheck<'_>) -> Step {
+    /// agent-based, 2 map-based) and of the sizer's `k`-th size.
+    pub fn iterate(&mut self, h: usize, k: usize, stop: &mut StopCheck<'_>) -> Step {
         self.iterations += 1;
         let mut nb = std::mem::take(&mut self.neighbourhood);
         self.picker.pick(
             h,
+            self.sizer.sizes()[k],
             &self.paths,
             &self.delays,
             &self.table,
@@ -153,6 +159,8 @@ impl<'a> Worker<'a> {
             &mut nb,
         );
         shuffle(&mut nb, &mut self.rng);
+        let before = self.planner.expansions;
+        let cells: usize = nb.iter().map(|&a| self.paths[a as usize].len()).sum();
         let step = self.repair(&nb, None, true, stop);
         if step != Step::Stopped {
             let gain = match step {
@@ -160,6 +168,9 @@ impl<'a> Worker<'a> {
                 _ => 0,
             };
             self.picker.feedback(h, nb.len(), gain);
+            // Taking the paths out and putting paths back costs about a unit per cell.
+            let work = self.planner.expansions - before + 2 * cells as u64;
+            self.sizer.feedback(k, gain, work);
         }
         self.neighbourhood = nb;
         step
