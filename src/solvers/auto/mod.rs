@@ -32,7 +32,11 @@
 //! Members run on scoped OS threads rather than a rayon pool: a pool with fewer threads than
 //! members would queue a member behind an anytime one that never yields, and the polling
 //! thread, asleep but for microseconds a millisecond, must not take a pool thread. Each
-//! member runs with `threads = 1` and `restarts = 1`: the portfolio owns the threads.
+//! member runs with `restarts = 1` and one thread, but a member declaring itself parallel
+//! ([`Capabilities::parallel`], LNS): in time slices it waits for the slices running to end
+//! and takes every thread for its own (a thousand-agent instance on two threads then gets
+//! parallel LNS once the first plan is in); running to the deadline beside others it takes
+//! the threads they leave. The portfolio owns the threads.
 //!
 //! - **With an iteration cap** (`Settings::max_iterations`; `stats.mode = sequential`) the
 //!   members run one after another on one thread, optimal searches first, each once until
@@ -47,7 +51,7 @@
 //!   its next turn runs it afresh from the portfolio's incumbent (with a new seed, so pp
 //!   tries new orders). A slice doubles after every turn — for an optimal search that is
 //!   iterative doubling, which at most doubles its work — except an anytime member's that
-//!   improved nothing in its last turn, which stays as it was: the members that pay on this
+//!   improved nothing in its last turn, which halves (down to an eighth of the first): the members that pay on this
 //!   instance (LNS at scale) get the time. The optimal searches take the first turns.
 //!   A member that ends before its slice without being stopped (pp having tried every order)
 //!   has nothing left to give and is not run again; once the members left fit the threads,

@@ -23,11 +23,10 @@
 
 pub mod neighbourhood;
 pub mod size;
+mod warm;
 pub mod worker;
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Barrier;
-use std::time::Instant;
 
 use parking_lot::Mutex;
 
@@ -35,13 +34,13 @@ use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
 use crate::solver::{
     Capabilities, Incumbent, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
-    check_settings,
 };
 
 pub use neighbourhood::Kind;
 use neighbourhood::Picker;
 pub use size::Size;
 use size::Sizer;
+use warm::warm_start;
 use worker::{Change, Step, Worker};
 
 /// Large neighbourhood search, warm-started, parallel over threads.
@@ -158,72 +157,6 @@ impl Solver for Lns {
         cfg.improve();
         Ok(())
     }
-}
-
-/// The first plan and whether it is the run's incumbent: that, else the first plan of the
-/// solver named `name` (offered to the run, tagged with its name). `None` when it found none
-/// before the run had to stop.
-fn warm_start(
-    problem: &Problem,
-    settings: &Settings,
-    run: &SolveContext,
-    name: &str,
-) -> Result<Option<(Plan, bool)>, SolveError> {
-    if let Some(plan) = run.best_plan() {
-        run.set_stat("warm_start", "incumbent");
-        return Ok(Some((plan, true)));
-    }
-    let solver = crate::solvers::find(name)?;
-    if solver.name() == "lns" {
-        return Err(SolveError::Settings(
-            "parameter `warm_start`: lns cannot warm-start itself".into(),
-        ));
-    }
-    run.set_stat("warm_start", solver.name());
-    let plan = if solver.name() == "pp" {
-        // pp's fixed first order, deterministic and unoffered.
-        crate::solvers::pp::first_plan(problem, run, settings)
-    } else {
-        first_plan_of(solver, problem, settings, run)?
-    };
-    if let Some(p) = &plan {
-        run.offer_tagged(p.clone(), solver.name());
-    }
-    Ok(plan.map(|p| (p, false)))
-}
-
-/// The first plan `solver` offers, with its default parameters (`anytime=false` when it
-/// declares that parameter), found on the calling thread by its own search on a sub-run that
-/// ends at its first plan and shares this run's deadline and cancel flag.
-fn first_plan_of(
-    solver: &'static dyn Solver,
-    problem: &Problem,
-    settings: &Settings,
-    run: &SolveContext,
-) -> Result<Option<Plan>, SolveError> {
-    let mut s = settings.clone();
-    s.params.clear();
-    if solver.params().iter().any(|p| p.name == "anytime") {
-        s.params.insert("anytime".into(), "false".into());
-    }
-    s.threads = 1;
-    s.restarts = 1;
-    s.time_limit = run.deadline().saturating_duration_since(Instant::now());
-    check_settings(solver, &s)?;
-    let sub = SolveContext::new(problem, &s, run.cancel_flag().clone()).ending_at_first_plan();
-    match catch_unwind(AssertUnwindSafe(|| solver.solve(problem, &s, &sub))) {
-        Ok(result) => result?,
-        Err(_) => {
-            return Err(SolveError::Internal(format!(
-                "the warm start `{}` panicked",
-                solver.name()
-            )));
-        }
-    }
-    if sub.proof() == crate::solver::Proof::Infeasible {
-        run.prove_infeasible();
-    }
-    Ok(sub.best_plan())
 }
 
 /// What every thread of one LNS solve shares.

@@ -8,8 +8,8 @@
 //! same number of expansions (README, LNS). So, as in Li et al.'s adaptive destroy heuristics
 //! and the bandit-chosen sizes of later LNS work, each size keeps a running mean of the cost
 //! it removed and of the work it took — the SIPP expansions plus the path cells taken out of
-//! and put back into the table, so the measure is deterministic. After one try of each, the
-//! size of best gain per work is drawn, but for a share of exploring draws, so that a size
+//! and put back into the table, so the measure is deterministic. After one try of each small
+//! size, the size of best gain per work is drawn, but for a share of exploring draws, so that a size
 //! that stopped paying gives way and one that starts to can come back.
 
 use crate::rng::{Rng, unit_f64};
@@ -50,7 +50,12 @@ impl std::str::FromStr for Size {
 /// The sizes adaptive choice draws from (those up to the number of agents).
 pub const SIZES: [usize; 5] = [2, 4, 8, 16, 32];
 
-/// The share of draws made uniformly.
+/// The sizes tried once each before the first choice by rate (2, 4 and 8); the larger ones
+/// first come up in exploring draws. A portfolio runs LNS in short turns, each from scratch,
+/// and one iteration of 32 agents on a thousand-agent warehouse takes half a second.
+const WARM_SIZES: usize = 3;
+
+/// The share of exploring draws.
 const EXPLORE: f64 = 0.1;
 
 /// The weight of the newest observation in a size's running means.
@@ -97,16 +102,16 @@ impl Sizer {
         self.arms.iter().map(|a| u64::from(a.tries)).collect()
     }
 
-    /// The next iteration's size, as an index into [`Sizer::sizes`]: each size once,
-    /// smallest first; then the best rate so far, or with [`EXPLORE`]'s chance a size drawn
-    /// with probability proportional to 1/size, so that exploring costs about as much work
-    /// at every size.
+    /// The next iteration's size, as an index into [`Sizer::sizes`]: each of the
+    /// [`WARM_SIZES`] smallest once, smallest first; then the best rate so far, or with
+    /// [`EXPLORE`]'s chance a size drawn with probability proportional to 1/size, so that
+    /// exploring costs about as much work at every size.
     pub fn draw(&self, rng: &mut Rng) -> usize {
         let n = self.arms.len();
         if n == 1 {
             return 0;
         }
-        if let Some(k) = self.arms.iter().position(|a| a.tries == 0) {
+        if let Some(k) = (0..n.min(WARM_SIZES)).find(|&k| self.arms[k].tries == 0) {
             return k;
         }
         if unit_f64(rng) < EXPLORE {
@@ -120,6 +125,7 @@ impl Sizer {
             }
             return n - 1;
         }
+        // An untried size has no rate yet: it waits for an exploring draw.
         let rate = |a: &Arm| a.gain / a.work.max(1.0);
         // The first of equal rates: the smallest size.
         (0..n).fold(0, |best, k| {
