@@ -211,3 +211,23 @@ fn an_iteration_cap_makes_the_plan_independent_of_timing_and_threads() {
         assert_eq!(again.paths, first.paths, "{threads} threads: another plan");
     }
 }
+
+#[test]
+fn on_two_threads_lns_takes_both_for_its_turns() {
+    // 100 agents: lns is a member, and with more members than threads they take turns.
+    let problem = common::bundled::movingai_problem("random-32-32-10", 100, 0.5);
+    for threads in [1, 2] {
+        let r = solve_by_name(&problem, "auto", &settings(1_500, threads)).unwrap();
+        assert_eq!(r.status, Status::Solved);
+        check_trace(&r);
+        let members = r.stats["members"].as_array().unwrap();
+        assert!(members.iter().any(|m| m == "lns"), "{members:?}");
+        assert_eq!(r.stats["mode"], "sliced");
+        let parallel = r.stats.get("parallel_turns").and_then(|v| v.as_u64());
+        if threads == 1 {
+            assert_eq!(parallel, None);
+        } else {
+            assert!(parallel.is_some_and(|n| n >= 1), "{:?}", r.stats);
+        }
+    }
+}

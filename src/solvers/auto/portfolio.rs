@@ -211,6 +211,9 @@ impl Portfolio<'_> {
                     };
                     let (sub, mut settings) = self.sub_run(order[k], turns[k], deadline);
                     settings.threads = threads;
+                    if threads > 1 {
+                        run.add_stat("parallel_turns", 1u64);
+                    }
                     let sub = Arc::new(sub);
                     let done = Arc::new(AtomicBool::new(false));
                     let (m, s2, flag) = (order[k], settings, done.clone());
