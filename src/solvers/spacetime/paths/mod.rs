@@ -63,8 +63,11 @@ const WHO_WARM: u32 = 64;
 /// A `who` entry of several agents.
 const MULTI: u32 = u32::MAX;
 
-/// The most `who` entries (16 MiB); beyond, the timelines alone answer.
-const WHO_MAX: usize = 1 << 22;
+/// The most `who` entries (32 MiB); beyond, the timelines alone answer. A thousand agents
+/// on warehouse-10-20-10-2-1 need 6 M (10 143 cells × 590 steps): with `who`, SIPP under LNS
+/// ran 0.77× the instructions for the same searches (callgrind); a 256×256 map with paths of
+/// 450 steps needs 29 M and stays on the timelines.
+const WHO_MAX: usize = 1 << 23;
 
 impl<'a> PathTable<'a> {
     /// An empty table on `grid` under `rule`.
