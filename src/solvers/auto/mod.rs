@@ -51,7 +51,7 @@
 //!   its next turn runs it afresh from the portfolio's incumbent (with a new seed, so pp
 //!   tries new orders). A slice doubles after every turn — for an optimal search that is
 //!   iterative doubling, which at most doubles its work — except an anytime member's that
-//!   improved nothing in its last turn, which halves (down to an eighth of the first): the members that pay on this
+//!   improved nothing in its last turn, which stays as it was: the members that pay on this
 //!   instance (LNS at scale) get the time. The optimal searches take the first turns.
 //!   A member that ends before its slice without being stopped (pp having tried every order)
 //!   has nothing left to give and is not run again; once the members left fit the threads,

@@ -16,12 +16,6 @@ use crate::solver::{Proof, Settings, SolveContext, SolveError, round_ms};
 /// How often the coordinator forwards improvements between the members' runs.
 const POLL: Duration = Duration::from_millis(1);
 
-/// An anytime member's slice halves after a turn that improved nothing, down to the first
-/// slice divided by this: at a thousand agents lacam's and pp's turns give nothing (lacam's
-/// first plan alone takes longer than a slice), and at their full slice they took a fifth
-/// of the time LNS was improving in.
-const SHRINK_FLOOR: u32 = 8;
-
 /// Runs `members` as a portfolio into `run` (see the module docs); `skipped` lists the
 /// members left out and why.
 pub(super) fn portfolio(
@@ -161,8 +155,7 @@ impl Portfolio<'_> {
     /// their runs; with `to_end`, each once, until the deadline (or its cap), in order.
     /// Otherwise they take turns in time slices (see the module docs): whenever a thread is free it takes the member that has waited longest, for
     /// that member's slice: it starts at `first` and doubles after every turn, except an
-    /// anytime member's that improved nothing in its last turn, which halves (to at least
-    /// `first / SHRINK_FLOOR`). So
+    /// anytime member's that improved nothing in its last turn, which stays as it was. So
     /// the members that pay on this instance get the time, and on two threads one improver
     /// can run its long turns while the other thread cycles through the rest.
     fn schedule(&mut self, order: Vec<&Member>, workers: usize, first: Duration, to_end: bool) {
@@ -261,8 +254,6 @@ impl Portfolio<'_> {
                     } else {
                         if improved || !order[t.k].caps.anytime {
                             slices[t.k] *= 2;
-                        } else {
-                            slices[t.k] = (slices[t.k] / 2).max(first / SHRINK_FLOOR);
                         }
                         queue.push_back(t.k);
                     }
