@@ -87,6 +87,10 @@ proptest! {
         for solver in REGISTRY {
             let r = solve(&problem, *solver, &settings);
             let who = format!("{} on {}", solver.name(), inst.name());
+            // A solver may refuse a separation it is not meant for (lacam-retime from 1 on).
+            if r.status == Status::Error && !solver.capabilities().meant_for_separation(inst.separation()) {
+                continue;
+            }
             prop_assert!(r.status != Status::Error, "{}: {:?}", who, r.error);
             if r.status == Status::Infeasible && oracle_sized(&inst) {
                 let best = *oracle.get_or_insert_with(|| optimum(&inst, OracleObjective::Cost, 1 << 22));

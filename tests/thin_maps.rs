@@ -50,7 +50,12 @@ fn every_solver_answers_thin_maps_correctly() {
         for solver in REGISTRY {
             let r = solve(&problem, *solver, &settings);
             let who = format!("{} on {}", solver.name(), inst.name());
+            // A solver may refuse a separation it is not meant for (lacam-retime from 1 on).
+            let refuses = !solver
+                .capabilities()
+                .meant_for_separation(inst.separation());
             match r.status {
+                Status::Error if refuses => continue,
                 Status::Error => panic!("{who}: error {:?}", r.error),
                 Status::Infeasible => assert_eq!(best, None, "{who}: claims infeasible"),
                 Status::Solved => {

@@ -18,7 +18,7 @@ pub enum Incumbent {
 
 /// A solver's declared capabilities ([`super::Solver::capabilities`]). The objectives it
 /// minimises are declared beside them, by [`super::Solver::objectives`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Capabilities {
     /// When its search finishes, the best plan is proved optimal (or the instance infeasible).
     pub proves_optimality: bool,
@@ -34,6 +34,9 @@ pub struct Capabilities {
     pub meant_for: (usize, usize),
     /// The most agents it can handle at all; more is an `Unsupported` error before it runs.
     pub max_agents: Option<usize>,
+    /// The separations it is meant for, `[from, below)`: outside them a portfolio leaves it
+    /// out unless it is named.
+    pub separations: (f64, f64),
     /// A solver that does what this one does, better: a portfolio choosing by capabilities
     /// takes that one instead (the paper's baselines, kept for comparison).
     pub superseded_by: Option<&'static str>,
@@ -49,6 +52,7 @@ impl Capabilities {
         incumbent: Incumbent::Ignored,
         meant_for: (1, usize::MAX),
         max_agents: None,
+        separations: (0.0, f64::INFINITY),
         superseded_by: None,
     };
 
@@ -56,6 +60,12 @@ impl Capabilities {
     pub fn meant_for(&self, agents: usize) -> bool {
         let (lo, hi) = self.meant_for;
         (lo..=hi).contains(&agents) && self.max_agents.is_none_or(|m| agents <= m)
+    }
+
+    /// Whether `separation` is in the range it is meant for.
+    pub fn meant_for_separation(&self, separation: f64) -> bool {
+        let (from, below) = self.separations;
+        from <= separation && separation < below
     }
 
     /// An error when `agents` exceeds the hard limit of the solver called `name`.
@@ -108,6 +118,11 @@ impl fmt::Display for Capabilities {
         write!(f, "{}; meant for {agents}", kinds.join(", "))?;
         if let Some(m) = self.max_agents {
             write!(f, " (at most {m})")?;
+        }
+        match self.separations {
+            (0.0, below) if below == f64::INFINITY => {}
+            (from, below) if below == f64::INFINITY => write!(f, " at separations from {from:.2}")?,
+            (from, below) => write!(f, " at separations in [{from:.2}, {below:.2})")?,
         }
         if let Some(s) = self.superseded_by {
             write!(f, "; superseded by `{s}`")?;

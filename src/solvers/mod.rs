@@ -14,6 +14,7 @@ pub mod lns;
 pub mod oa;
 pub mod od;
 pub mod pp;
+pub mod retime;
 pub mod rrt;
 pub mod sequential;
 pub mod spacetime;
@@ -29,6 +30,7 @@ pub static REGISTRY: &[&dyn Solver] = &[
     &cbs::Cbs,
     &rrt::Marrt,
     &rrt::IsMarrt,
+    &lacam::LacamRetimed,
     &lacam::Lacam,
     &pp::Pp,
     &lns::Lns,

@@ -127,6 +127,7 @@ impl Solver for Auto {
             &spec,
             crate::solvers::REGISTRY,
             problem.num_agents(),
+            problem.rule().separation(),
             settings,
             &mut skipped,
         )?;
@@ -141,13 +142,14 @@ struct Member {
     settings: Settings,
 }
 
-/// The members `spec` names, chosen from `registry` for an instance of `agents` agents (see
-/// the module docs); the named ones that cannot run are recorded in `skipped` with the
+/// The members `spec` names, chosen from `registry` for an instance of `agents` agents at
+/// `separation` (see the module docs); the named ones that cannot run are recorded in `skipped` with the
 /// reason. An unknown name is an error.
 fn choose_members(
     spec: &str,
     registry: &[&'static dyn Solver],
     agents: usize,
+    separation: f64,
     settings: &Settings,
     skipped: &mut Map<String, Value>,
 ) -> Result<Vec<Member>, SolveError> {
@@ -156,6 +158,7 @@ fn choose_members(
         s.name() != Auto.name()
             && caps.superseded_by.is_none()
             && caps.meant_for(agents)
+            && caps.meant_for_separation(separation)
             && s.objectives().contains(&settings.objective)
     };
     let mut chosen: Vec<&'static dyn Solver> = Vec::new();

@@ -106,7 +106,7 @@ fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
     registry.extend_from_slice(extra);
     let names: Vec<&str> = registry.iter().map(|s| s.name()).collect();
     let mut skipped = Map::new();
-    choose_members(&names.join(","), &registry, 2, settings, &mut skipped).unwrap()
+    choose_members(&names.join(","), &registry, 2, 0.8, settings, &mut skipped).unwrap()
 }
 
 /// Runs the portfolio through `solve_with_cancel`'s contract by hand: a solver wrapper.
@@ -240,7 +240,7 @@ fn chosen(spec: &str, agents: usize, objective: Objective) -> Result<Vec<&'stati
         ..settings(1)
     };
     let mut skipped = Map::new();
-    choose_members(spec, &registry, agents, &s, &mut skipped)
+    choose_members(spec, &registry, agents, 0.8, &s, &mut skipped)
         .map(|m| m.iter().map(|m| m.solver.name()).collect())
         .map_err(|e| e.to_string())
 }
@@ -280,14 +280,64 @@ fn the_registry_default_is_pp_ismarrt_and_two_optimal_searches() {
     let mut skipped = Map::new();
     let s = settings(1);
     let names = |m: Vec<Member>| m.iter().map(|m| m.solver.name()).collect::<Vec<_>>();
-    let all = choose_members("all", crate::solvers::REGISTRY, 5, &s, &mut skipped).unwrap();
+    let all = choose_members("all", crate::solvers::REGISTRY, 5, 0.8, &s, &mut skipped).unwrap();
     assert_eq!(names(all), ["oa", "cbs", "ismarrt", "pp"]);
     // The warm start comes from the sampler's declaration.
-    let m = choose_members("ismarrt", crate::solvers::REGISTRY, 5, &s, &mut skipped);
+    let m = choose_members(
+        "ismarrt",
+        crate::solvers::REGISTRY,
+        5,
+        0.8,
+        &s,
+        &mut skipped,
+    );
     assert_eq!(m.unwrap()[0].settings.params["warm_start"], "incumbent");
     // Joint-state searches pack agents in a byte.
-    let m = choose_members("ja,pp", crate::solvers::REGISTRY, 300, &s, &mut skipped);
+    let m = choose_members(
+        "ja,pp",
+        crate::solvers::REGISTRY,
+        300,
+        0.8,
+        &s,
+        &mut skipped,
+    );
     assert_eq!(names(m.unwrap()), ["pp"]);
     assert!(skipped["ja"].as_str().unwrap().contains("at most 255"));
     assert!(skipped.len() == 1, "{skipped:?}");
+}
+
+#[test]
+fn the_retimed_search_is_a_member_only_between_one_over_root_two_and_one() {
+    let mut skipped = Map::new();
+    let s = settings(1);
+    let names = |sep: f64| {
+        let m = choose_members(
+            "all",
+            crate::solvers::REGISTRY,
+            300,
+            sep,
+            &s,
+            &mut Map::new(),
+        );
+        m.unwrap()
+            .iter()
+            .map(|m| m.solver.name())
+            .collect::<Vec<_>>()
+    };
+    // First in the registry among the fast first plans, so it makes the first plan at 0.8.
+    assert_eq!(names(0.8), ["lacam-retime", "lacam", "pp", "lns"]);
+    assert_eq!(names(0.75), names(0.8));
+    for sep in [0.5, 0.7, 1.0, 1.5] {
+        assert_eq!(names(sep), ["lacam", "pp", "lns"], "at {sep}");
+    }
+    // Named, it runs wherever it can (below 1).
+    let m = choose_members(
+        "lacam-retime",
+        crate::solvers::REGISTRY,
+        300,
+        0.5,
+        &s,
+        &mut skipped,
+    );
+    assert_eq!(m.unwrap().len(), 1);
 }

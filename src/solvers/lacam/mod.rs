@@ -18,14 +18,23 @@
 //! own destination is free). Under `soc` the search is the same and each plan is priced by
 //! the run under `soc`; exhausting the space then proves nothing about optimality.
 //!
+//! [`LacamRetimed`] (`lacam-retime`) is the same search under the classic rule with
+//! rotations forbidden, each plan retimed to the instance's rule: the route to thousands of
+//! agents at separations in [√½, 1), where PIBT under the rule itself moves dense groups
+//! slowly (it cannot turn a train round a corner within one step).
+//!
 //! Files: `pibt` (the successor generator), `search` (configurations, constraints,
-//! rewiring), `table` (the configuration store and hash index).
+//! rewiring), `table` (the configuration store and hash index), `retimed` (the classic
+//! search retimed).
 
 mod pibt;
+mod retimed;
 mod search;
 mod table;
 
-use crate::model::{Cell, Problem};
+pub use retimed::LacamRetimed;
+
+use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{
     Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
@@ -101,50 +110,12 @@ impl Solver for Lacam {
         run: &SolveContext,
     ) -> Result<(), SolveError> {
         let anytime: bool = ANYTIME.read(settings)?;
-        let restart_rate: f64 = RESTART_RATE.read(settings)?;
-        if !(0.0..=1.0).contains(&restart_rate) {
-            return Err(SolveError::Settings(format!(
-                "parameter `restart_rate`: {restart_rate} is not a probability"
-            )));
-        }
-        let attempts: u32 = ATTEMPTS.read(settings)?;
-        if attempts == 0 {
-            return Err(SolveError::Settings(
-                "parameter `attempts`: must be at least 1".into(),
-            ));
-        }
-        let mut stop = StopCheck::new(run, settings.max_iterations);
-        // Each table is allocated on first use (the run's lower bound has usually grown it
-        // to its start already); the clock is read between agents so a thousand allocations
-        // of a large map cannot run far past the deadline.
-        let mut dist = Vec::with_capacity(problem.num_agents());
-        for i in 0..problem.num_agents() {
-            if stop.now() {
-                return Ok(());
-            }
-            dist.push(problem.distance(i));
-        }
-        let rng = rng_for(settings.seed, &[STREAM]);
-        let mut search = Search::new(problem, dist, rng, restart_rate, attempts);
-        let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
-        let outcome = search.run(&mut stop, max_nodes, |s| {
-            if let Some(plan) = s.plan() {
-                run.offer(plan);
-            }
+        let outcome = search(problem, settings, run, problem.rule(), false, |plan| {
+            run.offer(plan);
             anytime
-        });
-        run.set_stat("configurations", search.configurations() as u64);
-        run.set_stat("constraints", search.constraint_count() as u64);
-        run.set_stat("expansions", search.counters.expansions);
-        let [by_constraint, stuck, invalid] = search.pibt_fails();
-        run.set_stat("pibt_failures", search.counters.pibt_failures);
-        run.set_stat("pibt_failures_constraint", by_constraint);
-        run.set_stat("pibt_failures_stuck", stuck);
-        run.set_stat("pibt_failures_invalid", invalid);
-        run.set_stat("rewired", search.counters.rewired);
-        run.set_stat("min_h", search.counters.min_h);
-        if outcome == SearchOutcome::Exhausted {
-            match search.goal_cost() {
+        })?;
+        if let Some(Exhausted { goal_cost }) = outcome {
+            match goal_cost {
                 None => run.prove_infeasible(),
                 Some(_) if settings.objective == Objective::Cost => run.prove_optimal(),
                 Some(_) => {}
@@ -152,6 +123,67 @@ impl Solver for Lacam {
         }
         Ok(())
     }
+}
+
+/// A search that reached every configuration it could improve on: the goal's cost, if it was
+/// reached at all.
+struct Exhausted {
+    goal_cost: Option<u64>,
+}
+
+/// Runs LaCAM\* on `problem` with PIBT under `rule` (forbidding rotations when asked), the
+/// parameters read from `settings`, handing every plan it finds to `on_plan` (which says
+/// whether to go on) and its counters to `run`'s stats. `Some` when the search exhausted the
+/// configurations, `None` when it was stopped.
+fn search(
+    problem: &Problem,
+    settings: &Settings,
+    run: &SolveContext,
+    rule: &SeparationRule,
+    no_rotations: bool,
+    mut on_plan: impl FnMut(Plan) -> bool,
+) -> Result<Option<Exhausted>, SolveError> {
+    let restart_rate: f64 = RESTART_RATE.read(settings)?;
+    if !(0.0..=1.0).contains(&restart_rate) {
+        return Err(SolveError::Settings(format!(
+            "parameter `restart_rate`: {restart_rate} is not a probability"
+        )));
+    }
+    let attempts: u32 = ATTEMPTS.read(settings)?;
+    if attempts == 0 {
+        return Err(SolveError::Settings(
+            "parameter `attempts`: must be at least 1".into(),
+        ));
+    }
+    let mut stop = StopCheck::new(run, settings.max_iterations);
+    // Each table is allocated on first use (the run's lower bound has usually grown it to its
+    // start already); the clock is read between agents so a thousand allocations of a large
+    // map cannot run far past the deadline.
+    let mut dist = Vec::with_capacity(problem.num_agents());
+    for i in 0..problem.num_agents() {
+        if stop.now() {
+            return Ok(None);
+        }
+        dist.push(problem.distance(i));
+    }
+    let rng = rng_for(settings.seed, &[STREAM]);
+    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), no_rotations);
+    let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts);
+    let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
+    let outcome = search.run(&mut stop, max_nodes, |s| s.plan().is_none_or(&mut on_plan));
+    run.set_stat("configurations", search.configurations() as u64);
+    run.set_stat("constraints", search.constraint_count() as u64);
+    run.set_stat("expansions", search.counters.expansions);
+    let [by_constraint, stuck, invalid] = search.pibt_fails();
+    run.set_stat("pibt_failures", search.counters.pibt_failures);
+    run.set_stat("pibt_failures_constraint", by_constraint);
+    run.set_stat("pibt_failures_stuck", stuck);
+    run.set_stat("pibt_failures_invalid", invalid);
+    run.set_stat("rewired", search.counters.rewired);
+    run.set_stat("min_h", search.counters.min_h);
+    Ok((outcome == SearchOutcome::Exhausted).then(|| Exhausted {
+        goal_cost: search.goal_cost(),
+    }))
 }
 
 /// PIBT steps on their own, outside a search: what `benches/scale.rs` times, and a way to
@@ -170,7 +202,7 @@ impl<'a> PibtStepper<'a> {
             .map(|i| problem.distance(i))
             .collect();
         PibtStepper {
-            pibt: pibt::Pibt::new(problem.grid(), problem.rule(), dist),
+            pibt: pibt::Pibt::new(problem.grid(), problem.rule(), dist, false),
             order: (0..problem.num_agents() as u32).collect(),
             rng: rng_for(seed, &[STREAM]),
         }

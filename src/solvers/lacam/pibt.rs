@@ -19,6 +19,11 @@
 //! returned; a step that fails is no successor (LaCAM's constraints then try others), so
 //! every successor returned is a legal joint move.
 //!
+//! A plan meant to be retimed to a finer rule ([`crate::solvers::retime`]) must not rotate
+//! agents round a cycle of cells within one step; with `no_rotations` PIBT refuses such steps
+//! at any separation (from √½ on the rule refuses them anyway: a cycle on the grid always has
+//! a right-angle following).
+//!
 //! Which pairs to ask the rule about: below a separation of 1, two unit moves `a → u` and
 //! `b → t` can only conflict when they share an end cell (`t = u`), or one starts where the
 //! other ends (`b = u` or `t = a`) — the unit test below checks this against the table — so
@@ -43,9 +48,18 @@ pub(super) struct Pibt<'a> {
     entering: Vec<u32>,
     /// Each agent's fixed next cell, or [`Cell::NONE`].
     next: Vec<Cell>,
-    /// From separation √½ on, where a cycle of moves always has a right-angle following:
-    /// no agent may enter the cell of an agent whose move is still being decided.
+    /// From separation √½ on, where a pushed agent can only leave straight ahead: clearing
+    /// a cell one step ahead (see [`Pibt::wait_and_clear`]) pays.
     no_following_undecided: bool,
+    /// No agent may enter the cell of an agent whose move is still being decided: that would
+    /// close a cycle of moves (from separation √½ on a cycle always has a right-angle
+    /// following; below it, a rotation when rotations are forbidden).
+    no_rotations: bool,
+    /// Below separation √½ with rotations forbidden: the finished step is checked for cycles
+    /// (constraints can close one without PIBT deciding it).
+    check_rotations: bool,
+    /// Scratch for [`Pibt::rotates`]: the walk each agent was last reached by.
+    mark: Vec<u32>,
     /// Whether each agent's [`Pibt::decide`] is running (it may still fall back to a wait).
     deciding: Vec<bool>,
     /// Stack of neighbour lists of the agents being decided (recursion shares one buffer).
@@ -60,9 +74,16 @@ pub(super) struct Pibt<'a> {
 }
 
 impl<'a> Pibt<'a> {
-    /// PIBT on `grid` under `rule`, agent `i` heading down `dist[i]`.
-    pub fn new(grid: &'a Grid, rule: &'a SeparationRule, dist: Vec<&'a DistanceTable>) -> Self {
+    /// PIBT on `grid` under `rule`, agent `i` heading down `dist[i]`; with `no_rotations`, no
+    /// step moves agents round a cycle of cells.
+    pub fn new(
+        grid: &'a Grid,
+        rule: &'a SeparationRule,
+        dist: Vec<&'a DistanceTable>,
+        no_rotations: bool,
+    ) -> Self {
         let n = dist.len();
+        let straight = rule.separation() >= std::f64::consts::FRAC_1_SQRT_2;
         Pibt {
             grid,
             rule,
@@ -71,7 +92,10 @@ impl<'a> Pibt<'a> {
             occupied: vec![NO_AGENT; grid.len()],
             entering: vec![NO_AGENT; grid.len()],
             next: vec![Cell::NONE; n],
-            no_following_undecided: rule.separation() >= std::f64::consts::FRAC_1_SQRT_2,
+            no_following_undecided: straight,
+            no_rotations: straight || no_rotations,
+            check_rotations: no_rotations && !straight,
+            mark: vec![0; n],
             deciding: vec![false; n],
             near: Vec::new(),
             tie: vec![0; grid.len()],
@@ -134,7 +158,7 @@ impl<'a> Pibt<'a> {
                 }
             }
         }
-        if ok && !self.valid(from) {
+        if ok && (!self.valid(from) || (self.check_rotations && self.rotates(from))) {
             self.fails[2] += 1;
             ok = false;
         }
@@ -197,7 +221,7 @@ impl<'a> Pibt<'a> {
                 t != Cell::NONE && self.rule.conflict(self.grid, a, to, from[j], t)
             }
         };
-        if self.no_following_undecided {
+        if self.no_rotations {
             let j = self.occupied[to.index()];
             if j != NO_AGENT && j as usize != i && self.deciding[j as usize] {
                 return false;
@@ -455,6 +479,29 @@ impl<'a> Pibt<'a> {
                 }
             }
         }
+    }
+
+    /// Whether the fixed step moves agents round a cycle of cells, each onto the cell of the
+    /// next one, which moves on too. Every agent is walked along "enters the cell of" once.
+    fn rotates(&mut self, from: &[Cell]) -> bool {
+        self.mark.fill(0);
+        for s in 0..from.len() {
+            let walk = s as u32 + 1;
+            let mut i = s;
+            while self.mark[i] == 0 {
+                self.mark[i] = walk;
+                let t = self.next[i];
+                let j = self.occupied[t.index()];
+                if t == from[i] || j == NO_AGENT {
+                    break;
+                }
+                if self.mark[j as usize] == walk {
+                    return true;
+                }
+                i = j as usize;
+            }
+        }
+        false
     }
 
     /// Whether the fixed step keeps the separation for every pair of agents.

@@ -102,10 +102,13 @@ pub(super) struct Search<'a> {
 }
 
 impl<'a> Search<'a> {
-    /// A search from the problem's starts; `dist` holds every agent's table.
+    /// A search from the problem's starts; `dist` holds every agent's table, `pibt` makes
+    /// the successors under its own rule (the problem's, or the classic one for a plan to be
+    /// retimed).
     pub fn new(
         problem: &'a Problem,
         dist: Vec<&'a DistanceTable>,
+        pibt: Pibt<'a>,
         rng: Rng,
         restart_rate: f64,
         attempts: u32,
@@ -117,7 +120,7 @@ impl<'a> Search<'a> {
         let mut s = Search {
             grid: problem.grid(),
             n,
-            pibt: Pibt::new(problem.grid(), problem.rule(), dist.clone()),
+            pibt,
             table: ConfigTable::new(n, problem.grid().len()),
             current: Vec::with_capacity(n),
             current_of: NONE,
