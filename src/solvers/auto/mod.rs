@@ -8,7 +8,9 @@
 //! the portfolio needs nothing but a shared incumbent and one stop signal, and it chooses its
 //! members from what the registry's solvers declare ([`crate::solver::Capabilities`]), never
 //! by name: by default every solver that is not superseded by another, is meant for the
-//! instance's number of agents and minimises the objective; `members=optimal` takes the
+//! instance's number of agents and separation and minimises the objective (so at 0.8 with
+//! many agents `lacam-retime`, first in the registry, makes the first plan, and at 0.5 it is
+//! no member); `members=optimal` takes the
 //! optimal searches among them; named members are taken as named. A named member that cannot
 //! run (too many agents, an objective it does not minimise) is skipped and named in
 //! `stats.skipped`.
@@ -18,7 +20,8 @@
 //!    its first plan ([`SolveContext::ending_at_first_plan`]), which is offered to the
 //!    portfolio: the members that warm-start from the incumbent start from it. Once there
 //!    is an incumbent, a later member's first plan gets one time slice at most (pp's "fast"
-//!    first plan takes longer than the whole limit on den312d with 500 agents).
+//!    first plan takes longer than the whole limit on den312d with 500 agents). A member that
+//!    is not anytime and has given its first plan is done: it does not run again.
 //! 2. Each member runs on its own sub-[`SolveContext`] that shares the portfolio's cancel flag and
 //!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
 //!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
@@ -143,8 +146,8 @@ struct Member {
 }
 
 /// The members `spec` names, chosen from `registry` for an instance of `agents` agents at
-/// `separation` (see the module docs); the named ones that cannot run are recorded in `skipped` with the
-/// reason. An unknown name is an error.
+/// `separation` (see the module docs); the named ones that cannot run are recorded in
+/// `skipped` with the reason. An unknown name is an error.
 fn choose_members(
     spec: &str,
     registry: &[&'static dyn Solver],

@@ -50,29 +50,36 @@ pub(super) fn portfolio(
         0 => (limit / 64).max(Duration::from_millis(5)),
         ms => Duration::from_millis(ms),
     };
+    // A one-shot member that has given its first plan has nothing more to give.
+    let mut done: Vec<&'static str> = Vec::new();
     for m in members.iter().filter(|m| m.caps.fast_first_plan) {
         if run.should_stop() {
             break;
         }
-        p.first_plan(m, first_slice);
+        if p.first_plan(m, first_slice) && !m.caps.anytime {
+            done.push(m.solver.name());
+        }
     }
     let workers = match settings.threads {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         t => t,
     };
-    run.set_stat("workers", workers.min(members.len()) as u64);
     // The optimal searches go first, so that they may stop the others with a proof (and,
     // in time slices, so that the round the deadline cuts short still gives them their
     // longest slices; a first plan is the incumbent already).
-    let mut order: Vec<&Member> = members.iter().collect();
+    let mut order: Vec<&Member> = members
+        .iter()
+        .filter(|m| !done.contains(&m.solver.name()))
+        .collect();
     order.sort_by_key(|m| !m.caps.proves_optimality);
-    if run.should_stop() {
+    run.set_stat("workers", workers.min(order.len()) as u64);
+    if run.should_stop() || order.is_empty() {
         // A first plan met the lower bound.
     } else if settings.max_iterations.is_some() {
         run.set_stat("mode", "sequential");
         run.set_stat("workers", 1u64);
         p.schedule(order, 1, Duration::ZERO, true);
-    } else if workers >= members.len() {
+    } else if workers >= order.len() {
         run.set_stat("mode", "concurrent");
         p.schedule(order, workers, Duration::ZERO, true);
     } else {
@@ -124,7 +131,8 @@ impl Portfolio<'_> {
     /// ends at its first plan, is offered to the portfolio. Once there is an incumbent, the
     /// search gets at most `slice` (without an iteration cap): a "fast" first plan that is
     /// not fast on this instance (pp's on a crowded map) must not eat the improvers' time.
-    fn first_plan(&mut self, member: &Member, slice: Duration) {
+    /// True when the member found a plan.
+    fn first_plan(&mut self, member: &Member, slice: Duration) -> bool {
         let mut s = member.settings.clone();
         let mut deadline = self.run.deadline();
         if self.run.best_cost().is_some() && s.max_iterations.is_none() {
@@ -139,16 +147,18 @@ impl Portfolio<'_> {
         }));
         if !matches!(outcome, Ok(Ok(()))) {
             // Its error is recorded when it runs as a member.
-            return;
+            return false;
         }
-        if let Some(plan) = sub.best_plan()
-            && self.run.offer_tagged(plan, name)
-        {
+        let Some(plan) = sub.best_plan() else {
+            return false;
+        };
+        if self.run.offer_tagged(plan, name) {
             self.best_by = Some(name);
             if self.run.proof() == Proof::Optimal {
                 self.proved_by = Some(name);
             }
         }
+        true
     }
 
     /// Runs the members in `order` on `workers` threads, forwarding improvements between

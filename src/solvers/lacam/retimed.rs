@@ -17,16 +17,27 @@
 //! about their cost. It is complete all the same from √½ on — every plan there is a classic
 //! plan without rotations, which the search would find — and when it exhausts the
 //! configurations without a plan the instance is infeasible. It takes `lacam`'s
-//! parameters; anytime, each cheaper classic plan is retimed and offered.
+//! parameters, but stops at its first plan unless `anytime=true`; a portfolio then runs it
+//! no more and leaves the improving to others.
 
 use crate::model::{Problem, SeparationRule};
 use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
 use crate::solvers::retime::retime;
 
-use super::{ANYTIME, ATTEMPTS, Exhausted, RESTART_RATE, search};
+use super::{ATTEMPTS, Exhausted, RESTART_RATE, search};
 
 /// LaCAM\* under the classic rule, retimed to the instance's.
 pub struct LacamRetimed;
+
+/// Whether to go on after the first plan. Off by default: in a portfolio the first plan is
+/// what it is for, and LNS under the rule improves a plan faster than retiming LaCAM\*'s
+/// classic refinements does.
+const ANYTIME: Param = Param {
+    name: "anytime",
+    default: "false",
+    help: "keep refining the classic plan after the first (LaCAM*), retiming and offering \
+           each cheaper one",
+};
 
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
 const CLASSIC: f64 = 0.5;
@@ -51,7 +62,6 @@ impl Solver for LacamRetimed {
 
     fn capabilities(&self) -> Capabilities {
         Capabilities {
-            anytime: true,
             fast_first_plan: true,
             meant_for: (11, usize::MAX),
             separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
