@@ -86,8 +86,12 @@ impl Solver for LacamRetimed {
         }
         let anytime: bool = ANYTIME.read(settings)?;
         let classic = SeparationRule::new(CLASSIC);
+        let goals: Vec<_> = (0..problem.num_agents()).map(|i| problem.goal(i)).collect();
         let mut failures = 0u64;
         let outcome = search(problem, settings, run, &classic, true, |plan| {
+            // What retiming costs: the classic plan's figures beside the result's.
+            run.set_stat("classic_cost", plan.objective(settings.objective, &goals));
+            run.set_stat("classic_makespan", plan.horizon() as u64);
             match retime(&plan, problem.grid(), rule) {
                 Ok(p) => {
                     run.offer(p);
