@@ -58,7 +58,8 @@ enum Verdict {
 }
 
 /// `plan`'s routes on `grid`, retimed to `rule` (see the module docs). Every path must be a
-/// non-empty sequence of waits and unit moves on `grid`.
+/// non-empty sequence of waits and unit moves on `grid`, and the plan valid under the
+/// classic rule (the result of any other may stall, or share a start).
 pub fn retime(plan: &Plan, grid: &Grid, rule: &SeparationRule) -> Result<Plan, RetimeError> {
     if rule.separation() >= 1.0 {
         return Err(RetimeError::Separation(rule.separation()));
