@@ -102,10 +102,10 @@ impl Sizer {
         self.arms.iter().map(|a| u64::from(a.tries)).collect()
     }
 
-    /// The next iteration's size, as an index into [`Sizer::sizes`]: each of the
-    /// [`WARM_SIZES`] smallest once, smallest first; then the best rate so far, or with
-    /// [`EXPLORE`]'s chance a size drawn with probability proportional to 1/size, so that
-    /// exploring costs about as much work at every size.
+    /// The next iteration's size, as an index into [`Sizer::sizes`]: each of the three
+    /// smallest once, smallest first; then the best rate so far, or in one draw of ten a
+    /// size drawn with probability proportional to 1/size, so that exploring costs about as
+    /// much work at every size.
     pub fn draw(&self, rng: &mut Rng) -> usize {
         let n = self.arms.len();
         if n == 1 {
