@@ -1,7 +1,8 @@
 //! The validator: does a joint plan solve an instance under the motion and separation rules
 //! of [`crate::model`], and what does it cost?
 //!
-//! It checks a plan from its raw coordinates, trusting nothing a solver computed.
+//! It checks a plan by its cells' coordinates (a result line's raw coordinates are turned into
+//! cells first), trusting nothing a solver computed.
 //! Every path is checked for its start, its goal, free cells and primitive steps, and every
 //! pair of agents at every second is checked with the separation formula itself
 //! ([`conflicts_exact`] on the segment coordinates), not with the solvers' tabulated rule, so
@@ -158,49 +159,118 @@ pub fn validate_coords(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<M
         }
         cells.push(out);
     }
-    let plan = Plan::new(cells);
-    if let Some(e) = separation_violation(paths, instance.separation()) {
+    separation_and_metrics(instance, &Plan::new(cells))
+}
+
+/// Checks a plan of cells and returns its metrics: linear in the plan's cells (each agent at
+/// each second is compared only with the agents within the rule's reach), without converting
+/// the plan to coordinates, so a plan of tens of millions of cells is checked in well under a
+/// second.
+pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> {
+    let grid = instance.grid();
+    if plan.paths.len() != instance.num_agents() {
+        return Err(PlanError::AgentCount {
+            got: plan.paths.len(),
+            expected: instance.num_agents(),
+        });
+    }
+    let xy = |c: Cell| {
+        if c.index() < grid.len() {
+            let (x, y) = grid.xy(c);
+            [i64::from(x), i64::from(y)]
+        } else {
+            [-1, -1]
+        }
+    };
+    for (i, (path, agent)) in plan.paths.iter().zip(instance.agents()).enumerate() {
+        let (Some(&first), Some(&last)) = (path.first(), path.last()) else {
+            return Err(PlanError::EmptyPath { agent: i });
+        };
+        if first != agent.start {
+            return Err(PlanError::WrongStart {
+                agent: i,
+                got: xy(first),
+                expected: xy(agent.start),
+            });
+        }
+        if last != agent.goal {
+            return Err(PlanError::WrongGoal {
+                agent: i,
+                got: xy(last),
+                expected: xy(agent.goal),
+            });
+        }
+        for (t, &c) in path.iter().enumerate() {
+            if c.index() >= grid.len() || !grid.is_free(c) {
+                return Err(PlanError::BadCell {
+                    agent: i,
+                    t,
+                    cell: xy(c),
+                    what: if c.index() >= grid.len() {
+                        "outside the map"
+                    } else {
+                        "a blocked cell"
+                    },
+                });
+            }
+            if t > 0 && path[t - 1] != c && grid.manhattan(path[t - 1], c) != 1 {
+                return Err(PlanError::BadStep {
+                    agent: i,
+                    t: t - 1,
+                    from: xy(path[t - 1]),
+                    to: xy(c),
+                });
+            }
+        }
+    }
+    separation_and_metrics(instance, plan)
+}
+
+/// The separation check and the metrics of a plan whose paths are known to be well formed.
+fn separation_and_metrics(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> {
+    let grid = instance.grid();
+    let lens: Vec<usize> = plan.paths.iter().map(Vec::len).collect();
+    let at = |i: usize, t: usize| {
+        let (x, y) = grid.xy(super::plan::cell_at(&plan.paths[i], t));
+        [i64::from(x), i64::from(y)]
+    };
+    if let Some(e) = first_conflict(&lens, at, instance.separation()) {
         return Err(e);
     }
     Ok(plan.metrics(instance))
 }
 
-/// Checks a plan of cells and returns its metrics.
-pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> {
-    let grid = instance.grid();
-    let coords: Vec<Vec<[i64; 2]>> = plan
-        .paths
-        .iter()
-        .map(|p| {
-            p.iter()
-                .map(|&c| {
-                    if c.index() < grid.len() {
-                        let (x, y) = grid.xy(c);
-                        [x as i64, y as i64]
-                    } else {
-                        [-1, -1]
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    validate_coords(instance, &coords)
-}
-
 /// The first pair of agents and second at which raw paths (each non-empty, agents resting on
 /// their last cell) come not more than `separation` apart, in order of time, then agents.
+pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<PlanError> {
+    let lens: Vec<usize> = paths.iter().map(Vec::len).collect();
+    first_conflict(
+        &lens,
+        |i, t| paths[i][t.min(paths[i].len() - 1)],
+        separation,
+    )
+}
+
+/// [`separation_violation`] of paths of lengths `lens`, agent `i` being at `at(i, t)` at time
+/// `t` (the caller clamps `t` to the path's end).
 ///
 /// Two agents more than `⌊separation⌋ + 2` apart along x or y at the start of a second cannot
 /// come within the separation during it (each moves at most 1), so beyond a few dozen agents
 /// (and when the paths' bounding box is not vastly larger than the team) only pairs that
 /// close are checked: linear work per second instead of quadratic, with the same answer.
-pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<PlanError> {
+fn first_conflict(
+    lens: &[usize],
+    at: impl Fn(usize, usize) -> [i64; 2],
+    separation: f64,
+) -> Option<PlanError> {
+    let n = lens.len();
     let sep_sq = separation * separation;
-    let horizon = paths.iter().map(|p| p.len() - 1).max().unwrap_or(0);
-    let at = |p: &Vec<[i64; 2]>, t: usize| p[t.min(p.len() - 1)];
-    let conflict = |i: usize, j: usize, t: usize| {
-        let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
-        let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
+    let horizon = lens.iter().map(|l| l - 1).max().unwrap_or(0);
+    // Every agent's position at the start and the end of the current second, read once.
+    let mut from: Vec<[i64; 2]> = (0..n).map(|i| at(i, 0)).collect();
+    let mut to: Vec<[i64; 2]> = from.clone();
+    let conflict = |from: &[[i64; 2]], to: &[[i64; 2]], i: usize, j: usize| {
+        let (a0, a1, b0, b1) = (from[i], to[i], from[j], to[j]);
         let r = (a0[0] - b0[0], a0[1] - b0[1]);
         let v = (
             (a1[0] - a0[0]) - (b1[0] - b0[0]),
@@ -208,11 +278,9 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
         );
         conflicts_exact(r, v, sep_sq)
     };
-    let report = |i: usize, j: usize, t: usize| {
-        let (a0, a1) = (at(&paths[i], t), at(&paths[i], t + 1));
-        let (b0, b1) = (at(&paths[j], t), at(&paths[j], t + 1));
+    let report = |from: &[[i64; 2]], to: &[[i64; 2]], i: usize, j: usize, t: usize| {
         let f = |p: [i64; 2]| [p[0] as f64, p[1] as f64];
-        let distance = min_distance_sq(f(a0), f(a1), f(b0), f(b1)).sqrt();
+        let distance = min_distance_sq(f(from[i]), f(to[i]), f(from[j]), f(to[j])).sqrt();
         Some(PlanError::Conflict {
             first: i,
             second: j,
@@ -226,32 +294,47 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
     // (head per cell, next per agent), rebuilt every second; each agent looks at the cells
     // within `reach` of its own.
     let (mut lo, mut hi) = ([i64::MAX; 2], [i64::MIN; 2]);
-    for c in paths.iter().flatten() {
-        for d in 0..2 {
-            lo[d] = lo[d].min(c[d]);
-            hi[d] = hi[d].max(c[d]);
+    for (i, &len) in lens.iter().enumerate() {
+        for t in 0..len {
+            let c = at(i, t);
+            for d in 0..2 {
+                lo[d] = lo[d].min(c[d]);
+                hi[d] = hi[d].max(c[d]);
+            }
         }
     }
     let (bw, bh) = ((hi[0] - lo[0] + 1) as usize, (hi[1] - lo[1] + 1) as usize);
     const END: u32 = u32::MAX;
-    let bucketed = paths.len() > 64 && bw.saturating_mul(bh) <= (4 * paths.len() + 1) << 20;
+    let bucketed = n > 64 && bw.saturating_mul(bh) <= (4 * n + 1) << 20;
     let mut head = vec![END; if bucketed { bw * bh } else { 0 }];
-    let mut next = vec![END; paths.len()];
-    let mut cell = vec![(0usize, 0usize); paths.len()];
+    let mut next = vec![END; n];
+    let mut cell = vec![(0usize, 0usize); n];
     // A horizon of 0 still has one instant to check: everyone standing at the start.
     for t in 0..horizon.max(1) {
+        for k in 0..n {
+            if t > 0 {
+                from[k] = to[k];
+            }
+            if t < lens[k] {
+                to[k] = at(k, t + 1);
+            }
+        }
+        // Two agents that both wait keep their distance through the second, and it was
+        // checked at the end of the one before: after the first second only pairs with a
+        // `moving` agent are checked, from its side. Such a pair's conflict would have been
+        // found a second earlier, so the first conflict found is the same.
+        let moving = |k: usize| t == 0 || from[k] != to[k];
         if !bucketed {
-            for j in 0..paths.len() {
+            for j in 0..n {
                 for i in 0..j {
-                    if conflict(i, j, t) {
-                        return report(i, j, t);
+                    if conflict(&from, &to, i, j) {
+                        return report(&from, &to, i, j, t);
                     }
                 }
             }
             continue;
         }
-        for (k, p) in paths.iter().enumerate() {
-            let c = at(p, t);
+        for (k, c) in from.iter().enumerate() {
             cell[k] = ((c[0] - lo[0]) as usize, (c[1] - lo[1]) as usize);
             head[cell[k].1 * bw + cell[k].0] = END;
         }
@@ -259,14 +342,10 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
             next[k] = head[y * bw + x];
             head[y * bw + x] = k as u32;
         }
-        // An agent at rest on its last cell keeps its position, so a pair of resting agents
-        // is checked once, when the later of them comes to rest: at each second only pairs
-        // with an `active` agent (not yet past its last cell) are checked, from its side.
-        let active = |k: usize| t < paths[k].len();
         let r = reach as usize;
         let mut first: Option<(usize, usize)> = None;
         for (j, &(x, y)) in cell.iter().enumerate() {
-            if !active(j) {
+            if !moving(j) {
                 continue;
             }
             for yy in y.saturating_sub(r)..(y + r + 1).min(bh) {
@@ -277,9 +356,9 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
                         i = next[iu];
                         let pair = (j.max(iu), j.min(iu));
                         if iu != j
-                            && (iu < j || !active(iu))
+                            && (iu < j || !moving(iu))
                             && first.is_none_or(|f| pair < f)
-                            && conflict(pair.1, pair.0, t)
+                            && conflict(&from, &to, pair.1, pair.0)
                         {
                             first = Some(pair);
                         }
@@ -288,7 +367,7 @@ pub fn separation_violation(paths: &[Vec<[i64; 2]>], separation: f64) -> Option<
             }
         }
         if let Some((j, i)) = first {
-            return report(i, j, t);
+            return report(&from, &to, i, j, t);
         }
     }
     None

@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use serde_json::{Map, Value};
@@ -14,6 +14,12 @@ use serde_json::{Map, Value};
 use super::result::round_ms;
 use super::{Settings, Termination};
 use crate::model::{Cell, Objective, Plan, Problem};
+
+/// The time the result line takes per cell of its plan once the search has stopped: trimming,
+/// validating and converting it to coordinates, then writing it out as JSON — about 75 ns a
+/// cell on a loaded two-core machine (README, "Time limits"). It is reserved at the end of the
+/// time limit for the incumbent, so that a plan of millions of cells still ends on time.
+pub const FINISH_NS_PER_CELL: u64 = 80;
 
 /// What a solver has proved about the problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,6 +49,9 @@ pub struct SolveContext {
     termination: Termination,
     /// Whether the first plan offered ends this run (see [`SolveContext::ending_at_first_plan`]).
     first_plan_ends: bool,
+    /// Whether the run ends in a result line, whose finishing time it then reserves (see
+    /// [`SolveContext::finishing_a_result_line`]).
+    reserves_finish: bool,
     /// The incumbent's cost, `u64::MAX` before the first plan: read lock-free by every thread.
     best_cost: AtomicU64,
     lower_bound: u64,
@@ -64,6 +73,7 @@ impl SolveContext {
         SolveContext {
             termination,
             first_plan_ends: false,
+            reserves_finish: false,
             best_cost: AtomicU64::new(u64::MAX),
             lower_bound,
             goals: problem.instance().goals(),
@@ -83,6 +93,15 @@ impl SolveContext {
     /// as its whole search.
     pub fn ending_at_first_plan(mut self) -> SolveContext {
         self.first_plan_ends = true;
+        self
+    }
+
+    /// This run, ending in a result line: each new incumbent moves the search's deadline
+    /// forward by the time its line will take to finish ([`FINISH_NS_PER_CELL`]), so the
+    /// line is out by the time limit. Only [`super::solve`]'s own run does this; a member's
+    /// or a warm start's sub-run hands its plan on instead, and its slice is its own.
+    pub fn finishing_a_result_line(mut self) -> SolveContext {
+        self.reserves_finish = true;
         self
     }
 
@@ -163,6 +182,11 @@ impl SolveContext {
             return false;
         }
         self.best_cost.store(cost, Ordering::Relaxed);
+        if self.reserves_finish {
+            let cells: usize = plan.paths.iter().map(Vec::len).sum();
+            self.termination
+                .reserve(Duration::from_nanos(cells as u64 * FINISH_NS_PER_CELL));
+        }
         s.best = Some(plan);
         s.trace.push((ms, cost));
         s.trace_by.push(tag);

@@ -50,7 +50,7 @@ pub fn solve_with_cancel(
     // The clock starts before the lower bound, which grows the distance tables: they count,
     // and the bound gives up at the deadline (then the line's `lower_bound` is null, unless the
     // solver's plan needed the tables anyway).
-    let run = SolveContext::new(problem, settings, cancel);
+    let run = SolveContext::new(problem, settings, cancel).finishing_a_result_line();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;
         result
@@ -60,6 +60,7 @@ pub fn solve_with_cancel(
         return result;
     }
     let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(problem, settings, &run)));
+    let start = run.start();
     result.time_ms = round_ms(run.elapsed_ms());
     result.lower_bound = problem.known_lower_bound().flatten();
     let failure = match outcome {
@@ -90,7 +91,11 @@ pub fn solve_with_cancel(
         best, trace, proof, ..
     } = gathered;
     match best {
-        Some(plan) => record_plan(&mut result, problem, solver, settings, plan, trace, proof),
+        Some(plan) => {
+            record_plan(&mut result, problem, solver, settings, plan, trace, proof);
+            // Checking and converting a large plan takes time of its own: it counts.
+            result.time_ms = round_ms(start.elapsed().as_secs_f64() * 1e3);
+        }
         None if proof == Proof::Infeasible => result.status = Status::Infeasible,
         None => result.status = Status::Timeout,
     }

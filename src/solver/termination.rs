@@ -3,7 +3,9 @@
 //! A solve ends at the first of:
 //!
 //! - **the deadline**: `start + Settings::time_limit`, the wall-clock limit of the whole solve
-//!   (restarts and portfolio members included);
+//!   (restarts and portfolio members included) up to its result line, less the time that
+//!   line will take to finish once the search stops (checking, converting and writing out
+//!   the incumbent: see [`Termination::reserve`]);
 //! - **the cancel flag**: an `Arc<AtomicBool>` shared with whoever may stop the solve from
 //!   outside (Ctrl-C, a front end shutting down, a portfolio whose member has proved the
 //!   optimum). Proving a plan optimal or the instance infeasible raises it too, so every
@@ -24,15 +26,19 @@
 //! own polling interval or its own meaning of a cap.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 use super::SolveContext;
 
 /// The clock and flags of one run: when it began, when it must end, and what can end it early.
 pub struct Termination {
     start: Instant,
-    deadline: Instant,
+    /// `start + limit`: when the result line must be out.
+    limit_end: Instant,
+    /// Nanoseconds before `limit_end` at which the search must stop so that checking and
+    /// writing out the incumbent ends by then (see [`Termination::reserve`]).
+    reserve_ns: AtomicU64,
     cancel: Arc<AtomicBool>,
     ended: AtomicBool,
 }
@@ -47,7 +53,8 @@ impl Termination {
             .unwrap_or_else(|| start + std::time::Duration::from_secs(100 * 365 * 86_400));
         Termination {
             start,
-            deadline,
+            limit_end: deadline,
+            reserve_ns: AtomicU64::new(0),
             cancel,
             ended: AtomicBool::new(false),
         }
@@ -58,9 +65,22 @@ impl Termination {
         self.start
     }
 
-    /// When it must end.
+    /// When the search must end: the time limit's end, less the time reserved for
+    /// finishing the result line (see [`Termination::reserve`]), but never before the start.
+    #[inline]
     pub fn deadline(&self) -> Instant {
-        self.deadline
+        let reserve = Duration::from_nanos(self.reserve_ns.load(Ordering::Relaxed));
+        self.limit_end
+            .checked_sub(reserve)
+            .map_or(self.start, |d| d.max(self.start))
+    }
+
+    /// Sets the time the result line needs after the search: validating the incumbent,
+    /// converting it and writing it out grow with its cells, and a plan of tens of millions of
+    /// cells takes a second, so the search stops that much before the time limit ends.
+    pub fn reserve(&self, finish: Duration) {
+        let ns = u64::try_from(finish.as_nanos()).unwrap_or(u64::MAX);
+        self.reserve_ns.store(ns, Ordering::Relaxed);
     }
 
     /// Milliseconds since the run began.
@@ -74,7 +94,7 @@ impl Termination {
     pub fn should_stop(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
             || self.ended.load(Ordering::Relaxed)
-            || Instant::now() >= self.deadline
+            || Instant::now() >= self.deadline()
     }
 
     /// Raises the shared cancel flag: every run sharing it stops.
