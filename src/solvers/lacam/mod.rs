@@ -60,6 +60,15 @@ const ATTEMPTS: Param = Param {
            while they only reach known configurations; 1 draws once",
 };
 
+/// The memory LaCAM\* may hold once it has a plan.
+const MEMORY_MB: Param = Param {
+    name: "memory_mb",
+    default: "64",
+    help: "megabytes of configurations, priorities and edges the search may hold once it has \
+           a plan; refinement stops there (`stats.stopped_by` = memory); a first plan is \
+           searched for without this bound",
+};
+
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
@@ -74,7 +83,7 @@ impl Solver for Lacam {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[ANYTIME, RESTART_RATE, ATTEMPTS]
+        &[ANYTIME, RESTART_RATE, ATTEMPTS, MEMORY_MB]
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -127,8 +136,11 @@ impl Solver for Lacam {
         let rng = rng_for(settings.seed, &[STREAM]);
         let mut search = Search::new(problem, dist, rng, restart_rate, attempts);
         let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
-        let outcome = search.run(&mut stop, max_nodes, |s| {
-            if let Some(plan) = s.plan() {
+        let memory_mb: u64 = MEMORY_MB.read(settings)?;
+        let memory = usize::try_from(memory_mb.saturating_mul(1 << 20)).unwrap_or(usize::MAX);
+        let outcome = search.run(&mut stop, max_nodes, memory, |s| {
+            // A later plan is given up at the deadline: the incumbent stands.
+            if let Some(plan) = s.plan(|| run.best_cost().is_some() && run.should_stop()) {
                 run.offer(plan);
             }
             anytime
@@ -143,6 +155,10 @@ impl Solver for Lacam {
         run.set_stat("pibt_failures_invalid", invalid);
         run.set_stat("rewired", search.counters.rewired);
         run.set_stat("min_h", search.counters.min_h);
+        run.set_stat("memory_bytes", search.bytes() as u64);
+        if search.memory_capped {
+            run.set_stat("stopped_by", "memory");
+        }
         if outcome == SearchOutcome::Exhausted {
             match search.goal_cost() {
                 None => run.prove_infeasible(),

@@ -25,9 +25,17 @@ use crate::rng::{Rng, chance};
 use crate::solver::StopCheck;
 
 use super::pibt::Pibt;
-use super::table::ConfigTable;
+use super::table::{ConfigTable, Rows};
 
 const NONE: u32 = u32::MAX;
+
+/// Configurations copied into a plan between two questions whether to give up: at a
+/// thousand agents, about a millisecond of work.
+pub(super) const PLAN_CHECK_EVERY: usize = 256;
+
+/// The heap a node's edge list and constraint queue take beyond their headers, on average
+/// (a few edges of 8 bytes and a queue of up to five ids, rounded up by the allocator).
+const NODE_HEAP_BYTES: usize = 96;
 
 /// One configuration's search state.
 struct Node {
@@ -78,7 +86,9 @@ pub(super) struct Search<'a> {
     nodes: Vec<Node>,
     /// PIBT's dynamic priority of agent `i` in a node is `waited + frac[i]`: the steps
     /// since it was last on its goal (`n` per node, saturating) plus a fixed fraction.
-    waited: Vec<u16>,
+    waited: Rows,
+    /// Scratch: a node's `waited` row being built.
+    wait_row: Vec<u16>,
     frac: Vec<f32>,
     constraints: Vec<Constraint>,
     pibt: Pibt<'a>,
@@ -99,6 +109,8 @@ pub(super) struct Search<'a> {
     queue: VecDeque<u32>,
     /// Counters.
     pub counters: Counters,
+    /// Whether the memory budget ended the search.
+    pub memory_capped: bool,
 }
 
 impl<'a> Search<'a> {
@@ -122,7 +134,8 @@ impl<'a> Search<'a> {
             current: Vec::with_capacity(n),
             current_of: NONE,
             nodes: Vec::new(),
-            waited: vec![0; n],
+            waited: Rows::new(n),
+            wait_row: vec![0; n],
             frac: starts
                 .iter()
                 .zip(&dist)
@@ -145,10 +158,12 @@ impl<'a> Search<'a> {
             succ: Vec::with_capacity(n),
             queue: VecDeque::new(),
             counters: Counters::default(),
+            memory_capped: false,
             goals,
             dist,
         };
         s.table.find_or_insert(&starts);
+        s.waited.push(&s.wait_row);
         let h = s.h(&starts);
         s.nodes.push(Node {
             parent: NONE,
@@ -199,27 +214,53 @@ impl<'a> Search<'a> {
         self.goal.map(|g| self.nodes[g as usize].g)
     }
 
-    /// The plan to the goal configuration along the current parents.
-    pub fn plan(&self) -> Option<Plan> {
+    /// The plan to the goal configuration along the current parents, unless `give_up` says
+    /// so while it is built (it is asked once per [`PLAN_CHECK_EVERY`] configurations).
+    ///
+    /// A plan found after a long descent is tens of thousands of configurations deep, so
+    /// each agent's path is filled straight from the table, in one allocation per agent,
+    /// without an intermediate list of joint configurations.
+    pub fn plan(&self, mut give_up: impl FnMut() -> bool) -> Option<Plan> {
+        let mut ids = Vec::new();
         let mut k = self.goal?;
-        let mut states = Vec::new();
         while k != NONE {
-            let mut c = Vec::with_capacity(self.n);
-            self.table.read(k, &mut c);
-            states.push(c);
+            ids.push(k);
             k = self.nodes[k as usize].parent;
         }
-        states.reverse();
-        Some(Plan::from_joint_states(&states))
+        ids.reverse();
+        let mut paths: Vec<Vec<Cell>> =
+            (0..self.n).map(|_| Vec::with_capacity(ids.len())).collect();
+        for (t, &id) in ids.iter().enumerate() {
+            if t % PLAN_CHECK_EVERY == PLAN_CHECK_EVERY - 1 && give_up() {
+                return None;
+            }
+            self.table.for_each_cell(id, |i, c| paths[i].push(c));
+        }
+        Some(Plan::new(paths))
+    }
+
+    /// Bytes the search holds, estimated in constant time from its counts: per node its
+    /// configuration in the table, its priorities, its record, edges and hash slot, and the
+    /// constraints. Within a few percent of the allocations it stands for.
+    pub fn bytes(&self) -> usize {
+        let per_node = self.table.bytes_per_config()
+            + std::mem::size_of::<u16>() * self.n
+            + std::mem::size_of::<Node>()
+            + NODE_HEAP_BYTES;
+        self.nodes.len() * per_node + self.constraints.len() * std::mem::size_of::<Constraint>()
     }
 
     /// Searches until exhausted or `stop` says stop, calling `on_plan` whenever the goal's
     /// cost falls (the first time it is reached, then after each rewiring that lowers it);
-    /// `on_plan` returning false stops the search.
+    /// `on_plan` returning false stops the search. It also stops at `max_nodes`
+    /// configurations, and, once it has a plan, when it holds `memory` bytes
+    /// ([`Search::bytes`]; `memory_capped` then says so): refining a plan is worth less than
+    /// the memory it takes, a first plan is worth more.
     pub fn run(
         &mut self,
         stop: &mut StopCheck,
         max_nodes: usize,
+        memory: usize,
         mut on_plan: impl FnMut(&Self) -> bool,
     ) -> SearchOutcome {
         if self.goal.is_some() && !on_plan(self) {
@@ -232,6 +273,10 @@ impl<'a> Search<'a> {
                 return SearchOutcome::Stopped;
             }
             if self.table.len() >= max_nodes {
+                return SearchOutcome::Stopped;
+            }
+            if self.goal.is_some() && self.bytes() >= memory {
+                self.memory_capped = true;
                 return SearchOutcome::Stopped;
             }
             let Some(&k) = self.open.last() else {
@@ -359,16 +404,15 @@ impl<'a> Search<'a> {
     /// Adds node `id` (configuration `config`, just stored) reached from `parent`.
     fn insert(&mut self, parent: u32, id: u32, cost: u32, config: &[Cell]) {
         debug_assert_eq!(id as usize, self.nodes.len());
-        let base = parent as usize * self.n;
+        let from = self.waited.row(parent as usize);
         for (i, &c) in config.iter().enumerate() {
-            let w = self.waited[base + i];
-            let w = if c == self.goals[i] {
+            self.wait_row[i] = if c == self.goals[i] {
                 0
             } else {
-                w.saturating_add(1)
+                from[i].saturating_add(1)
             };
-            self.waited.push(w);
         }
+        self.waited.push(&self.wait_row);
         let g = self.nodes[parent as usize].g + u64::from(cost);
         let h = self.h(config);
         if self.counters.min_h == 0 || h < self.counters.min_h {
@@ -422,7 +466,7 @@ impl<'a> Search<'a> {
         if self.order_of == k {
             return;
         }
-        let w = &self.waited[k as usize * self.n..(k as usize + 1) * self.n];
+        let w = self.waited.row(k as usize);
         let p = |i: u32| f32::from(w[i as usize]) + self.frac[i as usize];
         self.order.clear();
         self.order.extend(0..self.n as u32);

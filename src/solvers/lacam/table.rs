@@ -19,7 +19,7 @@ pub(super) struct ConfigTable {
     stride: usize,
     /// Whether a cell takes two words.
     wide: bool,
-    words: Vec<u16>,
+    words: Rows,
     hashes: Vec<u64>,
     /// Open addressing with linear probing: `id + 1`, or 0 for an empty slot.
     slots: Vec<u32>,
@@ -31,14 +31,21 @@ impl ConfigTable {
     /// An empty table of configurations of `agents` agents on a map of `cells` cells.
     pub fn new(agents: usize, cells: usize) -> ConfigTable {
         let wide = cells > u16::MAX as usize;
+        let stride = agents * if wide { 2 } else { 1 };
         ConfigTable {
-            stride: agents * if wide { 2 } else { 1 },
+            stride,
             wide,
-            words: Vec::new(),
+            words: Rows::new(stride),
             hashes: Vec::new(),
             slots: vec![0; 1024],
             key: Vec::new(),
         }
+    }
+
+    /// Bytes one configuration takes: its words, its hash, and its share of the index
+    /// (between two and four slots per configuration).
+    pub fn bytes_per_config(&self) -> usize {
+        2 * self.stride + 8 + 3 * 4
     }
 
     /// Number of configurations stored.
@@ -47,8 +54,7 @@ impl ConfigTable {
     }
 
     fn words(&self, id: u32) -> &[u16] {
-        let i = id as usize * self.stride;
-        &self.words[i..i + self.stride]
+        self.words.row(id as usize)
     }
 
     /// Configuration `id`, into `out`.
@@ -65,6 +71,21 @@ impl ConfigTable {
         }
     }
 
+    /// Calls `f(i, cell)` for every agent `i` of configuration `id`, in agent order.
+    #[inline]
+    pub fn for_each_cell(&self, id: u32, mut f: impl FnMut(usize, Cell)) {
+        let w = self.words(id);
+        if self.wide {
+            for (i, p) in w.chunks_exact(2).enumerate() {
+                f(i, Cell(u32::from(p[0]) | u32::from(p[1]) << 16));
+            }
+        } else {
+            for (i, &c) in w.iter().enumerate() {
+                f(i, Cell(u32::from(c)));
+            }
+        }
+    }
+
     /// The id of `config`, if it is stored.
     pub fn find(&mut self, config: &[Cell]) -> Option<u32> {
         self.probe(config).2
@@ -77,7 +98,7 @@ impl ConfigTable {
             return (id, false);
         }
         let id = self.hashes.len() as u32;
-        self.words.extend_from_slice(&self.key);
+        self.words.push(&self.key);
         self.hashes.push(h);
         self.slots[s] = id + 1;
         if 2 * self.hashes.len() > self.slots.len() {
@@ -132,6 +153,50 @@ impl ConfigTable {
     }
 }
 
+/// Words per chunk of a [`Rows`]: a megabyte.
+const CHUNK_WORDS: usize = 1 << 19;
+
+/// Rows of `width` words, stored in chunks of about a megabyte. A growing vector doubles its
+/// buffer and copies it, so at its peak it holds up to three times its contents; chunks are
+/// never moved, so hundreds of megabytes of rows take what they hold.
+pub(super) struct Rows {
+    width: usize,
+    per_chunk: usize,
+    chunks: Vec<Vec<u16>>,
+    len: usize,
+}
+
+impl Rows {
+    /// No rows of `width` words.
+    pub fn new(width: usize) -> Rows {
+        Rows {
+            width,
+            per_chunk: (CHUNK_WORDS / width.max(1)).max(1),
+            chunks: Vec::new(),
+            len: 0,
+        }
+    }
+
+    /// Row `id`.
+    #[inline]
+    pub fn row(&self, id: usize) -> &[u16] {
+        let i = id % self.per_chunk * self.width;
+        &self.chunks[id / self.per_chunk][i..i + self.width]
+    }
+
+    /// Appends `row` (of `width` words).
+    pub fn push(&mut self, row: &[u16]) {
+        debug_assert_eq!(row.len(), self.width);
+        if self.len.is_multiple_of(self.per_chunk) {
+            self.chunks
+                .push(Vec::with_capacity(self.per_chunk * self.width));
+        }
+        let last = self.chunks.len() - 1;
+        self.chunks[last].extend_from_slice(row);
+        self.len += 1;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,5 +219,25 @@ mod tests {
             }
             assert_eq!(t.len(), 3000);
         }
+    }
+
+    #[test]
+    fn rows_span_chunks_without_moving() {
+        // Rows wider than half a chunk: one per chunk.
+        let width = CHUNK_WORDS / 2 + 1;
+        let mut r = Rows::new(width);
+        for k in 0..3u16 {
+            r.push(&vec![k; width]);
+        }
+        assert_eq!(r.chunks.len(), 3);
+        assert!((0..3).all(|k| r.row(k).iter().all(|&w| w == k as u16)));
+        let mut narrow = Rows::new(3);
+        let row = |k: u32| [k as u16, (k >> 16) as u16, 7];
+        for k in 0..200_000u32 {
+            narrow.push(&row(k));
+        }
+        assert!(narrow.chunks.len() > 1);
+        assert_eq!(narrow.row(199_999), row(199_999));
+        assert_eq!(narrow.row(5), row(5));
     }
 }
