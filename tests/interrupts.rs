@@ -1,12 +1,16 @@
 //! SIGINT and SIGTERM during `batch`, `run` and `experiment`: the solves in flight stop at
 //! once, the output holds only whole lines, the exit code says which signal (130 / 143), and
-//! `--resume` completes the rest with no duplicates.
+//! `--resume` completes the rest with no duplicates. And the time limit's own interruption:
+//! a solve whose plan is millions of cells stops searching early enough for its result line
+//! to be checked and written by the limit.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use marrt::SolveResult;
+use marrt::model::{Agent, Cell, Grid, Instance, Plan, Problem};
+use marrt::solver::context::FINISH_NS_PER_CELL;
+use marrt::{Settings, SolveContext, SolveError, SolveResult, Solver, Status};
 
 fn marrt(dir: &Path, args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_marrt"));
@@ -161,5 +165,83 @@ fn sigint_stops_an_experiment_without_a_report() {
     assert!(
         !p.join("exp/summary.md").exists(),
         "no report of a partial run"
+    );
+}
+
+/// Offers one long plan at once — every agent stepping right and back in step with the
+/// others, three cells apart — then waits for the run to say stop, and records when it did.
+struct Shuttle {
+    steps: usize,
+    stopped_at: std::sync::Mutex<Option<Duration>>,
+}
+
+impl Solver for Shuttle {
+    fn name(&self) -> &'static str {
+        "shuttle"
+    }
+
+    fn description(&self) -> &'static str {
+        "a long valid plan, then waiting"
+    }
+
+    fn solve(&self, problem: &Problem, _: &Settings, run: &SolveContext) -> Result<(), SolveError> {
+        let grid = problem.grid();
+        let paths = (0..problem.num_agents())
+            .map(|i| {
+                let g = problem.goal(i);
+                let (x, y) = grid.xy(g);
+                let right = grid.cell_at(i64::from(x) + 1, i64::from(y)).unwrap();
+                (0..=self.steps)
+                    .map(|t| if t % 2 == 0 { g } else { right })
+                    .collect()
+            })
+            .collect();
+        assert!(run.offer(Plan::new(paths)));
+        while !run.should_stop() {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        *self.stopped_at.lock().unwrap() = Some(run.start().elapsed());
+        Ok(())
+    }
+}
+
+#[test]
+fn a_huge_plan_stops_the_search_early_enough_to_finish_by_the_limit() {
+    // 200 agents on a 60 x 60 map, each shuttling for 20 000 s: 4 million cells, whose
+    // check and conversion must fit in the time limit after the search.
+    let grid = Grid::new(60, 60, |_, _| true);
+    let agents: Vec<Agent> = (0..200u32)
+        .map(|i| {
+            let c = Cell((i / 20) * 3 * 60 + (i % 20) * 3);
+            Agent { start: c, goal: c }
+        })
+        .collect();
+    let instance = Instance::new("shuttle", std::sync::Arc::new(grid), agents, 0.8).unwrap();
+    let problem = Problem::new(instance);
+    let solver = Shuttle {
+        steps: 20_000,
+        stopped_at: std::sync::Mutex::new(None),
+    };
+    let limit = Duration::from_secs(2);
+    let settings = Settings {
+        time_limit: limit,
+        ..Settings::default()
+    };
+    let r = marrt::solve(&problem, &solver, &settings);
+    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
+    let cells = 200 * 20_001;
+    let reserve = Duration::from_nanos(cells * FINISH_NS_PER_CELL);
+    let stopped = solver.stopped_at.lock().unwrap().unwrap();
+    // The search was told to stop a reserve before the limit (half of it is slack for a
+    // loaded machine), and the line's time covers the check that followed.
+    assert!(
+        stopped + reserve / 2 < limit,
+        "stopped at {stopped:?}, reserve {reserve:?}"
+    );
+    assert!(r.time_ms > stopped.as_secs_f64() * 1e3);
+    assert!(
+        r.time_ms < (limit + Duration::from_secs(2)).as_secs_f64() * 1e3,
+        "{} ms",
+        r.time_ms
     );
 }
