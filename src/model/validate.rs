@@ -290,6 +290,24 @@ fn first_conflict(
         })
     };
     let reach = separation.floor() as i64 + 2;
+    // For each move of an agent, the offsets within `reach` at which another agent making
+    // some move could conflict with it: the only cells its scan must look at (at 0.5 or 0.8
+    // about a third of the square).
+    let near: [Vec<(i64, i64)>; 5] = std::array::from_fn(|a| {
+        let ma = MOVES[a];
+        let mut v = Vec::new();
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                if MOVES.iter().any(|mb| {
+                    let r = (-dx, -dy);
+                    conflicts_exact(r, (ma.0 - mb.0, ma.1 - mb.1), sep_sq)
+                }) {
+                    v.push((dx, dy));
+                }
+            }
+        }
+        v
+    });
     // Agents bucketed by cell over the paths' bounding box, as linked lists in flat arrays
     // (head per cell, next per agent), rebuilt every second; each agent looks at the cells
     // within `reach` of its own.
@@ -342,26 +360,28 @@ fn first_conflict(
             next[k] = head[y * bw + x];
             head[y * bw + x] = k as u32;
         }
-        let r = reach as usize;
         let mut first: Option<(usize, usize)> = None;
         for (j, &(x, y)) in cell.iter().enumerate() {
             if !moving(j) {
                 continue;
             }
-            for yy in y.saturating_sub(r)..(y + r + 1).min(bh) {
-                for xx in x.saturating_sub(r)..(x + r + 1).min(bw) {
-                    let mut i = head[yy * bw + xx];
-                    while i != END {
-                        let iu = i as usize;
-                        i = next[iu];
-                        let pair = (j.max(iu), j.min(iu));
-                        if iu != j
-                            && (iu < j || !moving(iu))
-                            && first.is_none_or(|f| pair < f)
-                            && conflict(&from, &to, pair.1, pair.0)
-                        {
-                            first = Some(pair);
-                        }
+            let m = (to[j][0] - from[j][0], to[j][1] - from[j][1]);
+            for &(dx, dy) in &near[move_index(m)] {
+                let (xx, yy) = (x as i64 + dx, y as i64 + dy);
+                if xx < 0 || yy < 0 || xx >= bw as i64 || yy >= bh as i64 {
+                    continue;
+                }
+                let mut i = head[yy as usize * bw + xx as usize];
+                while i != END {
+                    let iu = i as usize;
+                    i = next[iu];
+                    let pair = (j.max(iu), j.min(iu));
+                    if iu != j
+                        && (iu < j || !moving(iu))
+                        && first.is_none_or(|f| pair < f)
+                        && conflict(&from, &to, pair.1, pair.0)
+                    {
+                        first = Some(pair);
                     }
                 }
             }
@@ -371,4 +391,18 @@ fn first_conflict(
         }
     }
     None
+}
+
+/// The five primitive moves as `(dx, dy)`, in [`move_index`] order.
+const MOVES: [(i64, i64); 5] = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)];
+
+/// The index in [`MOVES`] of a primitive move.
+fn move_index(m: (i64, i64)) -> usize {
+    match m {
+        (1, 0) => 1,
+        (-1, 0) => 2,
+        (0, 1) => 3,
+        (0, -1) => 4,
+        _ => 0,
+    }
 }
