@@ -17,7 +17,7 @@ use crate::model::{Cell, Objective, Plan, Problem};
 
 /// The time the result line takes per cell of its plan once the search has stopped: trimming,
 /// validating and converting it to coordinates, then writing it out as JSON — about 75 ns a
-/// cell on a loaded two-core machine (README, "Time limits"). It is reserved at the end of the
+/// cell on a loaded two-core machine (README, "Time limit and memory at 1000 agents"). It is reserved at the end of the
 /// time limit for the incumbent, so that a plan of millions of cells still ends on time.
 pub const FINISH_NS_PER_CELL: u64 = 80;
 
@@ -96,8 +96,8 @@ impl SolveContext {
         self
     }
 
-    /// This run, ending in a result line: each new incumbent moves the search's deadline
-    /// forward by the time its line will take to finish ([`FINISH_NS_PER_CELL`]), so the
+    /// This run, ending in a result line: each new incumbent brings the search's deadline
+    /// earlier by the time its line will take to finish ([`FINISH_NS_PER_CELL`]), so the
     /// line is out by the time limit. Only [`super::solve`]'s own run does this; a member's
     /// or a warm start's sub-run hands its plan on instead, and its slice is its own.
     pub fn finishing_a_result_line(mut self) -> SolveContext {

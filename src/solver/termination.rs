@@ -77,7 +77,7 @@ impl Termination {
 
     /// Sets the time the result line needs after the search: validating the incumbent,
     /// converting it and writing it out grow with its cells, and a plan of tens of millions of
-    /// cells takes a second, so the search stops that much before the time limit ends.
+    /// cells takes seconds, so the search stops that much before the time limit ends.
     pub fn reserve(&self, finish: Duration) {
         let ns = u64::try_from(finish.as_nanos()).unwrap_or(u64::MAX);
         self.reserve_ns.store(ns, Ordering::Relaxed);

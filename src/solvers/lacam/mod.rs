@@ -63,7 +63,7 @@ const ATTEMPTS: Param = Param {
 /// The memory LaCAM\* may hold once it has a plan.
 const MEMORY_MB: Param = Param {
     name: "memory_mb",
-    default: "64",
+    default: "32",
     help: "megabytes of configurations, priorities and edges the search may hold once it has \
            a plan; refinement stops there (`stats.stopped_by` = memory); a first plan is \
            searched for without this bound",
