@@ -16,10 +16,11 @@ use super::{Settings, Termination};
 use crate::model::{Cell, Objective, Plan, Problem};
 
 /// The time the result line takes per cell of its plan once the search has stopped: trimming,
-/// validating and converting it to coordinates, then writing it out as JSON — about 75 ns a
-/// cell on a loaded two-core machine (README, "Time limit and memory at 1000 agents"). It is reserved at the end of the
-/// time limit for the incumbent, so that a plan of millions of cells still ends on time.
-pub const FINISH_NS_PER_CELL: u64 = 80;
+/// validating and converting it to coordinates, then writing it out as JSON — about 90 ns a
+/// cell on a loaded two-core machine (README, "Time limit and memory at 1000 agents"). It is
+/// reserved at the end of the time limit for the incumbent, so that a plan of millions of
+/// cells still ends on time.
+pub const FINISH_NS_PER_CELL: u64 = 100;
 
 /// What a solver has proved about the problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
