@@ -2,10 +2,10 @@
 //! flat arena and found again by its hash.
 //!
 //! A configuration is one cell per agent. At a thousand agents it is thousands of bytes, so
-//! the table keeps configurations back to back in one vector (no allocation per
-//! configuration), each cell in one 16-bit word when the map has fewer than 65 536 cells (two
-//! otherwise), and an open-addressing index of ids over their hashes; a configuration's id is
-//! also its search node's id.
+//! the table keeps configurations back to back in megabyte chunks ([`Rows`]: no allocation
+//! per configuration, no copy as it grows), each cell in one 16-bit word when the map has
+//! fewer than 65 536 cells (two otherwise), and an open-addressing index of ids over their
+//! hashes; a configuration's id is also its search node's id.
 
 use std::hash::Hasher;
 
