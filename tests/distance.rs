@@ -23,8 +23,14 @@ fn query_order(grid: &Grid, seed: u64) -> Vec<Cell> {
 
 #[test]
 fn lazy_reads_agree_with_a_whole_bfs_on_random_grids_in_random_orders() {
-    for seed in 0..40 {
-        let (w, h) = (1 + seed as u32 % 23, 1 + (seed as u32 * 7) % 19);
+    // The last three are large enough for tiles, one of them not a multiple of the tile.
+    for seed in 0..43 {
+        let (w, h) = match seed {
+            40 => (256, 128),
+            41 => (181, 203),
+            42 => (1, 40_000),
+            _ => (1 + seed as u32 % 23, 1 + (seed as u32 * 7) % 19),
+        };
         let grid = Arc::new(random_grid(w, h, seed % 45, seed));
         let Some(&target) = grid
             .free_cells()
@@ -45,7 +51,9 @@ fn lazy_reads_agree_with_a_whole_bfs_on_random_grids_in_random_orders() {
 #[test]
 fn a_lazy_table_shared_by_threads_reads_the_same_as_a_whole_bfs() {
     for seed in 0..6 {
-        let grid = Arc::new(random_grid(64, 48, 20, seed));
+        // The last two are large enough for tiles.
+        let (w, h) = if seed < 4 { (64, 48) } else { (200, 180) };
+        let grid = Arc::new(random_grid(w, h, 20, seed));
         let target = grid.free_cells()[grid.free_cells().len() / 2];
         let whole = DistanceTable::new(&grid, target);
         let lazy = DistanceTable::lazy(Arc::clone(&grid), target);
