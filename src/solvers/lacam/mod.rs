@@ -69,6 +69,15 @@ const ATTEMPTS: Param = Param {
            while they only reach known configurations; 1 draws once",
 };
 
+/// The memory LaCAM\* may hold once it has a plan.
+const MEMORY_MB: Param = Param {
+    name: "memory_mb",
+    default: "32",
+    help: "megabytes of configurations, priorities and edges the search may hold once it has \
+           a plan; refinement stops there (`stats.stopped_by` = memory); a first plan is \
+           searched for without this bound",
+};
+
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
@@ -83,7 +92,7 @@ impl Solver for Lacam {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[ANYTIME, RESTART_RATE, ATTEMPTS]
+        &[ANYTIME, RESTART_RATE, ATTEMPTS, MEMORY_MB]
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -170,7 +179,13 @@ fn search(
     let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), no_rotations);
     let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts);
     let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
-    let outcome = search.run(&mut stop, max_nodes, |s| s.plan().is_none_or(&mut on_plan));
+    let memory_mb: u64 = MEMORY_MB.read(settings)?;
+    let memory = usize::try_from(memory_mb.saturating_mul(1 << 20)).unwrap_or(usize::MAX);
+    // A later plan is given up at the deadline: the incumbent stands.
+    let give_up = || run.best_cost().is_some() && run.should_stop();
+    let outcome = search.run(&mut stop, max_nodes, memory, |s| {
+        s.plan(give_up).is_none_or(&mut on_plan)
+    });
     run.set_stat("configurations", search.configurations() as u64);
     run.set_stat("constraints", search.constraint_count() as u64);
     run.set_stat("expansions", search.counters.expansions);
@@ -181,6 +196,10 @@ fn search(
     run.set_stat("pibt_failures_invalid", invalid);
     run.set_stat("rewired", search.counters.rewired);
     run.set_stat("min_h", search.counters.min_h);
+    run.set_stat("memory_bytes", search.bytes() as u64);
+    if search.memory_capped {
+        run.set_stat("stopped_by", "memory");
+    }
     Ok((outcome == SearchOutcome::Exhausted).then(|| Exhausted {
         goal_cost: search.goal_cost(),
     }))
