@@ -173,7 +173,7 @@ impl<'a> Planner<'a> {
     /// improvement to `run` — or, with `first_only`, returning the first plan unoffered.
     fn anytime(&mut self, run: &SolveContext, first_only: bool) -> Option<Plan> {
         let mut stop = StopCheck::new(run, self.max_iterations);
-        let mut order = self.orders.first(self.problem);
+        let mut order = self.orders.first(self.problem, &mut stop)?;
         loop {
             let bound = if first_only { None } else { run.best_cost() };
             let feedback = match self.plan_order(&order, bound, &mut stop) {

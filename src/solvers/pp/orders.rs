@@ -15,6 +15,7 @@ use rustc_hash::{FxHashSet, FxHasher};
 
 use crate::model::Problem;
 use crate::rng::{Rng, below, rng_for};
+use crate::solver::StopCheck;
 
 /// Teams up to this size have all their orders tried eventually (`8! = 40320`).
 const EXHAUSTIVE_AGENTS: usize = 8;
@@ -61,15 +62,21 @@ impl Orders {
         }
     }
 
-    /// Longest single-agent distance first; ties by agent index.
-    pub(super) fn first(&mut self, problem: &Problem) -> Vec<u32> {
+    /// Longest single-agent distance first; ties by agent index. `None` when `stop` ends
+    /// the run first: reading a distance may grow its table, a thousand of which on a large
+    /// map take longer than a short limit, so the clock is read between agents.
+    pub(super) fn first(&mut self, problem: &Problem, stop: &mut StopCheck) -> Option<Vec<u32>> {
+        let mut dist = Vec::with_capacity(self.n);
+        for i in 0..self.n {
+            if stop.now() {
+                return None;
+            }
+            dist.push(problem.distance(i).get(problem.start(i)));
+        }
         let mut order: Vec<u32> = (0..self.n as u32).collect();
-        order.sort_by_key(|&i| {
-            let d = problem.distance(i as usize).get(problem.start(i as usize));
-            std::cmp::Reverse(d)
-        });
+        order.sort_by_key(|&i| std::cmp::Reverse(dist[i as usize]));
         self.tried.insert(key(&order));
-        order
+        Some(order)
     }
 
     /// Whether every order has been tried.
