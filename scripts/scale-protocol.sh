@@ -14,6 +14,10 @@
 #   --time-limit S        seconds per solve (default 10)
 #   --separations LIST    marrt's separations, comma-separated (default 0.5,0.8)
 #   --threads N           marrt solves run at once, each on one thread (default 2)
+#   --paired              side by side in one run: each instance's lacam3 run and marrt solve
+#                         (at the first of --separations) start together, one per core, and
+#                         the next instance starts when both have ended; the other
+#                         separations follow as usual
 #
 # Writes, under OUT_DIR:
 #   lacam3/MAP/random-K/N.txt   lacam3's output for each instance (one process at a time,
@@ -49,6 +53,7 @@ first_rung=0
 limit=10
 separations=0.5,0.8
 threads=2
+paired=0
 out=
 
 die() { echo "scale-protocol.sh: $*" >&2; exit 2; }
@@ -63,6 +68,7 @@ while [ $# -gt 0 ]; do
     --time-limit) limit=${2:?}; shift 2 ;;
     --separations) separations=${2:?}; shift 2 ;;
     --threads) threads=${2:?}; shift 2 ;;
+    --paired) paired=1; shift ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     -*) die "unknown option $1 (see --help)" ;;
     *) [ -z "$out" ] || die "one OUT_DIR only, got $out and $1"; out=$1; shift ;;
@@ -70,6 +76,7 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$out" ] || die "missing OUT_DIR (see --help)"
 case $only in both|lacam3|marrt) ;; *) die "--only takes lacam3 or marrt, not $only" ;; esac
+[ "$paired" = 0 ] || [ "$only" = both ] || die "--paired runs both sides; drop --only"
 data=$here/data/movingai
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
@@ -87,46 +94,90 @@ ladder() {
 }
 [ -n "$(ladder)" ] || die "--maps $maps: none of them is in the ladder"
 
-run_lacam3() {
+# lacam3 on MAP random-K with N agents, unless its output exists.
+lacam3_one() {
+  local map=$1 k=$2 n=$3 dir txt start
+  dir=$out/lacam3/$map/random-$k
+  txt=$dir/$n.txt
+  [ -s "$txt" ] && return 0
+  mkdir -p "$dir"
+  echo "lacam3 $map random-$k $n agents" >&2
+  start=$(date +%s.%N)
+  # lacam3 exits non-zero when it finds no plan; its output still says solved=0.
+  "$lacam3" -m "$data/$map/$map.map" -i "$data/$map/$map-random-$k.scen" -N "$n" \
+    -t "$limit" --no-multi-thread -o "$txt.tmp" --verbose 0 > /dev/null || true
+  echo "$(date +%s.%N) - $start" | bc > "$dir/$n.wall"
+  [ -s "$txt.tmp" ] || echo "solved=0" > "$txt.tmp"
+  mv "$txt.tmp" "$txt"
+}
+
+check_lacam3() {
   [ -x "$lacam3" ] || die "no lacam3 at $lacam3 (/work/shared/tools/build-lacam3.sh --help says how to build it)"
-  local map rungs k n dir txt start
+}
+
+run_lacam3() {
+  check_lacam3
+  local map rungs k n
   while read -r map rungs; do
     for k in ${scenarios//,/ }; do
-      dir=$out/lacam3/$map/random-$k
-      mkdir -p "$dir"
       for n in ${rungs//,/ }; do
-        txt=$dir/$n.txt
-        [ -s "$txt" ] && continue
-        echo "lacam3 $map random-$k $n agents" >&2
-        start=$(date +%s.%N)
-        # lacam3 exits non-zero when it finds no plan; its output still says solved=0.
-        "$lacam3" -m "$data/$map/$map.map" -i "$data/$map/$map-random-$k.scen" -N "$n" \
-          -t "$limit" --no-multi-thread -o "$txt.tmp" --verbose 0 || true
-        echo "$(date +%s.%N) - $start" | bc > "$dir/$n.wall"
-        [ -s "$txt.tmp" ] || echo "solved=0" > "$txt.tmp"
-        mv "$txt.tmp" "$txt"
+        lacam3_one "$map" "$k" "$n"
       done
     done
   done < <(ladder)
 }
 
-run_marrt() {
+# `marrt experiment` on MAP with RUNGS at separation SEP, JOBS solves at once.
+marrt_map() {
+  local map=$1 rungs=$2 sep=$3 jobs=$4 scen=${5:-$scenarios}
+  "$marrt" experiment --suite movingai --movingai-dir "$data" --maps "$map" \
+    --scenarios "$scen" --ladder "$rungs" --separation "$sep" \
+    --algorithms auto --time-limit "${limit}s" --threads "$jobs" \
+    --progress plain --resume --out "$out/marrt-$sep" > /dev/null
+}
+
+check_marrt() {
   [ -x "$marrt" ] || die "no marrt at $marrt (cargo build --release)"
+}
+
+run_marrt() {
+  check_marrt
   local sep map rungs
   for sep in ${separations//,/ }; do
     # One `experiment` per map (each map has its own ladder), all into one output directory:
     # with --resume each adds its solves to results.jsonl, and the last one's report covers all.
     while read -r map rungs; do
-      "$marrt" experiment --suite movingai --movingai-dir "$data" --maps "$map" \
-        --scenarios "$scenarios" --ladder "$rungs" --separation "$sep" \
-        --algorithms auto --time-limit "${limit}s" --threads "$threads" \
-        --progress plain --resume --out "$out/marrt-$sep" > /dev/null
+      marrt_map "$map" "$rungs" "$sep" "$threads"
+    done < <(ladder)
+  done
+}
+
+# Each instance's lacam3 run and marrt solve at the first separation at the same time, so
+# both see the same machine; then the other separations as in run_marrt.
+run_paired() {
+  check_lacam3
+  check_marrt
+  local first=${separations%%,*} rest sep map rungs k n
+  while read -r map rungs; do
+    for k in ${scenarios//,/ }; do
+      for n in ${rungs//,/ }; do
+        lacam3_one "$map" "$k" "$n" &
+        marrt_map "$map" "$n" "$first" 1 "$k"
+        wait
+      done
+    done
+  done < <(ladder)
+  [ "$separations" = "$first" ] && return 0
+  rest=${separations#*,}
+  for sep in ${rest//,/ }; do
+    while read -r map rungs; do
+      marrt_map "$map" "$rungs" "$sep" "$threads"
     done < <(ladder)
   done
 }
 
 case $only in
-  both) run_lacam3; run_marrt ;;
+  both) if [ "$paired" = 1 ]; then run_paired; else run_lacam3; run_marrt; fi ;;
   lacam3) run_lacam3 ;;
   marrt) run_marrt ;;
 esac

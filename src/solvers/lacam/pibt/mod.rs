@@ -29,6 +29,8 @@
 //! other ends (`b = u` or `t = a`) — the unit test below checks this against the table — so
 //! a check is three cell lookups. From 1 on, every agent within the rule's radius is asked.
 
+mod swap;
+
 use crate::model::{Cell, DistanceTable, Grid, SeparationRule};
 use crate::rng::Rng;
 use rand_core::RngCore;
@@ -350,114 +352,6 @@ impl<'a> Pibt<'a> {
             && j as usize != i
             && self.next[j as usize] == Cell::NONE
             && self.dist[j as usize].get(from[i]) < self.dist[j as usize].get(u)
-    }
-
-    /// The swap emulation of lacam3's PIBT (after push and swap), below separation 1: when
-    /// agent `i`'s best cell `best` leads into a corridor where it and another agent must
-    /// pass each other, the agent to pass — the one on `best`, or one behind `i` that `i`
-    /// clears the way for — provided there is a branch ahead where the two can part.
-    fn swap_partner(&self, from: &[Cell], i: usize, best: Cell) -> u32 {
-        let a = from[i];
-        let j = self.occupied[best.index()];
-        if j != NO_AGENT
-            && j as usize != i
-            && self.next[j as usize] == Cell::NONE
-            && self.swap_required(i, j as usize, a, best)
-            && self.swap_possible(best, a)
-        {
-            return j;
-        }
-        if best != a {
-            for &u in &self.grid.steps(a)[1..] {
-                if u == Cell::NONE {
-                    continue;
-                }
-                let k = self.occupied[u.index()];
-                if k != NO_AGENT
-                    && from[k as usize] != best
-                    && self.swap_required(k as usize, i, a, best)
-                    && self.swap_possible(best, a)
-                {
-                    return k;
-                }
-            }
-        }
-        NO_AGENT
-    }
-
-    /// The exits of `v` other than `back`, not counting dead ends where an agent rests on its
-    /// goal: how many, and one of them.
-    fn exits(&self, v: Cell, back: Cell) -> (usize, Cell) {
-        let (mut n, mut other) = (0, Cell::NONE);
-        for &u in &self.grid.steps(v)[1..] {
-            if u == Cell::NONE || u == back {
-                continue;
-            }
-            let k = self.occupied[u.index()];
-            let dead_end = self.grid.neighbors(u).count() == 1;
-            if !(dead_end && k != NO_AGENT && self.dist[k as usize].get(u) == 0) {
-                n += 1;
-                other = u;
-            }
-        }
-        (n, other)
-    }
-
-    /// Whether `pusher` (on `v_pusher`) heading through `puller` (on `v_puller`) down a
-    /// corridor needs the two to swap: the corridor has no branch before the pusher's way
-    /// and the puller's part.
-    fn swap_required(&self, pusher: usize, puller: usize, v_pusher: Cell, v_puller: Cell) -> bool {
-        let (mut v_pusher, mut v_puller) = (v_pusher, v_puller);
-        let d = self.dist[pusher];
-        while d.get(v_puller) < d.get(v_pusher) {
-            let (n, next) = self.exits(v_puller, v_pusher);
-            if n >= 2 {
-                return false;
-            }
-            if n == 0 {
-                break;
-            }
-            v_pusher = v_puller;
-            v_puller = next;
-        }
-        let dl = self.dist[puller];
-        dl.get(v_pusher) < dl.get(v_puller)
-            && (d.get(v_pusher) == 0 || d.get(v_puller) < d.get(v_pusher))
-    }
-
-    /// Whether backing away from `v_puller` through `v_pusher` reaches a branch where two
-    /// agents can part.
-    fn swap_possible(&self, v_pusher: Cell, v_puller: Cell) -> bool {
-        let origin = v_pusher;
-        let (mut v_pusher, mut v_puller) = (v_pusher, v_puller);
-        for _ in 0..self.grid.len() {
-            if v_puller == origin {
-                return false;
-            }
-            let (n, next) = self.exits(v_puller, v_pusher);
-            if n >= 2 {
-                return true;
-            }
-            if n == 0 {
-                return false;
-            }
-            v_pusher = v_puller;
-            v_puller = next;
-        }
-        false
-    }
-
-    /// Hands cell `to` (just vacated) to the swap partner `j`, if it is still undecided, no
-    /// one else enters `to`, and the move is legal with every fixed move.
-    fn pull(&mut self, from: &[Cell], j: usize, to: Cell) {
-        if self.next[j] == Cell::NONE
-            && self.entering[to.index()] == NO_AGENT
-            && from[j] != to
-            && self.grid.move_between(from[j], to).is_some()
-            && self.legal(from, j, to, self.near.len())
-        {
-            self.fix(j, to);
-        }
     }
 
     /// Makes every unfixed neighbour (`near[base..end]`) whose wait agent `i`'s fixed move
