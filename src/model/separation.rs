@@ -239,4 +239,36 @@ mod tests {
             }
         }
     }
+
+    /// Below separation 1, unit moves `a → u` and `b → t` conflict only through a cell they
+    /// share: `t = u`, `b = u` or `t = a` (a wait "enters" its own cell). PIBT's three cell
+    /// lookups rest on this, and so does retiming (entering cells empty at the start of a step
+    /// is legal).
+    #[test]
+    fn below_one_moves_conflict_only_through_a_shared_cell() {
+        for sep in [0.3, 0.5, 0.7, 0.75, 0.8, 0.95, 0.99, 0.999] {
+            let rule = SeparationRule::new(sep);
+            let r = rule.radius();
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    if (dx, dy) == (0, 0) {
+                        continue;
+                    }
+                    for ma in Move::ALL {
+                        for mb in Move::ALL {
+                            // a starts at (dx, dy), b at the origin.
+                            let (ax, ay) = ma.delta();
+                            let u = (dx + ax, dy + ay);
+                            let t = mb.delta();
+                            let shared = t == u || u == (0, 0) || t == (dx, dy);
+                            assert!(
+                                shared || !rule.conflict_moves(dx, dy, ma, mb),
+                                "sep {sep}: ({dx},{dy}) {ma:?} {mb:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

@@ -9,11 +9,11 @@
 //! cell only in its turn, once every earlier visitor has entered and left it; otherwise it
 //! waits. Entering a cell that is empty at the start of the step is legal below a separation
 //! of 1 (two moves there conflict only through a cell one of them starts on or both enter;
-//! the test below checks this against the rule, and turns keep two agents from entering one
-//! cell). An agent may also enter a cell its earlier visitor leaves in the same step — a
-//! train moving at full speed — when the rule allows the pair of moves, which is asked of
-//! [`crate::model::separation`] (at 0.8 it allows straight following and refuses following
-//! at a right angle, which then costs the follower one step).
+//! a test of [`crate::model::separation`] checks this against the rule, and turns keep two
+//! agents from entering one cell). An agent may also enter a cell its earlier visitor leaves
+//! in the same step — a train moving at full speed — when the rule allows the pair of moves,
+//! which is asked of [`crate::model::separation`] (at 0.8 it allows straight following and
+//! refuses following at a right angle, which then costs the follower one step).
 //!
 //! The result keeps the rule by construction and is never slower than the given plan's
 //! timing where every following is allowed. The execution can stall only where agents
@@ -195,43 +195,4 @@ pub fn retime(plan: &Plan, grid: &Grid, rule: &SeparationRule) -> Result<Plan, R
         trim_final_waits(p);
     }
     Ok(Plan::new(paths))
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::model::{Move, SeparationRule};
-
-    /// The claim the execution rests on: below separation 1, two moves `a → u` and `b → t`
-    /// whose end cells are distinct and were empty at the start of the step (`u` is not `b`,
-    /// `t` is not `a`; a wait "enters" its own cell) never conflict.
-    #[test]
-    fn entering_cells_empty_at_the_start_is_legal_below_one() {
-        for sep in [0.5, 0.7, 0.75, 0.8, 0.95, 0.999] {
-            let rule = SeparationRule::new(sep);
-            let r = rule.radius();
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    if (dx, dy) == (0, 0) {
-                        continue;
-                    }
-                    for ma in Move::ALL {
-                        for mb in Move::ALL {
-                            // a starts at (dx, dy), b at the origin.
-                            let (ax, ay) = ma.delta();
-                            let (bx, by) = mb.delta();
-                            let u = (dx + ax, dy + ay);
-                            let t = (bx, by);
-                            let empty = u != (0, 0) && t != (dx, dy) && u != t;
-                            if empty {
-                                assert!(
-                                    !rule.conflict_moves(dx, dy, ma, mb),
-                                    "sep {sep}: ({dx},{dy}) {ma:?} {mb:?}"
-                                );
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
 }

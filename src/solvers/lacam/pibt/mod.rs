@@ -26,7 +26,7 @@
 //!
 //! Which pairs to ask the rule about: below a separation of 1, two unit moves `a → u` and
 //! `b → t` can only conflict when they share an end cell (`t = u`), or one starts where the
-//! other ends (`b = u` or `t = a`) — the unit test below checks this against the table — so
+//! other ends (`b = u` or `t = a`) — a test of [`crate::model::separation`] checks this against the table — so
 //! a check is three cell lookups. From 1 on, every agent within the rule's radius is asked.
 
 mod swap;
@@ -434,36 +434,4 @@ impl<'a> Pibt<'a> {
 /// `u` is not worth a wait.
 fn forbid_wait(dist: &DistanceTable, a: Cell, u: Cell) -> bool {
     dist.get(u) >= dist.get(a)
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::model::{Move, SeparationRule};
-
-    /// The claim behind the three cell lookups: below separation 1, moves `a → u` and
-    /// `b → t` conflict only when `t = u`, `b = u` or `t = a`.
-    #[test]
-    fn below_one_only_shared_cells_conflict() {
-        for sep in [0.3, 0.5, 0.7, 0.75, 0.8, 0.99] {
-            let rule = SeparationRule::new(sep);
-            let r = rule.radius();
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    for ma in Move::ALL {
-                        for mb in Move::ALL {
-                            let (ax, ay) = ma.delta();
-                            let (bx, by) = mb.delta();
-                            // a starts at (dx, dy), b at the origin.
-                            let u = (dx + ax, dy + ay);
-                            let t = (bx, by);
-                            let shared = t == u || (0, 0) == u || t == (dx, dy);
-                            if (dx, dy) != (0, 0) && rule.conflict_moves(dx, dy, ma, mb) {
-                                assert!(shared, "sep {sep}: ({dx},{dy}) {ma:?} {mb:?}");
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
 }
