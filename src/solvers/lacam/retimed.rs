@@ -86,7 +86,7 @@ impl Solver for LacamRetimed {
         }
         let anytime: bool = ANYTIME.read(settings)?;
         let classic = SeparationRule::new(CLASSIC);
-        let goals: Vec<_> = (0..problem.num_agents()).map(|i| problem.goal(i)).collect();
+        let goals = problem.instance().goals();
         let mut failures = 0u64;
         let outcome = search(problem, settings, run, &classic, true, |plan| {
             // What retiming costs: the classic plan's figures beside the result's.

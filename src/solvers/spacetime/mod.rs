@@ -258,7 +258,12 @@ fn fold_and_end<H: HardConstraints>(q: &PathQuery<'_>, hard: &H) -> Option<(u32,
 /// before the path may end (every step costs 1 there, so both bound the cost to go).
 #[inline(always)]
 fn heuristic(q: &PathQuery<'_>, end_min: u32, cell: Cell, t: u32) -> u32 {
-    let d = q.dist.get(cell);
+    heuristic_at(q, end_min, q.dist.get(cell), t)
+}
+
+/// [`heuristic`] of a cell whose distance `d` has been read already.
+#[inline(always)]
+fn heuristic_at(q: &PathQuery<'_>, end_min: u32, d: u32, t: u32) -> u32 {
     match q.objective {
         Objective::Cost => d,
         Objective::Soc => d.max(end_min.saturating_sub(t)),

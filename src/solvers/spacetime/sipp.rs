@@ -18,7 +18,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::{HardConstraints, PathOutcome, PathQuery, fold_and_end, heuristic};
+use super::{HardConstraints, PathOutcome, PathQuery, fold_and_end, heuristic_at};
 use crate::model::{Cell, DistanceTable, Objective};
 use crate::solver::StopCheck;
 
@@ -263,7 +263,7 @@ impl Sipp {
     #[inline(always)]
     fn goal_heuristic(&self, q: &PathQuery<'_>, end_min: u32, cell: Cell, t: u32) -> (u32, u32) {
         let d = q.dist.get(cell);
-        let h = heuristic(q, end_min, cell, t);
+        let h = heuristic_at(q, end_min, d, t);
         match self.goal_busy.get(t.saturating_add(d) as usize) {
             Some(&busy) => (h + busy, d),
             None => (h, d),
