@@ -97,69 +97,19 @@ pub enum PlanError {
 /// its metrics.
 pub fn validate_coords(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<Metrics, PlanError> {
     let grid = instance.grid();
-    if paths.len() != instance.num_agents() {
-        return Err(PlanError::AgentCount {
-            got: paths.len(),
-            expected: instance.num_agents(),
-        });
-    }
-    let xy = |c: Cell| {
-        let (x, y) = grid.xy(c);
-        [x as i64, y as i64]
-    };
-    let mut cells = Vec::with_capacity(paths.len());
-    for (i, (path, agent)) in paths.iter().zip(instance.agents()).enumerate() {
-        let (Some(&first), Some(&last)) = (path.first(), path.last()) else {
-            return Err(PlanError::EmptyPath { agent: i });
-        };
-        if first != xy(agent.start) {
-            return Err(PlanError::WrongStart {
-                agent: i,
-                got: first,
-                expected: xy(agent.start),
-            });
-        }
-        if last != xy(agent.goal) {
-            return Err(PlanError::WrongGoal {
-                agent: i,
-                got: last,
-                expected: xy(agent.goal),
-            });
-        }
-        let mut out = Vec::with_capacity(path.len());
-        for (t, &p) in path.iter().enumerate() {
-            let Some(c) = grid.cell_at(p[0], p[1]) else {
-                return Err(PlanError::BadCell {
-                    agent: i,
-                    t,
-                    cell: p,
-                    what: "outside the map",
-                });
-            };
-            if !grid.is_free(c) {
-                return Err(PlanError::BadCell {
-                    agent: i,
-                    t,
-                    cell: p,
-                    what: "a blocked cell",
-                });
-            }
-            if t > 0 {
-                let q = path[t - 1];
-                if (p[0] - q[0]).abs() + (p[1] - q[1]).abs() > 1 {
-                    return Err(PlanError::BadStep {
-                        agent: i,
-                        t: t - 1,
-                        from: q,
-                        to: p,
-                    });
-                }
-            }
-            out.push(c);
-        }
-        cells.push(out);
-    }
-    separation_and_metrics(instance, &Plan::new(cells))
+    // A point off the map becomes `Cell::NONE`, which the route check reports as such, with
+    // the point as given.
+    let cells = paths
+        .iter()
+        .map(|p| {
+            p.iter()
+                .map(|q| grid.cell_at(q[0], q[1]).unwrap_or(Cell::NONE))
+                .collect()
+        })
+        .collect();
+    let plan = Plan::new(cells);
+    check_routes(instance, &plan, |i, t| paths[i][t])?;
+    separation_and_metrics(instance, &plan)
 }
 
 /// Checks a plan of cells and returns its metrics: linear in the plan's cells (each agent at
@@ -168,6 +118,26 @@ pub fn validate_coords(instance: &Instance, paths: &[Vec<[i64; 2]>]) -> Result<M
 /// second.
 pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> {
     let grid = instance.grid();
+    check_routes(instance, plan, |i, t| {
+        let c = plan.paths[i][t];
+        if c.index() < grid.len() {
+            let (x, y) = grid.xy(c);
+            [i64::from(x), i64::from(y)]
+        } else {
+            [-1, -1]
+        }
+    })?;
+    separation_and_metrics(instance, plan)
+}
+
+/// Checks that `plan` has a path per agent, each from its start to its goal through free
+/// cells of the map in unit steps; errors name the points by `point(agent, t)`.
+fn check_routes(
+    instance: &Instance,
+    plan: &Plan,
+    point: impl Fn(usize, usize) -> [i64; 2],
+) -> Result<(), PlanError> {
+    let grid = instance.grid();
     if plan.paths.len() != instance.num_agents() {
         return Err(PlanError::AgentCount {
             got: plan.paths.len(),
@@ -175,12 +145,8 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
         });
     }
     let xy = |c: Cell| {
-        if c.index() < grid.len() {
-            let (x, y) = grid.xy(c);
-            [i64::from(x), i64::from(y)]
-        } else {
-            [-1, -1]
-        }
+        let (x, y) = grid.xy(c);
+        [i64::from(x), i64::from(y)]
     };
     for (i, (path, agent)) in plan.paths.iter().zip(instance.agents()).enumerate() {
         let (Some(&first), Some(&last)) = (path.first(), path.last()) else {
@@ -189,14 +155,14 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
         if first != agent.start {
             return Err(PlanError::WrongStart {
                 agent: i,
-                got: xy(first),
+                got: point(i, 0),
                 expected: xy(agent.start),
             });
         }
         if last != agent.goal {
             return Err(PlanError::WrongGoal {
                 agent: i,
-                got: xy(last),
+                got: point(i, path.len() - 1),
                 expected: xy(agent.goal),
             });
         }
@@ -205,7 +171,7 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
                 return Err(PlanError::BadCell {
                     agent: i,
                     t,
-                    cell: xy(c),
+                    cell: point(i, t),
                     what: if c.index() >= grid.len() {
                         "outside the map"
                     } else {
@@ -217,13 +183,13 @@ pub fn validate(instance: &Instance, plan: &Plan) -> Result<Metrics, PlanError> 
                 return Err(PlanError::BadStep {
                     agent: i,
                     t: t - 1,
-                    from: xy(path[t - 1]),
-                    to: xy(c),
+                    from: point(i, t - 1),
+                    to: point(i, t),
                 });
             }
         }
     }
-    separation_and_metrics(instance, plan)
+    Ok(())
 }
 
 /// The separation check and the metrics of a plan whose paths are known to be well formed.
