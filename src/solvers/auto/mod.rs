@@ -21,7 +21,8 @@
 //!    portfolio: the members that warm-start from the incumbent start from it. Once there
 //!    is an incumbent, a later member's first plan gets one time slice at most (pp's "fast"
 //!    first plan takes longer than the whole limit on den312d with 500 agents). A member that
-//!    is not anytime and has given its first plan is done: it does not run again.
+//!    is not anytime and has given its first plan is done: it does not run again; nor does
+//!    one whose search ended on its own without a plan (pp having tried every order).
 //! 2. Each member runs on its own sub-[`SolveContext`] that shares the portfolio's cancel flag and
 //!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
 //!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
@@ -48,22 +49,30 @@
 //!   the same whatever `threads` is — as long as the deadline does not come first.
 //! - **With at least as many threads as members** (`Settings::threads`, 0 = all cores;
 //!   `concurrent`) every member runs on its own thread until the deadline.
-//! - **With fewer** (`sliced`) members take turns in time slices on the threads: whenever a
-//!   thread is free it takes the member that has waited longest, for that member's slice
-//!   (`slice_ms` at first), and stops it when the slice ends. A member cannot be resumed, so
-//!   its next turn runs it afresh from the portfolio's incumbent (with a new seed, so pp
-//!   tries new orders). A slice doubles after every turn — for an optimal search that is
-//!   iterative doubling, which at most doubles its work — except an anytime member's that
-//!   improved nothing in its last turn, which stays as it was: the members that pay on this
-//!   instance (LNS at scale) get the time. The optimal searches take the first turns.
-//!   A member that ends before its slice without being stopped (pp having tried every order)
-//!   has nothing left to give and is not run again; once the members left fit the threads,
-//!   they all run to the deadline without further turns (`stats.concurrent_from_ms`).
+//! - **With fewer** (`sliced`) members take turns in time slices on the threads, and a
+//!   member cannot be resumed, so its next turn runs it afresh from the portfolio's incumbent
+//!   (with a new seed, so pp tries new orders and LaCAM\* makes a new first plan). Whose turn
+//!   it is and for how long follows one rule, weighted fair sharing with exponential
+//!   back-off (module `shares`): a free thread takes the member with the least *claim* — the
+//!   thread time its runs have taken (its first plan's included), multiplied by `backoff`
+//!   (default 4) for every turn in a row that gave the portfolio no cheaper plan — and a
+//!   member's slice (`slice_ms` at first) doubles after every turn. So the members that
+//!   pay on this instance share the time; one whose turns give nothing beside them gets a
+//!   share that shrinks with every turn (pp and LaCAM\*'s restarts at a thousand agents,
+//!   where LNS pays), yet its runs keep doubling, so a member that needs one long run (an
+//!   optimal search proving, pp's order search finding a plan) still gets it — at once,
+//!   by iterative doubling, where no member pays, later where another does. The optimal
+//!   searches take the first turns. A member that ends before its slice without being
+//!   stopped has nothing left to give and is not run again; once the members left fit the
+//!   threads, they all run to the deadline without further turns
+//!   (`stats.concurrent_from_ms`). `stats.time_ms_by` and `stats.turns_by` give each
+//!   member's thread time and runs.
 //!
 //! Without a cap, which member runs when depends on the wall clock, so two runs with the
 //! same seed may return different plans (README, "auto").
 
 mod portfolio;
+mod shares;
 #[cfg(test)]
 mod tests;
 
@@ -92,7 +101,14 @@ const SLICE_MS: Param = Param {
     help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
 };
 
-const PARAMS: &[Param] = &[MEMBERS, SLICE_MS];
+const BACKOFF: Param = Param {
+    name: "backoff",
+    default: "2",
+    help: "in time slices, what each turn in a row that gives no cheaper plan multiplies a \
+           member's claim on the threads by, 1 to 1000 (1: equal shares, gain or not)",
+};
+
+const PARAMS: &[Param] = &[MEMBERS, SLICE_MS, BACKOFF];
 
 impl Solver for Auto {
     fn name(&self) -> &'static str {
@@ -129,6 +145,12 @@ impl Solver for Auto {
     ) -> Result<(), SolveError> {
         let spec: String = MEMBERS.read(settings)?;
         let slice_ms: u64 = SLICE_MS.read(settings)?;
+        let backoff: f64 = BACKOFF.read(settings)?;
+        if !(1.0..=1000.0).contains(&backoff) {
+            return Err(SolveError::Settings(format!(
+                "parameter `backoff`: {backoff} is not between 1 and 1000"
+            )));
+        }
         let mut skipped = Map::new();
         let members = choose_members(
             &spec,
@@ -138,7 +160,7 @@ impl Solver for Auto {
             settings,
             &mut skipped,
         )?;
-        portfolio(problem, settings, run, &members, skipped, slice_ms)
+        portfolio(problem, settings, run, &members, skipped, slice_ms, backoff)
     }
 }
 

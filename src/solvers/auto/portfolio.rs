@@ -1,7 +1,6 @@
 //! The portfolio's coordinator: first plans, members on their threads or in time slices,
 //! improvements forwarded between their runs, proofs collected.
 
-use std::collections::VecDeque;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,6 +9,7 @@ use std::time::{Duration, Instant};
 use serde_json::{Map, Value};
 
 use super::Member;
+use super::shares::Shares;
 use crate::model::Problem;
 use crate::solver::{Proof, Settings, SolveContext, SolveError, round_ms};
 
@@ -25,6 +25,7 @@ pub(super) fn portfolio(
     members: &[Member],
     skipped: Map<String, Value>,
     slice_ms: u64,
+    backoff: f64,
 ) -> Result<(), SolveError> {
     run.set_stat(
         "members",
@@ -44,49 +45,67 @@ pub(super) fn portfolio(
         best_by: None,
         proved_by: None,
         errors: Map::new(),
+        time_by: Map::new(),
+        turns_by: Map::new(),
     };
     let limit = settings.time_limit;
     let first_slice = match slice_ms {
         0 => (limit / 64).max(Duration::from_millis(5)),
         ms => Duration::from_millis(ms),
     };
-    // A one-shot member that has given its first plan has nothing more to give.
-    let mut done: Vec<&'static str> = Vec::new();
+    // The optimal searches go first, so that they may stop the others with a proof (and,
+    // in time slices, so that the round the deadline cuts short still gives them their
+    // longest slices; a first plan is the incumbent already).
+    let mut order: Vec<&Member> = members.iter().collect();
+    order.sort_by_key(|m| !m.caps.proves_optimality);
+    let restarts: Vec<bool> = order.iter().map(|m| m.caps.anytime).collect();
+    let mut shares = Shares::new(&restarts, first_slice, backoff);
+    // The first plans' runs are the members' first turns when they take turns in slices.
+    let mut first_turns: Vec<(usize, Duration, bool)> = Vec::new();
     for m in members.iter().filter(|m| m.caps.fast_first_plan) {
         if run.should_stop() {
             break;
         }
-        if p.first_plan(m, first_slice) && !m.caps.anytime {
-            done.push(m.solver.name());
+        let k = order
+            .iter()
+            .position(|o| std::ptr::eq(*o, m))
+            .expect("a member");
+        let start = Instant::now();
+        let found = p.first_plan(m, first_slice);
+        let used = start.elapsed();
+        p.account(m, used);
+        first_turns.push((k, used, found == FirstPlan::Cheaper));
+        // A one-shot member that has given its first plan has nothing more to give, nor
+        // has one that searched everything it could (pp having tried every order).
+        let given = matches!(found, FirstPlan::Cheaper | FirstPlan::NotCheaper);
+        if (given && !m.caps.anytime) || found == FirstPlan::Exhausted {
+            shares.retire(k);
         }
     }
     let workers = match settings.threads {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         t => t,
     };
-    // The optimal searches go first, so that they may stop the others with a proof (and,
-    // in time slices, so that the round the deadline cuts short still gives them their
-    // longest slices; a first plan is the incumbent already).
-    let mut order: Vec<&Member> = members
-        .iter()
-        .filter(|m| !done.contains(&m.solver.name()))
-        .collect();
-    order.sort_by_key(|m| !m.caps.proves_optimality);
-    run.set_stat("workers", workers.min(order.len()) as u64);
-    if run.should_stop() || order.is_empty() {
+    run.set_stat("workers", workers.min(shares.left()) as u64);
+    if run.should_stop() || shares.left() == 0 {
         // A first plan met the lower bound.
     } else if settings.max_iterations.is_some() {
         run.set_stat("mode", "sequential");
         run.set_stat("workers", 1u64);
-        p.schedule(order, 1, Duration::ZERO, true);
-    } else if workers >= order.len() {
+        p.schedule(&order, shares, 1, true);
+    } else if workers >= shares.left() {
         run.set_stat("mode", "concurrent");
-        p.schedule(order, workers, Duration::ZERO, true);
+        p.schedule(&order, shares, workers, true);
     } else {
         run.set_stat("mode", "sliced");
         run.set_stat("first_slice_ms", first_slice.as_secs_f64() * 1e3);
-        p.schedule(order, workers, first_slice, false);
+        for (k, used, fruitful) in first_turns {
+            shares.record(k, used, fruitful);
+        }
+        p.schedule(&order, shares, workers, false);
     }
+    run.set_stat("time_ms_by", std::mem::take(&mut p.time_by));
+    run.set_stat("turns_by", std::mem::take(&mut p.turns_by));
     if let Some(by) = p.best_by {
         run.set_stat("best_by", by);
     }
@@ -109,6 +128,10 @@ struct Portfolio<'a> {
     best_by: Option<&'static str>,
     proved_by: Option<&'static str>,
     errors: Map<String, Value>,
+    /// Milliseconds of thread time each member's runs have taken (`stats.time_ms_by`).
+    time_by: Map<String, Value>,
+    /// How many runs each member has had, its first plan's included (`stats.turns_by`).
+    turns_by: Map<String, Value>,
 }
 
 impl Portfolio<'_> {
@@ -131,8 +154,7 @@ impl Portfolio<'_> {
     /// ends at its first plan, is offered to the portfolio. Once there is an incumbent, the
     /// search gets at most `slice` (without an iteration cap): a "fast" first plan that is
     /// not fast on this instance (pp's on a crowded map) must not eat the improvers' time.
-    /// True when the member found a plan.
-    fn first_plan(&mut self, member: &Member, slice: Duration) -> bool {
+    fn first_plan(&mut self, member: &Member, slice: Duration) -> FirstPlan {
         let mut s = member.settings.clone();
         let mut deadline = self.run.deadline();
         if self.run.best_cost().is_some() && s.max_iterations.is_none() {
@@ -147,41 +169,59 @@ impl Portfolio<'_> {
         }));
         if !matches!(outcome, Ok(Ok(()))) {
             // Its error is recorded when it runs as a member.
-            return false;
+            return FirstPlan::Nothing;
         }
         let Some(plan) = sub.best_plan() else {
-            return false;
+            // A proof of infeasibility is collected when it runs as a member; a search
+            // ending at an iteration cap has not searched everything.
+            let exhausted =
+                !sub.should_stop() && sub.proof() == Proof::None && s.max_iterations.is_none();
+            return match exhausted {
+                true => FirstPlan::Exhausted,
+                false => FirstPlan::Nothing,
+            };
         };
-        if self.run.offer_tagged(plan, name) {
-            self.best_by = Some(name);
-            if self.run.proof() == Proof::Optimal {
-                self.proved_by = Some(name);
-            }
+        if !self.run.offer_tagged(plan, name) {
+            return FirstPlan::NotCheaper;
         }
-        true
+        self.best_by = Some(name);
+        if self.run.proof() == Proof::Optimal {
+            self.proved_by = Some(name);
+        }
+        FirstPlan::Cheaper
+    }
+
+    /// Adds a run of `member` that took `thread_time` to its stats.
+    fn account(&mut self, member: &Member, thread_time: Duration) {
+        let name = member.solver.name();
+        let ms = self
+            .time_by
+            .get(name)
+            .and_then(Value::as_f64)
+            .unwrap_or(0.0);
+        let ms = round_ms(ms + thread_time.as_secs_f64() * 1e3);
+        self.time_by.insert(name.into(), ms.into());
+        let turns = self.turns_by.get(name).and_then(Value::as_u64).unwrap_or(0);
+        self.turns_by.insert(name.into(), (turns + 1).into());
     }
 
     /// Runs the members in `order` on `workers` threads, forwarding improvements between
     /// their runs; with `to_end`, each once, until the deadline (or its cap), in order.
-    /// Otherwise they take turns in time slices (see the module docs): whenever a thread is free it takes the member that has waited longest, for
-    /// that member's slice: it starts at `first` and doubles after every turn, except an
-    /// anytime member's that improved nothing in its last turn, which stays as it was. So
-    /// the members that pay on this instance get the time, and on two threads one improver
-    /// can run its long turns while the other thread cycles through the rest.
-    fn schedule(&mut self, order: Vec<&Member>, workers: usize, first: Duration, to_end: bool) {
+    /// Otherwise they take turns in time slices: whenever a thread is free it takes the
+    /// member `shares` names, for that member's slice (see [`Shares`]); so on two threads
+    /// one improver can run its long turns while the other thread serves the rest.
+    fn schedule(&mut self, order: &[&Member], mut shares: Shares, workers: usize, to_end: bool) {
         let run = self.run;
         let problem = self.problem;
-        let mut slices: Vec<Duration> = vec![first; order.len()];
         let mut turns: Vec<u64> = vec![0; order.len()];
-        let mut retired: Vec<bool> = vec![false; order.len()];
-        let mut queue: VecDeque<usize> = (0..order.len()).collect();
         let (mut sliced, mut concurrent_from) = (false, false);
         std::thread::scope(|scope| {
             let mut running: Vec<Turn<'_>> = Vec::new();
             loop {
                 while !run.should_stop() {
                     let busy: usize = running.iter().map(|t| t.threads).sum();
-                    let Some(&k) = queue.front().filter(|_| busy < workers) else {
+                    let idle = |k: usize| running.iter().all(|t| t.k != k);
+                    let Some(k) = shares.next(idle).filter(|_| busy < workers) else {
                         break;
                     };
                     // A parallel member waits for the slices running to end and then takes
@@ -191,15 +231,14 @@ impl Portfolio<'_> {
                     if parallel && running.iter().any(|t| !t.last) {
                         break;
                     }
-                    queue.pop_front();
-                    let left = retired.iter().filter(|&&r| !r).count();
                     // The members left fit the threads: no more turns, all run to the end.
-                    let last = to_end || left <= workers;
+                    let last = to_end || shares.left() <= workers;
                     // Running to the end, it leaves a thread to each member still to start.
+                    let waiting = shares.left() - running.len() - 1;
                     let threads = match (parallel, last) {
                         (false, _) => 1,
                         (true, false) => workers - busy,
-                        (true, true) => (workers - busy).saturating_sub(queue.len()).max(1),
+                        (true, true) => (workers - busy).saturating_sub(waiting).max(1),
                     };
                     let deadline = if last {
                         if sliced && !concurrent_from {
@@ -210,7 +249,7 @@ impl Portfolio<'_> {
                     } else {
                         sliced = true;
                         run.add_stat("slices", 1u64);
-                        (Instant::now() + slices[k]).min(run.deadline())
+                        (Instant::now() + shares.slice(k)).min(run.deadline())
                     };
                     let (sub, mut settings) = self.sub_run(order[k], turns[k], deadline);
                     settings.threads = threads;
@@ -231,6 +270,7 @@ impl Portfolio<'_> {
                     running.push(Turn {
                         k,
                         threads,
+                        started: Instant::now(),
                         sub,
                         done,
                         handle,
@@ -259,13 +299,11 @@ impl Portfolio<'_> {
                         .unwrap_or_else(|_| Err("member thread panicked".into()));
                     let improved = t.improved | self.take_improvement(&t.sub, order[t.k]);
                     let done_early = self.collect(order[t.k], &t.sub, outcome);
+                    let thread_time = t.started.elapsed() * t.threads as u32;
+                    self.account(order[t.k], thread_time);
+                    shares.record(t.k, thread_time, improved);
                     if done_early || t.last {
-                        retired[t.k] = true;
-                    } else {
-                        if improved || !order[t.k].caps.anytime {
-                            slices[t.k] *= 2;
-                        }
-                        queue.push_back(t.k);
+                        shares.retire(t.k);
                     }
                 }
             }
@@ -346,12 +384,27 @@ impl Portfolio<'_> {
     }
 }
 
+/// What a member's first-plan run gave.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FirstPlan {
+    /// A plan cheaper than the incumbent.
+    Cheaper,
+    /// A plan, no cheaper than the incumbent.
+    NotCheaper,
+    /// No plan, the run stopped (its slice or the deadline ended), failed or proved the
+    /// instance infeasible.
+    Nothing,
+    /// No plan, the search ended on its own: it has nothing more to give.
+    Exhausted,
+}
+
 /// One member's turn on a thread of [`Portfolio::schedule`].
 struct Turn<'s> {
     /// The member's index in the schedule's order.
     k: usize,
     /// The threads it runs on.
     threads: usize,
+    started: Instant,
     sub: Arc<SolveContext>,
     done: Arc<AtomicBool>,
     handle: std::thread::ScopedJoinHandle<'s, Result<Result<(), SolveError>, String>>,

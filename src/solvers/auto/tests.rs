@@ -92,6 +92,9 @@ static SLOW: Stub = stub("slow_prover", |problem, run| {
 /// A member that always fails.
 static BROKEN: Stub = stub("broken", |_, _| panic!("broken member"));
 
+/// A member that gives up at once.
+static QUITTER: Stub = stub("quitter", |_, _| Ok(()));
+
 /// An anytime member that never improves: it only uses its time.
 static IDLER: Stub = stub("idler", |_, run| {
     while !run.should_stop() {
@@ -126,7 +129,7 @@ impl Solver for Fixed {
         run: &SolveContext,
     ) -> Result<(), SolveError> {
         let m = members(settings, &self.0);
-        portfolio(problem, settings, run, &m, Map::new(), self.1)
+        portfolio(problem, settings, run, &m, Map::new(), self.1, 2.0)
     }
 }
 
@@ -166,9 +169,11 @@ fn one_thread_interleaves_and_reruns_with_longer_slices() {
     assert_eq!(r.cost, Some(10));
     assert_eq!(r.stats["mode"], "sliced");
     assert_eq!(r.stats["proved_by"], "slow_prover");
-    // pp ran once (it tried both orders and had nothing more to give), the prover and
-    // the idler taking turns at least 4 times each.
-    assert!(r.stats["slices"].as_u64().unwrap() >= 8, "{:?}", r.stats);
+    // pp tried both orders at its first plan and had nothing more to give; nothing pays
+    // until the proof, so the prover and the idler took turns, the prover 4, the idler 3.
+    assert!(r.stats["slices"].as_u64().unwrap() >= 7, "{:?}", r.stats);
+    assert_eq!(r.stats["turns_by"]["pp"], 1, "{:?}", r.stats);
+    assert!(r.stats["turns_by"]["idler"].as_u64().unwrap() >= 3);
     assert!(!r.stats.contains_key("concurrent_from_ms"));
     assert_eq!(r.stats["trace_by"], serde_json::json!(["slow_prover"]));
 }
@@ -176,9 +181,10 @@ fn one_thread_interleaves_and_reruns_with_longer_slices() {
 #[test]
 fn members_that_fit_the_threads_stop_taking_turns() {
     let (p, _) = corridor();
-    // pp is done after its first slice; the prover, whose turn comes next, is then the only
-    // member left, so it runs alone until it proves, without a slice of its own.
-    let r = crate::solve(&p, &Fixed(vec![&SLOW], 20), &settings(1));
+    // pp has tried every order at its first plan, the quitter is done after its first
+    // slice; the prover, whose turn comes next, is then the only member left, so it runs
+    // alone until it proves, without a slice of its own.
+    let r = crate::solve(&p, &Fixed(vec![&QUITTER, &SLOW], 20), &settings(1));
     assert_eq!(r.cost, Some(10));
     assert_eq!(r.stats["slices"], 1, "{:?}", r.stats);
     assert!(r.stats.contains_key("concurrent_from_ms"));

@@ -1,0 +1,313 @@
+//! The members' shares of the threads when they take turns in time slices: whose turn is
+//! next and how long it is, from what each member's turns have cost and given so far.
+//!
+//! The rule is weighted fair sharing (stride scheduling) with exponential back-off:
+//! - every member's **claim** is the time its turns have used so far, multiplied by
+//!   `backoff` for each turn in a row that gave the portfolio nothing (no cheaper plan);
+//!   a free thread takes the member with the smallest claim (on a tie, the one whose last
+//!   turn ended first; members that have not run yet in their order);
+//! - a member's **slice** doubles after a turn that gave a cheaper plan (a member that pays
+//!   runs longer, restarting less). After one that gave nothing it doubles too for a
+//!   one-shot member (not anytime: an optimal search), whose run is the same on every turn
+//!   only longer — iterative doubling, which at most doubles the work of a search that
+//!   needs one long run; an anytime member's turns are restarts with a new seed (pp's new
+//!   orders, LaCAM\*'s new first plan), for which the universal strategy is Luby's: its
+//!   slices after fruitless turns are `first` times 1, 1, 2, 1, 1, 2, 4, 1, … (Luby,
+//!   Sinclair and Zuckerman 1993), many short restarts and, now and then, a long run.
+//!
+//! A turn that gives a cheaper plan resets the member's claim to its plain time used, so
+//! the members that pay on this instance share the time evenly, and when none pays they all
+//! back off alike and take turns in order. Beside a member that keeps paying, a fruitless
+//! one-shot member's `n`-th turn (of `first · 2ⁿ`) comes once the other has used about
+//! `first · (2·backoff)ⁿ`: with the default `backoff = 2` its share of the first `T`
+//! seconds falls like `√(first / T)`, yet it gets a run of any length `L` by about
+//! `T = L² / first`; a fruitless anytime member's turns, shorter, come more often, but its
+//! share falls all the same. With `backoff = 1` the claims are plain time used: every
+//! member gets the same share, gain or not.
+
+use std::time::Duration;
+
+/// One member's account.
+#[derive(Clone, Debug)]
+struct Share {
+    used: Duration,
+    slice: Duration,
+    /// Turns in a row that gave nothing.
+    fruitless: u32,
+    /// Its turns are restarts (an anytime member): Luby slices after fruitless turns.
+    restarts: bool,
+    /// Its fruitless turns in all, the index into Luby's sequence.
+    restarted: u64,
+    /// When its last turn ended, in turns recorded (0: it has not run).
+    ended: u64,
+    retired: bool,
+}
+
+/// The accounts of a schedule's members, indexed as the schedule's order.
+#[derive(Clone, Debug)]
+pub(super) struct Shares {
+    members: Vec<Share>,
+    first: Duration,
+    backoff: f64,
+    recorded: u64,
+}
+
+impl Shares {
+    /// Members that have not run, each with a first slice of `first`, whose turns are
+    /// restarts where `restarts` says so (the anytime members); `backoff` ≥ 1 is what each
+    /// fruitless turn in a row multiplies a claim by.
+    pub(super) fn new(restarts: &[bool], first: Duration, backoff: f64) -> Shares {
+        let members = restarts
+            .iter()
+            .map(|&restarts| Share {
+                used: Duration::ZERO,
+                slice: first,
+                fruitless: 0,
+                restarts,
+                restarted: 0,
+                ended: 0,
+                retired: false,
+            })
+            .collect();
+        Shares {
+            members,
+            first,
+            backoff,
+            recorded: 0,
+        }
+    }
+
+    /// Records member `k`'s turn: it ran for `used` and gave a cheaper plan or not.
+    pub(super) fn record(&mut self, k: usize, used: Duration, fruitful: bool) {
+        self.recorded += 1;
+        let m = &mut self.members[k];
+        m.used += used;
+        m.fruitless = if fruitful { 0 } else { m.fruitless + 1 };
+        m.ended = self.recorded;
+        if fruitful || !m.restarts {
+            m.slice = m.slice.saturating_mul(2);
+        } else {
+            m.restarted += 1;
+            m.slice = self.first.saturating_mul(luby(m.restarted + 1));
+        }
+    }
+
+    /// Member `k` has nothing more to give: it takes no more turns.
+    pub(super) fn retire(&mut self, k: usize) {
+        self.members[k].retired = true;
+    }
+
+    /// How many members are not retired.
+    pub(super) fn left(&self) -> usize {
+        self.members.iter().filter(|m| !m.retired).count()
+    }
+
+    /// Member `k`'s next slice.
+    pub(super) fn slice(&self, k: usize) -> Duration {
+        self.members[k].slice
+    }
+
+    /// Member `k`'s claim on the threads, in seconds (see the module docs).
+    pub(super) fn claim(&self, k: usize) -> f64 {
+        let m = &self.members[k];
+        // Capped so that the factor stays finite (`backoff` is at most 1000).
+        m.used.as_secs_f64() * self.backoff.powi(m.fruitless.min(64) as i32)
+    }
+
+    /// The member to run next among those not retired for which `idle` holds: the smallest
+    /// claim, then the earliest end of its last turn, then the order.
+    pub(super) fn next(&self, idle: impl Fn(usize) -> bool) -> Option<usize> {
+        (0..self.members.len())
+            .filter(|&k| !self.members[k].retired && idle(k))
+            .min_by(|&a, &b| {
+                self.claim(a)
+                    .total_cmp(&self.claim(b))
+                    .then(self.members[a].ended.cmp(&self.members[b].ended))
+                    .then(a.cmp(&b))
+            })
+    }
+}
+
+/// The `i`-th term (from 1) of Luby's sequence 1, 1, 2, 1, 1, 2, 4, 1, 1, 2, 1, 1, 2, 4, 8, …
+fn luby(mut i: u64) -> u32 {
+    loop {
+        // The k with 2^(k-1) ≤ i < 2^k: the term is 2^(k-1) at i = 2^k - 1, and otherwise
+        // the sequence repeats from its start after 2^(k-1) - 1 terms.
+        let k = 64 - i.leading_zeros();
+        if i == (1u64 << k) - 1 {
+            return 1u32 << (k - 1).min(31);
+        }
+        i -= (1u64 << (k - 1)) - 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FIRST: Duration = Duration::from_millis(10);
+
+    /// One turn of a simulated schedule on one thread.
+    #[derive(Debug)]
+    struct Turn {
+        member: usize,
+        start: Duration,
+        slice: Duration,
+    }
+
+    /// Runs `shares` on one thread on a simulated clock until `horizon`: each turn uses
+    /// its whole slice, and `gives(member, slice)` says whether it gave a cheaper plan and
+    /// whether the member is then done.
+    fn simulate(
+        mut shares: Shares,
+        horizon: Duration,
+        mut gives: impl FnMut(usize, Duration) -> (bool, bool),
+    ) -> Vec<Turn> {
+        let mut clock = Duration::ZERO;
+        let mut turns = Vec::new();
+        while clock < horizon {
+            let Some(k) = shares.next(|_| true) else {
+                break;
+            };
+            let slice = shares.slice(k);
+            let (fruitful, done) = gives(k, slice);
+            turns.push(Turn {
+                member: k,
+                start: clock,
+                slice,
+            });
+            clock += slice;
+            shares.record(k, slice, fruitful);
+            if done {
+                shares.retire(k);
+            }
+        }
+        turns
+    }
+
+    /// The time `member` has had in `turns` up to (not including) `until`.
+    fn used_by(turns: &[Turn], member: usize, until: Duration) -> Duration {
+        turns
+            .iter()
+            .filter(|t| t.member == member && t.start < until)
+            .map(|t| t.slice.min(until - t.start))
+            .sum()
+    }
+
+    #[test]
+    fn a_member_that_never_pays_gets_a_shrinking_share_and_ever_longer_runs() {
+        let horizon = FIRST * 4096;
+        // Member 0 gives a cheaper plan every turn, member 1 never.
+        let turns = simulate(Shares::new(&[false; 2], FIRST, 2.0), horizon, |k, _| {
+            (k == 0, false)
+        });
+        let idle: Vec<&Turn> = turns.iter().filter(|t| t.member == 1).collect();
+        assert!(idle.len() >= 4, "{turns:?}");
+        // Its share of the time up to each of its turns shrinks, turn after turn...
+        let shares: Vec<f64> = idle
+            .iter()
+            .map(|t| used_by(&turns, 1, t.start).as_secs_f64() / t.start.as_secs_f64())
+            .collect();
+        assert!(shares[1..].windows(2).all(|w| w[1] < w[0]), "{shares:?}");
+        assert!(*shares.last().unwrap() < 0.05, "{shares:?}");
+        // ...its runs still double, so a run of any length comes: the n-th (of FIRST·2ⁿ)
+        // once the other has used about FIRST·4ⁿ.
+        for (n, t) in idle.iter().enumerate() {
+            assert_eq!(t.slice, FIRST * (1 << n));
+            let other = used_by(&turns, 0, t.start).as_secs_f64() / FIRST.as_secs_f64();
+            assert!(n == 0 || other <= 4f64.powi(n as i32), "turn {n}: {other}");
+        }
+    }
+
+    #[test]
+    fn a_one_shot_member_that_needs_a_long_run_gets_it() {
+        // Member 1 gives its plan only in a single run of 150 ms or more; member 0 pays
+        // every turn. Doubling reaches 160 ms after 10 + 20 + 40 + 80 ms of fruitless runs.
+        let need = Duration::from_millis(150);
+        let mut succeeded = None;
+        let turns = simulate(
+            Shares::new(&[false; 2], FIRST, 2.0),
+            FIRST * 100_000,
+            |k, slice| {
+                if k == 0 {
+                    return (true, false);
+                }
+                let ok = slice >= need;
+                if ok {
+                    succeeded = Some(slice);
+                }
+                (ok, ok)
+            },
+        );
+        assert_eq!(succeeded, Some(FIRST * 16));
+        let end = turns.last().unwrap().start;
+        let before = used_by(&turns, 1, end) - FIRST * 16;
+        assert_eq!(
+            before,
+            FIRST * 15,
+            "iterative doubling: less than the run it needed"
+        );
+    }
+
+    #[test]
+    fn members_that_never_pay_take_turns_in_order_with_doubling_slices() {
+        // Four rounds of 3 · (1 + 2 + 4 + 8) slices of FIRST.
+        let turns = simulate(Shares::new(&[false; 3], FIRST, 2.0), FIRST * 45, |_, _| {
+            (false, false)
+        });
+        let order: Vec<usize> = turns.iter().map(|t| t.member).collect();
+        assert_eq!(order, [0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2]);
+        for (i, t) in turns.iter().enumerate() {
+            assert_eq!(t.slice, FIRST * (1 << (i / 3)));
+        }
+    }
+
+    #[test]
+    fn anytime_members_that_never_pay_restart_on_luby_slices_and_double_when_they_pay() {
+        let luby: Vec<u32> = (1..=15).map(luby).collect();
+        assert_eq!(luby, [1, 1, 2, 1, 1, 2, 4, 1, 1, 2, 1, 1, 2, 4, 8]);
+        // Seven rounds, each member's slices Luby's 1, 1, 2, 1, 1, 2, 4 times FIRST: 24 in all.
+        let turns = simulate(Shares::new(&[true; 2], FIRST, 2.0), FIRST * 24, |_, _| {
+            (false, false)
+        });
+        let order: Vec<usize> = turns.iter().map(|t| t.member).collect();
+        assert_eq!(order, [0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1]);
+        let slices: Vec<u128> = turns
+            .iter()
+            .map(|t| t.slice.as_nanos() / FIRST.as_nanos())
+            .collect();
+        assert_eq!(slices, [1, 1, 1, 1, 2, 2, 1, 1, 1, 1, 2, 2, 4, 4]);
+        // One that pays runs twice as long each turn.
+        let turns = simulate(Shares::new(&[true], FIRST, 2.0), FIRST * 15, |_, _| {
+            (true, false)
+        });
+        let slices: Vec<Duration> = turns.iter().map(|t| t.slice).collect();
+        assert_eq!(slices, [FIRST, FIRST * 2, FIRST * 4, FIRST * 8]);
+    }
+
+    #[test]
+    fn a_member_that_pays_again_gets_its_share_back_and_backoff_one_ignores_gain() {
+        let mut shares = Shares::new(&[true; 2], FIRST, 2.0);
+        shares.record(0, FIRST * 3, true);
+        shares.record(1, FIRST, false);
+        shares.record(1, FIRST, false);
+        // 2 slices used, two fruitless turns in a row: a claim of 2 · 2² = 8 against 3.
+        assert_eq!(shares.next(|_| true), Some(0));
+        shares.record(1, FIRST, true);
+        assert_eq!(
+            shares.next(|_| true),
+            Some(0),
+            "3 slices used against 3: 0 ended first"
+        );
+        assert_eq!(shares.next(|k| k != 0), Some(1));
+        // With backoff 1 the claims are the time used: equal shares, gain or not.
+        let turns = simulate(
+            Shares::new(&[false; 2], FIRST, 1.0),
+            FIRST * 4096,
+            |k, _| (k == 0, false),
+        );
+        let horizon = turns.last().unwrap().start;
+        let (a, b) = (used_by(&turns, 0, horizon), used_by(&turns, 1, horizon));
+        assert!(a.abs_diff(b) <= turns.last().unwrap().slice, "{a:?} {b:?}");
+    }
+}
