@@ -55,13 +55,16 @@
 //!   it is and for how long follows one rule, weighted fair sharing with exponential
 //!   back-off (module `shares`): a free thread takes the member with the least *claim* — the
 //!   thread time its runs have taken (its first plan's included), multiplied by `backoff`
-//!   (default 4) for every turn in a row that gave the portfolio no cheaper plan — and a
-//!   member's slice (`slice_ms` at first) doubles after every turn. So the members that
-//!   pay on this instance share the time; one whose turns give nothing beside them gets a
-//!   share that shrinks with every turn (pp and LaCAM\*'s restarts at a thousand agents,
-//!   where LNS pays), yet its runs keep doubling, so a member that needs one long run (an
-//!   optimal search proving, pp's order search finding a plan) still gets it — at once,
-//!   by iterative doubling, where no member pays, later where another does. The optimal
+//!   (default 2) for every turn in a row that gave the portfolio no cheaper plan. A
+//!   member's slice (`slice_ms` at first) doubles after a turn that paid; after one that
+//!   did not, it doubles too while the member has not paid yet on this instance (iterative
+//!   doubling), and once it has, its turns are restarts on Luby's sequence in units of the
+//!   turn that last paid. So the members that pay on this
+//!   instance share the time; one whose turns give nothing beside them gets a share that
+//!   shrinks with every turn (pp and LaCAM\*'s restarts at a thousand agents, where LNS
+//!   pays), yet now and then a longer run, so a member that needs one long run (an optimal
+//!   search proving, pp's order search finding a plan) still gets it — at once, by
+//!   iterative doubling, where no member pays, later where another does. The optimal
 //!   searches take the first turns. A member that ends before its slice without being
 //!   stopped has nothing left to give and is not run again; once the members left fit the
 //!   threads, they all run to the deadline without further turns

@@ -58,8 +58,7 @@ pub(super) fn portfolio(
     // longest slices; a first plan is the incumbent already).
     let mut order: Vec<&Member> = members.iter().collect();
     order.sort_by_key(|m| !m.caps.proves_optimality);
-    let restarts: Vec<bool> = order.iter().map(|m| m.caps.anytime).collect();
-    let mut shares = Shares::new(&restarts, first_slice, backoff);
+    let mut shares = Shares::new(order.len(), first_slice, backoff);
     // The first plans' runs are the members' first turns when they take turns in slices.
     let mut first_turns: Vec<(usize, Duration, bool)> = Vec::new();
     for m in members.iter().filter(|m| m.caps.fast_first_plan) {
@@ -100,7 +99,7 @@ pub(super) fn portfolio(
         run.set_stat("mode", "sliced");
         run.set_stat("first_slice_ms", first_slice.as_secs_f64() * 1e3);
         for (k, used, fruitful) in first_turns {
-            shares.record(k, used, fruitful);
+            shares.record(k, used, 1, fruitful);
         }
         p.schedule(&order, shares, workers, false);
     }
@@ -213,7 +212,6 @@ impl Portfolio<'_> {
     fn schedule(&mut self, order: &[&Member], mut shares: Shares, workers: usize, to_end: bool) {
         let run = self.run;
         let problem = self.problem;
-        let mut turns: Vec<u64> = vec![0; order.len()];
         let (mut sliced, mut concurrent_from) = (false, false);
         std::thread::scope(|scope| {
             let mut running: Vec<Turn<'_>> = Vec::new();
@@ -251,7 +249,7 @@ impl Portfolio<'_> {
                         run.add_stat("slices", 1u64);
                         (Instant::now() + shares.slice(k)).min(run.deadline())
                     };
-                    let (sub, mut settings) = self.sub_run(order[k], turns[k], deadline);
+                    let (sub, mut settings) = self.sub_run(order[k], shares.turns(k), deadline);
                     settings.threads = threads;
                     if threads > 1 {
                         run.add_stat("parallel_turns", 1u64);
@@ -266,7 +264,6 @@ impl Portfolio<'_> {
                         flag.store(true, Ordering::Release);
                         r.map_err(panic_message)
                     });
-                    turns[k] += 1;
                     running.push(Turn {
                         k,
                         threads,
@@ -299,9 +296,9 @@ impl Portfolio<'_> {
                         .unwrap_or_else(|_| Err("member thread panicked".into()));
                     let improved = t.improved | self.take_improvement(&t.sub, order[t.k]);
                     let done_early = self.collect(order[t.k], &t.sub, outcome);
-                    let thread_time = t.started.elapsed() * t.threads as u32;
-                    self.account(order[t.k], thread_time);
-                    shares.record(t.k, thread_time, improved);
+                    let wall = t.started.elapsed();
+                    self.account(order[t.k], wall * t.threads as u32);
+                    shares.record(t.k, wall, t.threads as u32, improved);
                     if done_early || t.last {
                         shares.retire(t.k);
                     }

@@ -7,13 +7,14 @@
 //!   a free thread takes the member with the smallest claim (on a tie, the one whose last
 //!   turn ended first; members that have not run yet in their order);
 //! - a member's **slice** doubles after a turn that gave a cheaper plan (a member that pays
-//!   runs longer, restarting less). After one that gave nothing it doubles too for a
-//!   one-shot member (not anytime: an optimal search), whose run is the same on every turn
-//!   only longer — iterative doubling, which at most doubles the work of a search that
-//!   needs one long run; an anytime member's turns are restarts with a new seed (pp's new
-//!   orders, LaCAM\*'s new first plan), for which the universal strategy is Luby's: its
-//!   slices after fruitless turns are `first` times 1, 1, 2, 1, 1, 2, 4, 1, … (Luby,
-//!   Sinclair and Zuckerman 1993), many short restarts and, now and then, a long run.
+//!   runs longer, restarting less). After one that gave nothing, a member that has not
+//!   paid yet on this instance needs a longer run to give anything (an optimal search that
+//!   must finish, pp's first order): its slice doubles too — iterative doubling, which at
+//!   most doubles the work of a search that needs one long run. A member that has paid,
+//!   whose runs are known to give plans, restarts (with a new seed: LaCAM\*'s new first
+//!   plan, pp's new orders) on Luby's universal restart schedule (Luby, Sinclair and
+//!   Zuckerman 1993): in units of the turn that last paid, 1, 1, 2, 1, 1, 2, 4, 1, … —
+//!   many short restarts and, now and then, a long run.
 //!
 //! A turn that gives a cheaper plan resets the member's claim to its plain time used, so
 //! the members that pay on this instance share the time evenly, and when none pays they all
@@ -21,8 +22,8 @@
 //! one-shot member's `n`-th turn (of `first · 2ⁿ`) comes once the other has used about
 //! `first · (2·backoff)ⁿ`: with the default `backoff = 2` its share of the first `T`
 //! seconds falls like `√(first / T)`, yet it gets a run of any length `L` by about
-//! `T = L² / first`; a fruitless anytime member's turns, shorter, come more often, but its
-//! share falls all the same. With `backoff = 1` the claims are plain time used: every
+//! `T = L² / first`; a member that has paid before but no longer does restarts on shorter
+//! slices, more often, but its share falls all the same. With `backoff = 1` the claims are plain time used: every
 //! member gets the same share, gain or not.
 
 use std::time::Duration;
@@ -34,12 +35,15 @@ struct Share {
     slice: Duration,
     /// Turns in a row that gave nothing.
     fruitless: u32,
-    /// Its turns are restarts (an anytime member): Luby slices after fruitless turns.
-    restarts: bool,
-    /// Its fruitless turns in all, the index into Luby's sequence.
-    restarted: u64,
+    /// The length of its turn that last paid, the unit of its Luby slices (`None`: it has
+    /// not paid yet).
+    paid: Option<Duration>,
+    /// Its fruitless turns since it last paid, the index into Luby's sequence.
+    restarted: u32,
     /// When its last turn ended, in turns recorded (0: it has not run).
     ended: u64,
+    /// Its turns recorded.
+    turns: u64,
     retired: bool,
 }
 
@@ -47,48 +51,53 @@ struct Share {
 #[derive(Clone, Debug)]
 pub(super) struct Shares {
     members: Vec<Share>,
-    first: Duration,
     backoff: f64,
     recorded: u64,
 }
 
 impl Shares {
-    /// Members that have not run, each with a first slice of `first`, whose turns are
-    /// restarts where `restarts` says so (the anytime members); `backoff` ≥ 1 is what each
-    /// fruitless turn in a row multiplies a claim by.
-    pub(super) fn new(restarts: &[bool], first: Duration, backoff: f64) -> Shares {
-        let members = restarts
-            .iter()
-            .map(|&restarts| Share {
-                used: Duration::ZERO,
-                slice: first,
-                fruitless: 0,
-                restarts,
-                restarted: 0,
-                ended: 0,
-                retired: false,
-            })
-            .collect();
+    /// `n` members that have not run, each with a first slice of `first`; `backoff` ≥ 1 is
+    /// what each fruitless turn in a row multiplies a claim by.
+    pub(super) fn new(n: usize, first: Duration, backoff: f64) -> Shares {
+        let share = Share {
+            used: Duration::ZERO,
+            slice: first,
+            fruitless: 0,
+            paid: None,
+            restarted: 0,
+            ended: 0,
+            turns: 0,
+            retired: false,
+        };
         Shares {
-            members,
-            first,
+            members: vec![share; n],
             backoff,
             recorded: 0,
         }
     }
 
-    /// Records member `k`'s turn: it ran for `used` and gave a cheaper plan or not.
-    pub(super) fn record(&mut self, k: usize, used: Duration, fruitful: bool) {
+    /// Records member `k`'s turn: it ran for `wall` on `threads` threads and gave a cheaper
+    /// plan or not.
+    pub(super) fn record(&mut self, k: usize, wall: Duration, threads: u32, fruitful: bool) {
         self.recorded += 1;
         let m = &mut self.members[k];
-        m.used += used;
-        m.fruitless = if fruitful { 0 } else { m.fruitless + 1 };
+        m.used += wall.saturating_mul(threads);
         m.ended = self.recorded;
-        if fruitful || !m.restarts {
+        m.turns += 1;
+        if fruitful {
+            m.fruitless = 0;
+            m.paid = Some(wall);
+            m.restarted = 0;
             m.slice = m.slice.saturating_mul(2);
-        } else {
-            m.restarted += 1;
-            m.slice = self.first.saturating_mul(luby(m.restarted + 1));
+            return;
+        }
+        m.fruitless += 1;
+        match m.paid {
+            None => m.slice = m.slice.saturating_mul(2),
+            Some(unit) => {
+                m.restarted += 1;
+                m.slice = unit.saturating_mul(luby(u64::from(m.restarted) + 1));
+            }
         }
     }
 
@@ -100,6 +109,12 @@ impl Shares {
     /// How many members are not retired.
     pub(super) fn left(&self) -> usize {
         self.members.iter().filter(|m| !m.retired).count()
+    }
+
+    /// How many turns of member `k` have been recorded: a new turn's seed offset, so that no
+    /// turn repeats an earlier one's search.
+    pub(super) fn turns(&self, k: usize) -> u64 {
+        self.members[k].turns
     }
 
     /// Member `k`'s next slice.
@@ -177,7 +192,7 @@ mod tests {
                 slice,
             });
             clock += slice;
-            shares.record(k, slice, fruitful);
+            shares.record(k, slice, 1, fruitful);
             if done {
                 shares.retire(k);
             }
@@ -198,9 +213,7 @@ mod tests {
     fn a_member_that_never_pays_gets_a_shrinking_share_and_ever_longer_runs() {
         let horizon = FIRST * 4096;
         // Member 0 gives a cheaper plan every turn, member 1 never.
-        let turns = simulate(Shares::new(&[false; 2], FIRST, 2.0), horizon, |k, _| {
-            (k == 0, false)
-        });
+        let turns = simulate(Shares::new(2, FIRST, 2.0), horizon, |k, _| (k == 0, false));
         let idle: Vec<&Turn> = turns.iter().filter(|t| t.member == 1).collect();
         assert!(idle.len() >= 4, "{turns:?}");
         // Its share of the time up to each of its turns shrinks, turn after turn...
@@ -225,20 +238,16 @@ mod tests {
         // every turn. Doubling reaches 160 ms after 10 + 20 + 40 + 80 ms of fruitless runs.
         let need = Duration::from_millis(150);
         let mut succeeded = None;
-        let turns = simulate(
-            Shares::new(&[false; 2], FIRST, 2.0),
-            FIRST * 100_000,
-            |k, slice| {
-                if k == 0 {
-                    return (true, false);
-                }
-                let ok = slice >= need;
-                if ok {
-                    succeeded = Some(slice);
-                }
-                (ok, ok)
-            },
-        );
+        let turns = simulate(Shares::new(2, FIRST, 2.0), FIRST * 100_000, |k, slice| {
+            if k == 0 {
+                return (true, false);
+            }
+            let ok = slice >= need;
+            if ok {
+                succeeded = Some(slice);
+            }
+            (ok, ok)
+        });
         assert_eq!(succeeded, Some(FIRST * 16));
         let end = turns.last().unwrap().start;
         let before = used_by(&turns, 1, end) - FIRST * 16;
@@ -252,7 +261,7 @@ mod tests {
     #[test]
     fn members_that_never_pay_take_turns_in_order_with_doubling_slices() {
         // Four rounds of 3 · (1 + 2 + 4 + 8) slices of FIRST.
-        let turns = simulate(Shares::new(&[false; 3], FIRST, 2.0), FIRST * 45, |_, _| {
+        let turns = simulate(Shares::new(3, FIRST, 2.0), FIRST * 45, |_, _| {
             (false, false)
         });
         let order: Vec<usize> = turns.iter().map(|t| t.member).collect();
@@ -263,37 +272,35 @@ mod tests {
     }
 
     #[test]
-    fn anytime_members_that_never_pay_restart_on_luby_slices_and_double_when_they_pay() {
+    fn a_member_that_paid_restarts_on_luby_slices_and_doubles_while_it_pays() {
         let luby: Vec<u32> = (1..=15).map(luby).collect();
         assert_eq!(luby, [1, 1, 2, 1, 1, 2, 4, 1, 1, 2, 1, 1, 2, 4, 8]);
-        // Seven rounds, each member's slices Luby's 1, 1, 2, 1, 1, 2, 4 times FIRST: 24 in all.
-        let turns = simulate(Shares::new(&[true; 2], FIRST, 2.0), FIRST * 24, |_, _| {
-            (false, false)
+        // It pays in its first turn (of FIRST) only: its doubled slice, then Luby's from its
+        // second term in units of FIRST.
+        let mut first = true;
+        let turns = simulate(Shares::new(1, FIRST, 2.0), FIRST * 14, |_, _| {
+            (std::mem::replace(&mut first, false), false)
         });
-        let order: Vec<usize> = turns.iter().map(|t| t.member).collect();
-        assert_eq!(order, [0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1]);
         let slices: Vec<u128> = turns
             .iter()
             .map(|t| t.slice.as_nanos() / FIRST.as_nanos())
             .collect();
-        assert_eq!(slices, [1, 1, 1, 1, 2, 2, 1, 1, 1, 1, 2, 2, 4, 4]);
+        assert_eq!(slices, [1, 2, 1, 2, 1, 1, 2, 4]);
         // One that pays runs twice as long each turn.
-        let turns = simulate(Shares::new(&[true], FIRST, 2.0), FIRST * 15, |_, _| {
-            (true, false)
-        });
+        let turns = simulate(Shares::new(1, FIRST, 2.0), FIRST * 15, |_, _| (true, false));
         let slices: Vec<Duration> = turns.iter().map(|t| t.slice).collect();
         assert_eq!(slices, [FIRST, FIRST * 2, FIRST * 4, FIRST * 8]);
     }
 
     #[test]
     fn a_member_that_pays_again_gets_its_share_back_and_backoff_one_ignores_gain() {
-        let mut shares = Shares::new(&[true; 2], FIRST, 2.0);
-        shares.record(0, FIRST * 3, true);
-        shares.record(1, FIRST, false);
-        shares.record(1, FIRST, false);
+        let mut shares = Shares::new(2, FIRST, 2.0);
+        shares.record(0, FIRST * 3, 1, true);
+        shares.record(1, FIRST, 1, false);
+        shares.record(1, FIRST, 1, false);
         // 2 slices used, two fruitless turns in a row: a claim of 2 · 2² = 8 against 3.
         assert_eq!(shares.next(|_| true), Some(0));
-        shares.record(1, FIRST, true);
+        shares.record(1, FIRST, 1, true);
         assert_eq!(
             shares.next(|_| true),
             Some(0),
@@ -301,11 +308,9 @@ mod tests {
         );
         assert_eq!(shares.next(|k| k != 0), Some(1));
         // With backoff 1 the claims are the time used: equal shares, gain or not.
-        let turns = simulate(
-            Shares::new(&[false; 2], FIRST, 1.0),
-            FIRST * 4096,
-            |k, _| (k == 0, false),
-        );
+        let turns = simulate(Shares::new(2, FIRST, 1.0), FIRST * 4096, |k, _| {
+            (k == 0, false)
+        });
         let horizon = turns.last().unwrap().start;
         let (a, b) = (used_by(&turns, 0, horizon), used_by(&turns, 1, horizon));
         assert!(a.abs_diff(b) <= turns.last().unwrap().slice, "{a:?} {b:?}");
