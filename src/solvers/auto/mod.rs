@@ -59,7 +59,7 @@
 //!   member's slice (`slice_ms` at first) doubles after a turn that paid; after one that
 //!   did not, it doubles too while the member has not paid yet on this instance (iterative
 //!   doubling), and once it has, its turns are restarts on Luby's sequence in units of the
-//!   turn that last paid. So the members that pay on this
+//!   turn that last paid (times 1.5). So the members that pay on this
 //!   instance share the time; one whose turns give nothing beside them gets a share that
 //!   shrinks with every turn (pp and LaCAM\*'s restarts at a thousand agents, where LNS
 //!   pays), yet now and then a longer run, so a member that needs one long run (an optimal

@@ -13,8 +13,9 @@
 //!   most doubles the work of a search that needs one long run. A member that has paid,
 //!   whose runs are known to give plans, restarts (with a new seed: LaCAM\*'s new first
 //!   plan, pp's new orders) on Luby's universal restart schedule (Luby, Sinclair and
-//!   Zuckerman 1993): in units of the turn that last paid, 1, 1, 2, 1, 1, 2, 4, 1, … —
-//!   many short restarts and, now and then, a long run.
+//!   Zuckerman 1993): in units of 1.5 times the turn that last paid (restarts vary in how
+//!   long they take to give a plan), 1, 1, 2, 1, 1, 2, 4, 1, … — many short restarts and,
+//!   now and then, a long run.
 //!
 //! A turn that gives a cheaper plan resets the member's claim to its plain time used, so
 //! the members that pay on this instance share the time evenly, and when none pays they all
@@ -35,8 +36,8 @@ struct Share {
     slice: Duration,
     /// Turns in a row that gave nothing.
     fruitless: u32,
-    /// The length of its turn that last paid, the unit of its Luby slices (`None`: it has
-    /// not paid yet).
+    /// The unit of its Luby slices, 1.5 times its turn that last paid (`None`: it has not
+    /// paid yet).
     paid: Option<Duration>,
     /// Its fruitless turns since it last paid, the index into Luby's sequence.
     restarted: u32,
@@ -86,7 +87,9 @@ impl Shares {
         m.turns += 1;
         if fruitful {
             m.fruitless = 0;
-            m.paid = Some(wall);
+            // Restarts vary in how long they take to give a plan: half as long again as the
+            // turn that paid leaves them room.
+            m.paid = Some(wall.saturating_mul(3) / 2);
             m.restarted = 0;
             m.slice = m.slice.saturating_mul(2);
             return;
@@ -276,16 +279,16 @@ mod tests {
         let luby: Vec<u32> = (1..=15).map(luby).collect();
         assert_eq!(luby, [1, 1, 2, 1, 1, 2, 4, 1, 1, 2, 1, 1, 2, 4, 8]);
         // It pays in its first turn (of FIRST) only: its doubled slice, then Luby's from its
-        // second term in units of FIRST.
+        // second term in units of 1.5 · FIRST.
         let mut first = true;
-        let turns = simulate(Shares::new(1, FIRST, 2.0), FIRST * 14, |_, _| {
+        let turns = simulate(Shares::new(1, FIRST, 2.0), FIRST * 19, |_, _| {
             (std::mem::replace(&mut first, false), false)
         });
         let slices: Vec<u128> = turns
             .iter()
-            .map(|t| t.slice.as_nanos() / FIRST.as_nanos())
+            .map(|t| t.slice.as_nanos() * 2 / FIRST.as_nanos())
             .collect();
-        assert_eq!(slices, [1, 2, 1, 2, 1, 1, 2, 4]);
+        assert_eq!(slices, [2, 4, 3, 6, 3, 3, 6, 12]);
         // One that pays runs twice as long each turn.
         let turns = simulate(Shares::new(1, FIRST, 2.0), FIRST * 15, |_, _| (true, false));
         let slices: Vec<Duration> = turns.iter().map(|t| t.slice).collect();
