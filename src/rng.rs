@@ -43,6 +43,14 @@ pub fn below(rng: &mut Rng, n: u64) -> u64 {
     }
 }
 
+/// Fisher–Yates shuffle with the project's generator.
+pub fn shuffle<T>(items: &mut [T], rng: &mut Rng) {
+    for i in (1..items.len()).rev() {
+        let j = below(rng, i as u64 + 1) as usize;
+        items.swap(i, j);
+    }
+}
+
 /// A uniform float in `[0, 1)` with 53 random bits.
 #[inline]
 pub fn unit_f64(rng: &mut Rng) -> f64 {

@@ -112,7 +112,8 @@ fn a_swap_in_a_corridor_is_infeasible_and_a_pocket_makes_it_solvable() {
 /// for each other's cells pass only when one waits while the other steps aside. On an open
 /// 10 × 10 grid with 32 adjacent pairs to swap, PIBT doing that itself reaches the first plan
 /// in a median of under 120 configurations over eight seeds (about 75; pushing the pair along
-/// straight instead, about 200).
+/// straight instead, about 200). Guide paths are off: they route the pairs apart, which is
+/// not what this measures.
 #[test]
 fn head_on_pairs_pass_at_separation_0_8_without_a_long_search() {
     let grid = Arc::new(Grid::new(10, 10, |_, _| true));
@@ -130,6 +131,7 @@ fn head_on_pairs_pass_at_separation_0_8_without_a_long_search() {
             let mut s = settings(20_000);
             s.seed = seed;
             s.params.insert("anytime".into(), "false".into());
+            s.params.insert("guide".into(), "false".into());
             let r = solve_by_name(&p, "lacam", &s).unwrap();
             assert_eq!(r.status, Status::Solved, "seed {seed}: {:?}", r.error);
             r.stats["configurations"].as_u64().unwrap()

@@ -18,15 +18,18 @@ pub fn run(args: AlgorithmsArgs) -> anyhow::Result<ExitCode> {
         Some(n) => vec![marrt::solvers::find(n)?],
         None => marrt::solvers::REGISTRY.to_vec(),
     };
+    // The names' column is as wide as the longest name, so every description lines up.
+    let width = solvers.iter().map(|s| s.name().len()).max().unwrap_or(0);
+    let indent = " ".repeat(width + 1);
     let mut text = String::new();
     for s in solvers {
         let objectives: Vec<&str> = s.objectives().iter().map(|o| o.name()).collect();
-        text += &format!("{:<8} {}\n", s.name(), s.description());
-        text += &format!("         capabilities: {}\n", s.capabilities());
-        text += &format!("         objectives: {}\n", objectives.join(", "));
+        text += &format!("{:<width$} {}\n", s.name(), s.description());
+        text += &format!("{indent}capabilities: {}\n", s.capabilities());
+        text += &format!("{indent}objectives: {}\n", objectives.join(", "));
         for p in s.params() {
             let setting = format!("{}={}", p.name, p.default);
-            text += &format!("         -P {setting:<26} {}\n", p.help);
+            text += &format!("{indent}-P {setting:<26} {}\n", p.help);
         }
         text += "\n";
     }

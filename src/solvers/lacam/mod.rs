@@ -23,10 +23,15 @@
 //! agents at separations in [√½, 1), where PIBT under the rule itself moves dense groups
 //! slowly (it cannot turn a train round a corner within one step).
 //!
-//! Files: `pibt` (the successor generator), `search` (configurations, constraints,
-//! rewiring), `table` (the configuration store and hash index), `retimed` (the classic
-//! search retimed).
+//! Before the search, every agent gets a guide path that spreads the agents over the map
+//! (space-utilisation optimisation, as lacam3 does; see `guide`); PIBT prefers its next
+//! cell. On crowded maps that halves the agents' waiting in the first plan.
+//!
+//! Files: `pibt` (the successor generator), `guide` (the guide paths), `search`
+//! (configurations, constraints, rewiring), `table` (the configuration store and hash
+//! index), `retimed` (the classic search retimed).
 
+mod guide;
 mod pibt;
 mod retimed;
 mod search;
@@ -34,11 +39,15 @@ mod table;
 
 pub use retimed::LacamRetimed;
 
+use std::time::Instant;
+
 use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{
-    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
+    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck, round_ms,
 };
+
+use guide::Guide;
 
 use search::{Search, SearchOutcome};
 
@@ -78,6 +87,22 @@ const MEMORY_MB: Param = Param {
            searched for without this bound",
 };
 
+/// Whether PIBT follows guide paths.
+const GUIDE: Param = Param {
+    name: "guide",
+    default: "true",
+    help: "before searching, give every agent a guide path spread away from the others' \
+           (space-utilisation optimisation; at most half the time left); PIBT prefers its \
+           next cell",
+};
+
+/// How much longer than the shortest a guide path may be.
+const GUIDE_MARGIN: Param = Param {
+    name: "guide_margin",
+    default: "10",
+    help: "steps a guide path may exceed the agent's shortest path by",
+};
+
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
@@ -92,7 +117,14 @@ impl Solver for Lacam {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[ANYTIME, RESTART_RATE, ATTEMPTS, MEMORY_MB]
+        &[
+            ANYTIME,
+            RESTART_RATE,
+            ATTEMPTS,
+            MEMORY_MB,
+            GUIDE,
+            GUIDE_MARGIN,
+        ]
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -175,8 +207,41 @@ fn search(
         }
         dist.push(problem.distance(i));
     }
-    let rng = rng_for(settings.seed, &[STREAM]);
-    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), no_rotations);
+    let mut rng = rng_for(settings.seed, &[STREAM]);
+    let guide = if GUIDE.read(settings)? && problem.num_agents() > 1 {
+        let margin: u32 = GUIDE_MARGIN.read(settings)?;
+        // Half the time left, as lacam3 gives it; with an iteration cap the run is a
+        // function of its settings alone, so the passes end only by converging.
+        let until = settings.max_iterations.is_none().then(|| {
+            let now = Instant::now();
+            now + run.deadline().saturating_duration_since(now) / 2
+        });
+        let built = Instant::now();
+        let (guide, report) = Guide::build(
+            problem.grid(),
+            rule,
+            &dist,
+            &problem.instance().starts(),
+            &problem.instance().goals(),
+            margin,
+            &mut rng,
+            &mut stop,
+            until,
+        );
+        run.set_stat("guide_passes", u64::from(report.passes));
+        run.set_stat("guide_conflicts", report.conflicts);
+        run.set_stat("guide_ms", round_ms(built.elapsed().as_secs_f64() * 1e3));
+        if report.cut_short {
+            run.set_stat("guide_cut_short", true);
+        }
+        if stop.now() {
+            return Ok(None);
+        }
+        Some(guide)
+    } else {
+        None
+    };
+    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, no_rotations);
     let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts);
     let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
     let memory_mb: u64 = MEMORY_MB.read(settings)?;
@@ -221,7 +286,7 @@ impl<'a> PibtStepper<'a> {
             .map(|i| problem.distance(i))
             .collect();
         PibtStepper {
-            pibt: pibt::Pibt::new(problem.grid(), problem.rule(), dist, false),
+            pibt: pibt::Pibt::new(problem.grid(), problem.rule(), dist, None, false),
             order: (0..problem.num_agents() as u32).collect(),
             rng: rng_for(seed, &[STREAM]),
         }

@@ -18,7 +18,7 @@
 use std::collections::VecDeque;
 
 use crate::model::{Cell, Problem};
-use crate::rng::{Rng, below, unit_f64};
+use crate::rng::{Rng, below, shuffle, unit_f64};
 use crate::solvers::spacetime::{HardConstraints, PathTable};
 
 /// Which destroy heuristic picks the neighbourhood (`neighbourhood=…`).
@@ -327,13 +327,5 @@ impl<'a> Picker<'a> {
                 }
             }
         }
-    }
-}
-
-/// Fisher–Yates shuffle with the project's generator.
-pub fn shuffle<T>(items: &mut [T], rng: &mut Rng) {
-    for i in (1..items.len()).rev() {
-        let j = below(rng, i as u64 + 1) as usize;
-        items.swap(i, j);
     }
 }

@@ -9,13 +9,13 @@
 //! repair that cannot win is cut off early (branch and bound, as in pp).
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
-use crate::rng::Rng;
+use crate::rng::{Rng, shuffle};
 use crate::solver::StopCheck;
 use crate::solvers::spacetime::{
     Free, HardConstraints, Mode, PathOutcome, PathQuery, PathTable, Planner,
 };
 
-use super::neighbourhood::{Picker, shuffle};
+use super::neighbourhood::Picker;
 use super::size::Sizer;
 
 /// Accepted new paths for some agents: what one worker hands the others.

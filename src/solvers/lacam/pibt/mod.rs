@@ -31,6 +31,7 @@
 
 mod swap;
 
+use super::guide::Guide;
 use crate::model::{Cell, DistanceTable, Grid, SeparationRule};
 use crate::rng::Rng;
 use rand_core::RngCore;
@@ -42,6 +43,8 @@ pub(super) struct Pibt<'a> {
     grid: &'a Grid,
     rule: &'a SeparationRule,
     dist: Vec<&'a DistanceTable>,
+    /// The agents' guide paths, whose next cell is each agent's first choice.
+    guide: Option<Guide>,
     /// Below separation 1: only agents on or entering the two cells of a move can conflict.
     local: bool,
     /// The agent on each cell in the configuration being left, or [`NO_AGENT`].
@@ -76,12 +79,13 @@ pub(super) struct Pibt<'a> {
 }
 
 impl<'a> Pibt<'a> {
-    /// PIBT on `grid` under `rule`, agent `i` heading down `dist[i]`; with `no_rotations`, no
-    /// step moves agents round a cycle of cells.
+    /// PIBT on `grid` under `rule`, agent `i` heading down `dist[i]` (along its `guide` path
+    /// where it is on it); with `no_rotations`, no step moves agents round a cycle of cells.
     pub fn new(
         grid: &'a Grid,
         rule: &'a SeparationRule,
         dist: Vec<&'a DistanceTable>,
+        guide: Option<Guide>,
         no_rotations: bool,
     ) -> Self {
         let n = dist.len();
@@ -90,6 +94,7 @@ impl<'a> Pibt<'a> {
             grid,
             rule,
             dist,
+            guide,
             local: rule.separation() < 1.0,
             occupied: vec![NO_AGENT; grid.len()],
             entering: vec![NO_AGENT; grid.len()],
@@ -245,15 +250,22 @@ impl<'a> Pibt<'a> {
         let base = self.near.len();
         self.collect_near(from, i);
         let end = self.near.len();
-        // Candidates: the free targets of `a` its goal is reachable from, best first.
+        // Candidates: the free targets of `a` its goal is reachable from, best first: the
+        // next cell of its guide path, then by distance.
         let dist = self.dist[i];
+        let guided = self.guide.as_ref().map_or(Cell::NONE, |g| g.next(i, a));
         let mut cand = [(0u64, Cell::NONE); 5];
         let mut k = 0;
         for &t in self.grid.steps(a) {
             if t != Cell::NONE && dist.reaches(t) {
                 let taken = u64::from(self.occupied[t.index()] != NO_AGENT && t != a);
-                let key =
-                    (u64::from(dist.get(t)) << 16) | (taken << 12) | u64::from(self.tie[t.index()]);
+                let key = if t == guided {
+                    0
+                } else {
+                    1 + ((u64::from(dist.get(t)) << 16)
+                        | (taken << 12)
+                        | u64::from(self.tie[t.index()]))
+                };
                 cand[k] = (key, t);
                 k += 1;
             }
