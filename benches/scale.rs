@@ -75,22 +75,26 @@ fn pibt_step(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
 }
 
 /// A whole solve that stops at LaCAM's first plan, tables included (a fresh problem each
-/// time), at the classic rule and at 0.8.
+/// time), at the classic rule and at 0.8, with guide paths (the default) and without: what
+/// building them costs.
 #[divan::bench(
     args = [
-        ("random-32-32-10", 400, 0.5),
-        ("random-32-32-10", 100, 0.8),
-        ("warehouse-10-20-10-2-1", 500, 0.5),
+        ("random-32-32-10", 400, 0.5, true),
+        ("random-32-32-10", 400, 0.5, false),
+        ("random-32-32-10", 100, 0.8, true),
+        ("warehouse-10-20-10-2-1", 500, 0.5, true),
+        ("warehouse-10-20-10-2-1", 500, 0.5, false),
     ],
     sample_count = 10
 )]
-fn lacam_first_plan(b: divan::Bencher, (map, n, sep): (&str, usize, f64)) {
+fn lacam_first_plan(b: divan::Bencher, (map, n, sep, guide): (&str, usize, f64, bool)) {
     let p = movingai_problem(map, n, sep);
     let mut s = Settings {
         time_limit: Duration::from_secs(30),
         ..Settings::default()
     };
     s.params.insert("anytime".into(), "false".into());
+    s.params.insert("guide".into(), guide.to_string());
     b.with_inputs(|| Problem::new(p.instance().clone()))
         .bench_values(|p| {
             let r = solve_by_name(&p, "lacam", &s).unwrap();

@@ -78,6 +78,14 @@ const ATTEMPTS: Param = Param {
            while they only reach known configurations; 1 draws once",
 };
 
+/// How many PIBT successors an expansion draws, the best kept.
+const DRAWS: Param = Param {
+    name: "draws",
+    default: "10",
+    help: "PIBT steps drawn per expansion (fresh tie-breaks), the one of least edge cost plus \
+           summed distances kept (lacam3's Monte-Carlo successors, which draw 10)",
+};
+
 /// The memory LaCAM\* may hold once it has a plan.
 const MEMORY_MB: Param = Param {
     name: "memory_mb",
@@ -103,6 +111,17 @@ const GUIDE_MARGIN: Param = Param {
     help: "steps a guide path may exceed the agent's shortest path by",
 };
 
+/// `lacam`'s parameters (`lacam-retime` takes the same, with its own `anytime`).
+const PARAMS: &[Param] = &[
+    ANYTIME,
+    RESTART_RATE,
+    ATTEMPTS,
+    DRAWS,
+    MEMORY_MB,
+    GUIDE,
+    GUIDE_MARGIN,
+];
+
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
@@ -117,14 +136,7 @@ impl Solver for Lacam {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[
-            ANYTIME,
-            RESTART_RATE,
-            ATTEMPTS,
-            MEMORY_MB,
-            GUIDE,
-            GUIDE_MARGIN,
-        ]
+        PARAMS
     }
 
     fn objectives(&self) -> &'static [Objective] {
@@ -196,6 +208,12 @@ fn search(
             "parameter `attempts`: must be at least 1".into(),
         ));
     }
+    let draws: u32 = DRAWS.read(settings)?;
+    if draws == 0 {
+        return Err(SolveError::Settings(
+            "parameter `draws`: must be at least 1".into(),
+        ));
+    }
     let mut stop = StopCheck::new(run, settings.max_iterations);
     // Each table is allocated on first use (the run's lower bound has usually grown it to its
     // start already); the clock is read between agents so a thousand allocations of a large
@@ -242,7 +260,7 @@ fn search(
         None
     };
     let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, no_rotations);
-    let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts);
+    let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
     let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
     let memory_mb: u64 = MEMORY_MB.read(settings)?;
     let memory = usize::try_from(memory_mb.saturating_mul(1 << 20)).unwrap_or(usize::MAX);

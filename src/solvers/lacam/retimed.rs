@@ -24,7 +24,7 @@ use crate::model::{Problem, SeparationRule};
 use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
 use crate::solvers::retime::retime;
 
-use super::{ATTEMPTS, Exhausted, MEMORY_MB, RESTART_RATE, search};
+use super::{ATTEMPTS, DRAWS, Exhausted, GUIDE, GUIDE_MARGIN, MEMORY_MB, RESTART_RATE, search};
 
 /// LaCAM\* under the classic rule, retimed to the instance's.
 pub struct LacamRetimed;
@@ -53,7 +53,15 @@ impl Solver for LacamRetimed {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[ANYTIME, RESTART_RATE, ATTEMPTS, MEMORY_MB]
+        &[
+            ANYTIME,
+            RESTART_RATE,
+            ATTEMPTS,
+            DRAWS,
+            MEMORY_MB,
+            GUIDE,
+            GUIDE_MARGIN,
+        ]
     }
 
     fn objectives(&self) -> &'static [Objective] {

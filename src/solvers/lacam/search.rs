@@ -96,6 +96,8 @@ pub(super) struct Search<'a> {
     restart_rate: f64,
     /// PIBT draws per expansion while they only reach known configurations.
     attempts: u32,
+    /// PIBT draws per expansion, the best kept.
+    draws: u32,
     open: Vec<u32>,
     goal: Option<u32>,
     /// Scratch: the order of the node `order_of` was last computed for.
@@ -106,6 +108,8 @@ pub(super) struct Search<'a> {
     current_of: u32,
     fixed: Vec<(u32, Cell)>,
     succ: Vec<Cell>,
+    /// Scratch: a drawn successor not (yet) the best.
+    drawn: Vec<Cell>,
     queue: VecDeque<u32>,
     /// Counters.
     pub counters: Counters,
@@ -124,6 +128,7 @@ impl<'a> Search<'a> {
         rng: Rng,
         restart_rate: f64,
         attempts: u32,
+        draws: u32,
     ) -> Self {
         let n = problem.num_agents();
         let goals: Vec<Cell> = (0..n).map(|i| problem.goal(i)).collect();
@@ -153,12 +158,14 @@ impl<'a> Search<'a> {
             rng,
             restart_rate,
             attempts,
+            draws,
             open: vec![0],
             goal: None,
             order: Vec::with_capacity(n),
             order_of: NONE,
             fixed: Vec::new(),
             succ: Vec::with_capacity(n),
+            drawn: Vec::with_capacity(n),
             queue: VecDeque::new(),
             counters: Counters::default(),
             memory_capped: false,
@@ -334,32 +341,7 @@ impl<'a> Search<'a> {
                 q = c.parent;
             }
             self.fixed.reverse();
-            // Until the first plan, a step that only returns to a known configuration is
-            // drawn again, with fresh tie-breaks, up to `attempts` times: in jams PIBT's
-            // first answer often cycles. Refinement wants the known edges, so it draws once.
-            let attempts = if self.goal.is_none() {
-                self.attempts
-            } else {
-                1
-            };
-            let mut found = false;
-            for _ in 0..attempts {
-                if !self.pibt.step(
-                    &self.current,
-                    &self.order,
-                    &self.fixed,
-                    &mut self.rng,
-                    &mut self.succ,
-                ) {
-                    self.counters.pibt_failures += 1;
-                    continue;
-                }
-                found = true;
-                if self.table.find(&self.succ).is_none() {
-                    break;
-                }
-            }
-            if !found {
+            if !self.draw() {
                 continue;
             }
             let cost = self.edge_cost(&self.current, &self.succ);
@@ -397,6 +379,50 @@ impl<'a> Search<'a> {
             }
             self.succ = succ;
         }
+    }
+
+    /// Draws PIBT successors of the current configuration under the constraint `fixed`,
+    /// keeping the best in `succ`; false when no draw was legal. `draws` are drawn and the
+    /// one of least edge cost plus summed distances kept (lacam3's Monte-Carlo successors:
+    /// one PIBT step is greedy per agent, the best of several is better for all). Until the
+    /// first plan, a successor that only returns to a known configuration loses to any new
+    /// one, and drawing goes on, up to `attempts` in all, while every draw is known: in jams
+    /// PIBT's first answer often cycles. Refinement wants the known edges, so there it only
+    /// draws `draws`.
+    fn draw(&mut self) -> bool {
+        let refining = self.goal.is_some();
+        let most = if refining {
+            self.draws
+        } else {
+            self.draws.max(self.attempts)
+        };
+        let mut best: Option<(bool, u64)> = None;
+        for tries in 1..=most {
+            if !self.pibt.step(
+                &self.current,
+                &self.order,
+                &self.fixed,
+                &mut self.rng,
+                &mut self.drawn,
+            ) {
+                self.counters.pibt_failures += 1;
+                continue;
+            }
+            let known = !refining && self.table.find(&self.drawn).is_some();
+            let f = if self.draws > 1 {
+                u64::from(self.edge_cost(&self.current, &self.drawn)) + self.h(&self.drawn)
+            } else {
+                0
+            };
+            if best.is_none_or(|b| (known, f) < b) {
+                best = Some((known, f));
+                std::mem::swap(&mut self.succ, &mut self.drawn);
+            }
+            if tries >= self.draws && best.is_some_and(|(known, _)| !known) {
+                break;
+            }
+        }
+        best.is_some()
     }
 
     fn beats_goal(&self, k: u32) -> bool {
