@@ -41,6 +41,7 @@ fn iteration(b: divan::Bencher, case: &str) {
     let plan = first_plan(&problem, &run, &settings).expect("pp plans this instance");
     let picker = Picker::new(&problem, Kind::Adaptive, (0, 1));
     let sizer = Sizer::new(Size::Fixed(8), problem.num_agents());
+    let mut stop = StopCheck::new(&run, None);
     let mut worker = Worker::new(
         &problem,
         Objective::Cost,
@@ -48,7 +49,8 @@ fn iteration(b: divan::Bencher, case: &str) {
         (picker, sizer),
         rng_for(1, &[0]),
         usize::MAX,
-    );
-    let mut stop = StopCheck::new(&run, None);
+        &mut stop,
+    )
+    .expect("an hour is enough to table a plan");
     b.bench_local(|| worker.step(&mut stop));
 }

@@ -216,3 +216,41 @@ fn bad_parameters_are_errors_naming_the_parameter() {
         assert!(msg.contains(expect), "{param}={value}: {msg}");
     }
 }
+
+/// A worker tables the whole plan before its first iteration; on a plan of millions of cells
+/// that takes a good part of a second, so it stops tabling when the run stops: a worker asked
+/// to start on a cancelled run gives up instead of building its table, and one on a live run
+/// starts from the plan's cost.
+#[test]
+fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
+    use marrt::rng::rng_for;
+    use marrt::solver::StopCheck;
+    use marrt::solvers::lns::neighbourhood::{Kind, Picker};
+    use marrt::solvers::lns::size::{Size, Sizer};
+    use marrt::solvers::lns::worker::Worker;
+
+    let problem = Problem::new(movingai("random-32-32-10", 100, 0.5));
+    let s = settings(10_000, &[]);
+    let run = SolveContext::new(&problem, &s, Arc::new(AtomicBool::new(false)));
+    let plan = marrt::solvers::pp::first_plan(&problem, &run, &s).expect("pp plans 100 agents");
+    let cost = run.objective_of(&plan);
+    let worker = |run: &SolveContext| {
+        let mut stop = StopCheck::new(run, None);
+        Worker::new(
+            &problem,
+            Objective::Cost,
+            &plan,
+            (
+                Picker::new(&problem, Kind::Adaptive, (0, 1)),
+                Sizer::new(Size::Fixed(8), 100),
+            ),
+            rng_for(1, &[0]),
+            usize::MAX,
+            &mut stop,
+        )
+        .map(|w| w.total())
+    };
+    assert_eq!(worker(&run), Some(cost));
+    run.cancel();
+    assert_eq!(worker(&run), None);
+}

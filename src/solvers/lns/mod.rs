@@ -27,6 +27,7 @@ mod warm;
 pub mod worker;
 
 use std::sync::Barrier;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use parking_lot::Mutex;
 
@@ -187,7 +188,8 @@ type Slot = Mutex<Deposit>;
 /// What a thread reports when it ends.
 struct GroupOutcome {
     total: u64,
-    plan: Plan,
+    /// Its final plan, when it was cheaper than the run's incumbent at the end.
+    plan: Option<Plan>,
     iterations: u64,
     expansions: u64,
     merged: u64,
@@ -207,14 +209,15 @@ impl Config<'_> {
         // changes while a slower one still reads this round's.
         let slots: [Vec<Slot>; 2] =
             std::array::from_fn(|_| (0..n).map(|_| Mutex::new(Deposit::default())).collect());
-        let outcomes: Vec<GroupOutcome> = if n == 1 {
-            vec![self.thread(0, &barrier, &slots)]
+        let abandoned = AtomicBool::new(false);
+        let outcomes: Vec<Option<GroupOutcome>> = if n == 1 {
+            vec![self.thread(0, &barrier, &slots, &abandoned)]
         } else {
             std::thread::scope(|scope| {
                 let handles: Vec<_> = (0..n)
                     .map(|w| {
-                        let (barrier, slots) = (&barrier, &slots);
-                        scope.spawn(move || self.thread(w, barrier, slots))
+                        let (barrier, slots, abandoned) = (&barrier, &slots, &abandoned);
+                        scope.spawn(move || self.thread(w, barrier, slots, abandoned))
                     })
                     .collect();
                 handles
@@ -223,10 +226,16 @@ impl Config<'_> {
                     .collect()
             })
         };
+        let mut outcomes: Vec<GroupOutcome> = outcomes.into_iter().flatten().collect();
+        if outcomes.is_empty() {
+            return; // stopped before the plan was tabled
+        }
         // In thread order, so that equal costs resolve the same way every time.
-        for o in &outcomes {
-            if self.run.best_cost().is_none_or(|b| o.total < b) {
-                self.run.offer_tagged(o.plan.clone(), "lns");
+        for o in &mut outcomes {
+            if let Some(plan) = o.plan.take()
+                && self.run.best_cost().is_none_or(|b| o.total < b)
+            {
+                self.run.offer_tagged(plan, "lns");
             }
         }
         let sum = |f: &dyn Fn(&GroupOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
@@ -304,8 +313,15 @@ impl Config<'_> {
     }
 
     /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
-    /// are other threads) and, on thread 0, an offer of any improvement.
-    fn thread(&self, w: usize, barrier: &Barrier, slots: &[Vec<Slot>; 2]) -> GroupOutcome {
+    /// are other threads) and, on thread 0, an offer of any improvement. `None` when the
+    /// run stopped while a thread was still tabling the plan (`abandoned` tells the others).
+    fn thread(
+        &self,
+        w: usize,
+        barrier: &Barrier,
+        slots: &[Vec<Slot>; 2],
+        abandoned: &AtomicBool,
+    ) -> Option<GroupOutcome> {
         let problem = self.problem;
         let max_nodes = self
             .settings
@@ -314,15 +330,26 @@ impl Config<'_> {
         let rng = rng_for(self.settings.seed, &[STREAM, w as u64]);
         let picker = Picker::new(problem, self.kind, (w, self.threads));
         let sizer = Sizer::new(self.size, problem.num_agents());
-        let mut worker = Worker::new(
+        let mut stop = StopCheck::new(self.run, self.settings.max_iterations);
+        let worker = Worker::new(
             problem,
             self.settings.objective,
             self.plan,
             (picker, sizer),
             rng,
             max_nodes,
+            &mut stop,
         );
-        let mut stop = StopCheck::new(self.run, self.settings.max_iterations);
+        if worker.is_none() {
+            abandoned.store(true, Ordering::Relaxed);
+        }
+        // The threads meet once before the first round: all go on, or none.
+        if self.threads > 1 {
+            barrier.wait();
+        }
+        let (Some(mut worker), false) = (worker, abandoned.load(Ordering::Relaxed)) else {
+            return None;
+        };
         let lb: u64 = (0..problem.num_agents())
             .map(|i| problem.distance(i).get(problem.start(i)) as u64)
             .sum();
@@ -360,9 +387,11 @@ impl Config<'_> {
             }
             round += 1;
         }
-        GroupOutcome {
+        // Copied only when it may be offered: at a thousand agents a plan is megabytes.
+        let better = self.run.best_cost().is_none_or(|b| worker.total() < b);
+        Some(GroupOutcome {
             total: worker.total(),
-            plan: worker.plan(),
+            plan: better.then(|| worker.plan()),
             iterations: worker.iterations,
             expansions: worker.expansions(),
             merged: worker.merged,
@@ -376,6 +405,6 @@ impl Config<'_> {
                 .collect(),
             improved: worker.picker.improved,
             weights: worker.picker.weights(),
-        }
+        })
     }
 }

@@ -68,7 +68,9 @@ pub struct Worker<'a> {
 }
 
 impl<'a> Worker<'a> {
-    /// A worker starting from `plan` (a valid plan of `problem`).
+    /// A worker starting from `plan` (a valid plan of `problem`), or `None` when `stop`
+    /// said stop while the plan's paths were being tabled (a plan of millions of cells
+    /// takes a good part of a second).
     pub fn new(
         problem: &'a Problem,
         objective: Objective,
@@ -76,7 +78,8 @@ impl<'a> Worker<'a> {
         (picker, sizer): (Picker<'a>, Sizer),
         rng: Rng,
         max_nodes: usize,
-    ) -> Worker<'a> {
+        stop: &mut StopCheck<'_>,
+    ) -> Option<Worker<'a>> {
         let n = problem.num_agents();
         let mut w = Worker {
             problem,
@@ -99,12 +102,15 @@ impl<'a> Worker<'a> {
             merged: 0,
         };
         for (i, p) in plan.paths.iter().enumerate() {
+            if stop.now() {
+                return None;
+            }
             let mut p = p.clone();
             trim_final_waits(&mut p);
             w.set_path(i, p);
             w.table.insert(i, &w.paths[i]);
         }
-        w
+        Some(w)
     }
 
     /// SIPP expansions of every repair so far.
