@@ -2,7 +2,7 @@
 //! next and how long it is, from what each member's turns have cost and given so far.
 //!
 //! The rule is weighted fair sharing (stride scheduling) with exponential back-off:
-//! - every member's **claim** is the time its turns have used so far, multiplied by
+//! - every member's **claim** is the thread time its turns have used so far, multiplied by
 //!   `backoff` for each turn in a row that gave the portfolio nothing (no cheaper plan);
 //!   a free thread takes the member with the smallest claim (on a tie, the one whose last
 //!   turn ended first; members that have not run yet in their order);
@@ -19,13 +19,13 @@
 //!
 //! A turn that gives a cheaper plan resets the member's claim to its plain time used, so
 //! the members that pay on this instance share the time evenly, and when none pays they all
-//! back off alike and take turns in order. Beside a member that keeps paying, a fruitless
-//! one-shot member's `n`-th turn (of `first · 2ⁿ`) comes once the other has used about
+//! back off alike and take turns in order. Beside a member that keeps paying, one that has
+//! never paid has its `n`-th turn (of `first · 2ⁿ`) once the other has used about
 //! `first · (2·backoff)ⁿ`: with the default `backoff = 2` its share of the first `T`
 //! seconds falls like `√(first / T)`, yet it gets a run of any length `L` by about
-//! `T = L² / first`; a member that has paid before but no longer does restarts on shorter
-//! slices, more often, but its share falls all the same. With `backoff = 1` the claims are plain time used: every
-//! member gets the same share, gain or not.
+//! `T = L² / first`. One that has paid before but no longer does restarts on shorter
+//! slices, more often, but its share falls all the same. With `backoff = 1` the claims are
+//! plain time used: every member gets the same share, gain or not.
 
 use std::time::Duration;
 
