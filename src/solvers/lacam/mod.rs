@@ -111,9 +111,9 @@ const GUIDE_MARGIN: Param = Param {
     help: "steps a guide path may exceed the agent's shortest path by",
 };
 
-/// `lacam`'s parameters (`lacam-retime` takes the same, with its own `anytime`).
-const PARAMS: &[Param] = &[
-    ANYTIME,
+/// The parameters [`search`] reads, which `lacam` and `lacam-retime` both take after their
+/// own `anytime`.
+const SEARCH_PARAMS: [Param; 6] = [
     RESTART_RATE,
     ATTEMPTS,
     DRAWS,
@@ -121,6 +121,20 @@ const PARAMS: &[Param] = &[
     GUIDE,
     GUIDE_MARGIN,
 ];
+
+/// `anytime` followed by [`SEARCH_PARAMS`].
+const fn with_anytime(anytime: Param) -> [Param; 7] {
+    let mut all = [anytime; 7];
+    let mut k = 0;
+    while k < SEARCH_PARAMS.len() {
+        all[k + 1] = SEARCH_PARAMS[k];
+        k += 1;
+    }
+    all
+}
+
+/// `lacam`'s parameters.
+const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
@@ -136,7 +150,7 @@ impl Solver for Lacam {
     }
 
     fn params(&self) -> &'static [Param] {
-        PARAMS
+        &PARAMS
     }
 
     fn objectives(&self) -> &'static [Objective] {

@@ -24,7 +24,7 @@ use crate::model::{Problem, SeparationRule};
 use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
 use crate::solvers::retime::retime;
 
-use super::{ATTEMPTS, DRAWS, Exhausted, GUIDE, GUIDE_MARGIN, MEMORY_MB, RESTART_RATE, search};
+use super::{Exhausted, search, with_anytime};
 
 /// LaCAM\* under the classic rule, retimed to the instance's.
 pub struct LacamRetimed;
@@ -38,6 +38,9 @@ const ANYTIME: Param = Param {
     help: "keep refining the classic plan after the first (LaCAM*), retiming and offering \
            each cheaper one",
 };
+
+/// `lacam-retime`'s parameters: the search's, with its own `anytime`.
+const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
 const CLASSIC: f64 = 0.5;
@@ -53,15 +56,7 @@ impl Solver for LacamRetimed {
     }
 
     fn params(&self) -> &'static [Param] {
-        &[
-            ANYTIME,
-            RESTART_RATE,
-            ATTEMPTS,
-            DRAWS,
-            MEMORY_MB,
-            GUIDE,
-            GUIDE_MARGIN,
-        ]
+        &PARAMS
     }
 
     fn objectives(&self) -> &'static [Objective] {
