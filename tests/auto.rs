@@ -212,22 +212,29 @@ fn an_iteration_cap_makes_the_plan_independent_of_timing_and_threads() {
     }
 }
 
+/// On two threads a parallel member (LNS) takes both only when no other member waits for a
+/// thread: alone it does; beside lacam and pp taking turns it runs on one thread and they
+/// take theirs on the other.
 #[test]
-fn on_two_threads_lns_takes_both_for_its_turns() {
+fn lns_takes_a_second_thread_only_when_no_member_waits_for_it() {
     // 100 agents: lns is a member, and with more members than threads they take turns.
     let problem = common::bundled::movingai_problem("random-32-32-10", 100, 0.5);
+    let parallel = |r: &SolveResult| r.stats.get("parallel_turns").and_then(|v| v.as_u64());
+    let mut alone = settings(1_000, 2);
+    alone.params.insert("members".into(), "lns".into());
+    let r = solve_by_name(&problem, "auto", &alone).unwrap();
+    assert_eq!(r.status, Status::Solved);
+    assert!(parallel(&r).is_some_and(|n| n >= 1), "{:?}", r.stats);
     for threads in [1, 2] {
         let r = solve_by_name(&problem, "auto", &settings(1_500, threads)).unwrap();
         assert_eq!(r.status, Status::Solved);
         check_trace(&r);
         let members = r.stats["members"].as_array().unwrap();
-        assert!(members.iter().any(|m| m == "lns"), "{members:?}");
+        assert!(
+            members.len() >= 3 && members.iter().any(|m| m == "lns"),
+            "{members:?}"
+        );
         assert_eq!(r.stats["mode"], "sliced");
-        let parallel = r.stats.get("parallel_turns").and_then(|v| v.as_u64());
-        if threads == 1 {
-            assert_eq!(parallel, None);
-        } else {
-            assert!(parallel.is_some_and(|n| n >= 1), "{:?}", r.stats);
-        }
+        assert_eq!(parallel(&r), None, "{threads} threads: {:?}", r.stats);
     }
 }

@@ -37,10 +37,10 @@
 //! members would queue a member behind an anytime one that never yields, and the polling
 //! thread, asleep but for microseconds a millisecond, must not take a pool thread. Each
 //! member runs with `restarts = 1` and one thread, but a member declaring itself parallel
-//! ([`Capabilities::parallel`], LNS): in time slices it waits for the slices running to end
-//! and takes every thread for its own (a thousand-agent instance on two threads then gets
-//! parallel LNS once the first plan is in); running to the deadline beside others it takes
-//! the threads they leave. The portfolio owns the threads.
+//! ([`Capabilities::parallel`], LNS) when no other member waits for a thread: it then waits
+//! for the slices running to end and takes every free thread for its own. While others wait
+//! their turns, their turns on the second thread buy more than LNS's second thread does (see
+//! `portfolio`). The portfolio owns the threads.
 //!
 //! - **With an iteration cap** (`Settings::max_iterations`; `stats.mode = sequential`) the
 //!   members run one after another on one thread, optimal searches first, each once until

@@ -222,22 +222,21 @@ impl Portfolio<'_> {
                     let Some(k) = shares.next(idle).filter(|_| busy < workers) else {
                         break;
                     };
-                    // A parallel member waits for the slices running to end and then takes
-                    // every free thread (those of members running to the deadline stay
-                    // theirs); the others take one.
-                    let parallel = order[k].caps.parallel;
-                    if parallel && running.iter().any(|t| !t.last) {
+                    // A parallel member takes the free threads only when no other member
+                    // waits for one: another member's turn is worth more than a second
+                    // thread of LNS (on the warehouse with 1000 agents, `auto --threads 2`
+                    // cost 124 000 with two-thread LNS turns, 116 000 with one-thread ones
+                    // beside lacam's and pp's, 119 000 on one thread). It then waits for the
+                    // slices running to end and takes every free thread (those of members
+                    // running to the deadline stay theirs); the others take one.
+                    let waiting = shares.left() - running.len() - 1;
+                    let spread = order[k].caps.parallel && waiting == 0;
+                    if spread && running.iter().any(|t| !t.last) {
                         break;
                     }
                     // The members left fit the threads: no more turns, all run to the end.
                     let last = to_end || shares.left() <= workers;
-                    // Running to the end, it leaves a thread to each member still to start.
-                    let waiting = shares.left() - running.len() - 1;
-                    let threads = match (parallel, last) {
-                        (false, _) => 1,
-                        (true, false) => workers - busy,
-                        (true, true) => (workers - busy).saturating_sub(waiting).max(1),
-                    };
+                    let threads = if spread { workers - busy } else { 1 };
                     let deadline = if last {
                         if sliced && !concurrent_from {
                             concurrent_from = true;
