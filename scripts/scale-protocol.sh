@@ -5,8 +5,8 @@
 #
 # Usage: scripts/scale-protocol.sh [options] OUT_DIR
 #   --only lacam3|marrt   run one side only (default: both, lacam3 first)
-#   --lacam3 BIN          lacam3 binary (default /tmp/lacam3/lacam3; to build it see
-#                         /work/shared/tools/build-lacam3.sh --help)
+#   --lacam3 BIN          lacam3 binary (default /tmp/lacam3/lacam3; build it from
+#                         github.com/Kei18/lacam3 with CMake: cmake -B build && make -C build)
 #   --marrt BIN           marrt binary (default target/release/marrt)
 #   --scenarios LIST      random scenario numbers, comma-separated (default 1,2,3,4,5)
 #   --maps LIST           maps, comma-separated (default every map of LADDER)
@@ -112,7 +112,7 @@ lacam3_one() {
 }
 
 check_lacam3() {
-  [ -x "$lacam3" ] || die "no lacam3 at $lacam3 (/work/shared/tools/build-lacam3.sh --help says how to build it)"
+  [ -x "$lacam3" ] || die "no lacam3 at $lacam3 (build it from github.com/Kei18/lacam3 with CMake, or pass --lacam3 BIN)"
 }
 
 run_lacam3() {
