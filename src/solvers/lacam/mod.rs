@@ -25,7 +25,9 @@
 //!
 //! Before the search, every agent gets a guide path that spreads the agents over the map
 //! (space-utilisation optimisation, as lacam3 does; see `guide`); PIBT prefers its next
-//! cell. On crowded maps that halves the agents' waiting in the first plan.
+//! cell; and each expansion draws several PIBT steps and keeps the cheapest (lacam3's
+//! Monte-Carlo successors). On the warehouse with 1000 agents the two together more than
+//! halve the waiting in the first plan (README, "Guide paths").
 //!
 //! Files: `pibt` (the successor generator), `guide` (the guide paths), `search`
 //! (configurations, constraints, rewiring), `table` (the configuration store and hash
