@@ -23,7 +23,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use crate::model::{Cell, DistanceTable, Grid, SeparationRule};
+use crate::model::{Cell, DistanceTable, Grid, Problem, SeparationRule};
 use crate::rng::{Rng, shuffle};
 use crate::solver::StopCheck;
 use crate::solvers::spacetime::{PathTable, SoftConstraints};
@@ -62,23 +62,20 @@ impl Guide {
         }
     }
 
-    /// Guide paths of the agents going from `starts` to `goals` down `dist`, each at most
-    /// `margin` steps longer than its shortest path, with conflicts counted under `rule`.
-    /// Passes stop when they no longer lower the conflicts, at `until`, or when `stop` says
-    /// so; an agent not yet planned by then has no guide path.
-    #[allow(clippy::too_many_arguments)]
+    /// Guide paths of `problem`'s agents down `dist`, each at most `margin` steps longer
+    /// than its shortest path, with conflicts counted under `rule`. Passes stop when they no
+    /// longer lower the conflicts, at `until`, or when `stop` says so; an agent not yet
+    /// planned by then has no guide path.
     pub fn build(
-        grid: &Grid,
+        problem: &Problem,
         rule: &SeparationRule,
         dist: &[&DistanceTable],
-        starts: &[Cell],
-        goals: &[Cell],
         margin: u32,
         rng: &mut Rng,
         stop: &mut StopCheck<'_>,
         until: Option<Instant>,
     ) -> (Guide, GuideReport) {
-        let n = starts.len();
+        let (grid, n) = (problem.grid(), problem.num_agents());
         let mut table = PathTable::new(grid, rule);
         let mut search = CellSearch::new(grid.len());
         let mut paths: Vec<Vec<Cell>> = vec![Vec::new(); n];
@@ -93,26 +90,24 @@ impl Guide {
             shuffle(&mut order, rng);
             let mut total = 0u64;
             for &i in &order {
+                let (start, goal) = (problem.start(i), problem.goal(i));
                 if stop.now() || until.is_some_and(|u| Instant::now() >= u) {
                     report.cut_short = true;
                     break 'passes;
                 }
-                if !dist[i].reaches(starts[i]) {
+                if !dist[i].reaches(start) {
                     continue;
                 }
                 // Counted against the others only.
                 table.remove(i);
-                let bound = dist[i].get(starts[i]).saturating_add(margin);
+                let shortest = dist[i].get(start);
                 // A cell is closed by its first, least conflicting, arrival, which may come
                 // too late to reach the goal within the bound; then the path is one of the
                 // shortest, where every arrival is on time. Stopped, the agent keeps its
                 // earlier path.
-                let found = search
-                    .run(grid, dist[i], starts[i], goals[i], bound, &table, stop)
-                    .or_else(|| {
-                        let shortest = dist[i].get(starts[i]);
-                        search.run(grid, dist[i], starts[i], goals[i], shortest, &table, stop)
-                    });
+                let mut within =
+                    |bound| search.run(grid, dist[i], start, goal, bound, &table, stop);
+                let found = within(shortest.saturating_add(margin)).or_else(|| within(shortest));
                 if let Some(conflicts) = found {
                     paths[i].clear();
                     paths[i].extend_from_slice(&search.path);
@@ -133,7 +128,9 @@ impl Guide {
             if total == 0 || (report.passes >= 2 && total >= previous) {
                 break;
             }
-            previous = if report.passes == 1 { u64::MAX } else { total };
+            if report.passes >= 2 {
+                previous = total;
+            }
         }
         let mut steps = Vec::with_capacity(paths.iter().map(Vec::len).sum());
         let mut start = Vec::with_capacity(n + 1);
@@ -244,27 +241,16 @@ mod tests {
     use std::sync::atomic::AtomicBool;
 
     use super::*;
-    use crate::model::{Instance, Problem};
+    use crate::model::Instance;
     use crate::rng::{below, rng_for};
     use crate::solver::{Settings, SolveContext};
 
     fn build(p: &Problem, margin: u32, seed: u64) -> (Guide, GuideReport) {
         let run = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
         let mut stop = StopCheck::new(&run, None);
-        let (starts, goals) = (p.instance().starts(), p.instance().goals());
         let dist = p.distances();
         let mut rng = rng_for(seed, &[0x9d]);
-        Guide::build(
-            p.grid(),
-            p.rule(),
-            &dist,
-            &starts,
-            &goals,
-            margin,
-            &mut rng,
-            &mut stop,
-            None,
-        )
+        Guide::build(p, p.rule(), &dist, margin, &mut rng, &mut stop, None)
     }
 
     /// Forty agents on a 16 × 16 grid with random pillars (on cells of even coordinates, so

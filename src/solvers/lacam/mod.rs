@@ -251,17 +251,8 @@ fn search(
             now + run.deadline().saturating_duration_since(now) / 2
         });
         let built = Instant::now();
-        let (guide, report) = Guide::build(
-            problem.grid(),
-            rule,
-            &dist,
-            &problem.instance().starts(),
-            &problem.instance().goals(),
-            margin,
-            &mut rng,
-            &mut stop,
-            until,
-        );
+        let (guide, report) =
+            Guide::build(problem, rule, &dist, margin, &mut rng, &mut stop, until);
         run.set_stat("guide_passes", u64::from(report.passes));
         run.set_stat("guide_conflicts", report.conflicts);
         run.set_stat("guide_ms", round_ms(built.elapsed().as_secs_f64() * 1e3));
