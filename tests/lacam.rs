@@ -270,3 +270,21 @@ fn the_validators_bucketed_pair_check_agrees_with_all_pairs() {
         "{differing_outcomes:?}"
     );
 }
+
+/// A draw is a whole PIBT step, so the draws of one expansion read the clock: with
+/// `draws` at its largest a solve still ends at its limit (without the read, one
+/// expansion's four billion draws ran for minutes).
+#[test]
+fn the_draws_of_one_expansion_stop_at_the_limit() {
+    let problem = movingai_problem("random-32-32-10", 50, 0.5);
+    let mut s = settings(100);
+    s.params.insert("draws".into(), u32::MAX.to_string());
+    let started = std::time::Instant::now();
+    let r = solve_by_name(&problem, "lacam", &s).unwrap();
+    assert!(r.error.is_none(), "{:?}", r.error);
+    assert!(
+        started.elapsed() < Duration::from_secs(5),
+        "took {:?}",
+        started.elapsed()
+    );
+}

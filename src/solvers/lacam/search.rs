@@ -341,7 +341,7 @@ impl<'a> Search<'a> {
                 q = c.parent;
             }
             self.fixed.reverse();
-            if !self.draw() {
+            if !self.draw(stop) {
                 continue;
             }
             let cost = self.edge_cost(&self.current, &self.succ);
@@ -388,8 +388,9 @@ impl<'a> Search<'a> {
     /// first plan, a successor that only returns to a known configuration loses to any new
     /// one, and drawing goes on, up to `attempts` in all, while every draw is known: in jams
     /// PIBT's first answer often cycles. Refinement wants the known edges, so there it only
-    /// draws `draws`.
-    fn draw(&mut self) -> bool {
+    /// draws `draws`. The clock is read before every draw after the first: a draw is a whole
+    /// PIBT step, and `draws` may be large.
+    fn draw(&mut self, stop: &mut StopCheck) -> bool {
         let refining = self.goal.is_some();
         let most = if refining {
             self.draws
@@ -398,6 +399,9 @@ impl<'a> Search<'a> {
         };
         let mut best: Option<(bool, u64)> = None;
         for tries in 1..=most {
+            if tries > 1 && stop.now() {
+                break;
+            }
             if !self.pibt.step(
                 &self.current,
                 &self.order,
