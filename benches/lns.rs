@@ -14,10 +14,10 @@ use std::time::Duration;
 use bundled::movingai_problem;
 use marrt::rng::rng_for;
 use marrt::solver::StopCheck;
-use marrt::solvers::lns::neighbourhood::{Kind, Picker};
-use marrt::solvers::lns::size::{Size, Sizer};
-use marrt::solvers::lns::worker::Worker;
-use marrt::solvers::pp::first_plan;
+use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
+use marrt::algorithms::lns::size::{Size, Sizer};
+use marrt::algorithms::lns::worker::Worker;
+use marrt::algorithms::pp::first_plan;
 use marrt::{Objective, Settings, SolveContext};
 
 fn main() {
@@ -37,11 +37,11 @@ fn iteration(b: divan::Bencher, case: &str) {
         time_limit: Duration::from_secs(3600),
         ..Settings::default()
     };
-    let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
-    let plan = first_plan(&problem, &run, &settings).expect("pp plans this instance");
+    let ctx = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+    let plan = first_plan(&problem, &ctx, &settings).expect("pp plans this instance");
     let picker = Picker::new(&problem, Kind::Adaptive, (0, 1));
     let sizer = Sizer::new(Size::Fixed(8), problem.num_agents());
-    let mut stop = StopCheck::new(&run, None);
+    let mut stop = StopCheck::new(&ctx, None);
     let mut worker = Worker::new(
         &problem,
         Objective::Cost,

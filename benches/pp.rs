@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use marrt::generate::{SetSpec, paper_instance};
-use marrt::solvers::pp::first_plan;
+use marrt::algorithms::pp::first_plan;
 use marrt::{Problem, Settings, SolveContext};
 
 fn main() {
@@ -24,7 +24,7 @@ fn first_plan_10_agents(b: divan::Bencher, size: u32) {
         ..Settings::default()
     };
     b.bench(|| {
-        let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
-        first_plan(&problem, &run, &settings)
+        let ctx = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+        first_plan(&problem, &ctx, &settings)
     });
 }

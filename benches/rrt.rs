@@ -12,7 +12,7 @@ use divan::Bencher;
 use divan::counter::ItemsCount;
 use marrt::generate::{SetSpec, paper_instance};
 use marrt::rng::{below, rng_for};
-use marrt::solvers::rrt::index::Index;
+use marrt::algorithms::marrt::index::Index;
 use marrt::{Grid, Problem, Settings, Status};
 
 fn main() {

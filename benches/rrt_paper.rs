@@ -46,7 +46,7 @@ fn main() {
             }
         }
     }
-    let solver: &dyn Solver = marrt::solvers::find(&algorithm).unwrap();
+    let solver: &dyn Solver = marrt::algorithms::find(&algorithm).unwrap();
     let instances = spec.generate().unwrap();
     let mut by_size: std::collections::BTreeMap<u32, Vec<Option<f64>>> = Default::default();
     let mut unsolved = Vec::new();

@@ -12,7 +12,7 @@ use std::time::Duration;
 
 use bundled::movingai_problem;
 use marrt::rng::{below, rng_for};
-use marrt::solvers::lacam::PibtStepper;
+use marrt::algorithms::lacam::PibtStepper;
 use marrt::{Agent, DistanceTable, Grid, Instance, Problem, Settings, solve_by_name};
 
 fn main() {

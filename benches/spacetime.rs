@@ -10,7 +10,7 @@ use std::sync::atomic::AtomicBool;
 
 use marrt::model::DistanceTable;
 use marrt::solver::StopCheck;
-use marrt::solvers::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
+use marrt::search::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
 use marrt::{Cell, Grid, Instance, Objective, Problem, Settings, SolveContext};
 
 fn main() {
@@ -84,14 +84,14 @@ fn query(b: divan::Bencher, n: usize, mode: Mode) {
         bound: u32::MAX,
         max_nodes: usize::MAX,
     };
-    let run = SolveContext::new(
+    let ctx = SolveContext::new(
         &problem,
         &Settings::default(),
         Arc::new(AtomicBool::new(false)),
     );
     let mut planner = Planner::new();
     b.bench_local(|| {
-        let mut stop = StopCheck::new(&run, None);
+        let mut stop = StopCheck::new(&ctx, None);
         let out = planner.search(mode, &q, &table, &Free, &mut stop);
         assert!(matches!(
             out,
@@ -160,10 +160,10 @@ fn door(b: divan::Bencher, mode: Mode) {
         bound: u32::MAX,
         max_nodes: usize::MAX,
     };
-    let run = SolveContext::new(&problem, &no_limit(), Arc::new(AtomicBool::new(false)));
+    let ctx = SolveContext::new(&problem, &no_limit(), Arc::new(AtomicBool::new(false)));
     let mut planner = Planner::new();
     b.bench_local(|| {
-        let mut stop = StopCheck::new(&run, None);
+        let mut stop = StopCheck::new(&ctx, None);
         let out = planner.search(mode, &q, &table, &Free, &mut stop);
         assert!(matches!(out, PathOutcome::Found { .. }), "{out:?}");
         out

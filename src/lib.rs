@@ -20,9 +20,11 @@
 //!   declares, its [`Settings`] (built by the one [`SettingsBuilder`](solver::SettingsBuilder)),
 //!   the termination condition, and the [`SolveContext`] a solver reports into; [`solve`] turns any
 //!   solver's search into a checked result line.
-//! - [`solvers`] — the implementations, one module each, and the registry by name.
+//! - [`search`] — the search machinery algorithms share and no user selects: single-agent
+//!   space-time planning, joint-state A\*, retiming.
+//! - [`algorithms`] — the algorithms `--algorithm` names, one module each, and the registry.
 //! - [`generate`] — the paper's seeded instance generator.
-//! - [`engine`] — the batch engine behind `batch`, `run`, `stream` and `experiment`: tasks
+//! - [`engine`] — the batch engine behind `batch`, `ctx`, `stream` and `experiment`: tasks
 //!   across cores, sharding, resumable result files, progress.
 //! - [`report`] — the experiment report from result lines: summary statistics, the paper's two
 //!   figures (SVG), and an animated picture of any solution.
@@ -76,16 +78,18 @@
 
 #![deny(missing_docs)]
 
+pub mod algorithms;
 pub mod engine;
 pub mod format;
 pub mod generate;
 pub mod model;
 pub mod report;
 pub mod rng;
+pub mod search;
 pub mod solver;
-pub mod solvers;
 pub mod units;
 
+pub use algorithms::solve_by_name;
 pub use format::{FormatError, SolveResult, Status, load_instance, load_scenario};
 pub use model::{
     Agent, Cell, DistanceTable, Grid, Instance, InstanceError, Metrics, Move, Plan, PlanError,
@@ -97,13 +101,3 @@ pub use solver::{Objective, Param, Proof, Settings, SolveContext, SolveError, So
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeExamples;
-
-/// Solves `problem` with the solver registered as `algorithm`: the library's one-call entry.
-pub fn solve_by_name(
-    problem: &Problem,
-    algorithm: &str,
-    settings: &Settings,
-) -> Result<SolveResult, SolveError> {
-    let solver = solvers::find(algorithm)?;
-    Ok(solve(problem, solver, settings))
-}

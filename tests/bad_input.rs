@@ -173,7 +173,7 @@ fn every_bad_instance_file_is_named_and_explained() {
                 "solve",
                 "bad.json",
                 "--algorithm",
-                marrt::solvers::names().first().copied().unwrap_or("ja"),
+                marrt::algorithms::names().first().copied().unwrap_or("ja"),
             ],
             dir.path(),
         );

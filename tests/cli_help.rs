@@ -46,7 +46,7 @@ fn every_subcommand_help_has_an_example() {
 fn algorithms_lists_the_registry() {
     let (code, out, _) = marrt(&["algorithms"]);
     assert_eq!(code, 0);
-    for s in marrt::solvers::REGISTRY {
+    for s in marrt::algorithms::REGISTRY {
         assert!(
             out.lines().any(|l| l.starts_with(s.name())),
             "{} missing",

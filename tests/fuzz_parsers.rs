@@ -181,7 +181,7 @@ proptest! {
     /// never a panic caught as an internal error.
     #[test]
     fn solver_parameters(p in any::<prop::sample::Index>(), e in edits()) {
-        let pairs: Vec<_> = marrt::solvers::REGISTRY
+        let pairs: Vec<_> = marrt::algorithms::REGISTRY
             .iter()
             .flat_map(|s| s.params().iter().map(move |p| (*s, p)))
             .collect();

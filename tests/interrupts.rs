@@ -1,4 +1,4 @@
-//! SIGINT and SIGTERM during `batch`, `run` and `experiment`: the solves in flight stop at
+//! SIGINT and SIGTERM during `batch`, `ctx` and `experiment`: the solves in flight stop at
 //! once, the output holds only whole lines, the exit code says which signal (130 / 143), and
 //! `--resume` completes the rest with no duplicates. And the time limit's own interruption:
 //! a solve whose plan is millions of cells stops searching early enough for its result line
@@ -184,7 +184,7 @@ impl Solver for Shuttle {
         "a long valid plan, then waiting"
     }
 
-    fn solve(&self, problem: &Problem, _: &Settings, run: &SolveContext) -> Result<(), SolveError> {
+    fn solve(&self, problem: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let grid = problem.grid();
         let paths = (0..problem.num_agents())
             .map(|i| {
@@ -196,11 +196,11 @@ impl Solver for Shuttle {
                     .collect()
             })
             .collect();
-        assert!(run.offer(Plan::new(paths)));
-        while !run.should_stop() {
+        assert!(ctx.offer(Plan::new(paths)));
+        while !ctx.should_stop() {
             std::thread::sleep(Duration::from_millis(1));
         }
-        *self.stopped_at.lock().unwrap() = Some(run.start().elapsed());
+        *self.stopped_at.lock().unwrap() = Some(ctx.start().elapsed());
         Ok(())
     }
 }

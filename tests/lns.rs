@@ -33,8 +33,8 @@ fn stat(r: &SolveResult, key: &str) -> u64 {
 
 /// The cost of pp's first plan, the default warm start, computed on its own.
 fn pp_first_cost(problem: &Problem, s: &Settings) -> Option<u64> {
-    let run = SolveContext::new(problem, s, Arc::new(AtomicBool::new(false)));
-    marrt::solvers::pp::first_plan(problem, &run, s).map(|p| run.objective_of(&p))
+    let ctx = SolveContext::new(problem, s, Arc::new(AtomicBool::new(false)));
+    marrt::algorithms::pp::first_plan(problem, &ctx, s).map(|p| ctx.objective_of(&p))
 }
 
 fn movingai(map: &str, agents: usize, sep: f64) -> Instance {
@@ -225,17 +225,17 @@ fn bad_parameters_are_errors_naming_the_parameter() {
 fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
     use marrt::rng::rng_for;
     use marrt::solver::StopCheck;
-    use marrt::solvers::lns::neighbourhood::{Kind, Picker};
-    use marrt::solvers::lns::size::{Size, Sizer};
-    use marrt::solvers::lns::worker::Worker;
+    use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
+    use marrt::algorithms::lns::size::{Size, Sizer};
+    use marrt::algorithms::lns::worker::Worker;
 
     let problem = Problem::new(movingai("random-32-32-10", 100, 0.5));
     let s = settings(10_000, &[]);
-    let run = SolveContext::new(&problem, &s, Arc::new(AtomicBool::new(false)));
-    let plan = marrt::solvers::pp::first_plan(&problem, &run, &s).expect("pp plans 100 agents");
-    let cost = run.objective_of(&plan);
-    let worker = |run: &SolveContext| {
-        let mut stop = StopCheck::new(run, None);
+    let ctx = SolveContext::new(&problem, &s, Arc::new(AtomicBool::new(false)));
+    let plan = marrt::algorithms::pp::first_plan(&problem, &ctx, &s).expect("pp plans 100 agents");
+    let cost = ctx.objective_of(&plan);
+    let worker = |ctx: &SolveContext| {
+        let mut stop = StopCheck::new(ctx, None);
         Worker::new(
             &problem,
             Objective::Cost,
@@ -250,7 +250,7 @@ fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
         )
         .map(|w| w.total())
     };
-    assert_eq!(worker(&run), Some(cost));
-    run.cancel();
-    assert_eq!(worker(&run), None);
+    assert_eq!(worker(&ctx), Some(cost));
+    ctx.cancel();
+    assert_eq!(worker(&ctx), None);
 }

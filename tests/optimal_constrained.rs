@@ -9,8 +9,8 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use marrt::solvers::astar::{Budget, Expansion, GroupOutcome, GroupQuery, GroupSearch};
-use marrt::solvers::spacetime::PathTable;
+use marrt::search::joint::{Budget, Expansion, GroupOutcome, GroupQuery, GroupSearch};
+use marrt::search::spacetime::PathTable;
 use marrt::{Cell, Instance, Plan, Problem, Settings, SolveContext, validate};
 
 use common::too_close;
@@ -102,8 +102,8 @@ fn check(inst: &Instance, group: &[usize], expansion: Expansion) -> Option<u64> 
         hard.insert(k, p);
     }
     let soft = PathTable::new(problem.grid(), problem.rule());
-    let run = SolveContext::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
-    let mut budget = Budget::new(&run, None);
+    let ctx = SolveContext::new(&problem, &settings(), Arc::new(AtomicBool::new(false)));
+    let mut budget = Budget::new(&ctx, None);
     let mut search = GroupSearch::new(&problem);
     let query = GroupQuery {
         agents: group,

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use common::bundled::movingai_problem;
 use marrt::rng::{below, rng_for};
-use marrt::solvers::retime::{RetimeError, retime};
+use marrt::search::retime::{RetimeError, retime};
 use marrt::{Agent, Cell, Grid, Instance, Plan, Problem, SeparationRule, Settings, Status};
 
 /// A random plan under the classic rule on a `w × h` grid: `n` agents walk at random for

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use common::oracle::{OracleObjective, optimum};
-use marrt::solvers::rrt::{self, config::Sampling};
+use marrt::algorithms::marrt::{self as rrt, config::Sampling};
 use marrt::{
     Grid, Instance, Param, Plan, Problem, Settings, SolveContext, SolveError, SolveResult, Solver,
     Status,
@@ -394,9 +394,9 @@ impl Solver for FromPlan {
         &self,
         problem: &Problem,
         settings: &Settings,
-        run: &SolveContext,
+        ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        rrt::solve_from(problem, settings, run, Sampling::Informed, Some(&self.0))
+        rrt::solve_from(problem, settings, ctx, Sampling::Informed, Some(&self.0))
     }
 }
 
@@ -418,10 +418,10 @@ impl Solver for OfferThenIsMarrt {
         &self,
         problem: &Problem,
         settings: &Settings,
-        run: &SolveContext,
+        ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        run.offer(self.0.clone());
-        rrt::solve_from(problem, settings, run, Sampling::Informed, None)
+        ctx.offer(self.0.clone());
+        rrt::solve_from(problem, settings, ctx, Sampling::Informed, None)
     }
 }
 

@@ -13,7 +13,7 @@ use std::sync::atomic::AtomicBool;
 use common::too_close;
 use marrt::model::separation::min_distance_sq;
 use marrt::solver::StopCheck;
-use marrt::solvers::spacetime::{
+use marrt::search::spacetime::{
     Free, HardConstraints, Mode, PathOutcome, PathQuery, PathTable, Planner, SoftConstraints,
 };
 use marrt::{Cell, Grid, Instance, Move, Objective, Problem, Settings, SolveContext};
@@ -205,8 +205,8 @@ fn plan(case: &Case, mode: Mode) -> (PathOutcome, Vec<Cell>) {
         bound: u32::MAX,
         max_nodes: usize::MAX,
     };
-    let run = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
-    let mut stop = StopCheck::new(&run, None);
+    let ctx = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
+    let mut stop = StopCheck::new(&ctx, None);
     let mut planner = Planner::new();
     let out = planner.search(mode, &q, &table, &Free, &mut stop);
     (out, planner.path.clone())
@@ -288,8 +288,8 @@ fn a_bound_prunes_and_a_node_cap_stops() {
                 bound: opt,
                 max_nodes: usize::MAX,
             };
-            let run = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
-            let mut stop = StopCheck::new(&run, None);
+            let ctx = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
+            let mut stop = StopCheck::new(&ctx, None);
             let mut planner = Planner::new();
             // Only paths cheaper than the optimum are wanted: there are none.
             assert_eq!(

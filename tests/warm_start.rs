@@ -18,8 +18,8 @@ fn a_pp_warm_start_is_the_first_trace_point_and_is_only_improved() {
             max_iterations: Some(2000),
             ..Settings::default()
         };
-        let run = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
-        let pp_cost = marrt::solvers::pp::first_plan(&problem, &run, &settings)
+        let ctx = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
+        let pp_cost = marrt::algorithms::pp::first_plan(&problem, &ctx, &settings)
             .map(|p| p.cost(&problem.instance().goals()));
         settings.params.insert("warm_start".into(), "pp".into());
         let r = solve_by_name(&problem, "ismarrt", &settings).unwrap();

@@ -15,8 +15,8 @@ pub struct AlgorithmsArgs {
 /// Prints the registry.
 pub fn run(args: AlgorithmsArgs) -> anyhow::Result<ExitCode> {
     let solvers: Vec<&dyn marrt::Solver> = match &args.name {
-        Some(n) => vec![marrt::solvers::find(n)?],
-        None => marrt::solvers::REGISTRY.to_vec(),
+        Some(n) => vec![marrt::algorithms::find(n)?],
+        None => marrt::algorithms::REGISTRY.to_vec(),
     };
     // The names' column is as wide as the longest name, so every description lines up.
     let width = solvers.iter().map(|s| s.name().len()).max().unwrap_or(0);

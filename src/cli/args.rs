@@ -118,7 +118,7 @@ impl SolverArgs {
         if let Some(w) = &self.warm_start {
             b.param("warm_start", w.as_str());
         }
-        let solver = marrt::solvers::find(&self.algorithm).context("--algorithm")?;
+        let solver = marrt::algorithms::find(&self.algorithm).context("--algorithm")?;
         Ok(b.build(solver)?)
     }
 }

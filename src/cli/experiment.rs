@@ -109,13 +109,13 @@ pub fn run(mut args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     let missing: Vec<&str> = algorithms
         .iter()
         .map(String::as_str)
-        .filter(|a| marrt::solvers::find(a).is_err())
+        .filter(|a| marrt::algorithms::find(a).is_err())
         .collect();
     if !missing.is_empty() {
         bail!(
             "--algorithms: not registered in this build: {} (registered: {})",
             missing.join(", "),
-            marrt::solvers::names().join(", ")
+            marrt::algorithms::names().join(", ")
         );
     }
     let mut spec = SetSpec::paper(per_cell, args.seed);

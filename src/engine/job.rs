@@ -286,7 +286,7 @@ fn config(
     c: &ConfigSpec,
     default_limit: Option<Duration>,
 ) -> Result<(String, String, Settings), String> {
-    let solver = crate::solvers::find(&c.algorithm).map_err(|e| format!("algorithm: {e}"))?;
+    let solver = crate::algorithms::find(&c.algorithm).map_err(|e| format!("algorithm: {e}"))?;
     let mut b = SettingsBuilder {
         time_limit: match &c.time_limit {
             Some(d) => Some(d.get("time_limit")?),

@@ -248,7 +248,7 @@ fn solve_task_with_cancel(task: &Task, cancel: Arc<AtomicBool>) -> SolveResult {
     let s = &task.settings;
     let mut r = match task.source.problem() {
         Err(msg) => SolveResult::error(task.source.fallback_name(), &task.algorithm, s.seed, msg),
-        Ok(problem) => match crate::solvers::find(&task.algorithm) {
+        Ok(problem) => match crate::algorithms::find(&task.algorithm) {
             Ok(solver) => crate::solver::solve_with_cancel(&problem, solver, s, cancel),
             Err(e) => SolveResult::error(
                 problem.instance().name(),

@@ -287,7 +287,7 @@ fn line_settings(
         let name = v
             .as_str()
             .ok_or_else(|| format!("{src}: algorithm: must be a string"))?;
-        crate::solvers::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
+        crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
     }
     if let Some(v) = obj.get("time_limit_ms") {
         let ms = v.as_f64().ok_or_else(|| {

@@ -8,7 +8,7 @@
 use serde_json::Value;
 
 use super::plan_text::PlanText;
-use super::result::Status;
+use super::result_line::Status;
 use crate::model::{Instance, Problem, validate_coords};
 
 /// What a line or plan file claims.

@@ -1,5 +1,5 @@
 //! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai),
-//! [result lines](result), the MAPF tools' [plan files](plan_text), and the
+//! [result lines](result_line), the MAPF tools' [plan files](plan_text), and the
 //! [claims](claim) a line or plan file makes — each module opening with its format's
 //! definition.
 //!
@@ -12,7 +12,7 @@ pub mod error;
 pub mod instance_json;
 pub mod movingai;
 pub mod plan_text;
-pub mod result;
+pub mod result_line;
 
 pub use error::{FormatError, Location};
 pub use instance_json::{
@@ -21,4 +21,4 @@ pub use instance_json::{
 };
 pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen};
 pub use plan_text::{PlanText, parse_plan_text, write_plan_text};
-pub use result::{SolveResult, Status};
+pub use result_line::{SolveResult, Status};

@@ -13,17 +13,17 @@
 //!   one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
 //! - [`capabilities`] — what a solver declares about itself ([`Capabilities`]);
-//! - [`result`] — [`solve`]: from settings to the result line.
+//! - [`solve`](mod@solve) — [`solve`](fn@solve): from settings to the result line.
 
 pub mod capabilities;
 pub mod context;
-pub mod result;
+pub mod solve;
 pub mod settings;
 pub mod termination;
 
 pub use capabilities::{Capabilities, Incumbent};
 pub use context::{Proof, SolveContext, TracePoint};
-pub use result::{round_ms, solve, solve_with_cancel};
+pub use solve::{round_ms, solve, solve_with_cancel};
 pub use settings::{Param, Settings, SettingsBuilder};
 pub use termination::{CHECK_EVERY, StopCheck, Termination};
 
@@ -47,7 +47,7 @@ pub enum SolveError {
     Internal(String),
 }
 
-/// A cooperative pathfinding solver. Implementations are unit structs in [`crate::solvers`],
+/// A cooperative pathfinding solver. Implementations are unit structs in [`crate::algorithms`],
 /// listed in its registry; front ends only ever see this trait.
 pub trait Solver: Send + Sync {
     /// The name used by `--algorithm` and in result lines.
@@ -72,14 +72,14 @@ pub trait Solver: Send + Sync {
         Capabilities::DEFAULT
     }
 
-    /// Searches until done or [`SolveContext::should_stop`], offering every improvement to `run` and
+    /// Searches until done or [`SolveContext::should_stop`], offering every improvement to `ctx` and
     /// declaring what it proves. The problem is feasible as far as its distance tables tell
     /// (every goal reachable alone); a solver that proves more declares it.
     fn solve(
         &self,
         problem: &Problem,
         settings: &Settings,
-        run: &SolveContext,
+        ctx: &SolveContext,
     ) -> Result<(), SolveError>;
 }
 

@@ -123,17 +123,17 @@ pub const CHECK_EVERY: u32 = 256;
 /// per [`CHECK_EVERY`] units of work, and the iteration cap (see the [module docs](self)).
 /// Once it says stop it keeps saying so.
 pub struct StopCheck<'r> {
-    run: &'r SolveContext,
+    ctx: &'r SolveContext,
     ticks: u32,
     iterations_left: u64,
     stopped: bool,
 }
 
 impl<'r> StopCheck<'r> {
-    /// A check of `run`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
-    pub fn new(run: &'r SolveContext, max_iterations: Option<u64>) -> StopCheck<'r> {
+    /// A check of `ctx`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
+    pub fn new(ctx: &'r SolveContext, max_iterations: Option<u64>) -> StopCheck<'r> {
         StopCheck {
-            run,
+            ctx,
             ticks: 0,
             iterations_left: max_iterations.unwrap_or(u64::MAX),
             stopped: false,
@@ -142,7 +142,7 @@ impl<'r> StopCheck<'r> {
 
     /// The run being checked.
     pub fn run(&self) -> &'r SolveContext {
-        self.run
+        self.ctx
     }
 
     /// Counts one unit of work; reads the clock every [`CHECK_EVERY`] units. True: stop.
@@ -169,7 +169,7 @@ impl<'r> StopCheck<'r> {
 
     /// Reads the clock and the flags now. True: stop.
     pub fn now(&mut self) -> bool {
-        if !self.stopped && self.run.should_stop() {
+        if !self.stopped && self.ctx.should_stop() {
             self.stopped = true;
         }
         self.stopped

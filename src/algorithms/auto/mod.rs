@@ -1,0 +1,252 @@
+//! `auto`: the portfolio — the solvers whose declared capabilities fit the instance, run
+//! together on one incumbent, the best plan of any of them returned.
+//!
+//! Members are complementary: a fast incomplete solver (pp) finds a near-optimal plan in
+//! milliseconds on sparse instances; an anytime sampler (isMA-RRT\*), warm-started from that
+//! plan, improves it; the optimal searches (CBS and OA, which fail on different instances:
+//! CBS on right-angle "staircases", OA on large interacting groups) can prove the optimum. So
+//! the portfolio needs nothing but a shared incumbent and one stop signal, and it chooses its
+//! members from what the registry's solvers declare ([`crate::solver::Capabilities`]), never
+//! by name: by default every solver that is not superseded by another, is meant for the
+//! instance's number of agents and separation and minimises the objective (so at 0.8 with
+//! many agents `lacam-retime`, first in the registry, makes the first plan, and at 0.5 it is
+//! no member); `members=optimal` takes the
+//! optimal searches among them; named members are taken as named. A named member that cannot
+//! run (too many agents, an objective it does not minimise) is skipped and named in
+//! `stats.skipped`.
+//!
+//! ## How it runs
+//! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
+//!    its first plan ([`SolveContext::ending_at_first_plan`]), which is offered to the
+//!    portfolio: the members that warm-start from the incumbent start from it. Once there
+//!    is an incumbent, a later member's first plan gets one time slice at most (pp's "fast"
+//!    first plan takes longer than the whole limit on den312d with 500 agents). A member that
+//!    is not anytime and has given its first plan is done: it does not run again; nor does
+//!    one whose search ended on its own without a plan (pp having tried every order).
+//! 2. Each member runs on its own sub-[`SolveContext`] that shares the portfolio's cancel flag and
+//!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
+//!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
+//!    than the portfolio is that member's find and is offered to the portfolio tagged with
+//!    the member's name (`stats.trace_by`, `stats.best_by`), and the new incumbent is passed
+//!    on to the other members' sub-runs, so every member prunes against the best plan of
+//!    all. (Improvements therefore reach the trace up to about a millisecond late.)
+//! 3. The first member to prove optimality (its sub-run's proof, or any cost equal to the
+//!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
+//!
+//! Members run on scoped OS threads rather than a rayon pool: a pool with fewer threads than
+//! members would queue a member behind an anytime one that never yields, and the polling
+//! thread, asleep but for microseconds a millisecond, must not take a pool thread. Each
+//! member runs with `restarts = 1` and one thread, but a member declaring itself parallel
+//! ([`Capabilities::parallel`], LNS) when no other member waits for a thread: it then waits
+//! for the slices running to end and takes every free thread for its own. While others wait
+//! their turns, their turns on the second thread buy more than LNS's second thread does (see
+//! `portfolio`). The portfolio owns the threads.
+//!
+//! - **With an iteration cap** (`Settings::max_iterations`; `stats.mode = sequential`) the
+//!   members run one after another on one thread, optimal searches first, each once until
+//!   its cap, each starting from the incumbent the ones before it left. The schedule is in
+//!   units of work, so the plan is a function of the instance, the settings and the seed,
+//!   the same whatever `threads` is — as long as the deadline does not come first.
+//! - **With at least as many threads as members** (`Settings::threads`, 0 = all cores;
+//!   `concurrent`) every member runs on its own thread until the deadline.
+//! - **With fewer** (`sliced`) members take turns in time slices on the threads, and a
+//!   member cannot be resumed, so its next turn runs it afresh from the portfolio's incumbent
+//!   (with a new seed, so pp tries new orders and LaCAM\* makes a new first plan). Whose turn
+//!   it is and for how long follows one rule, weighted fair sharing with exponential
+//!   back-off (module `shares`): a free thread takes the member with the least *claim* — the
+//!   thread time its runs have taken (its first plan's included), multiplied by `backoff`
+//!   (default 2) for every turn in a row that gave the portfolio no cheaper plan. A
+//!   member's slice (`slice_ms` at first) doubles after a turn that paid; after one that
+//!   did not, it doubles too while the member has not paid yet on this instance (iterative
+//!   doubling), and once it has, its turns are restarts on Luby's sequence in units of the
+//!   turn that last paid (times 1.5). So the members that pay on this
+//!   instance share the time; one whose turns give nothing beside them gets a share that
+//!   shrinks with every turn (pp and LaCAM\*'s restarts at a thousand agents, where LNS
+//!   pays), yet now and then a longer run, so a member that needs one long run (an optimal
+//!   search proving, pp's order search finding a plan) still gets it — at once, by
+//!   iterative doubling, where no member pays, later where another does. The optimal
+//!   searches take the first turns. A member that ends before its slice without being
+//!   stopped has nothing left to give and is not run again; once the members left fit the
+//!   threads, they all run to the deadline without further turns
+//!   (`stats.concurrent_from_ms`). `stats.time_ms_by` and `stats.turns_by` give each
+//!   member's thread time and runs.
+//!
+//! Without a cap, which member runs when depends on the wall clock, so two runs with the
+//! same seed may return different plans (README, "auto").
+
+mod portfolio;
+mod shares;
+#[cfg(test)]
+mod tests;
+
+use serde_json::{Map, Value};
+
+use crate::model::Problem;
+use crate::solver::{
+    Capabilities, Incumbent, Objective, Param, Settings, SolveContext, SolveError, Solver,
+    check_settings,
+};
+use portfolio::portfolio;
+
+/// The portfolio solver.
+pub struct Auto;
+
+const MEMBERS: Param = Param {
+    name: "members",
+    default: "all",
+    help: "comma-separated solver names, `optimal` (the optimal searches `all` takes) or `all` \
+           (every solver not superseded, meant for this many agents, minimising the objective)",
+};
+
+const SLICE_MS: Param = Param {
+    name: "slice_ms",
+    default: "0",
+    help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
+};
+
+const BACKOFF: Param = Param {
+    name: "backoff",
+    default: "2",
+    help: "in time slices, what each turn in a row that gives no cheaper plan multiplies a \
+           member's claim on the threads by, 1 to 1000 (1: equal shares, gain or not)",
+};
+
+const PARAMS: &[Param] = &[MEMBERS, SLICE_MS, BACKOFF];
+
+impl Solver for Auto {
+    fn name(&self) -> &'static str {
+        "auto"
+    }
+
+    fn description(&self) -> &'static str {
+        "portfolio: every solver whose declared capabilities fit the instance, sharing one \
+         incumbent, fast first plans first; the best plan of all"
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            anytime: true,
+            fast_first_plan: true,
+            incumbent: Incumbent::Prunes,
+            ..Capabilities::DEFAULT
+        }
+    }
+
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        let spec: String = MEMBERS.read(settings)?;
+        let slice_ms: u64 = SLICE_MS.read(settings)?;
+        let backoff: f64 = BACKOFF.read(settings)?;
+        if !(1.0..=1000.0).contains(&backoff) {
+            return Err(SolveError::Settings(format!(
+                "parameter `backoff`: {backoff} is not between 1 and 1000"
+            )));
+        }
+        let mut skipped = Map::new();
+        let members = choose_members(
+            &spec,
+            crate::algorithms::REGISTRY,
+            problem.num_agents(),
+            problem.rule().separation(),
+            settings,
+            &mut skipped,
+        )?;
+        portfolio(problem, settings, ctx, &members, skipped, slice_ms, backoff)
+    }
+}
+
+/// A member: the registered solver, what it declares, and the settings it runs with.
+struct Member {
+    solver: &'static dyn Solver,
+    caps: Capabilities,
+    settings: Settings,
+}
+
+/// The members `spec` names, chosen from `registry` for an instance of `agents` agents at
+/// `separation` (see the module docs); the named ones that cannot run are recorded in
+/// `skipped` with the reason. An unknown name is an error.
+fn choose_members(
+    spec: &str,
+    registry: &[&'static dyn Solver],
+    agents: usize,
+    separation: f64,
+    settings: &Settings,
+    skipped: &mut Map<String, Value>,
+) -> Result<Vec<Member>, SolveError> {
+    let fits = |s: &&'static dyn Solver| {
+        let caps = s.capabilities();
+        s.name() != Auto.name()
+            && caps.superseded_by.is_none()
+            && caps.meant_for(agents)
+            && caps.meant_for_separation(separation)
+            && s.objectives().contains(&settings.objective)
+    };
+    let mut chosen: Vec<&'static dyn Solver> = Vec::new();
+    for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let found: Vec<&'static dyn Solver> = match name {
+            "all" => registry.iter().copied().filter(fits).collect(),
+            "optimal" => registry
+                .iter()
+                .copied()
+                .filter(|s| fits(s) && s.capabilities().proves_optimality)
+                .collect(),
+            _ if name == Auto.name() => {
+                return Err(SolveError::Settings(
+                    "auto cannot be a member of itself".into(),
+                ));
+            }
+            _ => match registry.iter().find(|s| s.name() == name) {
+                Some(&s) => vec![s],
+                None => {
+                    let known: Vec<&str> = registry.iter().map(|s| s.name()).collect();
+                    return Err(SolveError::Settings(format!(
+                        "parameter `members`: no algorithm `{name}` (known: all, optimal, {})",
+                        known.join(", ")
+                    )));
+                }
+            },
+        };
+        for s in found {
+            if !chosen.iter().any(|c| c.name() == s.name()) {
+                chosen.push(s);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for solver in chosen {
+        let caps = solver.capabilities();
+        let mut ms = settings.clone();
+        ms.params.clear();
+        if let Incumbent::WarmStarts(params) = caps.incumbent {
+            for &(k, v) in params {
+                ms.params.insert(k.to_owned(), v.to_owned());
+            }
+        }
+        // The portfolio owns the threads: one per member.
+        ms.threads = 1;
+        ms.restarts = 1;
+        match check_settings(solver, &ms).and_then(|()| caps.check_agents(solver.name(), agents)) {
+            Ok(()) => out.push(Member {
+                solver,
+                caps,
+                settings: ms,
+            }),
+            Err(e) => {
+                skipped.insert(solver.name().into(), e.to_string().into());
+            }
+        }
+    }
+    Ok(out)
+}

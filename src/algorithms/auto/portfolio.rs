@@ -1,0 +1,419 @@
+//! The portfolio's coordinator: first plans, members on their threads or in time slices,
+//! improvements forwarded between their runs, proofs collected.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use serde_json::{Map, Value};
+
+use super::Member;
+use super::shares::Shares;
+use crate::model::Problem;
+use crate::solver::{Proof, Settings, SolveContext, SolveError, round_ms};
+
+/// How often the coordinator forwards improvements between the members' runs.
+const POLL: Duration = Duration::from_millis(1);
+
+/// Runs `members` as a portfolio into `ctx` (see the module docs); `skipped` lists the
+/// members left out and why.
+pub(super) fn portfolio(
+    problem: &Problem,
+    settings: &Settings,
+    ctx: &SolveContext,
+    members: &[Member],
+    skipped: Map<String, Value>,
+    slice_ms: u64,
+    backoff: f64,
+) -> Result<(), SolveError> {
+    ctx.set_stat(
+        "members",
+        members.iter().map(|m| m.solver.name()).collect::<Vec<_>>(),
+    );
+    if !skipped.is_empty() {
+        ctx.set_stat("skipped", skipped);
+    }
+    if members.is_empty() {
+        return Err(SolveError::Unsupported(
+            "auto: none of its members can run with these settings".into(),
+        ));
+    }
+    let mut p = Portfolio {
+        problem,
+        ctx,
+        best_by: None,
+        proved_by: None,
+        errors: Map::new(),
+        time_by: Map::new(),
+        turns_by: Map::new(),
+    };
+    let limit = settings.time_limit;
+    let first_slice = match slice_ms {
+        0 => (limit / 64).max(Duration::from_millis(5)),
+        ms => Duration::from_millis(ms),
+    };
+    // The optimal searches go first, so that they may stop the others with a proof (and,
+    // in time slices, so that the round the deadline cuts short still gives them their
+    // longest slices; a first plan is the incumbent already).
+    let mut order: Vec<&Member> = members.iter().collect();
+    order.sort_by_key(|m| !m.caps.proves_optimality);
+    let mut shares = Shares::new(order.len(), first_slice, backoff);
+    // The first plans' runs are the members' first turns when they take turns in slices.
+    let mut first_turns: Vec<(usize, Duration, bool)> = Vec::new();
+    for m in members.iter().filter(|m| m.caps.fast_first_plan) {
+        if ctx.should_stop() {
+            break;
+        }
+        let k = order
+            .iter()
+            .position(|o| std::ptr::eq(*o, m))
+            .expect("a member");
+        let start = Instant::now();
+        let found = p.first_plan(m, first_slice);
+        let used = start.elapsed();
+        p.account(m, used);
+        first_turns.push((k, used, found == FirstPlan::Cheaper));
+        // A one-shot member that has given its first plan has nothing more to give, nor
+        // has one that searched everything it could (pp having tried every order).
+        let given = matches!(found, FirstPlan::Cheaper | FirstPlan::NotCheaper);
+        if (given && !m.caps.anytime) || found == FirstPlan::Exhausted {
+            shares.retire(k);
+        }
+    }
+    let workers = match settings.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        t => t,
+    };
+    ctx.set_stat("workers", workers.min(shares.left()) as u64);
+    if ctx.should_stop() || shares.left() == 0 {
+        // A first plan met the lower bound.
+    } else if settings.max_iterations.is_some() {
+        ctx.set_stat("mode", "sequential");
+        ctx.set_stat("workers", 1u64);
+        p.schedule(&order, shares, 1, true);
+    } else if workers >= shares.left() {
+        ctx.set_stat("mode", "concurrent");
+        p.schedule(&order, shares, workers, true);
+    } else {
+        ctx.set_stat("mode", "sliced");
+        ctx.set_stat("first_slice_ms", first_slice.as_secs_f64() * 1e3);
+        for (k, used, fruitful) in first_turns {
+            shares.record(k, used, 1, fruitful);
+        }
+        p.schedule(&order, shares, workers, false);
+    }
+    ctx.set_stat("time_ms_by", std::mem::take(&mut p.time_by));
+    ctx.set_stat("turns_by", std::mem::take(&mut p.turns_by));
+    if let Some(by) = p.best_by {
+        ctx.set_stat("best_by", by);
+    }
+    if ctx.proof() == Proof::Optimal && p.proved_by.is_none() {
+        p.proved_by = Some("lower_bound");
+    }
+    if let Some(by) = p.proved_by {
+        ctx.set_stat("proved_by", by);
+    }
+    if !p.errors.is_empty() {
+        ctx.set_stat("member_errors", p.errors);
+    }
+    Ok(())
+}
+
+/// The coordinator's view of one portfolio solve.
+struct Portfolio<'a> {
+    problem: &'a Problem,
+    ctx: &'a SolveContext,
+    best_by: Option<&'static str>,
+    proved_by: Option<&'static str>,
+    errors: Map<String, Value>,
+    /// Milliseconds of thread time each member's runs have taken (`stats.time_ms_by`).
+    time_by: Map<String, Value>,
+    /// How many runs each member has had, its first plan's included (`stats.turns_by`).
+    turns_by: Map<String, Value>,
+}
+
+impl Portfolio<'_> {
+    /// A sub-run of `member` ending at `deadline`, sharing the cancel flag and starting from
+    /// the incumbent. `round` varies the seed of a re-run member.
+    fn sub_run(&self, member: &Member, round: u64, deadline: Instant) -> (SolveContext, Settings) {
+        let mut s = member.settings.clone();
+        s.time_limit = deadline.saturating_duration_since(Instant::now());
+        s.seed = s.seed.wrapping_add(round);
+        let sub = SolveContext::new(self.problem, &s, self.ctx.cancel_flag().clone());
+        if let Some(plan) = self.ctx.best_plan()
+            && self.ctx.objective_of(&plan) > self.ctx.lower_bound()
+        {
+            sub.offer(plan);
+        }
+        (sub, s)
+    }
+
+    /// `member`'s first plan, found on the calling thread by its own search on a run that
+    /// ends at its first plan, is offered to the portfolio. Once there is an incumbent, the
+    /// search gets at most `slice` (without an iteration cap): a "fast" first plan that is
+    /// not fast on this instance (pp's on a crowded map) must not eat the improvers' time.
+    fn first_plan(&mut self, member: &Member, slice: Duration) -> FirstPlan {
+        let mut s = member.settings.clone();
+        let mut deadline = self.ctx.deadline();
+        if self.ctx.best_cost().is_some() && s.max_iterations.is_none() {
+            deadline = deadline.min(Instant::now() + slice);
+        }
+        s.time_limit = deadline.saturating_duration_since(Instant::now());
+        let sub = SolveContext::new(self.problem, &s, self.ctx.cancel_flag().clone())
+            .ending_at_first_plan();
+        let name = member.solver.name();
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            member.solver.solve(self.problem, &s, &sub)
+        }));
+        if !matches!(outcome, Ok(Ok(()))) {
+            // Its error is recorded when it runs as a member.
+            return FirstPlan::Nothing;
+        }
+        let Some(plan) = sub.best_plan() else {
+            // A proof of infeasibility is collected when it runs as a member; a search
+            // ending at an iteration cap has not searched everything.
+            let exhausted =
+                !sub.should_stop() && sub.proof() == Proof::None && s.max_iterations.is_none();
+            return match exhausted {
+                true => FirstPlan::Exhausted,
+                false => FirstPlan::Nothing,
+            };
+        };
+        if !self.ctx.offer_tagged(plan, name) {
+            return FirstPlan::NotCheaper;
+        }
+        self.best_by = Some(name);
+        if self.ctx.proof() == Proof::Optimal {
+            self.proved_by = Some(name);
+        }
+        FirstPlan::Cheaper
+    }
+
+    /// Adds a run of `member` that took `thread_time` to its stats.
+    fn account(&mut self, member: &Member, thread_time: Duration) {
+        let name = member.solver.name();
+        let ms = self
+            .time_by
+            .get(name)
+            .and_then(Value::as_f64)
+            .unwrap_or(0.0);
+        let ms = round_ms(ms + thread_time.as_secs_f64() * 1e3);
+        self.time_by.insert(name.into(), ms.into());
+        let turns = self.turns_by.get(name).and_then(Value::as_u64).unwrap_or(0);
+        self.turns_by.insert(name.into(), (turns + 1).into());
+    }
+
+    /// Runs the members in `order` on `workers` threads, forwarding improvements between
+    /// their runs; with `to_end`, each once, until the deadline (or its cap), in order.
+    /// Otherwise they take turns in time slices: whenever a thread is free it takes the
+    /// member `shares` names, for that member's slice (see [`Shares`]); so on two threads
+    /// one improver can run its long turns while the other thread serves the rest.
+    fn schedule(&mut self, order: &[&Member], mut shares: Shares, workers: usize, to_end: bool) {
+        let ctx = self.ctx;
+        let problem = self.problem;
+        let (mut sliced, mut concurrent_from) = (false, false);
+        std::thread::scope(|scope| {
+            let mut running: Vec<Turn<'_>> = Vec::new();
+            loop {
+                while !ctx.should_stop() {
+                    let busy: usize = running.iter().map(|t| t.threads).sum();
+                    let idle = |k: usize| running.iter().all(|t| t.k != k);
+                    let Some(k) = shares.next(idle).filter(|_| busy < workers) else {
+                        break;
+                    };
+                    // A parallel member takes the free threads only when no other member
+                    // waits for one: another member's turn is worth more than a second
+                    // thread of LNS (on the warehouse with 1000 agents, `auto --threads 2`
+                    // cost 124 000 with two-thread LNS turns, 116 000 with one-thread ones
+                    // beside lacam's and pp's, 119 000 on one thread). It then waits for the
+                    // slices running to end and takes every free thread (those of members
+                    // running to the deadline stay theirs); the others take one.
+                    let waiting = shares.left() - running.len() - 1;
+                    let spread = order[k].caps.parallel && waiting == 0;
+                    if spread && running.iter().any(|t| !t.last) {
+                        break;
+                    }
+                    // The members left fit the threads: no more turns, all run to the end.
+                    let last = to_end || shares.left() <= workers;
+                    let threads = if spread { workers - busy } else { 1 };
+                    let deadline = if last {
+                        if sliced && !concurrent_from {
+                            concurrent_from = true;
+                            ctx.set_stat("concurrent_from_ms", round_ms(ctx.elapsed_ms()));
+                        }
+                        ctx.deadline()
+                    } else {
+                        sliced = true;
+                        ctx.add_stat("slices", 1u64);
+                        (Instant::now() + shares.slice(k)).min(ctx.deadline())
+                    };
+                    let (sub, mut settings) = self.sub_run(order[k], shares.turns(k), deadline);
+                    settings.threads = threads;
+                    if threads > 1 {
+                        ctx.add_stat("parallel_turns", 1u64);
+                    }
+                    let sub = Arc::new(sub);
+                    let done = Arc::new(AtomicBool::new(false));
+                    let (m, s2, flag) = (order[k], settings, done.clone());
+                    let sub2 = sub.clone();
+                    let handle = scope.spawn(move || {
+                        let r =
+                            catch_unwind(AssertUnwindSafe(|| m.solver.solve(problem, &s2, &sub2)));
+                        flag.store(true, Ordering::Release);
+                        r.map_err(panic_message)
+                    });
+                    running.push(Turn {
+                        k,
+                        threads,
+                        started: Instant::now(),
+                        sub,
+                        done,
+                        handle,
+                        improved: false,
+                        last,
+                    });
+                }
+                if running.is_empty() {
+                    break;
+                }
+                std::thread::sleep(POLL);
+                for t in &mut running {
+                    t.improved |= self.take_improvement(&t.sub, order[t.k]);
+                }
+                self.pass_on(running.iter().map(|t| &*t.sub));
+                let mut i = 0;
+                while i < running.len() {
+                    if !running[i].done.load(Ordering::Acquire) {
+                        i += 1;
+                        continue;
+                    }
+                    let t = running.swap_remove(i);
+                    let outcome = t
+                        .handle
+                        .join()
+                        .unwrap_or_else(|_| Err("member thread panicked".into()));
+                    let improved = t.improved | self.take_improvement(&t.sub, order[t.k]);
+                    let done_early = self.collect(order[t.k], &t.sub, outcome);
+                    let wall = t.started.elapsed();
+                    self.account(order[t.k], wall * t.threads as u32);
+                    shares.record(t.k, wall, t.threads as u32, improved);
+                    if done_early || t.last {
+                        shares.retire(t.k);
+                    }
+                }
+            }
+        });
+    }
+
+    /// Offers `sub`'s plan to the portfolio when it is cheaper, tagged with `member`'s
+    /// name; returns whether it was.
+    fn take_improvement(&mut self, sub: &SolveContext, member: &Member) -> bool {
+        if let Some(c) = sub.best_cost()
+            && self.ctx.best_cost().is_none_or(|b| c < b)
+            && let Some(plan) = sub.best_plan()
+            && self.ctx.offer_tagged(plan, member.solver.name())
+        {
+            self.best_by = Some(member.solver.name());
+            return true;
+        }
+        false
+    }
+
+    /// Offers the portfolio's incumbent to every sub-run that lacks it.
+    fn pass_on<'s>(&self, subs: impl Iterator<Item = &'s SolveContext>) {
+        // A plan at the lower bound has stopped everyone: passing it on would only make the
+        // other sub-runs claim its proof.
+        if let Some(best) = self.ctx.best_cost()
+            && best > self.ctx.lower_bound()
+        {
+            for sub in subs {
+                if sub.best_cost().is_none_or(|c| c > best)
+                    && let Some(plan) = self.ctx.best_plan()
+                {
+                    sub.offer(plan);
+                }
+            }
+        }
+    }
+
+    /// Records how `member`'s run `sub` ended (its error, its proof); returns whether it
+    /// ended on its own before its deadline without a proof, or failed: either way it has
+    /// nothing more to give.
+    fn collect(
+        &mut self,
+        member: &Member,
+        sub: &SolveContext,
+        outcome: Result<Result<(), SolveError>, String>,
+    ) -> bool {
+        let name = member.solver.name();
+        let failed = match outcome {
+            Ok(Ok(())) => false,
+            Ok(Err(e)) => {
+                self.errors.insert(name.into(), e.to_string().into());
+                true
+            }
+            Err(panic) => {
+                self.errors
+                    .insert(name.into(), format!("panicked: {panic}").into());
+                true
+            }
+        };
+        match sub.proof() {
+            Proof::Optimal if self.proved_by.is_none() => {
+                self.proved_by = Some(name);
+                self.ctx.prove_optimal();
+            }
+            Proof::Infeasible if self.ctx.best_cost().is_none() => {
+                self.proved_by = Some(name);
+                self.ctx.prove_infeasible();
+            }
+            Proof::Infeasible => {
+                self.errors.insert(
+                    name.into(),
+                    "claimed infeasibility although a plan is known".into(),
+                );
+            }
+            _ => {}
+        }
+        failed || (!sub.should_stop() && sub.proof() == Proof::None)
+    }
+}
+
+/// What a member's first-plan run gave.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum FirstPlan {
+    /// A plan cheaper than the incumbent.
+    Cheaper,
+    /// A plan, no cheaper than the incumbent.
+    NotCheaper,
+    /// No plan, the run stopped (its slice or the deadline ended), failed or proved the
+    /// instance infeasible.
+    Nothing,
+    /// No plan, the search ended on its own: it has nothing more to give.
+    Exhausted,
+}
+
+/// One member's turn on a thread of [`Portfolio::schedule`].
+struct Turn<'s> {
+    /// The member's index in the schedule's order.
+    k: usize,
+    /// The threads it runs on.
+    threads: usize,
+    started: Instant,
+    sub: Arc<SolveContext>,
+    done: Arc<AtomicBool>,
+    handle: std::thread::ScopedJoinHandle<'s, Result<Result<(), SolveError>, String>>,
+    /// Whether it has given the portfolio a plan during this turn.
+    improved: bool,
+    /// Whether this turn runs to the deadline (the member is not run again).
+    last: bool,
+}
+
+/// A panic's message.
+fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "(no message)".into())
+}

@@ -1,0 +1,142 @@
+//! Conflict-Based Search (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
+//! the project's separation rule and both objectives.
+//!
+//! Plan each agent alone and resolve the conflicts between their paths lazily,
+//! one at a time, by branching on which of the two agents gives way (a constraint tree).
+//! Conflicts are whatever [`crate::SeparationRule`] says — vertex, swap and, at separation
+//! 0.8, the right-angle following conflict — so constraints forbid *moves* ("agent i may not
+//! go from a to b during step t") and, where a shared cell is the cause, cells.
+//!
+//! - [`constraint`] — the constraints and the per-agent table the low level queries;
+//! - [`conflict`] — conflict detection between two paths and the split (proved complete by an
+//!   exhaustive test);
+//! - the low level is the space-time planner ([`crate::search::spacetime`]) in A* mode under
+//!   a [`constraint::ConstraintTable`], ties broken by a [`crate::search::spacetime::PathTable`]
+//!   of the other agents' paths (the conflict-avoidance table);
+//! - [`mdd`] — which times every optimal path of an agent shares one cell (cardinality);
+//! - [`heuristic`] — minimum vertex cover for the CG heuristic;
+//! - [`high_level`] — the best-first search over the constraint tree.
+//!
+//! CBS is optimal: the first conflict-free node it takes is proved optimal. It proves
+//! infeasibility only when the constraint tree runs out, which is rare: on an instance with no
+//! plan (two agents that must swap in a dead-end corridor) the tree is infinite under either
+//! objective, and the search ends at the time limit or node cap.
+
+pub mod conflict;
+pub mod constraint;
+pub mod heuristic;
+pub mod high_level;
+pub mod mdd;
+
+use crate::model::{Objective, Problem};
+use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
+
+use high_level::{Options, Search, TreeOutcome};
+
+/// Conflict-Based Search, registered as `cbs`.
+pub struct Cbs;
+
+const PARAMS: &[Param] = &[PRIORITIZE, BYPASS, HEURISTIC, CAT];
+
+const PRIORITIZE: Param = Param {
+    name: "prioritize",
+    default: "true",
+    help: "split cardinal, then semi-cardinal conflicts first (classified with MDDs)",
+};
+const BYPASS: Param = Param {
+    name: "bypass",
+    default: "true",
+    help: "adopt a child's path when it costs no more and has fewer conflicts",
+};
+const HEURISTIC: Param = Param {
+    name: "heuristic",
+    default: "cg",
+    help: "high-level heuristic: `none` or `cg` (min vertex cover of cardinal conflicts)",
+};
+const CAT: Param = Param {
+    name: "cat",
+    default: "true",
+    help: "break low-level ties by fewest conflicts with the other agents' paths",
+};
+
+/// The high-level heuristic added to a constraint-tree node's cost.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heuristic {
+    /// None: nodes are ordered by cost.
+    None,
+    /// A minimum vertex cover of the node's cardinal-conflict graph (Felner et al. 2018).
+    Cg,
+}
+
+impl std::fmt::Display for Heuristic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Heuristic::None => "none",
+            Heuristic::Cg => "cg",
+        })
+    }
+}
+
+impl std::str::FromStr for Heuristic {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Heuristic, String> {
+        [Heuristic::None, Heuristic::Cg]
+            .into_iter()
+            .find(|h| h.to_string() == text)
+            .ok_or_else(|| "expected `none` or `cg`".to_owned())
+    }
+}
+
+impl Cbs {
+    /// The options `settings` asks for.
+    pub fn options(settings: &Settings) -> Result<Options, SolveError> {
+        Ok(Options {
+            prioritize: PRIORITIZE.read(settings)?,
+            bypass: BYPASS.read(settings)?,
+            cg: HEURISTIC.read::<Heuristic>(settings)? == Heuristic::Cg,
+            cat: CAT.read(settings)?,
+        })
+    }
+}
+
+impl Solver for Cbs {
+    fn name(&self) -> &'static str {
+        "cbs"
+    }
+
+    fn description(&self) -> &'static str {
+        "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
+    }
+
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            meant_for: (1, 128),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        let opts = Cbs::options(settings)?;
+        let mut search = Search::new(problem, settings.objective, opts);
+        match search.run(ctx, settings.max_nodes, settings.max_iterations)? {
+            TreeOutcome::Optimal | TreeOutcome::Stopped => {}
+            TreeOutcome::Exhausted => ctx.prove_infeasible(),
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,321 @@
+//! LaCAM\* (`lacam`): a search over configurations whose successors come from PIBT — the
+//! solver for hundreds to thousands of agents.
+//!
+//! Okumura's LaCAM (AAAI 2023) searches depth first over configurations (one cell per agent)
+//! and generates each successor with one step of PIBT (Okumura et al., AIJ 2022), which moves
+//! every agent at once towards its goal by priority inheritance: a step costs time linear in
+//! the number of agents, so a first plan for a thousand agents takes a fraction of a second.
+//! Low-level constraints, tried breadth first per configuration, make the search complete:
+//! it finds a plan when one exists and proves `infeasible` when it has exhausted the
+//! reachable configurations. LaCAM\* (IJCAI 2023) keeps searching after the first plan and
+//! rewires the explored configuration graph, so its cost falls over time, and a search that
+//! exhausts the space has proved its plan optimal.
+//!
+//! PIBT is generalised to the project's separation rule ([`crate::model::separation`]): a
+//! move is legal only when it keeps the separation with every move already fixed this step,
+//! and priority passes to every neighbour the move would otherwise collide with; see
+//! `pibt`. The search's edge cost is the agents' summed step cost of `cost` (a wait on one's
+//! own destination is free). Under `soc` the search is the same and each plan is priced by
+//! the run under `soc`; exhausting the space then proves nothing about optimality.
+//!
+//! [`super::lacam_retime`] (`lacam-retime`) is the same search under the classic rule with
+//! rotations forbidden, each plan retimed to the instance's rule: the route to thousands of
+//! agents at separations in [√½, 1), where PIBT under the rule itself moves dense groups
+//! slowly (it cannot turn a train round a corner within one step).
+//!
+//! Before the search, every agent gets a guide path that spreads the agents over the map
+//! (space-utilisation optimisation, as lacam3 does; see `guide`); PIBT prefers its next
+//! cell; and each expansion draws several PIBT steps and keeps the cheapest (lacam3's
+//! Monte-Carlo successors). On the warehouse with 1000 agents the two together more than
+//! halve the waiting in the first plan (README, "Guide paths").
+//!
+//! Files: `pibt` (the successor generator), `guide` (the guide paths), `search`
+//! (configurations, constraints, rewiring), `table` (the configuration store and hash
+//! index); `lacam-retime`, the same search under the classic rule retimed, is [`super::lacam_retime`].
+
+mod guide;
+mod pibt;
+mod search;
+mod table;
+
+use std::time::Instant;
+
+use crate::model::{Cell, Plan, Problem, SeparationRule};
+use crate::rng::{Rng, rng_for};
+use crate::solver::{
+    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck, round_ms,
+};
+
+use guide::Guide;
+
+use search::{Search, SearchOutcome};
+
+/// LaCAM\*: configuration search with PIBT successors, complete and anytime.
+pub struct Lacam;
+
+/// Whether to keep improving after the first plan.
+const ANYTIME: Param = Param {
+    name: "anytime",
+    default: "true",
+    help: "keep searching and rewiring after the first plan (LaCAM*); false stops at the \
+           first plan (LaCAM)",
+};
+
+/// The chance of restarting the depth-first descent from the start configuration.
+const RESTART_RATE: Param = Param {
+    name: "restart_rate",
+    default: "0.001",
+    help: "probability, on reaching a known configuration, of continuing from the start \
+           configuration instead (diversifies the refinement)",
+};
+
+/// How many PIBT draws an expansion may make before the first plan.
+const ATTEMPTS: Param = Param {
+    name: "attempts",
+    default: "4",
+    help: "before the first plan, PIBT steps drawn per expansion (with fresh tie-breaks) \
+           while they only reach known configurations; 1 draws once",
+};
+
+/// How many PIBT successors an expansion draws, the best kept.
+const DRAWS: Param = Param {
+    name: "draws",
+    default: "10",
+    help: "PIBT steps drawn per expansion (fresh tie-breaks), the one of least edge cost plus \
+           summed distances kept (lacam3's Monte-Carlo successors, which draw 10)",
+};
+
+/// The memory LaCAM\* may hold once it has a plan.
+const MEMORY_MB: Param = Param {
+    name: "memory_mb",
+    default: "32",
+    help: "megabytes of configurations, priorities and edges the search may hold once it has \
+           a plan; refinement stops there (`stats.stopped_by` = memory); a first plan is \
+           searched for without this bound",
+};
+
+/// Whether PIBT follows guide paths.
+const GUIDE: Param = Param {
+    name: "guide",
+    default: "true",
+    help: "before searching, give every agent a guide path spread away from the others' \
+           (space-utilisation optimisation; at most half the time left); PIBT prefers its \
+           next cell",
+};
+
+/// How much longer than the shortest a guide path may be.
+const GUIDE_MARGIN: Param = Param {
+    name: "guide_margin",
+    default: "10",
+    help: "steps a guide path may exceed the agent's shortest path by",
+};
+
+/// The parameters [`search`] reads, which `lacam` and `lacam-retime` both take after their
+/// own `anytime`.
+const SEARCH_PARAMS: [Param; 6] = [
+    RESTART_RATE,
+    ATTEMPTS,
+    DRAWS,
+    MEMORY_MB,
+    GUIDE,
+    GUIDE_MARGIN,
+];
+
+/// `anytime` followed by [`SEARCH_PARAMS`].
+pub(super) const fn with_anytime(anytime: Param) -> [Param; 7] {
+    let mut all = [anytime; 7];
+    let mut k = 0;
+    while k < SEARCH_PARAMS.len() {
+        all[k + 1] = SEARCH_PARAMS[k];
+        k += 1;
+    }
+    all
+}
+
+/// `lacam`'s parameters.
+const PARAMS: [Param; 7] = with_anytime(ANYTIME);
+
+/// The random stream of LaCAM under the master seed.
+const STREAM: u64 = 0x1aca;
+
+impl Solver for Lacam {
+    fn name(&self) -> &'static str {
+        "lacam"
+    }
+
+    fn description(&self) -> &'static str {
+        "LaCAM*: depth-first search over configurations with PIBT successors; complete, \
+         anytime, for hundreds to thousands of agents"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        &PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            // Only by exhausting the configurations: in reach on tiny instances alone.
+            proves_optimality: true,
+            anytime: true,
+            fast_first_plan: true,
+            // Beyond the paper's ten agents, where the joint-space and optimal searches stop
+            // reaching; below, those prove optima that lacam's search only proves on tiny maps.
+            meant_for: (11, usize::MAX),
+            ..Capabilities::DEFAULT
+        }
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        let anytime: bool = ANYTIME.read(settings)?;
+        let outcome = search(problem, settings, ctx, problem.rule(), false, |plan| {
+            ctx.offer(plan);
+            anytime
+        })?;
+        if let Some(Exhausted { goal_cost }) = outcome {
+            match goal_cost {
+                None => ctx.prove_infeasible(),
+                Some(_) if settings.objective == Objective::Cost => ctx.prove_optimal(),
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A search that reached every configuration it could improve on: the goal's cost, if it was
+/// reached at all.
+pub(super) struct Exhausted {
+    pub(super) goal_cost: Option<u64>,
+}
+
+/// Runs LaCAM\* on `problem` with PIBT under `rule` (forbidding rotations when asked), the
+/// parameters read from `settings`, handing every plan it finds to `on_plan` (which says
+/// whether to go on) and its counters to `ctx`'s stats. `Some` when the search exhausted the
+/// configurations, `None` when it was stopped.
+pub(super) fn search(
+    problem: &Problem,
+    settings: &Settings,
+    ctx: &SolveContext,
+    rule: &SeparationRule,
+    no_rotations: bool,
+    mut on_plan: impl FnMut(Plan) -> bool,
+) -> Result<Option<Exhausted>, SolveError> {
+    let restart_rate: f64 = RESTART_RATE.read(settings)?;
+    if !(0.0..=1.0).contains(&restart_rate) {
+        return Err(SolveError::Settings(format!(
+            "parameter `restart_rate`: {restart_rate} is not a probability"
+        )));
+    }
+    let attempts: u32 = ATTEMPTS.read(settings)?;
+    if attempts == 0 {
+        return Err(SolveError::Settings(
+            "parameter `attempts`: must be at least 1".into(),
+        ));
+    }
+    let draws: u32 = DRAWS.read(settings)?;
+    if draws == 0 {
+        return Err(SolveError::Settings(
+            "parameter `draws`: must be at least 1".into(),
+        ));
+    }
+    let mut stop = StopCheck::new(ctx, settings.max_iterations);
+    // Each table is allocated on first use (the run's lower bound has usually grown it to its
+    // start already); the clock is read between agents so a thousand allocations of a large
+    // map cannot run far past the deadline.
+    let mut dist = Vec::with_capacity(problem.num_agents());
+    for i in 0..problem.num_agents() {
+        if stop.now() {
+            return Ok(None);
+        }
+        dist.push(problem.distance(i));
+    }
+    let mut rng = rng_for(settings.seed, &[STREAM]);
+    let guide = if GUIDE.read(settings)? && problem.num_agents() > 1 {
+        let margin: u32 = GUIDE_MARGIN.read(settings)?;
+        // Half the time left, as lacam3 gives it; with an iteration cap the run is a
+        // function of its settings alone, so the passes end only by converging.
+        let until = settings.max_iterations.is_none().then(|| {
+            let now = Instant::now();
+            now + ctx.deadline().saturating_duration_since(now) / 2
+        });
+        let built = Instant::now();
+        let (guide, report) =
+            Guide::build(problem, rule, &dist, margin, &mut rng, &mut stop, until);
+        ctx.set_stat("guide_passes", u64::from(report.passes));
+        ctx.set_stat("guide_conflicts", report.conflicts);
+        ctx.set_stat("guide_ms", round_ms(built.elapsed().as_secs_f64() * 1e3));
+        if report.cut_short {
+            ctx.set_stat("guide_cut_short", true);
+        }
+        if stop.now() {
+            return Ok(None);
+        }
+        Some(guide)
+    } else {
+        None
+    };
+    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, no_rotations);
+    let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
+    let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
+    let memory_mb: u64 = MEMORY_MB.read(settings)?;
+    let memory = usize::try_from(memory_mb.saturating_mul(1 << 20)).unwrap_or(usize::MAX);
+    // A later plan is given up at the deadline: the incumbent stands.
+    let give_up = || ctx.best_cost().is_some() && ctx.should_stop();
+    let outcome = search.run(&mut stop, max_nodes, memory, |s| {
+        s.plan(give_up).is_none_or(&mut on_plan)
+    });
+    ctx.set_stat("configurations", search.configurations() as u64);
+    ctx.set_stat("constraints", search.constraint_count() as u64);
+    ctx.set_stat("expansions", search.counters.expansions);
+    let [by_constraint, stuck, invalid] = search.pibt_fails();
+    ctx.set_stat("pibt_failures", search.counters.pibt_failures);
+    ctx.set_stat("pibt_failures_constraint", by_constraint);
+    ctx.set_stat("pibt_failures_stuck", stuck);
+    ctx.set_stat("pibt_failures_invalid", invalid);
+    ctx.set_stat("rewired", search.counters.rewired);
+    ctx.set_stat("min_h", search.counters.min_h);
+    ctx.set_stat("memory_bytes", search.bytes() as u64);
+    if search.memory_capped {
+        ctx.set_stat("stopped_by", "memory");
+    }
+    Ok((outcome == SearchOutcome::Exhausted).then(|| Exhausted {
+        goal_cost: search.goal_cost(),
+    }))
+}
+
+/// PIBT steps on their own, outside a search: what `benches/scale.rs` times, and a way to
+/// watch the successor generator work.
+pub struct PibtStepper<'a> {
+    pibt: pibt::Pibt<'a>,
+    order: Vec<u32>,
+    rng: Rng,
+}
+
+impl<'a> PibtStepper<'a> {
+    /// A stepper on `problem` (building every agent's distance table) with agents in index
+    /// order of priority.
+    pub fn new(problem: &'a Problem, seed: u64) -> PibtStepper<'a> {
+        let dist = (0..problem.num_agents())
+            .map(|i| problem.distance(i))
+            .collect();
+        PibtStepper {
+            pibt: pibt::Pibt::new(problem.grid(), problem.rule(), dist, None, false),
+            order: (0..problem.num_agents() as u32).collect(),
+            rng: rng_for(seed, &[STREAM]),
+        }
+    }
+
+    /// One step of every agent from `from` into `out`; false when PIBT found no legal one.
+    pub fn step(&mut self, from: &[Cell], out: &mut Vec<Cell>) -> bool {
+        self.pibt.step(from, &self.order, &[], &mut self.rng, out)
+    }
+}

@@ -1,0 +1,118 @@
+//! `lacam-retime`: LaCAM\* under the classic rule, every plan it finds retimed to the
+//! instance's separation ([`crate::search::retime`]) — the fast first plan at scale for
+//! separations in [√½, 1).
+//!
+//! At 0.8 PIBT under the rule itself cannot turn a dense train round a corner within one
+//! step (no right-angle following), so crowded maps jam. Under the classic rule PIBT moves
+//! them freely, and the classic plan's routes and visiting order survive retiming, which
+//! only inserts the waits the finer rule needs. The search forbids rotations (agents
+//! following each other round a cycle of cells in one step), the one thing retiming cannot
+//! order, so every classic plan it finds can be retimed. The distance tables are the
+//! problem's own: they do not depend on the rule.
+//!
+//! It is a solver of its own rather than a `lacam` parameter because a portfolio chooses by
+//! what solvers declare: it applies only in [√½, 1) (below √½ the classic plan needs no
+//! retiming and `lacam` is the same search; from 1 on classic configurations break the rule
+//! and it refuses to run), and its plans are not the search's own, so it proves nothing
+//! about their cost. It is complete all the same from √½ on — every plan there is a classic
+//! plan without rotations, which the search would find — and when it exhausts the
+//! configurations without a plan the instance is infeasible. It takes `lacam`'s
+//! parameters, but stops at its first plan unless `anytime=true`; a portfolio then runs it
+//! no more and leaves the improving to others.
+
+use crate::model::{Problem, SeparationRule};
+use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
+use crate::search::retime::retime;
+
+use super::lacam::{Exhausted, search, with_anytime};
+
+/// LaCAM\* under the classic rule, retimed to the instance's.
+pub struct LacamRetimed;
+
+/// Whether to go on after the first plan. Off by default: in a portfolio the first plan is
+/// what it is for, and LNS under the rule improves a plan faster than retiming LaCAM\*'s
+/// classic refinements does.
+const ANYTIME: Param = Param {
+    name: "anytime",
+    default: "false",
+    help: "keep refining the classic plan after the first (LaCAM*), retiming and offering \
+           each cheaper one",
+};
+
+/// `lacam-retime`'s parameters: the search's, with its own `anytime`.
+const PARAMS: [Param; 7] = with_anytime(ANYTIME);
+
+/// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
+const CLASSIC: f64 = 0.5;
+
+impl Solver for LacamRetimed {
+    fn name(&self) -> &'static str {
+        "lacam-retime"
+    }
+
+    fn description(&self) -> &'static str {
+        "LaCAM* under the classic rule without rotations, each plan retimed to the separation \
+         (cell visiting order kept); for thousands of agents at separations in [0.71, 1)"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        &PARAMS
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            fast_first_plan: true,
+            meant_for: (11, usize::MAX),
+            separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
+            ..Capabilities::DEFAULT
+        }
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        let rule = problem.rule();
+        if rule.separation() >= 1.0 {
+            return Err(SolveError::Unsupported(format!(
+                "algorithm `{}` needs a separation below 1 (classic configurations break \
+                 the rule from 1 on); this instance has {}",
+                self.name(),
+                rule.separation()
+            )));
+        }
+        let anytime: bool = ANYTIME.read(settings)?;
+        let classic = SeparationRule::new(CLASSIC);
+        let goals = problem.instance().goals();
+        let mut failures = 0u64;
+        let outcome = search(problem, settings, ctx, &classic, true, |plan| {
+            // What retiming costs: the classic plan's figures beside the result's.
+            ctx.set_stat("classic_cost", plan.objective(settings.objective, &goals));
+            ctx.set_stat("classic_makespan", plan.horizon() as u64);
+            match retime(&plan, problem.grid(), rule) {
+                Ok(p) => {
+                    ctx.offer(p);
+                }
+                // Rotations are forbidden, so only a broken classic plan lands here.
+                Err(_) => failures += 1,
+            }
+            anytime
+        })?;
+        if failures > 0 {
+            ctx.set_stat("retime_failures", failures);
+        }
+        // Below √½ a plan may need a rotation, which this search never makes.
+        if let Some(Exhausted { goal_cost: None }) = outcome
+            && rule.separation() >= std::f64::consts::FRAC_1_SQRT_2
+        {
+            ctx.prove_infeasible();
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,410 @@
+//! Large neighbourhood search (`lns`): anytime improvement of a first plan by replanning a few
+//! agents at a time against everyone else — what turns a quick plan into a good one at scale.
+//!
+//! After Li et al., *Anytime Multi-Agent Path Finding via Large Neighborhood Search* (IJCAI
+//! 2021). A warm start gives the first plan: pp's first plan by default, or the first plan of
+//! any registered solver named by `warm_start` (`lacam`, say), or the run's incumbent when
+//! the run already holds one (as a portfolio member). Then, until the run stops, each
+//! iteration picks a neighbourhood of `size` agents ([`neighbourhood`]: random, around a
+//! delayed agent, or around an intersection, chosen adaptively), replans them one by one in a
+//! random order with the space-time planner in SIPP mode against the paths of all the others,
+//! and keeps the new paths when the plan's objective is lower ([`worker`]). Every plan it
+//! offers is valid by construction: SIPP honours the separation rule against every reserved
+//! path, an agent's rest on its goal included (see [`crate::model::separation`]).
+//!
+//! **Parallel.** With `threads > 1` each thread runs its own copy of the plan with its own
+//! random stream (and its own share of the agents as agent-based centres). Every
+//! `sync_every` iterations the threads meet: all take the plan of the cheapest thread and
+//! replay on it, in thread order, the changes the others accepted in that round — each change
+//! whose paths all still fit, kept when cheaper than the plan's paths of those agents. Every
+//! thread does the same replays, so all continue from one merged plan. The meetings happen
+//! after fixed numbers of iterations, so with an iteration cap (`max_iterations`, counted per
+//! thread) the result depends only on the instance, the settings and the seed.
+
+pub mod neighbourhood;
+pub mod size;
+mod warm;
+pub mod worker;
+
+use std::sync::Barrier;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use parking_lot::Mutex;
+
+use crate::model::{Objective, Plan, Problem, validate};
+use crate::rng::rng_for;
+use crate::solver::{
+    Capabilities, Incumbent, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
+};
+
+pub use neighbourhood::Kind;
+use neighbourhood::Picker;
+pub use size::Size;
+use size::Sizer;
+use warm::warm_start;
+use worker::{Change, Step, Worker};
+
+/// Large neighbourhood search, warm-started, parallel over threads.
+pub struct Lns;
+
+/// The solver whose first plan LNS improves.
+const WARM_START: Param = Param {
+    name: "warm_start",
+    default: "pp",
+    help: "the registered solver whose first plan LNS starts from (`pp`, `lacam`, …); the \
+           run's incumbent, when there is one, takes precedence",
+};
+
+/// How neighbourhoods are chosen.
+const NEIGHBOURHOOD: Param = Param {
+    name: "neighbourhood",
+    default: "adaptive",
+    help: "destroy heuristic: `random`, `agent` (a delayed agent and those blocking it), \
+           `map` (agents around an intersection) or `adaptive` (weighted by past gains)",
+};
+
+/// Agents per neighbourhood.
+const SIZE: Param = Param {
+    name: "size",
+    default: "adaptive",
+    help: "agents replanned per iteration: a number (at least 2), or `adaptive` (2, 4, 8, 16 \
+           or 32, drawn by the improvement each has bought per unit of search work)",
+};
+
+/// Iterations between two meetings of the threads.
+const SYNC_EVERY: Param = Param {
+    name: "sync_every",
+    default: "16",
+    help: "iterations each thread runs between two exchanges of improvements (threads > 1)",
+};
+
+const PARAMS: &[Param] = &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY];
+
+/// The random streams of LNS under the master seed, one per thread.
+const STREAM: u64 = 0x1a5;
+
+impl Solver for Lns {
+    fn name(&self) -> &'static str {
+        "lns"
+    }
+
+    fn description(&self) -> &'static str {
+        "large neighbourhood search: replans a few agents at a time with SIPP from a warm \
+         start (pp or lacam); anytime, parallel over threads"
+    }
+
+    fn params(&self) -> &'static [Param] {
+        PARAMS
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            anytime: true,
+            incumbent: Incumbent::WarmStarts(&[]),
+            parallel: true,
+            // Below a few dozen agents pp's orders and the optimal searches do better.
+            meant_for: (32, usize::MAX),
+            ..Capabilities::DEFAULT
+        }
+    }
+
+    fn objectives(&self) -> &'static [Objective] {
+        &[Objective::Cost, Objective::Soc]
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        let warm: String = WARM_START.read(settings)?;
+        let kind: Kind = NEIGHBOURHOOD.read(settings)?;
+        let size: Size = SIZE.read(settings)?;
+        let sync_every: u64 = SYNC_EVERY.read(settings)?;
+        if sync_every == 0 {
+            return Err(SolveError::Settings(
+                "parameter `sync_every`: must be at least 1".into(),
+            ));
+        }
+        let Some((plan, from_incumbent)) = warm_start(problem, settings, ctx, &warm)? else {
+            return Ok(()); // no first plan before the run had to stop
+        };
+        // Every repair keeps the plan valid only if it starts valid. A warm-start solver's
+        // plan is checked here; the run's incumbent is not, again: a portfolio hands one to
+        // every turn of this member, and on a thousand agents the check takes a good part of
+        // a turn (the plan a run reports is validated when it is reported).
+        if !from_incumbent {
+            validate(problem.instance(), &plan).map_err(|e| {
+                SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
+            })?;
+        }
+        ctx.set_stat("warm_start_cost", ctx.objective_of(&plan));
+        let threads = match settings.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            t => t,
+        };
+        ctx.set_stat("threads", threads);
+        let cfg = Config {
+            problem,
+            settings,
+            ctx,
+            plan: &plan,
+            kind,
+            size,
+            sync_every,
+            threads,
+        };
+        cfg.improve();
+        Ok(())
+    }
+}
+
+/// What every thread of one LNS solve shares.
+struct Config<'a> {
+    problem: &'a Problem,
+    settings: &'a Settings,
+    ctx: &'a SolveContext,
+    plan: &'a Plan,
+    kind: Kind,
+    size: Size,
+    sync_every: u64,
+    threads: usize,
+}
+
+/// One thread's deposit at a meeting.
+#[derive(Default)]
+struct Deposit {
+    /// The changes it accepted this round, in order.
+    log: Vec<Change>,
+    /// Whether it must stop.
+    stopped: bool,
+    /// Its plan's objective value.
+    total: u64,
+}
+
+type Slot = Mutex<Deposit>;
+
+/// What a thread reports when it ends.
+struct GroupOutcome {
+    total: u64,
+    /// Its final plan, when it was cheaper than the run's incumbent at the end.
+    plan: Option<Plan>,
+    iterations: u64,
+    expansions: u64,
+    merged: u64,
+    used: [u64; 3],
+    improved: [u64; 3],
+    weights: [f64; 3],
+    /// Iterations per size of [`Sizer::sizes`].
+    sizes: Vec<(usize, u64)>,
+}
+
+impl Config<'_> {
+    /// Runs the threads until the run stops and offers the best final plan.
+    fn improve(&self) {
+        let n = self.threads;
+        let barrier = Barrier::new(n);
+        // Two sets of slots, alternating by round: a thread may deposit its next round's
+        // changes while a slower one still reads this round's.
+        let slots: [Vec<Slot>; 2] =
+            std::array::from_fn(|_| (0..n).map(|_| Mutex::new(Deposit::default())).collect());
+        let abandoned = AtomicBool::new(false);
+        let outcomes: Vec<Option<GroupOutcome>> = if n == 1 {
+            vec![self.thread(0, &barrier, &slots, &abandoned)]
+        } else {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..n)
+                    .map(|w| {
+                        let (barrier, slots, abandoned) = (&barrier, &slots, &abandoned);
+                        scope.spawn(move || self.thread(w, barrier, slots, abandoned))
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("an LNS thread panicked"))
+                    .collect()
+            })
+        };
+        let mut outcomes: Vec<GroupOutcome> = outcomes.into_iter().flatten().collect();
+        if outcomes.is_empty() {
+            return; // stopped before the plan was tabled
+        }
+        // In thread order, so that equal costs resolve the same way every time.
+        for o in &mut outcomes {
+            if let Some(plan) = o.plan.take()
+                && self.ctx.best_cost().is_none_or(|b| o.total < b)
+            {
+                self.ctx.offer_tagged(plan, "lns");
+            }
+        }
+        let sum = |f: &dyn Fn(&GroupOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
+        let ctx = self.ctx;
+        ctx.add_stat("lns_iterations", sum(&|o| o.iterations));
+        ctx.add_stat("lns_expansions", sum(&|o| o.expansions));
+        // Every thread replays the same changes: thread 0's count is the number kept.
+        ctx.add_stat("lns_merged", outcomes[0].merged);
+        let by = |f: &dyn Fn(&GroupOutcome) -> [u64; 3]| -> Vec<u64> {
+            (0..3)
+                .map(|h| outcomes.iter().map(|o| f(o)[h]).sum())
+                .collect()
+        };
+        ctx.set_stat("lns_neighbourhoods", by(&|o| o.used));
+        // Iterations per neighbourhood size, over all threads: `{"2": n, "4": m, …}`.
+        let mut sizes = serde_json::Map::new();
+        for o in &outcomes {
+            for &(size, n) in &o.sizes {
+                let e = sizes.entry(size.to_string()).or_insert(0u64.into());
+                *e = (e.as_u64().unwrap_or(0) + n).into();
+            }
+        }
+        ctx.set_stat("lns_sizes", sizes);
+        ctx.set_stat("lns_improving", by(&|o| o.improved));
+        ctx.set_stat(
+            "lns_weights",
+            outcomes[0]
+                .weights
+                .iter()
+                .map(|w| (w * 1e3).round() / 1e3)
+                .collect::<Vec<f64>>(),
+        );
+    }
+
+    /// The meeting of thread `w` with the others' deposits in `set`: its plan becomes the
+    /// cheapest thread's (ties to the lowest index) with every other thread's changes
+    /// replayed on it in thread order — the same plan on every thread. Returns whether any
+    /// thread must stop.
+    fn meet(
+        &self,
+        worker: &mut Worker<'_>,
+        w: usize,
+        set: &[Slot],
+        stop: &mut StopCheck<'_>,
+    ) -> bool {
+        let (mut best, mut best_total) = (0, u64::MAX);
+        let mut stopped = false;
+        for (v, slot) in set.iter().enumerate() {
+            let d = slot.lock();
+            stopped |= d.stopped;
+            if d.total < best_total {
+                (best, best_total) = (v, d.total);
+            }
+        }
+        if w != best {
+            // Every thread began the round on the same plan: back to it, then the best's.
+            for change in set[w].lock().log.iter().rev() {
+                worker.undo(change);
+            }
+            for change in &set[best].lock().log {
+                worker.redo(change);
+            }
+        }
+        if stopped {
+            return true; // the best plan is all that is left to give
+        }
+        for (v, slot) in set.iter().enumerate() {
+            if v != best {
+                for change in &slot.lock().log {
+                    worker.replay(change, stop);
+                }
+            }
+        }
+        false
+    }
+
+    /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
+    /// are other threads) and, on thread 0, an offer of any improvement. `None` when the
+    /// run stopped while a thread was still tabling the plan (`abandoned` tells the others).
+    fn thread(
+        &self,
+        w: usize,
+        barrier: &Barrier,
+        slots: &[Vec<Slot>; 2],
+        abandoned: &AtomicBool,
+    ) -> Option<GroupOutcome> {
+        let problem = self.problem;
+        let max_nodes = self
+            .settings
+            .max_nodes
+            .map_or(usize::MAX, |m| m.min(usize::MAX as u64) as usize);
+        let rng = rng_for(self.settings.seed, &[STREAM, w as u64]);
+        let picker = Picker::new(problem, self.kind, (w, self.threads));
+        let sizer = Sizer::new(self.size, problem.num_agents());
+        let mut stop = StopCheck::new(self.ctx, self.settings.max_iterations);
+        let worker = Worker::new(
+            problem,
+            self.settings.objective,
+            self.plan,
+            (picker, sizer),
+            rng,
+            max_nodes,
+            &mut stop,
+        );
+        if worker.is_none() {
+            abandoned.store(true, Ordering::Relaxed);
+        }
+        // The threads meet once before the first round: all go on, or none.
+        if self.threads > 1 {
+            barrier.wait();
+        }
+        let (Some(mut worker), false) = (worker, abandoned.load(Ordering::Relaxed)) else {
+            return None;
+        };
+        let lb: u64 = (0..problem.num_agents())
+            .map(|i| problem.distance(i).get(problem.start(i)) as u64)
+            .sum();
+        let mut round = 0usize;
+        loop {
+            let mut stopped = false;
+            for _ in 0..self.sync_every {
+                // An iteration counts against the cap even when its repair is cut off before
+                // any search; a plan at the sum of distances cannot improve.
+                if stop.iteration() || stop.now() || worker.total() <= lb {
+                    stopped = true;
+                    break;
+                }
+                if worker.step(&mut stop) == Step::Stopped {
+                    stopped = true;
+                    break;
+                }
+            }
+            let log = worker.take_log();
+            if self.threads > 1 {
+                let set = &slots[round % 2];
+                *set[w].lock() = Deposit {
+                    log,
+                    stopped,
+                    total: worker.total(),
+                };
+                barrier.wait();
+                stopped |= self.meet(&mut worker, w, set, &mut stop);
+            }
+            if w == 0 && self.ctx.best_cost().is_none_or(|b| worker.total() < b) {
+                self.ctx.offer_tagged(worker.plan(), "lns");
+            }
+            if stopped {
+                break;
+            }
+            round += 1;
+        }
+        // Copied only when it may be offered: at a thousand agents a plan is megabytes.
+        let better = self.ctx.best_cost().is_none_or(|b| worker.total() < b);
+        Some(GroupOutcome {
+            total: worker.total(),
+            plan: better.then(|| worker.plan()),
+            iterations: worker.iterations,
+            expansions: worker.expansions(),
+            merged: worker.merged,
+            used: worker.picker.used,
+            sizes: worker
+                .sizer
+                .sizes()
+                .iter()
+                .copied()
+                .zip(worker.sizer.tries())
+                .collect(),
+            improved: worker.picker.improved,
+            weights: worker.picker.weights(),
+        })
+    }
+}

@@ -1,0 +1,74 @@
+//! Where LNS starts: the run's incumbent, or the first plan of the solver its `warm_start`
+//! parameter names, found on the calling thread.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::time::Instant;
+
+use crate::model::{Plan, Problem};
+use crate::solver::{Settings, SolveContext, SolveError, Solver, check_settings};
+
+/// The first plan and whether it is the run's incumbent: that, else the first plan of the
+/// solver named `name` (offered to the run, tagged with its name). `None` when it found none
+/// before the run had to stop.
+pub(super) fn warm_start(
+    problem: &Problem,
+    settings: &Settings,
+    ctx: &SolveContext,
+    name: &str,
+) -> Result<Option<(Plan, bool)>, SolveError> {
+    if let Some(plan) = ctx.best_plan() {
+        ctx.set_stat("warm_start", "incumbent");
+        return Ok(Some((plan, true)));
+    }
+    let solver = crate::algorithms::find(name)?;
+    if solver.name() == "lns" {
+        return Err(SolveError::Settings(
+            "parameter `warm_start`: lns cannot warm-start itself".into(),
+        ));
+    }
+    ctx.set_stat("warm_start", solver.name());
+    let plan = if solver.name() == "pp" {
+        // pp's fixed first order, deterministic and unoffered.
+        crate::algorithms::pp::first_plan(problem, ctx, settings)
+    } else {
+        first_plan_of(solver, problem, settings, ctx)?
+    };
+    if let Some(p) = &plan {
+        ctx.offer_tagged(p.clone(), solver.name());
+    }
+    Ok(plan.map(|p| (p, false)))
+}
+
+/// The first plan `solver` offers, with its default parameters (`anytime=false` when it
+/// declares that parameter), found on the calling thread by its own search on a sub-run that
+/// ends at its first plan and shares this run's deadline and cancel flag.
+fn first_plan_of(
+    solver: &'static dyn Solver,
+    problem: &Problem,
+    settings: &Settings,
+    ctx: &SolveContext,
+) -> Result<Option<Plan>, SolveError> {
+    let mut s = settings.clone();
+    s.params.clear();
+    if solver.params().iter().any(|p| p.name == "anytime") {
+        s.params.insert("anytime".into(), "false".into());
+    }
+    s.threads = 1;
+    s.restarts = 1;
+    s.time_limit = ctx.deadline().saturating_duration_since(Instant::now());
+    check_settings(solver, &s)?;
+    let sub = SolveContext::new(problem, &s, ctx.cancel_flag().clone()).ending_at_first_plan();
+    match catch_unwind(AssertUnwindSafe(|| solver.solve(problem, &s, &sub))) {
+        Ok(result) => result?,
+        Err(_) => {
+            return Err(SolveError::Internal(format!(
+                "the warm start `{}` panicked",
+                solver.name()
+            )));
+        }
+    }
+    if sub.proof() == crate::solver::Proof::Infeasible {
+        ctx.prove_infeasible();
+    }
+    Ok(sub.best_plan())
+}

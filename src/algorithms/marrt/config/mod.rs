@@ -1,0 +1,363 @@
+//! The planner's parameters: each declared once (name, default, help) in [`params`](mod@params), read
+//! with [`Param::read`](crate::solver::Param::read) into a plain [`Config`] before the search
+//! starts, and echoed in `stats`.
+//!
+//! A typo is an error before any work, and the result line records exactly the configuration
+//! that produced it. `preset=original` replaces the defaults (never a value given explicitly)
+//! with the choices of the authors' code, see [`Preset::Original`].
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde_json::{Map, Value};
+
+use crate::model::Problem;
+use crate::solver::{Settings, SolveError};
+
+pub mod params;
+
+pub use params::*;
+
+/// A text-named choice: its names are written once, in [`choices!`], for both directions.
+macro_rules! choices {
+    ($ty:ident { $($var:ident => $name:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in the order the help text lists them.
+            pub const ALL: &'static [$ty] = &[$($ty::$var),+];
+
+            /// The name used in `-P` and in `stats`.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$var => $name),+
+                }
+            }
+        }
+
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl FromStr for $ty {
+            type Err = String;
+
+            fn from_str(text: &str) -> Result<$ty, String> {
+                $ty::ALL.iter().copied().find(|v| v.name() == text).ok_or_else(|| {
+                    let names: Vec<String> =
+                        $ty::ALL.iter().map(|v| format!("`{}`", v.name())).collect();
+                    format!("expected one of {}", names.join(", "))
+                })
+            }
+        }
+    };
+}
+
+/// How the near set of a new vertex is chosen (both rules are Karaman & Frazzoli's, 2011).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Neighbours {
+    /// The `⌈2e·ln n⌉` nearest vertices (k-nearest RRT\*).
+    Knn,
+    /// Every vertex within `min(γ·(ln n / n)^{1/(2N)}, η)` (the shrinking ball).
+    Radius,
+}
+choices!(Neighbours { Knn => "knn", Radius => "radius" });
+
+/// The distance a greedy step towards an agent's own goal follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heuristic {
+    /// The BFS distance to the goal (shortest paths around obstacles); Manhattan elsewhere.
+    Bfs,
+    /// Manhattan everywhere (the authors' code).
+    Manhattan,
+}
+choices!(Heuristic { Bfs => "bfs", Manhattan => "manhattan" });
+
+/// When greedy steering resolves a conflict by making an agent wait.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SteerWait {
+    /// Never: a conflicting step ends the extension (the authors' code).
+    Never,
+    /// On the way to the joint goal only (goal samples, connections to the goal vertex).
+    Goal,
+    /// On every extension and connection.
+    Always,
+}
+choices!(SteerWait { Never => "never", Goal => "goal", Always => "always" });
+
+/// When choose-parent and rewiring start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rewire {
+    /// From the first iteration (RRT\*).
+    Always,
+    /// From the first plan on; plain RRT until then.
+    AfterFirst,
+}
+choices!(Rewire { Always => "always", AfterFirst => "after_first" });
+
+/// Which neighbour index answers nearest and near queries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IndexKind {
+    /// The spatial hash for at most [`AUTO_HASH_MAX_AGENTS`] agents, else the scan: where
+    /// each was measured faster (`benches/rrt.rs`, `knn_hash` against `knn_linear`).
+    Auto,
+    /// The spatial hash over the joint states' coordinate sums.
+    Hash,
+    /// A linear scan: the reference.
+    Linear,
+}
+choices!(IndexKind { Auto => "auto", Hash => "hash", Linear => "linear" });
+
+/// The most agents for which `index = auto` picks the spatial hash.
+pub const AUTO_HASH_MAX_AGENTS: usize = 2;
+
+/// What the sampler draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sampling {
+    /// MA-RRT\*: every agent a uniformly random free cell.
+    Uniform,
+    /// isMA-RRT\*: around the agents' own optimal paths at a common time.
+    Informed,
+}
+choices!(Sampling { Uniform => "uniform", Informed => "informed" });
+
+/// Where the tree's first branch comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WarmStart {
+    /// Only the root.
+    None,
+    /// The run's incumbent plan when the solve starts.
+    Incumbent,
+    /// The first plan of prioritized planning ([`crate::algorithms::pp::first_plan`]).
+    Pp,
+}
+choices!(WarmStart { None => "none", Incumbent => "incumbent", Pp => "pp" });
+
+/// A set of defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// This crate's measured defaults (README, "MA-RRT\* and isMA-RRT\*").
+    Default,
+    /// The authors' code (`github:mcapino/ma-rrts`, `MultiAgentScenarioCreator`): the radius
+    /// near set with `γ = 1.2·W·N`, `η = 1.2·W·N²`, extensions of up to `1.2·W·N` steps,
+    /// Manhattan steering, goal bias 0.1, isMA-RRT\* samples only around the agents' own paths
+    /// (σ = 0.5, no uniform share), and none of reseeding, informed sampling, goal rewiring or
+    /// shortcuts.
+    Original,
+}
+choices!(Preset { Default => "default", Original => "original" });
+
+impl Preset {
+    /// The values this preset gives `problem`'s parameters, as `-P` text.
+    fn values(self, problem: &Problem) -> Vec<(&'static str, String)> {
+        match self {
+            Preset::Default => Vec::new(),
+            Preset::Original => {
+                let n = problem.num_agents() as f64;
+                let side = 1.2 * problem.grid().width() as f64;
+                vec![
+                    (NEIGHBOURS.name, "radius".into()),
+                    (GAMMA.name, format!("{}", side * n)),
+                    (ETA.name, format!("{}", side * n * n)),
+                    (MAX_STEPS.name, format!("{}", (side * n).ceil())),
+                    (HEURISTIC.name, "manhattan".into()),
+                    (P_UNIFORM.name, "0".into()),
+                    (RESEED_AFTER.name, "0".into()),
+                    (INFORMED.name, "false".into()),
+                    (GOAL_REWIRE.name, "false".into()),
+                    (GOAL_CONNECT_MARRT.name, "false".into()),
+                    (SHORTCUT.name, "false".into()),
+                    (STEER_WAIT_MARRT.name, "never".into()),
+                    (REWIRE.name, "always".into()),
+                ]
+            }
+        }
+    }
+}
+
+/// A probability: a number in `[0, 1]`.
+#[derive(Clone, Copy, Debug)]
+struct Probability(f64);
+
+impl FromStr for Probability {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Probability, String> {
+        match text.parse::<f64>() {
+            Ok(p) if (0.0..=1.0).contains(&p) => Ok(Probability(p)),
+            _ => Err("expected a probability in [0, 1]".into()),
+        }
+    }
+}
+
+/// `auto` or a positive number.
+#[derive(Clone, Copy, Debug)]
+struct AutoOr(Option<f64>);
+
+impl FromStr for AutoOr {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<AutoOr, String> {
+        if text == "auto" {
+            return Ok(AutoOr(None));
+        }
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(AutoOr(Some(v))),
+            _ => Err("expected `auto` or a positive number".into()),
+        }
+    }
+}
+
+/// The parsed parameters of one solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    /// Uniform or informed sampling.
+    pub sampling: Sampling,
+    /// The preset the defaults came from.
+    pub preset: Preset,
+    /// Probability of sampling the joint goal.
+    pub p_goal: f64,
+    /// Longest greedy extension, in joint steps.
+    pub max_steps: u32,
+    /// Noise of informed samples, in cells.
+    pub sigma: f64,
+    /// Probability of a uniform sample in informed sampling.
+    pub p_uniform: f64,
+    /// The near-set rule.
+    pub neighbours: Neighbours,
+    /// The radius rule's constant.
+    pub gamma: f64,
+    /// The radius rule's cap.
+    pub eta: f64,
+    /// The distance greedy steps towards an agent's own goal follow.
+    pub heuristic: Heuristic,
+    /// The neighbour index.
+    pub index: IndexKind,
+    /// Whether vertices that cannot beat the incumbent are skipped.
+    pub prune: bool,
+    /// Whether uniform samples are drawn from the informed set once a plan exists.
+    pub informed: bool,
+    /// Whether every new or improved vertex is tried as the joint goal's parent.
+    pub goal_rewire: bool,
+    /// Whether every new vertex also extends greedily towards the joint goal (before the
+    /// first plan).
+    pub goal_connect: bool,
+    /// Whether each new best plan is shortcut agent by agent and grafted into the tree.
+    pub shortcut: bool,
+    /// When greedy steering may make an agent wait instead of breaking the separation.
+    pub steer_wait: SteerWait,
+    /// When choose-parent and rewiring start.
+    pub rewire: Rewire,
+    /// The warm start.
+    pub warm_start: WarmStart,
+    /// Iterations without a solution before a fresh tree (doubling); 0 = never.
+    pub reseed_after: u64,
+    /// Whether the run ends at its first solution.
+    pub stop_at_first: bool,
+}
+
+impl Config {
+    /// Whether the neighbour index of a problem with `n` agents is the spatial hash.
+    pub fn hashed_index(&self, n: usize) -> bool {
+        match self.index {
+            IndexKind::Auto => n <= AUTO_HASH_MAX_AGENTS,
+            IndexKind::Hash => true,
+            IndexKind::Linear => false,
+        }
+    }
+
+    /// Reads the parameters of `settings` for `problem` with the given sampling.
+    pub fn from_settings(
+        problem: &Problem,
+        settings: &Settings,
+        sampling: Sampling,
+    ) -> Result<Config, SolveError> {
+        let preset: Preset = PRESET.read(settings)?;
+        let mut effective = settings.clone();
+        for (name, value) in preset.values(problem) {
+            effective.params.entry(name.into()).or_insert(value);
+        }
+        let s = &effective;
+        let max_steps: u32 = MAX_STEPS.read(s)?;
+        if max_steps == 0 {
+            return Err(SolveError::Settings(
+                "parameter `max_steps`: `0`: expected a positive number of steps".into(),
+            ));
+        }
+        let sigma: f64 = SIGMA.read(s)?;
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            return Err(SolveError::Settings(format!(
+                "parameter `sigma`: `{sigma}`: expected a non-negative number"
+            )));
+        }
+        let n = problem.num_agents() as f64;
+        let g = problem.grid();
+        let gamma: AutoOr = GAMMA.read(s)?;
+        let eta: AutoOr = ETA.read(s)?;
+        Ok(Config {
+            sampling,
+            preset,
+            p_goal: P_GOAL.read::<Probability>(s)?.0,
+            max_steps,
+            sigma,
+            p_uniform: P_UNIFORM.read::<Probability>(s)?.0,
+            neighbours: NEIGHBOURS.read(s)?,
+            gamma: gamma.0.unwrap_or(n * (g.width() + g.height()) as f64 / 2.0),
+            eta: eta.0.unwrap_or(n * max_steps as f64),
+            heuristic: HEURISTIC.read(s)?,
+            index: INDEX.read(s)?,
+            prune: PRUNE.read(s)?,
+            informed: INFORMED.read(s)?,
+            goal_rewire: GOAL_REWIRE.read(s)?,
+            goal_connect: match sampling {
+                Sampling::Uniform => GOAL_CONNECT_MARRT.read(s)?,
+                Sampling::Informed => GOAL_CONNECT_ISMARRT.read(s)?,
+            },
+            shortcut: SHORTCUT.read(s)?,
+            rewire: REWIRE.read(s)?,
+            steer_wait: match sampling {
+                Sampling::Uniform => STEER_WAIT_MARRT.read(s)?,
+                Sampling::Informed => STEER_WAIT_ISMARRT.read(s)?,
+            },
+            warm_start: WARM_START.read(s)?,
+            reseed_after: RESEED_AFTER.read(s)?,
+            stop_at_first: STOP_AT_FIRST.read(s)?,
+        })
+    }
+
+    /// The configuration as `stats` entries, every parameter with its effective value.
+    pub fn to_stats(&self) -> Map<String, Value> {
+        let mut m = Map::new();
+        let mut put = |k: &str, v: Value| {
+            m.insert(k.into(), v);
+        };
+        put("sampling", self.sampling.name().into());
+        put(PRESET.name, self.preset.name().into());
+        put(P_GOAL.name, self.p_goal.into());
+        put(MAX_STEPS.name, self.max_steps.into());
+        if self.sampling == Sampling::Informed {
+            put(SIGMA.name, self.sigma.into());
+            put(P_UNIFORM.name, self.p_uniform.into());
+        }
+        put(NEIGHBOURS.name, self.neighbours.name().into());
+        if self.neighbours == Neighbours::Radius {
+            put(GAMMA.name, self.gamma.into());
+            put(ETA.name, self.eta.into());
+        }
+        put(HEURISTIC.name, self.heuristic.name().into());
+        put(INDEX.name, self.index.name().into());
+        put(PRUNE.name, self.prune.into());
+        put(INFORMED.name, self.informed.into());
+        put(GOAL_REWIRE.name, self.goal_rewire.into());
+        put(GOAL_CONNECT_MARRT.name, self.goal_connect.into());
+        put(SHORTCUT.name, self.shortcut.into());
+        put(REWIRE.name, self.rewire.name().into());
+        put(STEER_WAIT_MARRT.name, self.steer_wait.name().into());
+        put(WARM_START.name, self.warm_start.name().into());
+        put(RESEED_AFTER.name, self.reseed_after.into());
+        if self.stop_at_first {
+            put(STOP_AT_FIRST.name, true.into());
+        }
+        m
+    }
+}

@@ -1,0 +1,89 @@
+//! OA: Standley and Korf's optimal anytime algorithm (IJCAI 2011), the paper's second
+//! baseline.
+//!
+//! Independence detection is optimal because it merges every pair of groups
+//! that cannot be made independent — and merging is what makes it slow. Capping the group
+//! size turns it into a fast suboptimal planner: a pair that may not merge is resolved by
+//! replanning one group around the other's paths as hard constraints, at whatever cost
+//! (still fewest conflicts with the rest). OA runs that with the cap at 1, reports the plan,
+//! then raises the cap to 2, 3, …: each phase first replans optimally every group whose cost
+//! exceeds its proved optimum, then resolves conflicts again — pairs that conflicted before
+//! now merge when the cap allows. The sum of the groups' proved optima is a lower bound of
+//! the team's optimum, so as soon as a plan costs that sum it is optimal and OA stops; with
+//! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal.
+
+use crate::model::Problem;
+use crate::solver::{Settings, SolveContext, SolveError, Solver};
+
+use crate::search::joint::{self as joint, Budget};
+use super::odid::{Independence, Resolution};
+
+/// The optimal anytime algorithm (`--algorithm oa`).
+pub struct OptimalAnytime;
+
+impl Solver for OptimalAnytime {
+    fn name(&self) -> &'static str {
+        "oa"
+    }
+
+    fn description(&self) -> &'static str {
+        "Standley & Korf's optimal anytime: ID with a growing group-size cap (anytime, optimal)"
+    }
+
+    fn capabilities(&self) -> crate::solver::Capabilities {
+        crate::solver::Capabilities {
+            proves_optimality: true,
+            anytime: true,
+            meant_for: (1, 64),
+            max_agents: Some(joint::MAX_GROUP),
+            ..crate::solver::Capabilities::DEFAULT
+        }
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        joint::check(settings)?;
+        let mut budget = Budget::new(ctx, settings.max_iterations);
+        let mut id = Independence::new(problem, joint::node_cap(settings));
+        let n = problem.num_agents();
+        let mut cap = 1;
+        let mut end = match id.init(&mut budget) {
+            Ok(()) => Resolution::Solved,
+            Err(e) => e,
+        };
+        while end == Resolution::Solved || end == Resolution::CapTooSmall {
+            end = id.resolve(cap, &mut budget);
+            ctx.set_stat("group_cap", cap as u64);
+            if end == Resolution::Solved {
+                ctx.offer(id.plan_now());
+                if id.cost() == id.lower_bound() {
+                    ctx.prove_optimal();
+                    break;
+                }
+            }
+            // Groups beyond what the joint-state search holds are never formed.
+            if !matches!(end, Resolution::Solved | Resolution::CapTooSmall)
+                || cap >= n.min(joint::MAX_GROUP)
+            {
+                break;
+            }
+            cap += 1;
+            if let Err(e) = id.reoptimise(&mut budget) {
+                end = e;
+            }
+        }
+        budget.report();
+        id.report(ctx);
+        match end {
+            Resolution::Infeasible => ctx.prove_infeasible(),
+            Resolution::NodeLimit => ctx.set_stat("stopped_by", "max_nodes"),
+            Resolution::TooLarge(n) => return Err(joint::too_large(n)),
+            _ => {}
+        }
+        Ok(())
+    }
+}

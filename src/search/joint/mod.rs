@@ -1,0 +1,91 @@
+//! The joint-state A\* machinery shared by JA, OD, ID and OA.
+//!
+//! All four baselines are the same A\* over the joint states of a *group* of agents — the
+//! whole team for JA and OD, a subset for ID and OA — differing only in how a state is
+//! expanded ([`Expansion::Joint`]: every combination of moves at once;
+//! [`Expansion::Decomposed`]: one agent's move per expansion, Standley's operator
+//! decomposition) and in what the group must respect: the other groups' fixed paths, as hard
+//! constraints or as a conflict-avoidance count (both a
+//! [`crate::search::spacetime::PathTable`]). The cost is the paper's
+//! ([`crate::model::Objective::Cost`]: a wait on one's own goal is free), the heuristic the
+//! sum of the agents' BFS distances (admissible and consistent), and the pieces are:
+//!
+//! - [`budget`] — the termination condition and counters shared by a solve's searches
+//!   (`max_iterations` counts expansions; `max_nodes` caps the states one search stores);
+//! - [`table`] — packed states in a flat arena with a deterministic hash index (closed set);
+//! - [`search`] — the search itself and its outcome.
+//!
+//! A group has at most [`MAX_GROUP`] agents; a larger one is an unsupported input.
+
+pub mod budget;
+pub mod search;
+pub mod table;
+
+pub use budget::{Budget, Stats};
+pub use search::{Expansion, Found, GroupOutcome, GroupQuery, GroupSearch, MAX_GROUP};
+
+use crate::search::spacetime::PathTable;
+
+use crate::solver::{Settings, SolveError};
+
+/// The node cap of one search when `settings.max_nodes` is unset: 4 million stored states,
+/// about 50–110 bytes each with the hash slots and the open list (1–10 agents), so a few
+/// hundred MB at most — enough for every search that can finish within seconds.
+pub const DEFAULT_MAX_NODES: u64 = 4_000_000;
+
+/// The node cap of each search under `settings`.
+pub fn node_cap(settings: &Settings) -> usize {
+    settings
+        .max_nodes
+        .unwrap_or(DEFAULT_MAX_NODES)
+        .min(u32::MAX as u64 / 2) as usize
+}
+
+/// Rejects settings these solvers cannot use.
+pub fn check(settings: &Settings) -> Result<(), SolveError> {
+    if settings.max_nodes == Some(0) {
+        return Err(SolveError::Settings("max_nodes must be at least 1".into()));
+    }
+    Ok(())
+}
+
+/// Solves the whole team as one group (JA, OD): offers the optimal plan and proves it
+/// optimal, proves infeasibility when the finite joint space is exhausted, or stops.
+pub fn solve_whole(
+    problem: &crate::Problem,
+    settings: &Settings,
+    ctx: &crate::SolveContext,
+    expansion: Expansion,
+) -> Result<(), SolveError> {
+    check(settings)?;
+    let agents: Vec<usize> = (0..problem.num_agents()).collect();
+    let mut search = GroupSearch::new(problem);
+    let mut budget = Budget::new(ctx, settings.max_iterations);
+    let query = GroupQuery {
+        agents: &agents,
+        expansion,
+        cost_cap: None,
+        node_cap: node_cap(settings),
+    };
+    let none = PathTable::new(problem.grid(), problem.rule());
+    let outcome = search.search(&query, &none, &none, &mut budget);
+    budget.report();
+    match outcome {
+        GroupOutcome::Found(found) => {
+            ctx.offer(crate::Plan::new(found.paths));
+            ctx.prove_optimal();
+        }
+        GroupOutcome::Exhausted => ctx.prove_infeasible(),
+        GroupOutcome::NodeLimit => ctx.set_stat("stopped_by", "max_nodes"),
+        GroupOutcome::Stopped => {}
+        GroupOutcome::TooLarge => return Err(too_large(agents.len())),
+    }
+    Ok(())
+}
+
+/// The error of a group larger than one search can hold.
+pub fn too_large(agents: usize) -> SolveError {
+    SolveError::Unsupported(format!(
+        "a group of {agents} agents: the joint-state search plans at most {MAX_GROUP} together"
+    ))
+}

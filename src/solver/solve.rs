@@ -1,0 +1,158 @@
+//! A whole solve, from settings to the result line: what every solver's answer needs and no
+//! solver repeats — the checks of the settings and the instance, the instant `infeasible`
+//! answer for an unreachable goal, panic containment, the validator's check of the returned
+//! plan, the metrics, and the plan written back as coordinates (see [`crate::format::result`]).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use super::context::Gathered;
+use super::{Proof, Settings, SolveContext, SolveError, Solver, check_settings};
+use crate::format::result_line::{SolveResult, Status};
+use crate::model::{Instance, Objective, Plan, Problem, validate};
+
+/// Rounds milliseconds to microsecond precision, for readable result lines.
+pub fn round_ms(ms: f64) -> f64 {
+    (ms * 1e3).round() / 1e3
+}
+
+/// Solves `problem` with `solver` and assembles its checked result line.
+pub fn solve(problem: &Problem, solver: &dyn Solver, settings: &Settings) -> SolveResult {
+    solve_with_cancel(problem, solver, settings, Arc::new(AtomicBool::new(false)))
+}
+
+/// [`solve`] with an external cancel flag (Ctrl-C, a portfolio, a front end shutting down).
+pub fn solve_with_cancel(
+    problem: &Problem,
+    solver: &dyn Solver,
+    settings: &Settings,
+    cancel: Arc<AtomicBool>,
+) -> SolveResult {
+    let instance = problem.instance();
+    let mut result = SolveResult::new(instance.name(), solver.name(), settings.seed);
+    result.num_agents = Some(instance.num_agents());
+    result.width = Some(instance.grid().width());
+    result.height = Some(instance.grid().height());
+    result.separation = Some(instance.separation());
+    result.stats = settings.to_stats();
+
+    let checked = check_settings(solver, settings).and_then(|()| {
+        solver
+            .capabilities()
+            .check_agents(solver.name(), instance.num_agents())
+    });
+    if let Err(e) = checked {
+        result.status = Status::Error;
+        result.error = Some(e.to_string());
+        return result;
+    }
+    // The clock starts before the lower bound, which grows the distance tables: they count,
+    // and the bound gives up at the deadline (then the line's `lower_bound` is null, unless the
+    // solver's plan needed the tables anyway).
+    let ctx = SolveContext::new(problem, settings, cancel).finishing_a_result_line();
+    if let Some(agent) = problem.unreachable_agent() {
+        result.status = Status::Infeasible;
+        result
+            .stats
+            .insert("unreachable_agent".into(), agent.into());
+        result.time_ms = round_ms(ctx.elapsed_ms());
+        return result;
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(problem, settings, &ctx)));
+    let start = ctx.start();
+    result.time_ms = round_ms(ctx.elapsed_ms());
+    result.lower_bound = problem.known_lower_bound().flatten();
+    let failure = match outcome {
+        Ok(Ok(())) => None,
+        Ok(Err(e)) => Some(e),
+        Err(panic) => Some(SolveError::Internal(format!(
+            "solver panicked: {}",
+            panic
+                .downcast_ref::<String>()
+                .map(String::as_str)
+                .or_else(|| panic.downcast_ref::<&str>().copied())
+                .unwrap_or("(no message)")
+        ))),
+    };
+    let gathered = ctx.into_gathered();
+    result.stats.extend(gathered.stats);
+    if gathered.trace_by.iter().any(|t| !t.is_empty()) {
+        result
+            .stats
+            .insert("trace_by".into(), gathered.trace_by.clone().into());
+    }
+    if let Some(e) = failure {
+        result.status = Status::Error;
+        result.error = Some(e.to_string());
+        return result;
+    }
+    let Gathered {
+        best, trace, proof, ..
+    } = gathered;
+    match best {
+        Some(plan) => {
+            record_plan(&mut result, problem, solver, settings, plan, trace, proof);
+            // Checking and converting a large plan takes time of its own: it counts.
+            result.time_ms = round_ms(start.elapsed().as_secs_f64() * 1e3);
+        }
+        None if proof == Proof::Infeasible => result.status = Status::Infeasible,
+        None => result.status = Status::Timeout,
+    }
+    result
+}
+
+/// Validates the best plan and writes it, its metrics and its trace into `result`; a plan the
+/// validator rejects makes the result an internal error, never a silent bad answer.
+fn record_plan(
+    result: &mut SolveResult,
+    problem: &Problem,
+    solver: &dyn Solver,
+    settings: &Settings,
+    mut plan: Plan,
+    trace: Vec<super::TracePoint>,
+    proof: Proof,
+) {
+    plan.trim();
+    let instance = problem.instance();
+    let m = match validate(instance, &plan) {
+        Ok(m) => m,
+        Err(e) => {
+            result.status = Status::Error;
+            result.error = Some(
+                SolveError::Internal(format!("{} returned an invalid plan: {e}", solver.name()))
+                    .to_string(),
+            );
+            return;
+        }
+    };
+    result.status = Status::Solved;
+    // A plan's tables are grown to every start anyway, so the bound costs little here even
+    // when the deadline cut it short before the search.
+    result.lower_bound = problem.lower_bound();
+    result.cost = Some(m.cost);
+    result.soc = Some(m.soc);
+    result.makespan = Some(m.makespan);
+    result.optimal = proof == Proof::Optimal
+        || (settings.objective == Objective::Cost && Some(m.cost) == result.lower_bound);
+    result.first_cost = trace.first().map(|t| t.1);
+    result.first_solution_ms = trace.first().map(|t| t.0);
+    result.best_solution_ms = trace.last().map(|t| t.0);
+    result.trace = trace;
+    result.paths = Some(coordinates(instance, &plan));
+}
+
+/// A plan's paths as `[x, y]` pairs, the result line's form.
+fn coordinates(instance: &Instance, plan: &Plan) -> Vec<Vec<[i64; 2]>> {
+    plan.paths
+        .iter()
+        .map(|p| {
+            p.iter()
+                .map(|&c| {
+                    let (x, y) = instance.grid().xy(c);
+                    [i64::from(x), i64::from(y)]
+                })
+                .collect()
+        })
+        .collect()
+}
