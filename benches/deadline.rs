@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 use marrt::engine::Source;
 use marrt::generate::SetSpec;
-use marrt::{Problem, Settings, load_scenario, solve, algorithms::REGISTRY};
+use marrt::{Problem, Settings, algorithms::REGISTRY, load_scenario, solve};
 
 struct Options {
     limit: Duration,

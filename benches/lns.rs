@@ -12,12 +12,12 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use bundled::movingai_problem;
-use marrt::rng::rng_for;
-use marrt::solver::StopCheck;
 use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
 use marrt::algorithms::lns::size::{Size, Sizer};
 use marrt::algorithms::lns::worker::Worker;
 use marrt::algorithms::pp::first_plan;
+use marrt::rng::rng_for;
+use marrt::solver::StopCheck;
 use marrt::{Objective, Settings, SolveContext};
 
 fn main() {

@@ -6,8 +6,8 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use marrt::generate::{SetSpec, paper_instance};
 use marrt::algorithms::pp::first_plan;
+use marrt::generate::{SetSpec, paper_instance};
 use marrt::{Problem, Settings, SolveContext};
 
 fn main() {

@@ -10,9 +10,9 @@ use std::time::Duration;
 
 use divan::Bencher;
 use divan::counter::ItemsCount;
+use marrt::algorithms::marrt::index::Index;
 use marrt::generate::{SetSpec, paper_instance};
 use marrt::rng::{below, rng_for};
-use marrt::algorithms::marrt::index::Index;
 use marrt::{Grid, Problem, Settings, Status};
 
 fn main() {

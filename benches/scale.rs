@@ -11,8 +11,8 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bundled::movingai_problem;
-use marrt::rng::{below, rng_for};
 use marrt::algorithms::lacam::PibtStepper;
+use marrt::rng::{below, rng_for};
 use marrt::{Agent, DistanceTable, Grid, Instance, Problem, Settings, solve_by_name};
 
 fn main() {

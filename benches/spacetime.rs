@@ -9,8 +9,8 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use marrt::model::DistanceTable;
+use marrt::search::spacetime::{Free, Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
 use marrt::solver::StopCheck;
-use marrt::search::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner};
 use marrt::{Cell, Grid, Instance, Objective, Problem, Settings, SolveContext};
 
 fn main() {
@@ -89,7 +89,7 @@ fn query(b: divan::Bencher, n: usize, mode: Mode) {
         &Settings::default(),
         Arc::new(AtomicBool::new(false)),
     );
-    let mut planner = Planner::new();
+    let mut planner = PathPlanner::new();
     b.bench_local(|| {
         let mut stop = StopCheck::new(&ctx, None);
         let out = planner.search(mode, &q, &table, &Free, &mut stop);
@@ -161,7 +161,7 @@ fn door(b: divan::Bencher, mode: Mode) {
         max_nodes: usize::MAX,
     };
     let ctx = SolveContext::new(&problem, &no_limit(), Arc::new(AtomicBool::new(false)));
-    let mut planner = Planner::new();
+    let mut planner = PathPlanner::new();
     b.bench_local(|| {
         let mut stop = StopCheck::new(&ctx, None);
         let out = planner.search(mode, &q, &table, &Free, &mut stop);

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use common::oracle::{OracleObjective, optimum};
-use marrt::{Agent, Grid, Instance, Problem, Settings, Status, solve, algorithms::REGISTRY};
+use marrt::{Agent, Grid, Instance, Problem, Settings, Status, algorithms::REGISTRY, solve};
 use proptest::prelude::*;
 
 /// Shape, obstacles, separation, agents and a seed for placing them.

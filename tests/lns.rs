@@ -223,11 +223,11 @@ fn bad_parameters_are_errors_naming_the_parameter() {
 /// starts from the plan's cost.
 #[test]
 fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
-    use marrt::rng::rng_for;
-    use marrt::solver::StopCheck;
     use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
     use marrt::algorithms::lns::size::{Size, Sizer};
     use marrt::algorithms::lns::worker::Worker;
+    use marrt::rng::rng_for;
+    use marrt::solver::StopCheck;
 
     let problem = Problem::new(movingai("random-32-32-10", 100, 0.5));
     let s = settings(10_000, &[]);

@@ -12,10 +12,10 @@ use std::sync::atomic::AtomicBool;
 
 use common::too_close;
 use marrt::model::separation::min_distance_sq;
-use marrt::solver::StopCheck;
 use marrt::search::spacetime::{
-    Free, HardConstraints, Mode, PathOutcome, PathQuery, PathTable, Planner, SoftConstraints,
+    Free, HardConstraints, Mode, PathOutcome, PathPlanner, PathQuery, PathTable, SoftConstraints,
 };
+use marrt::solver::StopCheck;
 use marrt::{Cell, Grid, Instance, Move, Objective, Problem, Settings, SolveContext};
 
 /// splitmix64: the test's own random numbers.
@@ -207,7 +207,7 @@ fn plan(case: &Case, mode: Mode) -> (PathOutcome, Vec<Cell>) {
     };
     let ctx = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
     let mut stop = StopCheck::new(&ctx, None);
-    let mut planner = Planner::new();
+    let mut planner = PathPlanner::new();
     let out = planner.search(mode, &q, &table, &Free, &mut stop);
     (out, planner.path.clone())
 }
@@ -290,7 +290,7 @@ fn a_bound_prunes_and_a_node_cap_stops() {
             };
             let ctx = SolveContext::new(p, &Settings::default(), Arc::new(AtomicBool::new(false)));
             let mut stop = StopCheck::new(&ctx, None);
-            let mut planner = Planner::new();
+            let mut planner = PathPlanner::new();
             // Only paths cheaper than the optimum are wanted: there are none.
             assert_eq!(
                 planner.search(mode, &q, &table, &Free, &mut stop),

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use common::oracle::{OracleObjective, optimum};
-use marrt::{Grid, Instance, Problem, Settings, Status, solve, algorithms::REGISTRY};
+use marrt::{Grid, Instance, Problem, Settings, Status, algorithms::REGISTRY, solve};
 
 /// A straight corridor of `len` free cells, vertical (`column`) or horizontal.
 fn corridor(len: u32, column: bool, agents: &[(i64, i64)], sep: f64) -> Instance {

@@ -21,8 +21,8 @@
 //! no more and leaves the improving to others.
 
 use crate::model::{Problem, SeparationRule};
-use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
 use crate::search::retime::retime;
+use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
 
 use super::lacam::{Exhausted, search, with_anytime};
 

@@ -15,8 +15,8 @@
 use crate::model::Problem;
 use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
-use crate::search::joint::{self as joint, Budget};
 use super::odid::{Independence, Resolution};
+use crate::search::joint::{self as joint, Budget};
 
 /// The optimal anytime algorithm (`--algorithm oa`).
 pub struct OptimalAnytime;

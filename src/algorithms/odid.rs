@@ -19,8 +19,10 @@ use rustc_hash::FxHashSet;
 use crate::model::{Cell, Objective, Plan, Problem, cell_at, trim_final_waits};
 use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
-use crate::search::joint::{self as joint, Budget, Expansion, GroupOutcome, GroupQuery, GroupSearch};
-use crate::search::spacetime::{Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
+use crate::search::joint::{
+    self as joint, Budget, Expansion, GroupOutcome, GroupQuery, GroupSearch,
+};
+use crate::search::spacetime::{Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
 
 /// One independence group: agents planned together.
 #[derive(Clone, Debug)]

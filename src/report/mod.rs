@@ -1,7 +1,7 @@
 //! The experiment report: summary statistics, the paper's two figures, and a picture of any
 //! solution.
 //!
-//! A report is a pure function of result lines ([`crate::format::result`]), from any front end
+//! A report is a pure function of result lines ([`crate::format::result_line`]), from any front end
 //! and any number of files. [`analyse`] turns them into one [`Analysis`]; the Markdown, the
 //! JSON and both figures are drawn from it, and [`write_report`] writes them into a directory.
 

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use parking_lot::Mutex;
 use serde_json::{Map, Value};
 
-use super::solve::round_ms;
+use super::checked::round_ms;
 use super::{Settings, Termination};
 use crate::model::{Cell, Objective, Plan, Problem};
 

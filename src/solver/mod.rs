@@ -13,17 +13,17 @@
 //!   one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
 //! - [`capabilities`] — what a solver declares about itself ([`Capabilities`]);
-//! - [`solve`](mod@solve) — [`solve`](fn@solve): from settings to the result line.
+//! - [`checked`] — [`solve`](fn@solve): from settings to the result line.
 
 pub mod capabilities;
+pub mod checked;
 pub mod context;
-pub mod solve;
 pub mod settings;
 pub mod termination;
 
 pub use capabilities::{Capabilities, Incumbent};
+pub use checked::{round_ms, solve, solve_with_cancel};
 pub use context::{Proof, SolveContext, TracePoint};
-pub use solve::{round_ms, solve, solve_with_cancel};
 pub use settings::{Param, Settings, SettingsBuilder};
 pub use termination::{CHECK_EVERY, StopCheck, Termination};
 

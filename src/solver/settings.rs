@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use serde_json::{Map, Value};
 
-use super::solve::round_ms;
+use super::checked::round_ms;
 use super::{SolveError, Solver, check_settings};
 use crate::model::Objective;
 

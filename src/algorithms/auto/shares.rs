@@ -31,7 +31,7 @@ use std::time::Duration;
 
 /// One member's account.
 #[derive(Clone, Debug)]
-struct Share {
+struct FairShare {
     used: Duration,
     slice: Duration,
     /// Turns in a row that gave nothing.
@@ -51,7 +51,7 @@ struct Share {
 /// The accounts of a schedule's members, indexed as the schedule's order.
 #[derive(Clone, Debug)]
 pub(super) struct Shares {
-    members: Vec<Share>,
+    members: Vec<FairShare>,
     backoff: f64,
     recorded: u64,
 }
@@ -60,7 +60,7 @@ impl Shares {
     /// `n` members that have not run, each with a first slice of `first`; `backoff` ≥ 1 is
     /// what each fruitless turn in a row multiplies a claim by.
     pub(super) fn new(n: usize, first: Duration, backoff: f64) -> Shares {
-        let share = Share {
+        let share = FairShare {
             used: Duration::ZERO,
             slice: first,
             fruitless: 0,
@@ -167,7 +167,7 @@ mod tests {
 
     /// One turn of a simulated schedule on one thread.
     #[derive(Debug)]
-    struct Turn {
+    struct SimTurn {
         member: usize,
         start: Duration,
         slice: Duration,
@@ -180,7 +180,7 @@ mod tests {
         mut shares: Shares,
         horizon: Duration,
         mut gives: impl FnMut(usize, Duration) -> (bool, bool),
-    ) -> Vec<Turn> {
+    ) -> Vec<SimTurn> {
         let mut clock = Duration::ZERO;
         let mut turns = Vec::new();
         while clock < horizon {
@@ -189,7 +189,7 @@ mod tests {
             };
             let slice = shares.slice(k);
             let (fruitful, done) = gives(k, slice);
-            turns.push(Turn {
+            turns.push(SimTurn {
                 member: k,
                 start: clock,
                 slice,
@@ -204,7 +204,7 @@ mod tests {
     }
 
     /// The time `member` has had in `turns` up to (not including) `until`.
-    fn used_by(turns: &[Turn], member: usize, until: Duration) -> Duration {
+    fn used_by(turns: &[SimTurn], member: usize, until: Duration) -> Duration {
         turns
             .iter()
             .filter(|t| t.member == member && t.start < until)
@@ -217,7 +217,7 @@ mod tests {
         let horizon = FIRST * 4096;
         // Member 0 gives a cheaper plan every turn, member 1 never.
         let turns = simulate(Shares::new(2, FIRST, 2.0), horizon, |k, _| (k == 0, false));
-        let idle: Vec<&Turn> = turns.iter().filter(|t| t.member == 1).collect();
+        let idle: Vec<&SimTurn> = turns.iter().filter(|t| t.member == 1).collect();
         assert!(idle.len() >= 4, "{turns:?}");
         // Its share of the time up to each of its turns shrinks, turn after turn...
         let shares: Vec<f64> = idle

@@ -18,10 +18,8 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use crate::model::{Cell, Objective, Plan, Problem};
+use crate::search::spacetime::{Free, Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
 use crate::solver::{SolveContext, SolveError, StopCheck};
-use crate::search::spacetime::{
-    Free, Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner,
-};
 
 use super::conflict::{Cardinality, Conflict, first_conflict};
 use super::constraint::{Constraint, ConstraintTable};
@@ -47,7 +45,7 @@ struct PathRec {
     mdd: Option<Mdd>,
 }
 
-struct Node {
+struct CtNode {
     parent: u32,
     /// The agent the new constraint is on (`u32::MAX` at the root).
     agent: u32,
@@ -62,7 +60,7 @@ struct Node {
 
 /// The counters reported in `stats`.
 #[derive(Default, Debug)]
-struct Counters {
+struct CbsCounters {
     generated: u64,
     expanded: u64,
     low_level_calls: u64,
@@ -75,11 +73,11 @@ struct Counters {
 }
 
 /// The search state of one solve.
-pub struct Search<'a> {
+pub struct CbsSearch<'a> {
     problem: &'a Problem,
     objective: Objective,
     opts: Options,
-    nodes: Vec<Node>,
+    nodes: Vec<CtNode>,
     paths: Vec<PathRec>,
     open: BinaryHeap<Reverse<(u64, usize, u32)>>,
     low: PathPlanner,
@@ -88,7 +86,7 @@ pub struct Search<'a> {
     /// and which stored path of each agent it holds (`u32::MAX`: none).
     cat: PathTable<'a>,
     cat_paths: Vec<u32>,
-    n: Counters,
+    n: CbsCounters,
 }
 
 /// How one low-level search ended.
@@ -111,10 +109,10 @@ pub enum TreeOutcome {
     Stopped,
 }
 
-impl<'a> Search<'a> {
+impl<'a> CbsSearch<'a> {
     /// A search of `problem` under `objective`.
-    pub fn new(problem: &'a Problem, objective: Objective, opts: Options) -> Search<'a> {
-        Search {
+    pub fn new(problem: &'a Problem, objective: Objective, opts: Options) -> CbsSearch<'a> {
+        CbsSearch {
             problem,
             objective,
             opts,
@@ -125,7 +123,7 @@ impl<'a> Search<'a> {
             mdd: MddBuilder::default(),
             cat: PathTable::new(problem.grid(), problem.rule()),
             cat_paths: vec![u32::MAX; problem.num_agents()],
-            n: Counters::default(),
+            n: CbsCounters::default(),
         }
     }
 
@@ -183,7 +181,7 @@ impl<'a> Search<'a> {
         }
         ctx.set_stat("root_cost", cost);
         self.add_node(
-            Node {
+            CtNode {
                 parent: u32::MAX,
                 agent: u32::MAX,
                 constraint: Constraint::Vertex {
@@ -307,7 +305,7 @@ impl<'a> Search<'a> {
         agent: usize,
         c: Constraint,
         stop: &mut StopCheck<'_>,
-    ) -> Option<Node> {
+    ) -> Option<CtNode> {
         let mut list = vec![c];
         self.constraints_of(id, agent, &mut list);
         let table = ConstraintTable::new(self.problem.goal(agent), &list);
@@ -336,7 +334,7 @@ impl<'a> Search<'a> {
             }
         }
         let cost = parent.cost - old + new;
-        Some(Node {
+        Some(CtNode {
             parent: id as u32,
             agent: agent as u32,
             constraint: c,
@@ -350,7 +348,7 @@ impl<'a> Search<'a> {
     }
 
     /// Pushes a node; a conflict-free one is a valid plan and is offered at once.
-    fn add_node(&mut self, node: Node, ctx: &SolveContext) {
+    fn add_node(&mut self, node: CtNode, ctx: &SolveContext) {
         let id = self.nodes.len();
         let valid = node.conflicts.is_empty();
         self.nodes.push(node);

@@ -166,10 +166,10 @@ impl MddBuilder {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DistanceTable, Grid, SeparationRule};
-    use crate::solver::{Settings, SolveContext, StopCheck};
     use crate::algorithms::cbs::constraint::Constraint;
-    use crate::search::spacetime::{Free, Mode, PathOutcome, Planner};
+    use crate::model::{DistanceTable, Grid, SeparationRule};
+    use crate::search::spacetime::{Free, Mode, PathOutcome, PathPlanner};
+    use crate::solver::{Settings, SolveContext, StopCheck};
 
     /// Plans `start → goal` on an open 3×2 grid under `constraints` and builds the MDD of the
     /// optimal cost; returns the path, its cost and the MDD.
@@ -205,7 +205,7 @@ mod tests {
         .unwrap();
         let problem = crate::Problem::new(inst);
         let ctx = SolveContext::new(&problem, &Settings::default(), Default::default());
-        let mut planner = Planner::new();
+        let mut planner = PathPlanner::new();
         let mut stop = StopCheck::new(&ctx, None);
         let PathOutcome::Found { cost, .. } =
             planner.search(Mode::AStar, &q, &table, &Free, &mut stop)

@@ -1,4 +1,4 @@
-//! Conflict-Based Search (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
+//! Conflict-Based CbsSearch (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
 //! the project's separation rule and both objectives.
 //!
 //! Plan each agent alone and resolve the conflicts between their paths lazily,
@@ -31,9 +31,9 @@ pub mod mdd;
 use crate::model::{Objective, Problem};
 use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
-use high_level::{Options, Search, TreeOutcome};
+use high_level::{CbsSearch, Options, TreeOutcome};
 
-/// Conflict-Based Search, registered as `cbs`.
+/// Conflict-Based CbsSearch, registered as `cbs`.
 pub struct Cbs;
 
 const PARAMS: &[Param] = &[PRIORITIZE, BYPASS, HEURISTIC, CAT];
@@ -61,27 +61,27 @@ const CAT: Param = Param {
 
 /// The high-level heuristic added to a constraint-tree node's cost.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Heuristic {
+pub enum CbsHeuristic {
     /// None: nodes are ordered by cost.
     None,
     /// A minimum vertex cover of the node's cardinal-conflict graph (Felner et al. 2018).
     Cg,
 }
 
-impl std::fmt::Display for Heuristic {
+impl std::fmt::Display for CbsHeuristic {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
-            Heuristic::None => "none",
-            Heuristic::Cg => "cg",
+            CbsHeuristic::None => "none",
+            CbsHeuristic::Cg => "cg",
         })
     }
 }
 
-impl std::str::FromStr for Heuristic {
+impl std::str::FromStr for CbsHeuristic {
     type Err = String;
 
-    fn from_str(text: &str) -> Result<Heuristic, String> {
-        [Heuristic::None, Heuristic::Cg]
+    fn from_str(text: &str) -> Result<CbsHeuristic, String> {
+        [CbsHeuristic::None, CbsHeuristic::Cg]
             .into_iter()
             .find(|h| h.to_string() == text)
             .ok_or_else(|| "expected `none` or `cg`".to_owned())
@@ -94,7 +94,7 @@ impl Cbs {
         Ok(Options {
             prioritize: PRIORITIZE.read(settings)?,
             bypass: BYPASS.read(settings)?,
-            cg: HEURISTIC.read::<Heuristic>(settings)? == Heuristic::Cg,
+            cg: HEURISTIC.read::<CbsHeuristic>(settings)? == CbsHeuristic::Cg,
             cat: CAT.read(settings)?,
         })
     }
@@ -106,7 +106,7 @@ impl Solver for Cbs {
     }
 
     fn description(&self) -> &'static str {
-        "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
+        "Conflict-Based CbsSearch (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
     }
 
     fn capabilities(&self) -> crate::solver::Capabilities {
@@ -132,7 +132,7 @@ impl Solver for Cbs {
         ctx: &SolveContext,
     ) -> Result<(), SolveError> {
         let opts = Cbs::options(settings)?;
-        let mut search = Search::new(problem, settings.objective, opts);
+        let mut search = CbsSearch::new(problem, settings.objective, opts);
         match search.run(ctx, settings.max_nodes, settings.max_iterations)? {
             TreeOutcome::Optimal | TreeOutcome::Stopped => {}
             TreeOutcome::Exhausted => ctx.prove_infeasible(),

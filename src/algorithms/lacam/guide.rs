@@ -25,8 +25,8 @@ use std::time::Instant;
 
 use crate::model::{Cell, DistanceTable, Grid, Problem, SeparationRule};
 use crate::rng::{Rng, shuffle};
-use crate::solver::StopCheck;
 use crate::search::spacetime::{PathTable, SoftConstraints};
+use crate::solver::StopCheck;
 
 /// No cell: not yet reached by the search.
 const UNSEEN: u32 = u32::MAX;

@@ -48,7 +48,7 @@ use crate::solver::{
 
 use guide::Guide;
 
-use search::{Search, SearchOutcome};
+use search::{ConfigSearch, SearchOutcome};
 
 /// LaCAM\*: configuration search with PIBT successors, complete and anytime.
 pub struct Lacam;
@@ -264,7 +264,7 @@ pub(super) fn search(
         None
     };
     let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, no_rotations);
-    let mut search = Search::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
+    let mut search = ConfigSearch::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
     let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
     let memory_mb: u64 = MEMORY_MB.read(settings)?;
     let memory = usize::try_from(memory_mb.saturating_mul(1 << 20)).unwrap_or(usize::MAX);

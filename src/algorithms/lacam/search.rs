@@ -38,7 +38,7 @@ pub(super) const PLAN_CHECK_EVERY: usize = 256;
 const NODE_HEAP_BYTES: usize = 96;
 
 /// One configuration's search state.
-struct Node {
+struct ConfigNode {
     parent: u32,
     g: u64,
     h: u64,
@@ -49,9 +49,9 @@ struct Node {
 }
 
 /// A constraint: the agent at `depth - 1` of the node's order goes to `at`, plus its
-/// parent's constraints. Constraint 0 (depth 0, no agent) is every tree's root.
+/// parent's constraints. LowConstraint 0 (depth 0, no agent) is every tree's root.
 #[derive(Clone, Copy)]
-struct Constraint {
+struct LowConstraint {
     parent: u32,
     who: u32,
     at: Cell,
@@ -67,9 +67,9 @@ pub(super) enum SearchOutcome {
     Stopped,
 }
 
-/// Counters for the result's `stats`.
+/// LacamCounters for the result's `stats`.
 #[derive(Default, Debug)]
-pub(super) struct Counters {
+pub(super) struct LacamCounters {
     pub expansions: u64,
     pub pibt_failures: u64,
     pub rewired: u64,
@@ -77,20 +77,20 @@ pub(super) struct Counters {
 }
 
 /// The state of one LaCAM* search.
-pub(super) struct Search<'a> {
+pub(super) struct ConfigSearch<'a> {
     grid: &'a Grid,
     n: usize,
     goals: Vec<Cell>,
     dist: Vec<&'a DistanceTable>,
     table: ConfigTable,
-    nodes: Vec<Node>,
+    nodes: Vec<ConfigNode>,
     /// PIBT's dynamic priority of agent `i` in a node is `waited + frac[i]`: the steps
     /// since it was last on its goal (`n` per node, saturating) plus a fixed fraction.
     waited: Rows,
     /// Scratch: a node's `waited` row being built.
     wait_row: Vec<u16>,
     frac: Vec<f32>,
-    constraints: Vec<Constraint>,
+    constraints: Vec<LowConstraint>,
     pibt: Pibt<'a>,
     rng: Rng,
     restart_rate: f64,
@@ -111,13 +111,13 @@ pub(super) struct Search<'a> {
     /// Scratch: a drawn successor not (yet) the best.
     drawn: Vec<Cell>,
     queue: VecDeque<u32>,
-    /// Counters.
-    pub counters: Counters,
+    /// LacamCounters.
+    pub counters: LacamCounters,
     /// Whether the memory budget ended the search.
     pub memory_capped: bool,
 }
 
-impl<'a> Search<'a> {
+impl<'a> ConfigSearch<'a> {
     /// A search from the problem's starts; `dist` holds every agent's table, `pibt` makes
     /// the successors under its own rule (the problem's, or the classic one for a plan to be
     /// retimed).
@@ -134,7 +134,7 @@ impl<'a> Search<'a> {
         let goals: Vec<Cell> = (0..n).map(|i| problem.goal(i)).collect();
         let starts: Vec<Cell> = (0..n).map(|i| problem.start(i)).collect();
         let cells = problem.grid().free_cells().len() as f32 + 1.0;
-        let mut s = Search {
+        let mut s = ConfigSearch {
             grid: problem.grid(),
             n,
             pibt,
@@ -149,7 +149,7 @@ impl<'a> Search<'a> {
                 .zip(&dist)
                 .map(|(&c, d)| d.get(c) as f32 / cells)
                 .collect(),
-            constraints: vec![Constraint {
+            constraints: vec![LowConstraint {
                 parent: NONE,
                 who: NONE,
                 at: Cell::NONE,
@@ -167,7 +167,7 @@ impl<'a> Search<'a> {
             succ: Vec::with_capacity(n),
             drawn: Vec::with_capacity(n),
             queue: VecDeque::new(),
-            counters: Counters::default(),
+            counters: LacamCounters::default(),
             memory_capped: false,
             goals,
             dist,
@@ -175,7 +175,7 @@ impl<'a> Search<'a> {
         s.table.find_or_insert(&starts);
         s.waited.push(&s.wait_row);
         let h = s.h(&starts);
-        s.nodes.push(Node {
+        s.nodes.push(ConfigNode {
             parent: NONE,
             g: 0,
             h,
@@ -256,16 +256,16 @@ impl<'a> Search<'a> {
     pub fn bytes(&self) -> usize {
         let per_node = self.table.bytes_per_config()
             + std::mem::size_of::<u16>() * self.n
-            + std::mem::size_of::<Node>()
+            + std::mem::size_of::<ConfigNode>()
             + NODE_HEAP_BYTES;
-        self.nodes.len() * per_node + self.constraints.len() * std::mem::size_of::<Constraint>()
+        self.nodes.len() * per_node + self.constraints.len() * std::mem::size_of::<LowConstraint>()
     }
 
     /// Searches until exhausted or `stop` says stop, calling `on_plan` whenever the goal's
     /// cost falls (the first time it is reached, then after each rewiring that lowers it);
     /// `on_plan` returning false stops the search. It also stops at `max_nodes`
     /// configurations, and, once it has a plan, when it holds `memory` bytes
-    /// ([`Search::bytes`]; `memory_capped` then says so): refining a plan is worth less than
+    /// ([`ConfigSearch::bytes`]; `memory_capped` then says so): refining a plan is worth less than
     /// the memory it takes, a first plan is worth more.
     pub fn run(
         &mut self,
@@ -323,7 +323,7 @@ impl<'a> Search<'a> {
                 for u in choices {
                     if u != Cell::NONE {
                         let id = self.constraints.len() as u32;
-                        self.constraints.push(Constraint {
+                        self.constraints.push(LowConstraint {
                             parent: l,
                             who: i,
                             at: u,
@@ -452,7 +452,7 @@ impl<'a> Search<'a> {
         if self.counters.min_h == 0 || h < self.counters.min_h {
             self.counters.min_h = h;
         }
-        self.nodes.push(Node {
+        self.nodes.push(ConfigNode {
             parent,
             g,
             h,

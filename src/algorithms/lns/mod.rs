@@ -145,7 +145,7 @@ impl Solver for Lns {
             t => t,
         };
         ctx.set_stat("threads", threads);
-        let cfg = Config {
+        let cfg = LnsConfig {
             problem,
             settings,
             ctx,
@@ -161,7 +161,7 @@ impl Solver for Lns {
 }
 
 /// What every thread of one LNS solve shares.
-struct Config<'a> {
+struct LnsConfig<'a> {
     problem: &'a Problem,
     settings: &'a Settings,
     ctx: &'a SolveContext,
@@ -186,7 +186,7 @@ struct Deposit {
 type Slot = Mutex<Deposit>;
 
 /// What a thread reports when it ends.
-struct GroupOutcome {
+struct ThreadOutcome {
     total: u64,
     /// Its final plan, when it was cheaper than the run's incumbent at the end.
     plan: Option<Plan>,
@@ -200,7 +200,7 @@ struct GroupOutcome {
     sizes: Vec<(usize, u64)>,
 }
 
-impl Config<'_> {
+impl LnsConfig<'_> {
     /// Runs the threads until the run stops and offers the best final plan.
     fn improve(&self) {
         let n = self.threads;
@@ -210,7 +210,7 @@ impl Config<'_> {
         let slots: [Vec<Slot>; 2] =
             std::array::from_fn(|_| (0..n).map(|_| Mutex::new(Deposit::default())).collect());
         let abandoned = AtomicBool::new(false);
-        let outcomes: Vec<Option<GroupOutcome>> = if n == 1 {
+        let outcomes: Vec<Option<ThreadOutcome>> = if n == 1 {
             vec![self.thread(0, &barrier, &slots, &abandoned)]
         } else {
             std::thread::scope(|scope| {
@@ -226,7 +226,7 @@ impl Config<'_> {
                     .collect()
             })
         };
-        let mut outcomes: Vec<GroupOutcome> = outcomes.into_iter().flatten().collect();
+        let mut outcomes: Vec<ThreadOutcome> = outcomes.into_iter().flatten().collect();
         if outcomes.is_empty() {
             return; // stopped before the plan was tabled
         }
@@ -238,13 +238,13 @@ impl Config<'_> {
                 self.ctx.offer_tagged(plan, "lns");
             }
         }
-        let sum = |f: &dyn Fn(&GroupOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
+        let sum = |f: &dyn Fn(&ThreadOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
         let ctx = self.ctx;
         ctx.add_stat("lns_iterations", sum(&|o| o.iterations));
         ctx.add_stat("lns_expansions", sum(&|o| o.expansions));
         // Every thread replays the same changes: thread 0's count is the number kept.
         ctx.add_stat("lns_merged", outcomes[0].merged);
-        let by = |f: &dyn Fn(&GroupOutcome) -> [u64; 3]| -> Vec<u64> {
+        let by = |f: &dyn Fn(&ThreadOutcome) -> [u64; 3]| -> Vec<u64> {
             (0..3)
                 .map(|h| outcomes.iter().map(|o| f(o)[h]).sum())
                 .collect()
@@ -321,7 +321,7 @@ impl Config<'_> {
         barrier: &Barrier,
         slots: &[Vec<Slot>; 2],
         abandoned: &AtomicBool,
-    ) -> Option<GroupOutcome> {
+    ) -> Option<ThreadOutcome> {
         let problem = self.problem;
         let max_nodes = self
             .settings
@@ -389,7 +389,7 @@ impl Config<'_> {
         }
         // Copied only when it may be offered: at a thousand agents a plan is megabytes.
         let better = self.ctx.best_cost().is_none_or(|b| worker.total() < b);
-        Some(GroupOutcome {
+        Some(ThreadOutcome {
             total: worker.total(),
             plan: better.then(|| worker.plan()),
             iterations: worker.iterations,

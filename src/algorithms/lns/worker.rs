@@ -10,10 +10,10 @@
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
 use crate::rng::{Rng, shuffle};
-use crate::solver::StopCheck;
 use crate::search::spacetime::{
-    Free, HardConstraints, Mode, PathOutcome, PathQuery, PathTable, Planner,
+    Free, HardConstraints, Mode, PathOutcome, PathPlanner, PathQuery, PathTable,
 };
+use crate::solver::StopCheck;
 
 use super::neighbourhood::Picker;
 use super::size::Sizer;
@@ -51,7 +51,7 @@ pub struct Worker<'a> {
     delays: Vec<u64>,
     total: u64,
     table: PathTable<'a>,
-    planner: Planner,
+    planner: PathPlanner,
     max_nodes: usize,
     rng: Rng,
     pub(super) picker: Picker<'a>,
@@ -89,7 +89,7 @@ impl<'a> Worker<'a> {
             delays: vec![0; n],
             total: 0,
             table: PathTable::new(problem.grid(), problem.rule()),
-            planner: Planner::new(),
+            planner: PathPlanner::new(),
             max_nodes,
             rng,
             picker,

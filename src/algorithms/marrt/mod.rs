@@ -49,9 +49,9 @@ use rayon::prelude::*;
 use crate::model::{Plan, Problem, validate};
 use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
-use config::{Config, WarmStart};
 pub use config::Sampling;
-use planner::{Counters, Planner, Share};
+use config::{RrtConfig, WarmStart};
+use planner::{RrtCounters, RrtStar, Sharing};
 use restarts::{Rounds, spare_cpu_only};
 use sampler::Sampler;
 
@@ -106,7 +106,7 @@ pub fn solve_from(
     sampling: Sampling,
     initial: Option<&Plan>,
 ) -> Result<(), SolveError> {
-    let cfg = Config::from_settings(problem, settings, sampling)?;
+    let cfg = RrtConfig::from_settings(problem, settings, sampling)?;
     for (k, v) in cfg.to_stats() {
         ctx.set_stat(&k, v);
     }
@@ -145,10 +145,10 @@ pub fn solve_from(
     ctx.set_stat("index_used", if hashed { "hash" } else { "linear" });
     let rounds = Rounds::new(restarts);
     let start = Instant::now();
-    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> Counters {
+    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> RrtCounters {
         // A restart's planner is built just before its first batch, so a worker's later
         // restarts cost nothing (allocation, page faults) before its first one has had its go.
-        let mut mine: Vec<(usize, Option<Planner>)> =
+        let mut mine: Vec<(usize, Option<RrtStar>)> =
             (w..restarts).step_by(workers).map(|r| (r, None)).collect();
         let mut bound = ctx.best_cost().unwrap_or(u64::MAX);
         let mut deposits = Vec::new();
@@ -162,7 +162,7 @@ pub fn solve_from(
                     break 'passes;
                 }
                 let p = slot.get_or_insert_with(|| {
-                    Planner::new(
+                    RrtStar::new(
                         problem,
                         &cfg,
                         &sampler,
@@ -178,13 +178,13 @@ pub fn solve_from(
                     continue;
                 }
                 if batched {
-                    let mut share = Share::Batch { bound, found: None };
+                    let mut share = Sharing::Batch { bound, found: None };
                     p.batch(BATCH, &mut share);
-                    if let Share::Batch { found, .. } = share {
+                    if let Sharing::Batch { found, .. } = share {
                         deposits.push((*r, found, p.done()));
                     }
                 } else {
-                    p.batch(BATCH, &mut Share::Live(ctx));
+                    p.batch(BATCH, &mut Sharing::Live(ctx));
                 }
             }
             if first_pass {
@@ -195,13 +195,13 @@ pub fn solve_from(
                 bound = rounds.end_round(ctx, &mut deposits);
             }
         }
-        let mut total = Counters::default();
+        let mut total = RrtCounters::default();
         for p in mine.iter().filter_map(|(_, p)| p.as_ref()) {
             add(&mut total, &p.counters);
         }
         total
     };
-    let results: Vec<Counters> = if workers == 1 {
+    let results: Vec<RrtCounters> = if workers == 1 {
         vec![worker(0, &mut || {})]
     } else if settings.threads == 0 {
         (0..workers)
@@ -241,7 +241,7 @@ pub fn solve_from(
             v
         })
     };
-    let mut total = Counters::default();
+    let mut total = RrtCounters::default();
     for c in &results {
         add(&mut total, c);
     }
@@ -275,7 +275,7 @@ pub fn solve_from(
     Ok(())
 }
 
-fn add(total: &mut Counters, c: &Counters) {
+fn add(total: &mut RrtCounters, c: &RrtCounters) {
     total.iterations += c.iterations;
     total.tree_vertices += c.tree_vertices;
     total.failed_extensions += c.failed_extensions;

@@ -23,7 +23,7 @@ use std::sync::OnceLock;
 use crate::model::{Cell, DistanceTable, Problem, cell_at};
 use crate::rng::{Rng, below, chance, gaussian_pair};
 
-use super::config::{Config, Sampling};
+use super::config::{RrtConfig, Sampling};
 
 /// Each agent's distances from its start and its cells by excess over its shortest path.
 struct Bounds {
@@ -92,7 +92,7 @@ pub struct Sampler {
 
 impl Sampler {
     /// Builds the sampler of `problem`: its distance tables, and for isMA-RRT\* the paths.
-    pub fn new(problem: &Problem, config: &Config) -> Sampler {
+    pub fn new(problem: &Problem, config: &RrtConfig) -> Sampler {
         let grid = problem.grid();
         let n = problem.num_agents();
         let isma = config.sampling == Sampling::Informed;

@@ -15,7 +15,7 @@
 
 use crate::model::{Cell, DistanceTable, Grid, Move, Objective, Problem, SeparationRule};
 
-use super::config::{Heuristic, SteerWait};
+use super::config::{SteerHeuristic, SteerWait};
 use crate::rng::{Rng, below};
 
 /// How a greedy search ended.
@@ -62,7 +62,7 @@ impl<'a> Steer<'a> {
     /// The steering of `problem`.
     /// The steering of `problem`; `wait` says when an agent whose step breaks the separation
     /// waits instead (see the module docs).
-    pub fn new(problem: &'a Problem, heuristic: Heuristic, wait: SteerWait) -> Steer<'a> {
+    pub fn new(problem: &'a Problem, heuristic: SteerHeuristic, wait: SteerWait) -> Steer<'a> {
         let n = problem.num_agents();
         Steer {
             grid: problem.grid(),
@@ -70,7 +70,7 @@ impl<'a> Steer<'a> {
             n,
             goals: (0..n).map(|i| problem.goal(i).0).collect(),
             dist: problem.distances(),
-            true_distance: heuristic == Heuristic::Bfs,
+            true_distance: heuristic == SteerHeuristic::Bfs,
             wait,
             use_table: vec![false; n],
             next: vec![0; n],

@@ -43,7 +43,7 @@ mod orders;
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
 use crate::solver::{Param, Settings, SolveContext, SolveError, Solver, StopCheck};
 
-use crate::search::spacetime::{Free, Mode, PathOutcome, PathQuery, PathTable, Planner as PathPlanner};
+use crate::search::spacetime::{Free, Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
 use orders::{Best, Feedback, Orders};
 
 /// pp's parameters.
@@ -92,7 +92,7 @@ impl Solver for Pp {
         settings: &Settings,
         ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        let mut planner = Planner::new(problem, settings, SEARCH.read(settings)?);
+        let mut planner = PriorityPlanner::new(problem, settings, SEARCH.read(settings)?);
         planner.anytime(ctx, false);
         planner.report(ctx);
         Ok(())
@@ -106,7 +106,7 @@ impl Solver for Pp {
 /// This is what a warm start needs: isMA-RRT*'s `--warm-start pp` and the `auto` portfolio.
 /// The searches run in pp's default mode (`settings` are the caller's, not pp's).
 pub fn first_plan(problem: &Problem, ctx: &SolveContext, settings: &Settings) -> Option<Plan> {
-    let mut planner = Planner::new(problem, settings, Mode::default());
+    let mut planner = PriorityPlanner::new(problem, settings, Mode::default());
     let plan = planner.anytime(ctx, true);
     planner.report(ctx);
     plan
@@ -125,7 +125,7 @@ enum OrderOutcome {
 }
 
 /// One pp run's state: the buffers reused by every order and every agent.
-struct Planner<'a> {
+struct PriorityPlanner<'a> {
     problem: &'a Problem,
     res: PathTable<'a>,
     searcher: PathPlanner,
@@ -145,10 +145,10 @@ struct Planner<'a> {
     planned: u64,
 }
 
-impl<'a> Planner<'a> {
-    fn new(problem: &'a Problem, settings: &Settings, mode: Mode) -> Planner<'a> {
+impl<'a> PriorityPlanner<'a> {
+    fn new(problem: &'a Problem, settings: &Settings, mode: Mode) -> PriorityPlanner<'a> {
         let n = problem.num_agents();
-        Planner {
+        PriorityPlanner {
             problem,
             res: PathTable::new(problem.grid(), problem.rule()),
             searcher: PathPlanner::new(),

@@ -21,7 +21,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::budget::Budget;
-use super::table::{Node, StateTable};
+use super::table::{JointNode, StateTable};
 use crate::model::{Cell, DistanceTable, Grid, Problem, SeparationRule, trim_final_waits};
 use crate::search::spacetime::{HardConstraints, PathTable, SoftConstraints};
 
@@ -220,7 +220,7 @@ impl<'p> GroupSearch<'p> {
         if h0 > env.cap {
             return GroupOutcome::Exhausted;
         }
-        let root = Node {
+        let root = JointNode {
             g: 0,
             h: h0 as u32,
             conflicts: 0,
@@ -453,7 +453,7 @@ impl<'p> GroupSearch<'p> {
             return;
         }
         let conflicts = p.conflicts + dc;
-        let node = Node {
+        let node = JointNode {
             g,
             h,
             conflicts,

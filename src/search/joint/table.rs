@@ -19,7 +19,7 @@ const RESET_SLOTS: usize = 1 << 16;
 
 /// What the search knows about one stored state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Node {
+pub struct JointNode {
     /// Cost of the best path found to it.
     pub g: u32,
     /// Its heuristic (sum of the agents' distances to their goals).
@@ -39,7 +39,7 @@ pub struct Node {
 pub struct StateTable {
     width: usize,
     words: Vec<u32>,
-    nodes: Vec<Node>,
+    nodes: Vec<JointNode>,
     /// `tag << 32 | id`, or [`EMPTY`].
     slots: Vec<u64>,
     /// `32 - log2(slots.len())`: the shift that turns a tag into a slot index.
@@ -93,20 +93,20 @@ impl StateTable {
 
     /// The record of state `id`.
     #[inline(always)]
-    pub fn node(&self, id: u32) -> &Node {
+    pub fn node(&self, id: u32) -> &JointNode {
         &self.nodes[id as usize]
     }
 
     /// The record of state `id`, for updating.
     #[inline(always)]
-    pub fn node_mut(&mut self, id: u32) -> &mut Node {
+    pub fn node_mut(&mut self, id: u32) -> &mut JointNode {
         &mut self.nodes[id as usize]
     }
 
     /// The id of `state`, inserting it with record `node` when it is new. Returns the id and
     /// whether it was inserted.
     #[inline]
-    pub fn find_or_insert(&mut self, state: &[u32], node: Node) -> (u32, bool) {
+    pub fn find_or_insert(&mut self, state: &[u32], node: JointNode) -> (u32, bool) {
         debug_assert_eq!(state.len(), self.width);
         let tag = hash_words(state);
         let mask = self.slots.len() - 1;
@@ -170,7 +170,7 @@ impl StateTable {
     /// Bytes held, for the memory figures in `stats`.
     pub fn bytes(&self) -> usize {
         self.words.capacity() * 4
-            + self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.nodes.capacity() * std::mem::size_of::<JointNode>()
             + self.slots.capacity() * 8
     }
 }
@@ -179,8 +179,8 @@ impl StateTable {
 mod tests {
     use super::*;
 
-    fn node() -> Node {
-        Node {
+    fn node() -> JointNode {
+        JointNode {
             g: 0,
             h: 0,
             conflicts: 0,

@@ -18,7 +18,7 @@ use crate::solver::StopCheck;
 const EXPANDED: u32 = u32::MAX - 1;
 
 #[derive(Clone, Copy)]
-struct Node {
+struct TimeNode {
     cell: Cell,
     t: u32,
     g: u32,
@@ -29,7 +29,7 @@ struct Node {
 /// The A\* mode's buffers.
 #[derive(Default)]
 pub struct AStar {
-    nodes: Vec<Node>,
+    nodes: Vec<TimeNode>,
     open: BinaryHeap<Reverse<u128>>,
     closed: Closed,
     expansions: u64,
@@ -147,7 +147,7 @@ impl AStar {
         stride: u64,
     ) {
         let idx = self.nodes.len() as u32;
-        self.nodes.push(Node {
+        self.nodes.push(TimeNode {
             cell,
             t,
             g,

@@ -169,7 +169,7 @@ pub struct PathQuery<'a> {
 /// How a single-agent search ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PathOutcome {
-    /// The cheapest path is in [`Planner::path`]: its cost, and its soft conflicts (ties
+    /// The cheapest path is in [`PathPlanner::path`]: its cost, and its soft conflicts (ties
     /// among equally cheap paths go to the fewest).
     Found {
         /// The path's cost under the query's objective.
@@ -202,7 +202,7 @@ impl PathOutcome {
 /// The planner: both modes' buffers, reused by every query so that searches do not allocate
 /// once they have grown.
 #[derive(Default)]
-pub struct Planner {
+pub struct PathPlanner {
     astar: astar::AStar,
     sipp: sipp::Sipp,
     /// The last path found, start first, through its end time (trailing goal waits
@@ -214,10 +214,10 @@ pub struct Planner {
     pub peak_nodes: usize,
 }
 
-impl Planner {
+impl PathPlanner {
     /// A planner with empty buffers.
-    pub fn new() -> Planner {
-        Planner::default()
+    pub fn new() -> PathPlanner {
+        PathPlanner::default()
     }
 
     /// Answers `q` in `mode` under `hard` (and `soft`, in A\* mode), polling `stop`.

@@ -1,5 +1,5 @@
 //! The planner's parameters: each declared once (name, default, help) in [`params`](mod@params), read
-//! with [`Param::read`](crate::solver::Param::read) into a plain [`Config`] before the search
+//! with [`Param::read`](crate::solver::Param::read) into a plain [`RrtConfig`] before the search
 //! starts, and echoed in `stats`.
 //!
 //! A typo is an error before any work, and the result line records exactly the configuration
@@ -65,13 +65,13 @@ choices!(Neighbours { Knn => "knn", Radius => "radius" });
 
 /// The distance a greedy step towards an agent's own goal follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Heuristic {
+pub enum SteerHeuristic {
     /// The BFS distance to the goal (shortest paths around obstacles); Manhattan elsewhere.
     Bfs,
     /// Manhattan everywhere (the authors' code).
     Manhattan,
 }
-choices!(Heuristic { Bfs => "bfs", Manhattan => "manhattan" });
+choices!(SteerHeuristic { Bfs => "bfs", Manhattan => "manhattan" });
 
 /// When greedy steering resolves a conflict by making an agent wait.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -210,7 +210,7 @@ impl FromStr for AutoOr {
 
 /// The parsed parameters of one solve.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Config {
+pub struct RrtConfig {
     /// Uniform or informed sampling.
     pub sampling: Sampling,
     /// The preset the defaults came from.
@@ -230,7 +230,7 @@ pub struct Config {
     /// The radius rule's cap.
     pub eta: f64,
     /// The distance greedy steps towards an agent's own goal follow.
-    pub heuristic: Heuristic,
+    pub heuristic: SteerHeuristic,
     /// The neighbour index.
     pub index: IndexKind,
     /// Whether vertices that cannot beat the incumbent are skipped.
@@ -256,7 +256,7 @@ pub struct Config {
     pub stop_at_first: bool,
 }
 
-impl Config {
+impl RrtConfig {
     /// Whether the neighbour index of a problem with `n` agents is the spatial hash.
     pub fn hashed_index(&self, n: usize) -> bool {
         match self.index {
@@ -271,7 +271,7 @@ impl Config {
         problem: &Problem,
         settings: &Settings,
         sampling: Sampling,
-    ) -> Result<Config, SolveError> {
+    ) -> Result<RrtConfig, SolveError> {
         let preset: Preset = PRESET.read(settings)?;
         let mut effective = settings.clone();
         for (name, value) in preset.values(problem) {
@@ -294,7 +294,7 @@ impl Config {
         let g = problem.grid();
         let gamma: AutoOr = GAMMA.read(s)?;
         let eta: AutoOr = ETA.read(s)?;
-        Ok(Config {
+        Ok(RrtConfig {
             sampling,
             preset,
             p_goal: P_GOAL.read::<Probability>(s)?.0,

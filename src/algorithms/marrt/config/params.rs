@@ -1,5 +1,5 @@
 //! The declarations of `marrt`'s and `ismarrt`'s parameters: name, default and help of each,
-//! once; [`super::Config::from_settings`] reads them with [`Param::read`].
+//! once; [`super::RrtConfig::from_settings`] reads them with [`Param::read`].
 
 use crate::solver::Param;
 

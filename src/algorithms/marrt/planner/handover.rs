@@ -1,5 +1,5 @@
 //! How a restart hands its plans over: the plan to the goal vertex offered through the
-//! [`Share`], shortened first by [`shortcut`], and a plan grafted into the tree as a branch
+//! [`Sharing`], shortened first by [`shortcut`], and a plan grafted into the tree as a branch
 //! (warm starts and shortened plans).
 
 use std::time::Instant;
@@ -8,13 +8,13 @@ use crate::model::{Cell, Objective, Plan};
 
 use super::super::shortcut::shortcut;
 use super::super::tree::{NONE, step_moves};
-use super::{Planner, Share};
+use super::{RrtStar, Sharing};
 
-impl Planner<'_> {
+impl RrtStar<'_> {
     /// Hands over the plan to the goal vertex when it beats everything handed over so far
     /// and the share's bound; with `shortcut`, its shortened version too, grafted back into
     /// the tree so that the search continues from it.
-    pub(super) fn offer_goal(&mut self, share: &mut Share<'_>) {
+    pub(super) fn offer_goal(&mut self, share: &mut Sharing<'_>) {
         if self.goal_vertex == NONE {
             return;
         }
@@ -48,13 +48,13 @@ impl Planner<'_> {
         }
     }
 
-    fn hand_over(&mut self, share: &mut Share<'_>, plan: Plan, cost: u64) {
+    fn hand_over(&mut self, share: &mut Sharing<'_>, plan: Plan, cost: u64) {
         self.offered = self.offered.min(cost);
         match share {
-            Share::Live(ctx) => {
+            Sharing::Live(ctx) => {
                 ctx.offer(plan);
             }
-            Share::Batch { found, .. } => *found = Some(plan),
+            Sharing::Batch { found, .. } => *found = Some(plan),
         }
         if self.cfg.stop_at_first {
             self.stop.run().cancel();

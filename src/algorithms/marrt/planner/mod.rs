@@ -6,20 +6,20 @@
 //! vertex: choose-parent runs again for it (a cheaper exact connection from a near vertex
 //! re-hangs it, its subtree's costs follow) and the rewiring runs from it. No cycle can form:
 //! every edge costs at least 1, so a vertex's descendants all cost more than it and never win
-//! as its parent. Everything the loop touches lives in buffers owned by [`Planner`] and reused
+//! as its parent. Everything the loop touches lives in buffers owned by [`RrtStar`] and reused
 //! across iterations and fresh trees, so an iteration allocates nothing.
 //!
 //! Cheap bounds keep the work small: the joint distance `D(u, x)` never exceeds the cost of
 //! any edge between them (every agent-move costs 1), so a candidate parent or rewiring whose
 //! `cost + D` cannot win is skipped without steering; and a vertex whose cost (or BFS
 //! cost-to-come bound) plus the sum of the agents' BFS distances to their goals cannot beat
-//! the bound of the [`Share`] is never added.
+//! the bound of the [`Sharing`] is never added.
 
 use crate::model::{Cell, Plan, Problem};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{SolveContext, StopCheck};
 
-use super::config::{Config, Neighbours, Rewire};
+use super::config::{Neighbours, Rewire, RrtConfig};
 use super::index::Index;
 use super::sampler::Sampler;
 use super::steer::{Edge, Reach, Steer};
@@ -29,7 +29,7 @@ mod handover;
 
 /// The counters of one restart, summed into `stats`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Counters {
+pub struct RrtCounters {
     /// Iterations run.
     pub iterations: u64,
     /// Vertices in the final tree.
@@ -59,7 +59,7 @@ pub struct Counters {
 }
 
 /// How a restart learns the bound it prunes against and hands over its plans.
-pub enum Share<'r> {
+pub enum Sharing<'r> {
     /// Straight to the run: every plan offered at once, the run's best cost read every
     /// iteration (restarts on other threads see each other's plans at once).
     Live(&'r SolveContext),
@@ -75,9 +75,9 @@ pub enum Share<'r> {
 }
 
 /// One restart: its tree, index, steering, random stream and scratch buffers.
-pub struct Planner<'a> {
+pub struct RrtStar<'a> {
     problem: &'a Problem,
-    cfg: &'a Config,
+    cfg: &'a RrtConfig,
     sampler: &'a Sampler,
     n: usize,
     restart: u64,
@@ -106,17 +106,17 @@ pub struct Planner<'a> {
     since: u64,
     attempt: u64,
     done: bool,
-    /// Counters of this restart.
-    pub counters: Counters,
+    /// RrtCounters of this restart.
+    pub counters: RrtCounters,
 }
 
-impl<'a> Planner<'a> {
+impl<'a> RrtStar<'a> {
     /// Restart number `restart` of `problem`, its tree planted (with `initial` as the first
     /// branch) and its random stream seeded from `seed` and `restart`.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         problem: &'a Problem,
-        cfg: &'a Config,
+        cfg: &'a RrtConfig,
         sampler: &'a Sampler,
         ctx: &'a SolveContext,
         seed: u64,
@@ -124,9 +124,9 @@ impl<'a> Planner<'a> {
         max_iterations: Option<u64>,
         max_nodes: Option<u64>,
         initial: Option<&Plan>,
-    ) -> Planner<'a> {
+    ) -> RrtStar<'a> {
         let n = problem.num_agents();
-        let mut p = Planner {
+        let mut p = RrtStar {
             problem,
             cfg,
             sampler,
@@ -163,7 +163,7 @@ impl<'a> Planner<'a> {
             since: 0,
             attempt: 0,
             done: false,
-            counters: Counters::default(),
+            counters: RrtCounters::default(),
         };
         p.plant(initial);
         p
@@ -175,7 +175,7 @@ impl<'a> Planner<'a> {
     }
 
     /// Runs up to `iterations` iterations; hands plans over through `share`.
-    pub fn batch(&mut self, iterations: u64, share: &mut Share<'_>) {
+    pub fn batch(&mut self, iterations: u64, share: &mut Sharing<'_>) {
         self.offer_goal(share);
         for _ in 0..iterations {
             if self.stop.iteration() {
@@ -227,15 +227,15 @@ impl<'a> Planner<'a> {
     }
 
     /// The cost a useful vertex must beat: the share's bound, or this restart's own best.
-    fn bound(&self, share: &Share<'_>) -> u64 {
+    fn bound(&self, share: &Sharing<'_>) -> u64 {
         let own = self.offered;
         match share {
-            Share::Live(ctx) => ctx.best_cost().unwrap_or(u64::MAX).min(own),
-            Share::Batch { bound, .. } => (*bound).min(own),
+            Sharing::Live(ctx) => ctx.best_cost().unwrap_or(u64::MAX).min(own),
+            Sharing::Batch { bound, .. } => (*bound).min(own),
         }
     }
 
-    fn iterate(&mut self, share: &mut Share<'_>) {
+    fn iterate(&mut self, share: &mut Sharing<'_>) {
         let grid = self.problem.grid();
         let bound = self.bound(share);
         self.sampler
@@ -258,7 +258,7 @@ impl<'a> Planner<'a> {
 
     /// Extends the tree from `nearest` towards `self.sample`, then choose-parent and rewire;
     /// the new vertex, if the extension added one.
-    fn grow(&mut self, nearest: u32, bound: u64, share: &mut Share<'_>) -> Option<u32> {
+    fn grow(&mut self, nearest: u32, bound: u64, share: &mut Sharing<'_>) -> Option<u32> {
         let grid = self.problem.grid();
         let reach = self.steer.extend(
             self.tree.state(nearest),

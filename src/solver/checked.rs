@@ -1,7 +1,7 @@
 //! A whole solve, from settings to the result line: what every solver's answer needs and no
 //! solver repeats — the checks of the settings and the instance, the instant `infeasible`
 //! answer for an unreachable goal, panic containment, the validator's check of the returned
-//! plan, the metrics, and the plan written back as coordinates (see [`crate::format::result`]).
+//! plan, the metrics, and the plan written back as coordinates (see [`crate::format::result_line`]).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
