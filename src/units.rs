@@ -1,4 +1,5 @@
-//! Human-friendly quantities on the command line and in job files.
+//! Quantities as people write and read them: durations on the command line and in job files,
+//! milliseconds in result lines.
 
 use std::time::Duration;
 
@@ -6,6 +7,17 @@ use std::time::Duration;
 /// enough that a deadline `now + limit` never overflows the clock; longer ones are refused
 /// by [`parse_duration`] and clamped to it by a run's deadline.
 pub const MAX_DURATION: Duration = Duration::from_secs(365 * 24 * 3600);
+
+/// Rounds milliseconds to microsecond precision, for readable result lines.
+pub fn round_ms(ms: f64) -> f64 {
+    (ms * 1e3).round() / 1e3
+}
+
+/// A duration in milliseconds, rounded as [`round_ms`] does: how result lines and stats
+/// write times.
+pub fn millis(d: Duration) -> f64 {
+    round_ms(d.as_secs_f64() * 1e3)
+}
 
 /// Parses a duration written `5s`, `250ms`, `2m`, `1.5` (seconds) or `1.5s`, at most
 /// [`MAX_DURATION`].

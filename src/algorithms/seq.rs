@@ -4,7 +4,7 @@
 //! order) have reached their goals, and then follows one shortest path, at most one agent is
 //! ever moving. The plan is then valid whenever no moving agent passes too close to a waiting
 //! or parked one — true for starts and goals far enough from each others' paths, false in
-//! general. Each plan is checked with [`crate::validate()`] before it is offered. The first
+//! general. Each plan is checked with [`crate::model::validate()`] before it is offered. The first
 //! order tried is the instance's; with `-P orderings=N` up to `N − 1` further seeded random
 //! orders are tried, keeping the cheapest valid plan. When none is valid, `seq` offers
 //! nothing and the run ends as a timeout (it proves nothing either way).

@@ -207,7 +207,7 @@ impl Source {
                     Some(m) => m.clone(),
                     None => scenario_map(scen)?,
                 };
-                crate::load_scenario(
+                crate::format::load_scenario(
                     &map,
                     scen,
                     *agents,

@@ -7,7 +7,7 @@
 //! [`Instance::new`], and
 //! fails with an [`InstanceError`] that names the agent and the field. Reachability is not
 //! checked here: an unreachable goal makes a valid instance that is *infeasible*, which is an
-//! answer, not an input error (see [`crate::Problem`]).
+//! answer, not an input error (see [`crate::model::Problem`]).
 
 use std::sync::Arc;
 

@@ -85,7 +85,7 @@ impl Plan {
     }
 
     /// All three metrics for `instance`. Assumes the plan has one non-empty path per agent
-    /// ending on its goal (see [`crate::validate()`] to check that).
+    /// ending on its goal (see [`crate::model::validate()`] to check that).
     pub fn metrics(&self, instance: &Instance) -> Metrics {
         let mut m = Metrics {
             cost: 0,

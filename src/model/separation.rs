@@ -83,7 +83,7 @@ pub struct SeparationRule {
 
 impl SeparationRule {
     /// Tabulates the rule for a separation distance `d_sep` in `(0, MAX_SEPARATION]`
-    /// ([`MAX_SEPARATION`]; an [`crate::Instance`] has one).
+    /// ([`MAX_SEPARATION`]; an [`crate::model::Instance`] has one).
     pub fn new(separation: f64) -> SeparationRule {
         assert!(
             separation > 0.0 && separation <= MAX_SEPARATION,

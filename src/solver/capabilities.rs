@@ -137,31 +137,3 @@ impl fmt::Display for Capabilities {
         Ok(())
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use std::sync::Arc;
-
-    use crate::format::Status;
-    use crate::model::{Grid, Instance, Problem};
-
-    /// `n` agents that start on their goals, one per cell of a 32-wide grid.
-    fn parked(n: usize) -> Problem {
-        let grid = Arc::new(Grid::new(32, 32, |_, _| true));
-        let coords: Vec<([i64; 2], [i64; 2])> = (0..n as i64)
-            .map(|i| ([i % 32, i / 32], [i % 32, i / 32]))
-            .collect();
-        Problem::new(Instance::from_coords("parked", grid, &coords, 0.5).unwrap())
-    }
-
-    #[test]
-    fn a_hard_agent_limit_is_an_error_before_the_solver_runs() {
-        let settings = crate::Settings::default();
-        let r = crate::solve_by_name(&parked(256), "ja", &settings).unwrap();
-        assert_eq!(r.status, Status::Error);
-        assert!(r.error.unwrap().contains("at most 255 agents"));
-        // Within the limit the same instance is solved (every agent is already home).
-        let r = crate::solve_by_name(&parked(255), "ja", &settings).unwrap();
-        assert_eq!((r.status, r.cost), (Status::Solved, Some(0)));
-    }
-}

@@ -11,11 +11,7 @@ use super::context::Gathered;
 use super::{Proof, Settings, SolveContext, SolveError, Solver, check_settings};
 use crate::format::result_line::{SolveResult, Status};
 use crate::model::{Instance, Objective, Plan, Problem, validate};
-
-/// Rounds milliseconds to microsecond precision, for readable result lines.
-pub fn round_ms(ms: f64) -> f64 {
-    (ms * 1e3).round() / 1e3
-}
+use crate::units::{millis, round_ms};
 
 /// Solves `problem` with `solver` and assembles its checked result line.
 pub fn solve(problem: &Problem, solver: &dyn Solver, settings: &Settings) -> SolveResult {
@@ -94,7 +90,7 @@ pub fn solve_with_cancel(
         Some(plan) => {
             record_plan(&mut result, problem, solver, settings, plan, trace, proof);
             // Checking and converting a large plan takes time of its own: it counts.
-            result.time_ms = round_ms(start.elapsed().as_secs_f64() * 1e3);
+            result.time_ms = millis(start.elapsed());
         }
         None if proof == Proof::Infeasible => result.status = Status::Infeasible,
         None => result.status = Status::Timeout,

@@ -11,9 +11,9 @@ use std::time::{Duration, Instant};
 use parking_lot::Mutex;
 use serde_json::{Map, Value};
 
-use super::checked::round_ms;
 use super::{Settings, Termination};
 use crate::model::{Cell, Objective, Plan, Problem};
+use crate::units::round_ms;
 
 /// The time the result line takes per cell of its plan once the search has stopped: trimming,
 /// validating and converting it to coordinates, then writing it out as JSON — about 90 ns a

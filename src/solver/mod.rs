@@ -9,8 +9,8 @@
 //!
 //! - [`settings`] — [`Settings`], the parameters solvers declare ([`Param`]) and the one
 //!   [`SettingsBuilder`] every front end uses;
-//! - [`termination`] — when a solve ends (deadline, cancel flag, caps) and [`StopCheck`], the
-//!   one way a search polls it;
+//! - [`termination`] — when a solve ends (deadline, cancel flag, caps), and [`stop_check`]:
+//!   [`StopCheck`], the one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
 //! - [`capabilities`] — what a solver declares about itself ([`Capabilities`]);
 //! - [`checked`] — [`solve`](fn@solve): from settings to the result line.
@@ -19,13 +19,15 @@ pub mod capabilities;
 pub mod checked;
 pub mod context;
 pub mod settings;
+pub mod stop_check;
 pub mod termination;
 
 pub use capabilities::{Capabilities, Incumbent};
-pub use checked::{round_ms, solve, solve_with_cancel};
+pub use checked::{solve, solve_with_cancel};
 pub use context::{Proof, SolveContext, TracePoint};
 pub use settings::{Param, Settings, SettingsBuilder};
-pub use termination::{CHECK_EVERY, StopCheck, Termination};
+pub use stop_check::{CHECK_EVERY, StopCheck};
+pub use termination::Termination;
 
 pub use crate::model::Objective;
 use crate::model::Problem;

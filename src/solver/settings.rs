@@ -6,9 +6,9 @@ use std::time::Duration;
 
 use serde_json::{Map, Value};
 
-use super::checked::round_ms;
 use super::{SolveError, Solver, check_settings};
 use crate::model::Objective;
+use crate::units::round_ms;
 
 /// The settings of one solve. Algorithm-specific parameters live in `params` as text, each
 /// declared by its solver ([`Solver::params`]) and read through its declaration

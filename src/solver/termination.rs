@@ -13,23 +13,21 @@
 //! - **the run's own end**: a run told to stop at its first plan (a portfolio's warm start)
 //!   ends when a plan is offered, without touching the shared flag;
 //! - **the caps**, which bound work rather than time: `Settings::max_iterations` counts
-//!   [`StopCheck::iteration`] calls — one expansion of a search, one iteration of a
+//!   [`StopCheck::iteration`](super::StopCheck::iteration) calls — one expansion of a search, one iteration of a
 //!   sampler — per search; `Settings::max_nodes` caps the nodes one search stores (its closed
 //!   set, its constraint tree or its sampling tree), checked by the search against its own
 //!   store; the joint-state searches cap themselves at 4 000 000 states when it is unset.
 //!   Reaching a cap ends the search as if the deadline had passed (`stats.stopped_by` says
 //!   which cap): the best plan so far is the answer.
 //!
-//! Searches poll through a [`StopCheck`], which reads the clock once per [`CHECK_EVERY`]
-//! units of work; code between coarse steps (one agent order, one restart) may call
+//! Searches poll through a [`StopCheck`](super::StopCheck), which reads the clock once per [`CHECK_EVERY`](super::CHECK_EVERY)
+//! units of work ([`super::stop_check`]); code between coarse steps (one agent order, one restart) may call
 //! [`crate::solver::SolveContext::should_stop`] directly. That is the whole protocol: no solver has its
 //! own polling interval or its own meaning of a cap.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
-
-use super::SolveContext;
 
 /// The clock and flags of one run: when it began, when it must end, and what can end it early.
 pub struct Termination {
@@ -89,7 +87,7 @@ impl Termination {
     }
 
     /// Whether the run must stop now. Costs a clock read: searches call it through a
-    /// [`StopCheck`].
+    /// [`StopCheck`](super::StopCheck).
     #[inline]
     pub fn should_stop(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
@@ -110,78 +108,5 @@ impl Termination {
     /// The shared cancel flag, for sub-runs that must stop with this one.
     pub fn cancel_flag(&self) -> &Arc<AtomicBool> {
         &self.cancel
-    }
-}
-
-/// Work units between two clock reads of a [`StopCheck`]. A unit is one expansion, one
-/// generated successor or one sampling iteration: tens to hundreds of nanoseconds, so a
-/// search reads the clock every few tens of microseconds and overshoots its deadline by far
-/// less than a millisecond.
-pub const CHECK_EVERY: u32 = 256;
-
-/// The termination condition as one search sees it: the run's deadline and flags, read once
-/// per [`CHECK_EVERY`] units of work, and the iteration cap (see the [module docs](self)).
-/// Once it says stop it keeps saying so.
-pub struct StopCheck<'r> {
-    ctx: &'r SolveContext,
-    ticks: u32,
-    iterations_left: u64,
-    stopped: bool,
-}
-
-impl<'r> StopCheck<'r> {
-    /// A check of `ctx`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
-    pub fn new(ctx: &'r SolveContext, max_iterations: Option<u64>) -> StopCheck<'r> {
-        StopCheck {
-            ctx,
-            ticks: 0,
-            iterations_left: max_iterations.unwrap_or(u64::MAX),
-            stopped: false,
-        }
-    }
-
-    /// The run being checked.
-    pub fn run(&self) -> &'r SolveContext {
-        self.ctx
-    }
-
-    /// Counts one unit of work; reads the clock every [`CHECK_EVERY`] units. True: stop.
-    #[inline(always)]
-    pub fn tick(&mut self) -> bool {
-        self.ticks += 1;
-        if self.ticks >= CHECK_EVERY {
-            self.ticks = 0;
-            return self.now();
-        }
-        self.stopped
-    }
-
-    /// Counts one iteration against the cap, then [`StopCheck::tick`]s. True: stop.
-    #[inline(always)]
-    pub fn iteration(&mut self) -> bool {
-        if self.iterations_left == 0 {
-            self.stopped = true;
-            return true;
-        }
-        self.iterations_left -= 1;
-        self.tick()
-    }
-
-    /// Reads the clock and the flags now. True: stop.
-    pub fn now(&mut self) -> bool {
-        if !self.stopped && self.ctx.should_stop() {
-            self.stopped = true;
-        }
-        self.stopped
-    }
-
-    /// Whether a stop has been seen (no clock read).
-    pub fn stopped(&self) -> bool {
-        self.stopped
-    }
-
-    /// Whether the iteration cap (not the clock) ended the search.
-    pub fn capped(&self) -> bool {
-        self.iterations_left == 0
     }
 }

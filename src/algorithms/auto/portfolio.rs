@@ -11,7 +11,8 @@ use serde_json::{Map, Value};
 use super::Member;
 use super::shares::Shares;
 use crate::model::Problem;
-use crate::solver::{Proof, Settings, SolveContext, SolveError, round_ms};
+use crate::solver::{Proof, Settings, SolveContext, SolveError};
+use crate::units::round_ms;
 
 /// How often the coordinator forwards improvements between the members' runs.
 const POLL: Duration = Duration::from_millis(1);

@@ -144,7 +144,7 @@ fn settings(threads: usize) -> Settings {
 #[test]
 fn the_member_that_proves_stops_all_concurrently() {
     let (p, _) = corridor();
-    let r = crate::solve(&p, &Fixed(vec![&SLOW, &BROKEN], 0), &settings(3));
+    let r = crate::solver::solve(&p, &Fixed(vec![&SLOW, &BROKEN], 0), &settings(3));
     assert_eq!(r.status, Status::Solved);
     assert_eq!(r.cost, Some(10));
     assert!(r.optimal);
@@ -164,7 +164,7 @@ fn the_member_that_proves_stops_all_concurrently() {
 fn one_thread_interleaves_and_reruns_with_longer_slices() {
     let (p, _) = corridor();
     // Slices of 5, 10, 20, 40 ms: the prover needs 30 ms, so its fourth run succeeds.
-    let r = crate::solve(&p, &Fixed(vec![&SLOW, &IDLER], 5), &settings(1));
+    let r = crate::solver::solve(&p, &Fixed(vec![&SLOW, &IDLER], 5), &settings(1));
     assert_eq!(r.status, Status::Solved);
     assert_eq!(r.cost, Some(10));
     assert_eq!(r.stats["mode"], "sliced");
@@ -184,7 +184,7 @@ fn members_that_fit_the_threads_stop_taking_turns() {
     // pp has tried every order at its first plan, the quitter is done after its first
     // slice; the prover, whose turn comes next, is then the only member left, so it runs
     // alone until it proves, without a slice of its own.
-    let r = crate::solve(&p, &Fixed(vec![&QUITTER, &SLOW], 20), &settings(1));
+    let r = crate::solver::solve(&p, &Fixed(vec![&QUITTER, &SLOW], 20), &settings(1));
     assert_eq!(r.cost, Some(10));
     assert_eq!(r.stats["slices"], 1, "{:?}", r.stats);
     assert!(r.stats.contains_key("concurrent_from_ms"));

@@ -26,7 +26,7 @@ use super::constraint::{Constraint, ConstraintTable};
 use super::heuristic::min_vertex_cover;
 use super::mdd::{Mdd, MddBuilder};
 
-/// The switches of the search, each a [`crate::Param`] of `cbs`.
+/// The switches of the search, each a [`crate::solver::Param`] of `cbs`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Options {
     /// Split cardinal, then semi-cardinal conflicts first (classified with MDDs).

@@ -196,14 +196,14 @@ mod tests {
             bound: u32::MAX,
             max_nodes: usize::MAX,
         };
-        let inst = crate::Instance::from_coords(
+        let inst = crate::model::Instance::from_coords(
             "t",
             std::sync::Arc::new(grid.clone()),
             &[([start.0, start.1], [goal.0, goal.1])],
             0.5,
         )
         .unwrap();
-        let problem = crate::Problem::new(inst);
+        let problem = crate::model::Problem::new(inst);
         let ctx = SolveContext::new(&problem, &Settings::default(), Default::default());
         let mut planner = PathPlanner::new();
         let mut stop = StopCheck::new(&ctx, None);

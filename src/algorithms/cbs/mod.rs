@@ -3,7 +3,7 @@
 //!
 //! Plan each agent alone and resolve the conflicts between their paths lazily,
 //! one at a time, by branching on which of the two agents gives way (a constraint tree).
-//! Conflicts are whatever [`crate::SeparationRule`] says — vertex, swap and, at separation
+//! Conflicts are whatever [`crate::model::SeparationRule`] says — vertex, swap and, at separation
 //! 0.8, the right-angle following conflict — so constraints forbid *moves* ("agent i may not
 //! go from a to b during step t") and, where a shared cell is the cause, cells.
 //!

@@ -43,8 +43,9 @@ use std::time::Instant;
 use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{
-    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck, round_ms,
+    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
 };
+use crate::units::millis;
 
 use guide::Guide;
 
@@ -252,7 +253,7 @@ pub(super) fn search(
             Guide::build(problem, rule, &dist, margin, &mut rng, &mut stop, until);
         ctx.set_stat("guide_passes", u64::from(report.passes));
         ctx.set_stat("guide_conflicts", report.conflicts);
-        ctx.set_stat("guide_ms", round_ms(built.elapsed().as_secs_f64() * 1e3));
+        ctx.set_stat("guide_ms", millis(built.elapsed()));
         if report.cut_short {
             ctx.set_stat("guide_cut_short", true);
         }

@@ -102,7 +102,7 @@ impl Index {
     fn load(grid: &Grid, cells: &[u32], out: &mut [u16]) -> (u32, u32) {
         let (mut sx, mut sy) = (0, 0);
         for (k, &c) in cells.iter().enumerate() {
-            let (x, y) = grid.xy(crate::Cell(c));
+            let (x, y) = grid.xy(crate::model::Cell(c));
             out[2 * k] = x as u16;
             out[2 * k + 1] = y as u16;
             sx += x;

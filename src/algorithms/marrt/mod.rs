@@ -259,7 +259,7 @@ pub fn solve_from(
         ctx.set_stat("shortcut_gain", total.shortcut_gain);
         ctx.set_stat(
             "shortcut_ms",
-            crate::solver::round_ms(total.shortcut_us as f64 / 1e3),
+            crate::units::round_ms(total.shortcut_us as f64 / 1e3),
         );
     }
     if total.node_cap {

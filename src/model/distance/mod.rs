@@ -165,7 +165,7 @@ impl DistanceTable {
     }
 
     /// One shortest path from `from` to the target, following the table downhill and, among
-    /// equal choices, the first move in [`crate::Move::ALL`] order. `None` when unreachable.
+    /// equal choices, the first move in [`crate::model::Move::ALL`] order. `None` when unreachable.
     pub fn shortest_path(&self, grid: &Grid, from: Cell) -> Option<Vec<Cell>> {
         if !self.reaches(from) {
             return None;

@@ -52,9 +52,9 @@ pub fn check(settings: &Settings) -> Result<(), SolveError> {
 /// Solves the whole team as one group (JA, OD): offers the optimal plan and proves it
 /// optimal, proves infeasibility when the finite joint space is exhausted, or stops.
 pub fn solve_whole(
-    problem: &crate::Problem,
+    problem: &crate::model::Problem,
     settings: &Settings,
-    ctx: &crate::SolveContext,
+    ctx: &crate::solver::SolveContext,
     expansion: Expansion,
 ) -> Result<(), SolveError> {
     check(settings)?;
@@ -72,7 +72,7 @@ pub fn solve_whole(
     budget.report();
     match outcome {
         GroupOutcome::Found(found) => {
-            ctx.offer(crate::Plan::new(found.paths));
+            ctx.offer(crate::model::Plan::new(found.paths));
             ctx.prove_optimal();
         }
         GroupOutcome::Exhausted => ctx.prove_infeasible(),

@@ -57,7 +57,7 @@ impl RrtStar<'_> {
             Sharing::Batch { found, .. } => *found = Some(plan),
         }
         if self.cfg.stop_at_first {
-            self.stop.run().cancel();
+            self.stop.ctx().cancel();
         }
     }
 

@@ -1,0 +1,77 @@
+//! [`StopCheck`]: the one way a search polls its solve's termination condition
+//! ([`super::termination`]), cheap enough for its innermost loop.
+
+use super::SolveContext;
+
+/// Work units between two clock reads of a [`StopCheck`]. A unit is one expansion, one
+/// generated successor or one sampling iteration: tens to hundreds of nanoseconds, so a
+/// search reads the clock every few tens of microseconds and overshoots its deadline by far
+/// less than a millisecond.
+pub const CHECK_EVERY: u32 = 256;
+
+/// The termination condition as one search sees it: the run's deadline and flags, read once
+/// per [`CHECK_EVERY`] units of work, and the iteration cap (see [`super::termination`]).
+/// Once it says stop it keeps saying so.
+pub struct StopCheck<'r> {
+    ctx: &'r SolveContext,
+    ticks: u32,
+    iterations_left: u64,
+    stopped: bool,
+}
+
+impl<'r> StopCheck<'r> {
+    /// A check of `ctx`, allowing at most `max_iterations` calls of [`StopCheck::iteration`].
+    pub fn new(ctx: &'r SolveContext, max_iterations: Option<u64>) -> StopCheck<'r> {
+        StopCheck {
+            ctx,
+            ticks: 0,
+            iterations_left: max_iterations.unwrap_or(u64::MAX),
+            stopped: false,
+        }
+    }
+
+    /// The solve being checked.
+    pub fn ctx(&self) -> &'r SolveContext {
+        self.ctx
+    }
+
+    /// Counts one unit of work; reads the clock every [`CHECK_EVERY`] units. True: stop.
+    #[inline(always)]
+    pub fn tick(&mut self) -> bool {
+        self.ticks += 1;
+        if self.ticks >= CHECK_EVERY {
+            self.ticks = 0;
+            return self.now();
+        }
+        self.stopped
+    }
+
+    /// Counts one iteration against the cap, then [`StopCheck::tick`]s. True: stop.
+    #[inline(always)]
+    pub fn iteration(&mut self) -> bool {
+        if self.iterations_left == 0 {
+            self.stopped = true;
+            return true;
+        }
+        self.iterations_left -= 1;
+        self.tick()
+    }
+
+    /// Reads the clock and the flags now. True: stop.
+    pub fn now(&mut self) -> bool {
+        if !self.stopped && self.ctx.should_stop() {
+            self.stopped = true;
+        }
+        self.stopped
+    }
+
+    /// Whether a stop has been seen (no clock read).
+    pub fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    /// Whether the iteration cap (not the clock) ended the search.
+    pub fn capped(&self) -> bool {
+        self.iterations_left == 0
+    }
+}
