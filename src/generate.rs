@@ -131,7 +131,7 @@ pub fn paper_instance(
     let grid = Arc::new(Grid::new(size, size, |x, y| {
         !blocked[(y * size + x) as usize]
     }));
-    let component = components(&grid);
+    let component = grid.components();
     let free = grid.free_cells();
     if free.len() < agents {
         return Err(GenerateError::Impossible(format!(
@@ -175,28 +175,4 @@ fn draw_agent(
         }
     }
     None
-}
-
-/// Labels the connected components of the free cells (blocked cells get `u32::MAX`).
-fn components(grid: &Grid) -> Vec<u32> {
-    let mut label = vec![u32::MAX; grid.len()];
-    let mut stack = Vec::new();
-    let mut next = 0;
-    for &c in grid.free_cells() {
-        if label[c.index()] != u32::MAX {
-            continue;
-        }
-        label[c.index()] = next;
-        stack.push(c);
-        while let Some(u) = stack.pop() {
-            for v in grid.neighbors(u) {
-                if label[v.index()] == u32::MAX {
-                    label[v.index()] = next;
-                    stack.push(v);
-                }
-            }
-        }
-        next += 1;
-    }
-    label
 }

@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use marrt::generate::{SetSpec, paper_instance};
-use marrt::{Problem, Settings, SolveContext, Status, solve_by_name};
+use marrt::{Objective, Problem, Settings, SolveContext, Status, solve_by_name};
 
 #[test]
 fn a_pp_warm_start_is_the_first_trace_point_and_is_only_improved() {
@@ -20,7 +20,7 @@ fn a_pp_warm_start_is_the_first_trace_point_and_is_only_improved() {
         };
         let ctx = SolveContext::new(&problem, &settings, Arc::new(AtomicBool::new(false)));
         let pp_cost = marrt::algorithms::pp::first_plan(&problem, &ctx, &settings)
-            .map(|p| p.cost(&problem.instance().goals()));
+            .map(|p| p.objective(Objective::Cost, &problem.instance().goals()));
         settings.params.insert("warm_start".into(), "pp".into());
         let r = solve_by_name(&problem, "ismarrt", &settings).unwrap();
         assert_eq!(r.status, Status::Solved, "{}", r.name);

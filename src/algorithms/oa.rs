@@ -15,7 +15,7 @@
 use crate::model::Problem;
 use crate::solver::{Settings, SolveContext, SolveError, Solver};
 
-use super::odid::{Independence, Resolution};
+use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
 
 /// The optimal anytime algorithm (`--algorithm oa`).
@@ -76,14 +76,6 @@ impl Solver for OptimalAnytime {
                 end = e;
             }
         }
-        budget.report();
-        id.report(ctx);
-        match end {
-            Resolution::Infeasible => ctx.prove_infeasible(),
-            Resolution::NodeLimit => ctx.set_stat("stopped_by", "max_nodes"),
-            Resolution::TooLarge(n) => return Err(joint::too_large(n)),
-            _ => {}
-        }
-        Ok(())
+        id.conclude(end, &budget, ctx)
     }
 }

@@ -233,6 +233,32 @@ impl Grid {
             .filter(|&t| t != Cell::NONE)
     }
 
+    /// The connected component of every cell (`u32::MAX` for blocked cells), numbered in
+    /// the order of their lowest free cell: one flood fill, linear in the map. Two cells are
+    /// connected exactly when their labels are equal and not `u32::MAX`.
+    pub fn components(&self) -> Vec<u32> {
+        let mut label = vec![u32::MAX; self.len()];
+        let mut stack = Vec::new();
+        let mut next = 0;
+        for &c in self.free_cells() {
+            if label[c.index()] != u32::MAX {
+                continue;
+            }
+            label[c.index()] = next;
+            stack.push(c);
+            while let Some(v) = stack.pop() {
+                for n in self.neighbors(v) {
+                    if label[n.index()] == u32::MAX {
+                        label[n.index()] = next;
+                        stack.push(n);
+                    }
+                }
+            }
+            next += 1;
+        }
+        label
+    }
+
     /// The primitive that takes an agent from `a` to `b`, if `b` is `a` or 4-adjacent to it.
     /// Says nothing of whether the cells are free.
     #[inline]
@@ -307,6 +333,18 @@ mod tests {
         let h = rows.len() as u32;
         let w = rows[0].len() as u32;
         Grid::new(w, h, |x, y| rows[y as usize].as_bytes()[x as usize] == b'.')
+    }
+
+    #[test]
+    fn components_split_at_walls_and_number_by_their_first_cell() {
+        // Two rooms joined nowhere; a diagonal gap does not connect them.
+        let g = grid(&["..@.", "@@@.", "...@"]);
+        let label = g.components();
+        let at = |x, y| label[g.cell_at(x, y).unwrap().index()];
+        assert_eq!((at(0, 0), at(1, 0)), (0, 0));
+        assert_eq!((at(3, 0), at(3, 1)), (1, 1));
+        assert_eq!((at(0, 2), at(2, 2)), (2, 2), "below the wall, not joined to (3, 1)");
+        assert_eq!(at(2, 0), u32::MAX, "blocked");
     }
 
     #[test]

@@ -79,11 +79,6 @@ impl Plan {
         objective.plan_cost(&self.paths, goals)
     }
 
-    /// The paper's cost of the plan for the given goals.
-    pub fn cost(&self, goals: &[Cell]) -> u64 {
-        self.objective(Objective::Cost, goals)
-    }
-
     /// All three metrics for `instance`. Assumes the plan has one non-empty path per agent
     /// ending on its goal (see [`crate::model::validate()`] to check that).
     pub fn metrics(&self, instance: &Instance) -> Metrics {
@@ -117,32 +112,9 @@ pub fn trim_final_waits(path: &mut Vec<Cell>) {
     }
 }
 
-/// One agent's share of the paper's cost ([`Objective::Cost`]).
-pub fn path_cost(path: &[Cell], goal: Cell) -> u64 {
-    Objective::Cost.path_cost(path, goal)
-}
-
-/// The first time from which the agent stays on `goal` for good (its share of `soc`).
-pub fn arrival_time(path: &[Cell], goal: Cell) -> u64 {
-    Objective::Soc.path_cost(path, goal)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn leaving_the_goal_costs_but_waiting_on_it_does_not() {
-        let g = Cell(5);
-        // Arrive at t=2, wait twice (free), step off and back (2), wait.
-        let p = [Cell(3), Cell(4), g, g, g, Cell(6), g, g];
-        assert_eq!(path_cost(&p, g), 4);
-        assert_eq!(arrival_time(&p, g), 6);
-        // Waiting elsewhere costs.
-        assert_eq!(path_cost(&[Cell(1), Cell(1), g], g), 2);
-        assert_eq!(arrival_time(&[g], g), 0);
-        assert_eq!(path_cost(&[g], g), 0);
-    }
 
     #[test]
     fn joint_states_transpose_into_paths() {

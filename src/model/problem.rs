@@ -27,36 +27,11 @@ pub struct Problem {
     unreachable: Option<usize>,
 }
 
-/// The connected component of every cell of `grid` (`u32::MAX` for blocked cells): one
-/// flood fill, linear in the map.
-fn components(grid: &Grid) -> Vec<u32> {
-    let mut comp = vec![u32::MAX; grid.len()];
-    let mut stack = Vec::new();
-    let mut next = 0;
-    for &c in grid.free_cells() {
-        if comp[c.index()] != u32::MAX {
-            continue;
-        }
-        comp[c.index()] = next;
-        stack.push(c);
-        while let Some(v) = stack.pop() {
-            for &n in &grid.steps(v)[1..] {
-                if n != Cell::NONE && comp[n.index()] == u32::MAX {
-                    comp[n.index()] = next;
-                    stack.push(n);
-                }
-            }
-        }
-        next += 1;
-    }
-    comp
-}
-
 impl Problem {
     /// Derives what every solver needs of `instance`; the distance tables come later, on
     /// first read.
     pub fn new(instance: Instance) -> Problem {
-        let comp = components(instance.grid());
+        let comp = instance.grid().components();
         let unreachable = instance
             .agents()
             .iter()

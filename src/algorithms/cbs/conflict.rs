@@ -9,6 +9,7 @@
 //! splits exhaustively.
 
 use crate::model::{Cell, Grid, SeparationRule, cell_at as at};
+use crate::search::conflicts;
 
 use super::constraint::Constraint;
 
@@ -93,27 +94,14 @@ pub fn first_conflict(
     j: u32,
     pj: &[Cell],
 ) -> Option<Conflict> {
-    let horizon = pi.len().max(pj.len()) - 1;
-    let r = rule.radius();
-    for t in 0..horizon {
-        let (a0, a1) = (at(pi, t), at(pi, t + 1));
-        let (b0, b1) = (at(pj, t), at(pj, t + 1));
-        let (ax, ay) = grid.xy(a0);
-        let (bx, by) = grid.xy(b0);
-        if (ax as i32 - bx as i32).abs() > r || (ay as i32 - by as i32).abs() > r {
-            continue;
-        }
-        if rule.conflict(grid, a0, a1, b0, b1) {
-            return Some(Conflict {
-                i,
-                j,
-                t: t as u32,
-                a: (a0, a1),
-                b: (b0, b1),
-            });
-        }
-    }
-    None
+    let t = conflicts::first_conflict(grid, rule, pi, pj, usize::MAX)?;
+    Some(Conflict {
+        i,
+        j,
+        t: t as u32,
+        a: (at(pi, t), at(pi, t + 1)),
+        b: (at(pj, t), at(pj, t + 1)),
+    })
 }
 
 #[cfg(test)]

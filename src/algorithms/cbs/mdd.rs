@@ -241,6 +241,6 @@ mod tests {
         // Sum of arrival times: the agent may arrive for good only at 5.
         let (path, cost, _) = plan((0, 0), (2, 0), &c, Objective::Soc);
         assert_eq!((cost, path.len()), (5, 6));
-        assert_eq!(crate::model::plan::arrival_time(&path, goal), 5);
+        assert_eq!(crate::model::Objective::Soc.path_cost(&path, goal), 5);
     }
 }

@@ -350,9 +350,7 @@ impl LnsConfig<'_> {
         let (Some(mut worker), false) = (worker, abandoned.load(Ordering::Relaxed)) else {
             return None;
         };
-        let lb: u64 = (0..problem.num_agents())
-            .map(|i| problem.distance(i).get(problem.start(i)) as u64)
-            .sum();
+        let lb = problem.lower_bound().unwrap_or(0);
         let mut round = 0usize;
         loop {
             let mut stopped = false;

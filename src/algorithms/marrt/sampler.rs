@@ -33,7 +33,7 @@ struct Bounds {
     by_excess: Vec<Vec<u32>>,
     /// The excesses of `by_excess`, in the same order.
     excess: Vec<Vec<u32>>,
-    /// The sum of the agents' shortest-path lengths: the lower bound of any plan.
+    /// The problem's lower bound ([`Problem::lower_bound`]).
     lower_bound: u64,
 }
 
@@ -46,11 +46,9 @@ impl Bounds {
             .collect();
         let mut by_excess = Vec::with_capacity(n);
         let mut excess = Vec::with_capacity(n);
-        let mut lower_bound = 0u64;
         for (i, from) in from_start.iter().enumerate() {
             let to = problem.distance(i);
             let shortest = to.get(problem.start(i));
-            lower_bound += u64::from(shortest);
             let mut cells: Vec<(u32, u32)> = grid
                 .free_cells()
                 .iter()
@@ -65,7 +63,7 @@ impl Bounds {
             from_start,
             by_excess,
             excess,
-            lower_bound,
+            lower_bound: problem.lower_bound().unwrap_or(0),
         }
     }
 }

@@ -14,6 +14,7 @@
 //! only ever gets cheaper and stays valid, so the tree can take it back as a branch.
 
 use crate::model::{Cell, Objective, Plan, Problem, cell_at, trim_final_waits};
+use crate::search::conflicts::separated_from_all;
 
 /// Passes over the agents at most: a pass that changes nothing ends it sooner.
 const MAX_PASSES: usize = 8;
@@ -113,7 +114,7 @@ fn improve(
         }
         trim_final_waits(q);
         let c = Objective::Cost.path_cost(q, goal);
-        if c < best && separated(problem, paths, i, q) {
+        if c < best && separated_from_all(problem.grid(), problem.rule(), q, paths, i) {
             best = c;
             best_path = Some(q.clone());
         }
@@ -167,31 +168,6 @@ fn walk_home(
         }
         cost += 1;
         q.push(c);
-    }
-    true
-}
-
-/// Whether `q` as agent `i`'s path keeps the separation with every other agent's path, at
-/// every second until all have arrived and once more at rest.
-fn separated(problem: &Problem, paths: &[Vec<Cell>], i: usize, q: &[Cell]) -> bool {
-    let grid = problem.grid();
-    let rule = problem.rule();
-    for (j, pj) in paths.iter().enumerate() {
-        if j == i {
-            continue;
-        }
-        let horizon = q.len().max(pj.len());
-        for t in 0..horizon {
-            if rule.conflict(
-                grid,
-                cell_at(q, t),
-                cell_at(q, t + 1),
-                cell_at(pj, t),
-                cell_at(pj, t + 1),
-            ) {
-                return false;
-            }
-        }
     }
     true
 }

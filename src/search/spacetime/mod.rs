@@ -26,6 +26,7 @@
 //! [`PathQuery::max_nodes`] bounds the nodes one search stores.
 
 pub mod astar;
+pub mod cells;
 mod closed;
 pub mod paths;
 pub mod sipp;

@@ -27,13 +27,16 @@ impl RrtStar<'_> {
             .path_to(self.problem.grid(), self.goal_vertex, &mut self.path);
         let states: Vec<&[Cell]> = self.path.chunks(self.n).collect();
         let plan = Plan::from_joint_states(&states);
-        debug_assert_eq!(plan.cost(&self.problem.instance().goals()), c);
+        debug_assert_eq!(
+            plan.objective(Objective::Cost, &self.problem.instance().goals()),
+            c
+        );
         let better = if self.cfg.shortcut {
             let t = Instant::now();
             let short = shortcut(self.problem, &plan);
             self.counters.shortcut_us += t.elapsed().as_micros() as u64;
             short.map(|s| {
-                let sc = s.cost(&self.problem.instance().goals());
+                let sc = s.objective(Objective::Cost, &self.problem.instance().goals());
                 self.counters.shortcuts += 1;
                 self.counters.shortcut_gain += c - sc;
                 (s, sc)
