@@ -9,7 +9,6 @@
 //! agents that work happens inside the timed solve, and only as much of it as the solve needs.
 
 use std::sync::OnceLock;
-use std::time::Instant;
 
 use super::distance::DistanceTable;
 use super::grid::{Cell, Grid};
@@ -111,17 +110,18 @@ impl Problem {
         })
     }
 
-    /// [`Problem::lower_bound`], unless `deadline` passes first: growing a thousand tables on
-    /// a large map can outlast a short time limit, and a solve must end on time. `None` when
-    /// the deadline passed (nothing is cached then; the tables grown so far stay grown).
-    pub fn lower_bound_before(&self, deadline: Instant) -> Option<Option<u64>> {
+    /// [`Problem::lower_bound`], unless `stop` says so first: growing a thousand tables on a
+    /// large map can outlast a short time limit, and a solve must end on time. `stop` is
+    /// polled once per 16 tables (a table's growth is the unit of work here); a solve passes
+    /// its termination check. `None` when it said stop (nothing is cached then; the tables
+    /// grown so far stay grown).
+    pub fn lower_bound_unless(&self, mut stop: impl FnMut() -> bool) -> Option<Option<u64>> {
         if let Some(&lb) = self.lower_bound.get() {
             return Some(lb);
         }
         if self.unreachable.is_none() {
             for i in 0..self.num_agents() {
-                // One clock read per 16 tables: a table's growth is the unit of work here.
-                if i % 16 == 0 && Instant::now() >= deadline {
+                if i % 16 == 0 && stop() {
                     return None;
                 }
                 self.distance(i).get(self.start(i));
@@ -180,7 +180,7 @@ mod tests {
     }
 
     #[test]
-    fn the_lower_bound_gives_up_at_a_past_deadline_and_is_then_unknown() {
+    fn the_lower_bound_gives_up_when_told_to_stop_and_is_then_unknown() {
         let grid = Grid::new(3, 3, |_, _| true);
         let c = |x, y| grid.cell_at(x, y).unwrap();
         let agents = vec![Agent {
@@ -188,13 +188,12 @@ mod tests {
             goal: c(2, 2),
         }];
         let p = Problem::new(Instance::new("t", std::sync::Arc::new(grid), agents, 0.8).unwrap());
-        let past = Instant::now();
-        assert_eq!(p.lower_bound_before(past), None);
+        assert_eq!(p.lower_bound_unless(|| true), None);
         assert_eq!(p.known_lower_bound(), None);
-        let later = Instant::now() + std::time::Duration::from_secs(60);
-        assert_eq!(p.lower_bound_before(later), Some(Some(4)));
+        assert_eq!(p.lower_bound_unless(|| false), Some(Some(4)));
         assert_eq!(p.known_lower_bound(), Some(Some(4)));
-        assert_eq!(p.lower_bound_before(past), Some(Some(4)));
+        // Once known it is not given up again.
+        assert_eq!(p.lower_bound_unless(|| true), Some(Some(4)));
     }
 
     #[test]

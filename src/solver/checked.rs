@@ -1,17 +1,18 @@
 //! A whole solve, from settings to the result line: what every solver's answer needs and no
 //! solver repeats — the checks of the settings and the instance, the instant `infeasible`
-//! answer for an unreachable goal, panic containment, the validator's check of the returned
-//! plan, the metrics, and the plan written back as coordinates (see [`crate::format::result_line`]).
+//! answer for an unreachable goal, the run itself (the outermost [`SubRun`], which contains
+//! a panic), the validator's check of the returned plan, the metrics, and the plan written
+//! back as coordinates (see [`crate::format::result_line`]).
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use super::context::Gathered;
-use super::{Proof, Settings, SolveContext, SolveError, Solver, check_settings};
+use super::context::Outcome;
+use super::subrun::SubRun;
+use super::{Proof, Settings, SolveError, Solver, check_settings};
 use crate::format::result_line::{SolveResult, Status};
 use crate::model::{Instance, Objective, Plan, Problem, validate};
-use crate::units::{millis, round_ms};
+use crate::units::millis;
 
 /// Solves `problem` with `solver` and assembles its checked result line.
 pub fn solve(problem: &Problem, solver: &dyn Solver, settings: &Settings) -> SolveResult {
@@ -46,46 +47,33 @@ pub fn solve_with_cancel(
     // The clock starts before the lower bound, which grows the distance tables: they count,
     // and the bound gives up at the deadline (then the line's `lower_bound` is null, unless the
     // solver's plan needed the tables anyway).
-    let ctx = SolveContext::new(problem, settings, cancel).finishing_a_result_line();
+    let run = SubRun::outermost(problem, settings.clone(), cancel);
+    let start = run.ctx().start();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;
         result
             .stats
             .insert("unreachable_agent".into(), agent.into());
-        result.time_ms = round_ms(ctx.elapsed_ms());
+        result.time_ms = millis(start.elapsed());
         return result;
     }
-    let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(problem, settings, &ctx)));
-    let start = ctx.start();
-    result.time_ms = round_ms(ctx.elapsed_ms());
+    let outcome = run.solve(solver);
+    result.time_ms = millis(start.elapsed());
     result.lower_bound = problem.known_lower_bound().flatten();
-    let failure = match outcome {
-        Ok(Ok(())) => None,
-        Ok(Err(e)) => Some(e),
-        Err(panic) => Some(SolveError::Internal(format!(
-            "solver panicked: {}",
-            panic
-                .downcast_ref::<String>()
-                .map(String::as_str)
-                .or_else(|| panic.downcast_ref::<&str>().copied())
-                .unwrap_or("(no message)")
-        ))),
-    };
-    let gathered = ctx.into_gathered();
-    result.stats.extend(gathered.stats);
-    if gathered.trace_by.iter().any(|t| !t.is_empty()) {
+    result.stats.extend(outcome.stats);
+    if outcome.trace_by.iter().any(|t| !t.is_empty()) {
         result
             .stats
-            .insert("trace_by".into(), gathered.trace_by.clone().into());
+            .insert("trace_by".into(), outcome.trace_by.clone().into());
     }
-    if let Some(e) = failure {
+    if let Some(e) = outcome.error {
         result.status = Status::Error;
         result.error = Some(e.to_string());
         return result;
     }
-    let Gathered {
+    let Outcome {
         best, trace, proof, ..
-    } = gathered;
+    } = outcome;
     match best {
         Some(plan) => {
             record_plan(&mut result, problem, solver, settings, plan, trace, proof);

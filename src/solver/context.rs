@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use parking_lot::Mutex;
 use serde_json::{Map, Value};
 
-use super::{Settings, Termination};
+use super::{Settings, SolveError, Termination};
 use crate::model::{Cell, Objective, Plan, Problem};
 use crate::units::round_ms;
 
@@ -36,13 +36,22 @@ pub enum Proof {
 /// One improvement: when (ms since the solve began) and the new cost.
 pub type TracePoint = (f64, u64);
 
-/// What a run has gathered, handed to the result line when the solver returns.
-pub(super) struct Gathered {
-    pub(super) best: Option<Plan>,
-    pub(super) trace: Vec<TracePoint>,
-    pub(super) trace_by: Vec<&'static str>,
-    pub(super) proof: Proof,
-    pub(super) stats: Map<String, Value>,
+/// What a run has gathered, handed back when its solver returns (see
+/// [`super::subrun::SubRun::solve`]).
+#[derive(Debug)]
+pub struct Outcome {
+    /// The incumbent: the cheapest plan offered.
+    pub best: Option<Plan>,
+    /// Every improvement, in order.
+    pub trace: Vec<TracePoint>,
+    /// Which part of the solver found each improvement (`""`: the solver itself), in order.
+    pub trace_by: Vec<&'static str>,
+    /// What the solver proved.
+    pub proof: Proof,
+    /// Its counters and settings, the result line's `stats`.
+    pub stats: Map<String, Value>,
+    /// Why the solver failed, if it did: its error, or its panic as an internal error.
+    pub error: Option<SolveError>,
 }
 
 /// The shared state of one solve: termination condition, incumbent, trace, proofs, counters.
@@ -58,17 +67,30 @@ pub struct SolveContext {
     lower_bound: u64,
     goals: Vec<Cell>,
     objective: Objective,
-    state: Mutex<Gathered>,
+    state: Mutex<Outcome>,
 }
 
 impl SolveContext {
     /// A run of `problem` that must end by `start + time_limit` or when `cancel` is raised.
     pub fn new(problem: &Problem, settings: &Settings, cancel: Arc<AtomicBool>) -> SolveContext {
-        let termination = Termination::new(settings.time_limit, cancel);
-        // Without the bound (the deadline passed while growing the tables) 0 is the trivial
-        // bound: only a cost-0 plan is then called optimal, which it is.
+        SolveContext::with_termination(
+            problem,
+            settings,
+            Termination::new(settings.time_limit, cancel),
+        )
+    }
+
+    /// A run of `problem` ending by `termination` (a sub-run's, see [`super::subrun`]).
+    pub(super) fn with_termination(
+        problem: &Problem,
+        settings: &Settings,
+        termination: Termination,
+    ) -> SolveContext {
+        // Without the bound (the run had to stop while growing the tables) 0 is the trivial
+        // bound: only a cost-0 plan is then called optimal, which it is. A table's growth is
+        // a coarse step: the condition is polled directly.
         let lower_bound = problem
-            .lower_bound_before(termination.deadline())
+            .lower_bound_unless(|| termination.should_stop())
             .flatten()
             .unwrap_or(0);
         SolveContext {
@@ -79,12 +101,13 @@ impl SolveContext {
             lower_bound,
             goals: problem.instance().goals(),
             objective: settings.objective,
-            state: Mutex::new(Gathered {
+            state: Mutex::new(Outcome {
                 best: None,
                 trace: Vec::new(),
                 trace_by: Vec::new(),
                 proof: Proof::None,
                 stats: Map::new(),
+                error: None,
             }),
         }
     }
@@ -92,16 +115,17 @@ impl SolveContext {
     /// This run, ending as soon as a plan is offered to it (without raising the shared cancel
     /// flag): a solver's first plan, through the same [`Solver::solve`](super::Solver::solve)
     /// as its whole search.
-    pub fn ending_at_first_plan(mut self) -> SolveContext {
+    pub(super) fn ending_at_first_plan(mut self) -> SolveContext {
         self.first_plan_ends = true;
         self
     }
 
     /// This run, ending in a result line: each new incumbent brings the search's deadline
     /// earlier by the time its line will take to finish ([`FINISH_NS_PER_CELL`]), so the
-    /// line is out by the time limit. Only [`super::solve`]'s own run does this; a member's
-    /// or a warm start's sub-run hands its plan on instead, and its slice is its own.
-    pub fn finishing_a_result_line(mut self) -> SolveContext {
+    /// line is out by the time limit. Only the outermost run ([`super::solve`]'s) does this; a
+    /// member's or a warm start's sub-run hands its plan on instead, and its deadline follows
+    /// the outer run's (see [`super::subrun`]).
+    pub(super) fn finishing_a_result_line(mut self) -> SolveContext {
         self.reserves_finish = true;
         self
     }
@@ -136,11 +160,6 @@ impl SolveContext {
     /// Stops every thread working on this run.
     pub fn cancel(&self) {
         self.termination.cancel();
-    }
-
-    /// The cancel flag, for sub-runs that must stop with this one.
-    pub fn cancel_flag(&self) -> &Arc<AtomicBool> {
-        self.termination.cancel_flag()
     }
 
     /// The incumbent's cost under the run's objective, if there is one.
@@ -236,7 +255,7 @@ impl SolveContext {
     }
 
     /// Everything gathered, once the solver has returned.
-    pub(super) fn into_gathered(self) -> Gathered {
+    pub(super) fn into_outcome(self) -> Outcome {
         self.state.into_inner()
     }
 }

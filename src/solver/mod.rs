@@ -12,6 +12,8 @@
 //! - [`termination`] — when a solve ends (deadline, cancel flag, caps), and [`stop_check`]:
 //!   [`StopCheck`], the one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
+//! - [`subrun`] — [`SubRun`], the one way to run a solver: inside another's solve on a share
+//!   of its time, or as the outermost solve; its panic caught, its [`Outcome`] handed back;
 //! - [`capabilities`] — what a solver declares about itself ([`Capabilities`]);
 //! - [`checked`] — [`solve`](fn@solve): from settings to the result line.
 
@@ -20,13 +22,15 @@ pub mod checked;
 pub mod context;
 pub mod settings;
 pub mod stop_check;
+pub mod subrun;
 pub mod termination;
 
 pub use capabilities::{Capabilities, Incumbent};
 pub use checked::{solve, solve_with_cancel};
-pub use context::{Proof, SolveContext, TracePoint};
+pub use context::{Outcome, Proof, SolveContext, TracePoint};
 pub use settings::{Param, Settings, SettingsBuilder};
 pub use stop_check::{CHECK_EVERY, StopCheck};
+pub use subrun::SubRun;
 pub use termination::Termination;
 
 pub use crate::model::Objective;

@@ -1,6 +1,8 @@
 //! [`StopCheck`]: the one way a search polls its solve's termination condition
 //! ([`super::termination`]), cheap enough for its innermost loop.
 
+use std::time::Instant;
+
 use super::SolveContext;
 
 /// Work units between two clock reads of a [`StopCheck`]. A unit is one expansion, one
@@ -10,12 +12,15 @@ use super::SolveContext;
 pub const CHECK_EVERY: u32 = 256;
 
 /// The termination condition as one search sees it: the run's deadline and flags, read once
-/// per [`CHECK_EVERY`] units of work, and the iteration cap (see [`super::termination`]).
-/// Once it says stop it keeps saying so.
+/// per [`CHECK_EVERY`] units of work, the iteration cap (see [`super::termination`]), and
+/// optionally an earlier deadline of the search's own ([`StopCheck::until`]: a phase given
+/// part of the run's time). Once it says stop it keeps saying so.
 pub struct StopCheck<'r> {
     ctx: &'r SolveContext,
     ticks: u32,
     iterations_left: u64,
+    /// A deadline of this search's own, earlier than the run's.
+    until: Option<Instant>,
     stopped: bool,
 }
 
@@ -26,13 +31,26 @@ impl<'r> StopCheck<'r> {
             ctx,
             ticks: 0,
             iterations_left: max_iterations.unwrap_or(u64::MAX),
+            until: None,
             stopped: false,
         }
+    }
+
+    /// This check, also stopping at `deadline` when that comes before the run's.
+    pub fn until(mut self, deadline: Instant) -> StopCheck<'r> {
+        self.until = Some(self.until.map_or(deadline, |u| u.min(deadline)));
+        self
     }
 
     /// The solve being checked.
     pub fn ctx(&self) -> &'r SolveContext {
         self.ctx
+    }
+
+    /// When the search must end: the run's deadline, or this check's own when earlier.
+    pub fn deadline(&self) -> Instant {
+        let run = self.ctx.deadline();
+        self.until.map_or(run, |u| u.min(run))
     }
 
     /// Counts one unit of work; reads the clock every [`CHECK_EVERY`] units. True: stop.
@@ -59,10 +77,18 @@ impl<'r> StopCheck<'r> {
 
     /// Reads the clock and the flags now. True: stop.
     pub fn now(&mut self) -> bool {
-        if !self.stopped && self.ctx.should_stop() {
+        if !self.stopped
+            && (self.ctx.should_stop() || self.until.is_some_and(|u| Instant::now() >= u))
+        {
             self.stopped = true;
         }
         self.stopped
+    }
+
+    /// Stops the search: every later poll says stop. For a search that foresees that its
+    /// next step would overrun [`StopCheck::deadline`] (the joint searches' closed-set growth).
+    pub fn stop(&mut self) {
+        self.stopped = true;
     }
 
     /// Whether a stop has been seen (no clock read).

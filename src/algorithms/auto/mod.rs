@@ -17,19 +17,21 @@
 //!
 //! ## How it runs
 //! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
-//!    its first plan ([`SolveContext::ending_at_first_plan`]), which is offered to the
-//!    portfolio: the members that warm-start from the incumbent start from it. Once there
-//!    is an incumbent, a later member's first plan gets one time slice at most (pp's "fast"
-//!    first plan takes longer than the whole limit on den312d with 500 agents). A member that
-//!    is not anytime and has given its first plan is done: it does not run again; nor does
-//!    one whose search ended on its own without a plan (pp having tried every order).
-//! 2. Each member runs on its own sub-[`SolveContext`] that shares the portfolio's cancel flag and
-//!    starts from the portfolio's incumbent, with the parameters its capabilities name for a
-//!    warm start. The calling thread polls the sub-runs every millisecond: a sub-run cheaper
-//!    than the portfolio is that member's find and is offered to the portfolio tagged with
-//!    the member's name (`stats.trace_by`, `stats.best_by`), and the new incumbent is passed
-//!    on to the other members' sub-runs, so every member prunes against the best plan of
-//!    all. (Improvements therefore reach the trace up to about a millisecond late.)
+//!    its first plan
+//!    ([`SubRun::ending_at_first_plan`](crate::solver::SubRun::ending_at_first_plan)), which
+//!    is offered to the portfolio: the members that warm-start from the incumbent start from
+//!    it. Once there is an incumbent, a later member's first plan gets one time slice at most
+//!    (pp's "fast" first plan takes longer than the whole limit on den312d with 500 agents). A
+//!    member that is not anytime and has given its first plan is done: it does not run again;
+//!    nor does one whose search ended on its own without a plan (pp having tried every order).
+//! 2. Each member runs on its own [`SubRun`](crate::solver::SubRun), which shares the
+//!    portfolio's cancel flag, ends by the portfolio's deadline and starts from the
+//!    portfolio's incumbent, with the parameters its capabilities name for a warm start. The
+//!    calling thread polls the sub-runs every millisecond: a sub-run cheaper than the
+//!    portfolio is that member's find and is offered to the portfolio tagged with the member's
+//!    name (`stats.trace_by`, `stats.best_by`), and the new incumbent is passed on to the
+//!    other members' sub-runs, so every member prunes against the best plan of all.
+//!    (Improvements therefore reach the trace up to about a millisecond late.)
 //! 3. The first member to prove optimality (its sub-run's proof, or any cost equal to the
 //!    lower bound, which cancels the shared flag) stops all; `stats.proved_by` names it.
 //!

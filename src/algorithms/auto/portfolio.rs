@@ -1,7 +1,6 @@
 //! The portfolio's coordinator: first plans, members on their threads or in time slices,
 //! improvements forwarded between their runs, proofs collected.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -11,7 +10,7 @@ use serde_json::{Map, Value};
 use super::Member;
 use super::shares::Shares;
 use crate::model::Problem;
-use crate::solver::{Proof, Settings, SolveContext, SolveError};
+use crate::solver::{Proof, Settings, SolveContext, SolveError, SubRun};
 use crate::units::round_ms;
 
 /// How often the coordinator forwards improvements between the members' runs.
@@ -134,20 +133,26 @@ struct Portfolio<'a> {
     turns_by: Map<String, Value>,
 }
 
-impl Portfolio<'_> {
-    /// A sub-run of `member` ending at `deadline`, sharing the cancel flag and starting from
-    /// the incumbent. `round` varies the seed of a re-run member.
-    fn sub_run(&self, member: &Member, round: u64, deadline: Instant) -> (SolveContext, Settings) {
+impl<'a> Portfolio<'a> {
+    /// A sub-run of `member` for at most `slice` (`None`: to the deadline) on `threads`
+    /// threads, starting from the incumbent. `round` varies the seed of a re-run member.
+    fn sub_run(
+        &self,
+        member: &Member,
+        round: u64,
+        slice: Option<Duration>,
+        threads: usize,
+    ) -> SubRun<'a> {
         let mut s = member.settings.clone();
-        s.time_limit = deadline.saturating_duration_since(Instant::now());
         s.seed = s.seed.wrapping_add(round);
-        let sub = SolveContext::new(self.problem, &s, self.ctx.cancel_flag().clone());
-        if let Some(plan) = self.ctx.best_plan()
-            && self.ctx.objective_of(&plan) > self.ctx.lower_bound()
-        {
-            sub.offer(plan);
+        s.threads = threads;
+        let sub = SubRun::inside(self.ctx, self.problem, s, slice);
+        match self.ctx.best_plan() {
+            Some(plan) if self.ctx.objective_of(&plan) > self.ctx.lower_bound() => {
+                sub.starting_from(plan)
+            }
+            _ => sub,
         }
-        (sub, s)
     }
 
     /// `member`'s first plan, found on the calling thread by its own search on a run that
@@ -155,27 +160,20 @@ impl Portfolio<'_> {
     /// search gets at most `slice` (without an iteration cap): a "fast" first plan that is
     /// not fast on this instance (pp's on a crowded map) must not eat the improvers' time.
     fn first_plan(&mut self, member: &Member, slice: Duration) -> FirstPlan {
-        let mut s = member.settings.clone();
-        let mut deadline = self.ctx.deadline();
-        if self.ctx.best_cost().is_some() && s.max_iterations.is_none() {
-            deadline = deadline.min(Instant::now() + slice);
-        }
-        s.time_limit = deadline.saturating_duration_since(Instant::now());
-        let sub = SolveContext::new(self.problem, &s, self.ctx.cancel_flag().clone())
-            .ending_at_first_plan();
+        let s = member.settings.clone();
+        let capped = s.max_iterations.is_some();
+        let slice = (self.ctx.best_cost().is_some() && !capped).then_some(slice);
+        let sub = SubRun::inside(self.ctx, self.problem, s, slice).ending_at_first_plan();
         let name = member.solver.name();
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            member.solver.solve(self.problem, &s, &sub)
-        }));
-        if !matches!(outcome, Ok(Ok(()))) {
+        if sub.run(member.solver).is_err() {
             // Its error is recorded when it runs as a member.
             return FirstPlan::Nothing;
         }
+        let sub = sub.ctx();
         let Some(plan) = sub.best_plan() else {
             // A proof of infeasibility is collected when it runs as a member; a search
             // ending at an iteration cap has not searched everything.
-            let exhausted =
-                !sub.should_stop() && sub.proof() == Proof::None && s.max_iterations.is_none();
+            let exhausted = !sub.should_stop() && sub.proof() == Proof::None && !capped;
             return match exhausted {
                 true => FirstPlan::Exhausted,
                 false => FirstPlan::Nothing,
@@ -212,10 +210,9 @@ impl Portfolio<'_> {
     /// one improver can run its long turns while the other thread serves the rest.
     fn schedule(&mut self, order: &[&Member], mut shares: Shares, workers: usize, to_end: bool) {
         let ctx = self.ctx;
-        let problem = self.problem;
         let (mut sliced, mut concurrent_from) = (false, false);
         std::thread::scope(|scope| {
-            let mut running: Vec<Turn<'_>> = Vec::new();
+            let mut running: Vec<Turn<'_, 'a>> = Vec::new();
             loop {
                 while !ctx.should_stop() {
                     let busy: usize = running.iter().map(|t| t.threads).sum();
@@ -238,31 +235,27 @@ impl Portfolio<'_> {
                     // The members left fit the threads: no more turns, all run to the end.
                     let last = to_end || shares.left() <= workers;
                     let threads = if spread { workers - busy } else { 1 };
-                    let deadline = if last {
+                    let slice = if last {
                         if sliced && !concurrent_from {
                             concurrent_from = true;
                             ctx.set_stat("concurrent_from_ms", round_ms(ctx.elapsed_ms()));
                         }
-                        ctx.deadline()
+                        None
                     } else {
                         sliced = true;
                         ctx.add_stat("slices", 1u64);
-                        (Instant::now() + shares.slice(k)).min(ctx.deadline())
+                        Some(shares.slice(k))
                     };
-                    let (sub, mut settings) = self.sub_run(order[k], shares.turns(k), deadline);
-                    settings.threads = threads;
                     if threads > 1 {
                         ctx.add_stat("parallel_turns", 1u64);
                     }
-                    let sub = Arc::new(sub);
+                    let sub = Arc::new(self.sub_run(order[k], shares.turns(k), slice, threads));
                     let done = Arc::new(AtomicBool::new(false));
-                    let (m, s2, flag) = (order[k], settings, done.clone());
-                    let sub2 = sub.clone();
+                    let (m, sub2, flag) = (order[k], sub.clone(), done.clone());
                     let handle = scope.spawn(move || {
-                        let r =
-                            catch_unwind(AssertUnwindSafe(|| m.solver.solve(problem, &s2, &sub2)));
+                        let r = sub2.run(m.solver);
                         flag.store(true, Ordering::Release);
-                        r.map_err(panic_message)
+                        r
                     });
                     running.push(Turn {
                         k,
@@ -280,9 +273,9 @@ impl Portfolio<'_> {
                 }
                 std::thread::sleep(POLL);
                 for t in &mut running {
-                    t.improved |= self.take_improvement(&t.sub, order[t.k]);
+                    t.improved |= self.take_improvement(t.sub.ctx(), order[t.k]);
                 }
-                self.pass_on(running.iter().map(|t| &*t.sub));
+                self.pass_on(running.iter().map(|t| t.sub.ctx()));
                 let mut i = 0;
                 while i < running.len() {
                     if !running[i].done.load(Ordering::Acquire) {
@@ -290,12 +283,11 @@ impl Portfolio<'_> {
                         continue;
                     }
                     let t = running.swap_remove(i);
-                    let outcome = t
-                        .handle
-                        .join()
-                        .unwrap_or_else(|_| Err("member thread panicked".into()));
-                    let improved = t.improved | self.take_improvement(&t.sub, order[t.k]);
-                    let done_early = self.collect(order[t.k], &t.sub, outcome);
+                    let outcome = t.handle.join().unwrap_or_else(|_| {
+                        Err(SolveError::Internal("member thread panicked".into()))
+                    });
+                    let improved = t.improved | self.take_improvement(t.sub.ctx(), order[t.k]);
+                    let done_early = self.collect(order[t.k], t.sub.ctx(), outcome);
                     let wall = t.started.elapsed();
                     self.account(order[t.k], wall * t.threads as u32);
                     shares.record(t.k, wall, t.threads as u32, improved);
@@ -345,18 +337,13 @@ impl Portfolio<'_> {
         &mut self,
         member: &Member,
         sub: &SolveContext,
-        outcome: Result<Result<(), SolveError>, String>,
+        outcome: Result<(), SolveError>,
     ) -> bool {
         let name = member.solver.name();
         let failed = match outcome {
-            Ok(Ok(())) => false,
-            Ok(Err(e)) => {
+            Ok(()) => false,
+            Err(e) => {
                 self.errors.insert(name.into(), e.to_string().into());
-                true
-            }
-            Err(panic) => {
-                self.errors
-                    .insert(name.into(), format!("panicked: {panic}").into());
                 true
             }
         };
@@ -396,25 +383,17 @@ enum FirstPlan {
 }
 
 /// One member's turn on a thread of [`Portfolio::schedule`].
-struct Turn<'s> {
+struct Turn<'s, 'p> {
     /// The member's index in the schedule's order.
     k: usize,
     /// The threads it runs on.
     threads: usize,
     started: Instant,
-    sub: Arc<SolveContext>,
+    sub: Arc<SubRun<'p>>,
     done: Arc<AtomicBool>,
-    handle: std::thread::ScopedJoinHandle<'s, Result<Result<(), SolveError>, String>>,
+    handle: std::thread::ScopedJoinHandle<'s, Result<(), SolveError>>,
     /// Whether it has given the portfolio a plan during this turn.
     improved: bool,
     /// Whether this turn runs to the deadline (the member is not run again).
     last: bool,
-}
-
-/// A panic's message.
-fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
-    p.downcast_ref::<String>()
-        .cloned()
-        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-        .unwrap_or_else(|| "(no message)".into())
 }

@@ -1,11 +1,8 @@
 //! Where LNS starts: the run's incumbent, or the first plan of the solver its `warm_start`
 //! parameter names, found on the calling thread.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::time::Instant;
-
 use crate::model::{Plan, Problem};
-use crate::solver::{Settings, SolveContext, SolveError, Solver, check_settings};
+use crate::solver::{Proof, Settings, SolveContext, SolveError, Solver, SubRun, check_settings};
 
 /// The first plan and whether it is the run's incumbent: that, else the first plan of the
 /// solver named `name` (offered to the run, tagged with its name). `None` when it found none
@@ -40,8 +37,8 @@ pub(super) fn warm_start(
 }
 
 /// The first plan `solver` offers, with its default parameters (`anytime=false` when it
-/// declares that parameter), found on the calling thread by its own search on a sub-run that
-/// ends at its first plan and shares this run's deadline and cancel flag.
+/// declares that parameter), found on the calling thread by its own search on a sub-run of
+/// the rest of this run's time that ends at its first plan.
 fn first_plan_of(
     solver: &'static dyn Solver,
     problem: &Problem,
@@ -55,20 +52,15 @@ fn first_plan_of(
     }
     s.threads = 1;
     s.restarts = 1;
-    s.time_limit = ctx.deadline().saturating_duration_since(Instant::now());
     check_settings(solver, &s)?;
-    let sub = SolveContext::new(problem, &s, ctx.cancel_flag().clone()).ending_at_first_plan();
-    match catch_unwind(AssertUnwindSafe(|| solver.solve(problem, &s, &sub))) {
-        Ok(result) => result?,
-        Err(_) => {
-            return Err(SolveError::Internal(format!(
-                "the warm start `{}` panicked",
-                solver.name()
-            )));
-        }
+    let outcome = SubRun::inside(ctx, problem, s, None)
+        .ending_at_first_plan()
+        .solve(solver);
+    if let Some(e) = outcome.error {
+        return Err(e);
     }
-    if sub.proof() == crate::solver::Proof::Infeasible {
+    if outcome.proof == Proof::Infeasible {
         ctx.prove_infeasible();
     }
-    Ok(sub.best_plan())
+    Ok(outcome.best)
 }

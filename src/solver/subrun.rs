@@ -1,0 +1,123 @@
+//! [`SubRun`]: the one way to run a solver — inside another's solve (a portfolio's member, the
+//! warm start of LNS) or as the outermost solve of a result line — with its own
+//! [`SolveContext`], its panic caught, its [`Outcome`] handed back.
+//!
+//! A sub-run gets a share of its outer run's time: its deadline is the end of its slice or
+//! the outer run's deadline, whichever comes first, and it follows the outer deadline as
+//! that moves earlier (the outermost run reserves the time its result line will take with
+//! every new incumbent, see [`Termination::reserve`]). It shares the outer
+//! run's cancel flag, so cancelling the outer run, or a proof in any run sharing the flag,
+//! stops it; its own end — its slice, or its first plan when it ends there — leaves the outer
+//! run going. What it finds stays in its own context until the caller hands it on (offers
+//! its plan to the outer run, takes up its proof): each caller decides what a member's or a
+//! warm start's plan means to it.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use super::context::Outcome;
+use super::{Settings, SolveContext, SolveError, Solver, Termination};
+use crate::model::{Plan, Problem};
+
+/// One run of a solver on `problem` with its settings and its own context.
+pub struct SubRun<'p> {
+    problem: &'p Problem,
+    settings: Settings,
+    ctx: SolveContext,
+}
+
+impl<'p> SubRun<'p> {
+    /// The outermost run: a solve of its own under `settings`, ending at its time limit (less
+    /// the time its result line will take to finish) or when `cancel` is raised.
+    pub fn outermost(
+        problem: &'p Problem,
+        settings: Settings,
+        cancel: Arc<AtomicBool>,
+    ) -> SubRun<'p> {
+        let ctx = SolveContext::new(problem, &settings, cancel).finishing_a_result_line();
+        SubRun {
+            problem,
+            settings,
+            ctx,
+        }
+    }
+
+    /// A run inside `outer`'s under `settings`, for at most `slice` (`None`: the rest of
+    /// `outer`'s time) and never past `outer`'s deadline, stopping when `outer`'s cancel
+    /// flag is raised. Its `settings.time_limit` becomes the time it has.
+    pub fn inside(
+        outer: &SolveContext,
+        problem: &'p Problem,
+        mut settings: Settings,
+        slice: Option<Duration>,
+    ) -> SubRun<'p> {
+        let termination = Termination::inside(outer.termination(), slice);
+        settings.time_limit = termination
+            .deadline()
+            .saturating_duration_since(termination.start());
+        let ctx = SolveContext::with_termination(problem, &settings, termination);
+        SubRun {
+            problem,
+            settings,
+            ctx,
+        }
+    }
+
+    /// This run, ending as soon as a plan is offered to it, without raising the shared cancel
+    /// flag: a solver's first plan, through the same [`Solver::solve`] as its whole search.
+    pub fn ending_at_first_plan(mut self) -> SubRun<'p> {
+        self.ctx = self.ctx.ending_at_first_plan();
+        self
+    }
+
+    /// This run, starting from `plan` as its incumbent.
+    pub fn starting_from(self, plan: Plan) -> SubRun<'p> {
+        self.ctx.offer(plan);
+        self
+    }
+
+    /// The run's context: its incumbent, proofs and termination, readable (and offered to)
+    /// from other threads while its solver runs.
+    pub fn ctx(&self) -> &SolveContext {
+        &self.ctx
+    }
+
+    /// The settings the solver runs with.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Runs `solver` on this run; a panic becomes an internal error naming it. Callable from
+    /// another thread than the one reading [`SubRun::ctx`].
+    pub fn run(&self, solver: &dyn Solver) -> Result<(), SolveError> {
+        catch_unwind(AssertUnwindSafe(|| {
+            solver.solve(self.problem, &self.settings, &self.ctx)
+        }))
+        .unwrap_or_else(|panic| {
+            let message = panic
+                .downcast_ref::<String>()
+                .map(String::as_str)
+                .or_else(|| panic.downcast_ref::<&str>().copied())
+                .unwrap_or("(no message)");
+            Err(SolveError::Internal(format!(
+                "{} panicked: {message}",
+                solver.name()
+            )))
+        })
+    }
+
+    /// Runs `solver` ([`SubRun::run`]) and hands back what the run gathered.
+    pub fn solve(self, solver: &dyn Solver) -> Outcome {
+        let result = self.run(solver);
+        self.into_outcome(result)
+    }
+
+    /// What the run gathered, with `result`, its solver's answer.
+    pub fn into_outcome(self, result: Result<(), SolveError>) -> Outcome {
+        let mut outcome = self.ctx.into_outcome();
+        outcome.error = result.err();
+        outcome
+    }
+}
