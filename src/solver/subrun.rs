@@ -121,3 +121,111 @@ impl<'p> SubRun<'p> {
         outcome
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::time::Instant;
+
+    use super::*;
+    use crate::model::{Grid, Instance};
+
+    /// Two agents swapping ends of an open 3×2 grid, and a plan of theirs.
+    fn swap() -> (Problem, Plan) {
+        let grid = Arc::new(Grid::new(3, 2, |_, _| true));
+        let inst = Instance::from_coords("swap", grid, &[([0, 0], [2, 0]), ([2, 0], [0, 0])], 0.5)
+            .unwrap();
+        let p = Problem::new(inst);
+        let c = |x, y| p.grid().cell_at(x, y).unwrap();
+        let plan = Plan::new(vec![
+            vec![c(0, 0), c(1, 0), c(2, 0)],
+            vec![c(2, 0), c(2, 1), c(1, 1), c(0, 1), c(0, 0)],
+        ]);
+        (p, plan)
+    }
+
+    fn settings(secs: u64) -> Settings {
+        Settings {
+            time_limit: Duration::from_secs(secs),
+            ..Settings::default()
+        }
+    }
+
+    #[test]
+    fn a_sub_run_ends_by_its_slice_and_never_after_the_outer_deadline() {
+        let (p, plan) = swap();
+        let outer = SubRun::outermost(&p, settings(60), Arc::new(AtomicBool::new(false)));
+        let short = SubRun::inside(
+            outer.ctx(),
+            &p,
+            settings(3600),
+            Some(Duration::from_millis(10)),
+        );
+        assert!(short.ctx().deadline() <= Instant::now() + Duration::from_millis(10));
+        assert!(short.settings().time_limit <= Duration::from_millis(10));
+        let long = SubRun::inside(
+            outer.ctx(),
+            &p,
+            settings(3600),
+            Some(Duration::from_secs(3600)),
+        );
+        let rest = SubRun::inside(outer.ctx(), &p, settings(3600), None);
+        assert_eq!(long.ctx().deadline(), outer.ctx().deadline());
+        assert_eq!(rest.ctx().deadline(), outer.ctx().deadline());
+        // The outermost run reserves its result line's time with a new incumbent: the
+        // sub-runs' deadlines come earlier with its own.
+        let before = outer.ctx().deadline();
+        outer.ctx().offer(plan);
+        assert!(outer.ctx().deadline() < before);
+        assert_eq!(long.ctx().deadline(), outer.ctx().deadline());
+        assert_eq!(rest.ctx().deadline(), outer.ctx().deadline());
+    }
+
+    #[test]
+    fn cancelling_the_outer_run_stops_a_sub_run_and_its_own_end_does_not_stop_the_outer() {
+        let (p, plan) = swap();
+        let outer = SubRun::outermost(&p, settings(60), Arc::new(AtomicBool::new(false)));
+        let first = SubRun::inside(outer.ctx(), &p, settings(60), None).ending_at_first_plan();
+        let other = SubRun::inside(outer.ctx(), &p, settings(60), None);
+        assert!(!first.ctx().should_stop());
+        first.ctx().offer(plan.clone());
+        assert!(first.ctx().should_stop(), "its first plan ends it");
+        assert!(!outer.ctx().should_stop() && !other.ctx().should_stop());
+        assert_eq!(outer.ctx().best_cost(), None, "its plan stays its own");
+        let started = SubRun::inside(outer.ctx(), &p, settings(60), None).starting_from(plan);
+        assert!(started.ctx().best_cost().is_some());
+        assert!(!started.ctx().should_stop());
+        outer.ctx().cancel();
+        assert!(other.ctx().should_stop() && started.ctx().should_stop());
+    }
+
+    /// A solver that panics after offering a plan and counting something.
+    struct Panicking;
+
+    impl Solver for Panicking {
+        fn name(&self) -> &'static str {
+            "panicking"
+        }
+        fn description(&self) -> &'static str {
+            "test solver"
+        }
+        fn solve(&self, _: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
+            ctx.set_stat("before", 1u64);
+            panic!("at the {}", "disco")
+        }
+    }
+
+    #[test]
+    fn a_panic_is_an_internal_error_naming_the_solver_and_what_was_gathered_is_kept() {
+        let (p, _) = swap();
+        let outer = SubRun::outermost(&p, settings(60), Arc::new(AtomicBool::new(false)));
+        let outcome = SubRun::inside(outer.ctx(), &p, settings(60), None).solve(&Panicking);
+        assert_eq!(
+            outcome.error,
+            Some(SolveError::Internal(
+                "panicking panicked: at the disco".into()
+            ))
+        );
+        assert_eq!(outcome.stats["before"], 1);
+        assert!(!outer.ctx().should_stop(), "a sub-run's failure is its own");
+    }
+}
