@@ -23,14 +23,14 @@ With --validate it also re-checks every solved line independently with `marrt va
 lacam3's plans too, at 0.5, reported with its `sum_of_loss` as their cost: a pass confirms
 both that they are valid under marrt's rule and that the two costs compared are one quantity.
 
-With --publish DIR it also writes what the repository keeps (data/reports/scale/):
+With --publish DIR it also writes what the repository keeps (docs/reports/<date>-scale/):
 DIR/compare.md (this output), DIR/lacam3.jsonl (one summary line per lacam3 run) and, per
 separation, DIR/marrt-SEP/ holding results.jsonl without the plans' paths (the plans of a
 1000-agent ladder run to hundreds of MB; re-run the protocol to get them) and the
 experiment's scale.md and SVG figures.
 
 With --lacam3-summary FILE, lacam3's side comes from a lacam3.jsonl a --publish wrote (the
-repository's data/reports/scale/lacam3.jsonl) instead of OUT_DIR/lacam3/.
+repository's docs/reports/2026-12-17-scale/lacam3.jsonl) instead of OUT_DIR/lacam3/.
 
 Usage: scripts/scale-compare.py OUT_DIR [--validate] [--marrt BIN] [--publish DIR]
                                 [--lacam3-summary FILE]
