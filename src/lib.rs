@@ -101,3 +101,8 @@ pub use solver::{Objective, Param, Proof, Settings, SolveContext, SolveError, So
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeExamples;
+
+/// docs/guide.md's code examples, compiled and run by `cargo test --doc` so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/guide.md")]
+pub struct GuideExamples;
