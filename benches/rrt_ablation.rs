@@ -8,8 +8,11 @@
 //!
 //! ```text
 //! cargo bench --bench rrt_ablation -- [ALGORITHM] [LIMIT_MS] [PER_CELL] [SIZES] [AGENTS]
-//! cargo bench --bench rrt_ablation -- ismarrt 300 4 10,30 6,7,8,9,10   # README's table
+//! cargo bench --bench rrt_ablation -- ismarrt 300 1 10,30 6,7,8,9,10
 //! ```
+//!
+//! The second line is the ablation of `docs/reports/2026-12-16-marrt-ismarrt/` ("Ablation"):
+//! the 10 crowded instances of sizes 10 and 30 with 6–10 agents, 300 ms each.
 
 use std::time::Duration;
 

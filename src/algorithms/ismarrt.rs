@@ -3,7 +3,9 @@
 //!
 //! The tree, steering, rewiring and restarts are MA-RRT\*'s ([`super::marrt`]); only the
 //! sampler differs ([`super::marrt::sampler`], `Sampling::Informed`), and with it the
-//! parameters that shape the samples (`sigma`, `p_uniform`).
+//! parameters that shape the samples (`sigma`, `p_uniform`). Two defaults differ too:
+//! `goal_connect=false` and `steer_wait=never`, since samples that follow the agents' own
+//! paths already lead the tree to the goal (see [`super::marrt::planner`]).
 
 use super::marrt::{Sampling, config, solve_from};
 use crate::model::Problem;

@@ -4,13 +4,16 @@
 //! Independence detection is optimal because it merges every pair of groups
 //! that cannot be made independent — and merging is what makes it slow. Capping the group
 //! size turns it into a fast suboptimal planner: a pair that may not merge is resolved by
-//! replanning one group around the other's paths as hard constraints, at whatever cost
-//! (still fewest conflicts with the rest). OA runs that with the cap at 1, reports the plan,
+//! replanning one group around the other's paths as hard constraints, at whatever cost, both
+//! ways tried and the cheaper kept (then the one with fewer conflicts with the rest; see
+//! [`crate::search::independence`]). OA runs that with the cap at 1, reports the plan,
 //! then raises the cap to 2, 3, …: each phase first replans optimally every group whose cost
 //! exceeds its proved optimum, then resolves conflicts again — pairs that conflicted before
 //! now merge when the cap allows. The sum of the groups' proved optima is a lower bound of
 //! the team's optimum, so as soon as a plan costs that sum it is optimal and OA stops; with
-//! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal.
+//! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal. The cap
+//! never rises past [`MAX_GROUP`](crate::search::joint::MAX_GROUP), the most agents one
+//! joint-state search holds, which is also the largest team `oa` accepts.
 
 use crate::model::Problem;
 use crate::solver::{Settings, SolveContext, SolveError, Solver};

@@ -13,7 +13,7 @@ use marrt::{Instance, Objective, Settings};
 /// Where instances come from: files, or one Moving AI scenario.
 #[derive(Args, Debug, Clone)]
 pub struct InstanceArgs {
-    /// Instance files (`.json`: the instance format of README's "Formats").
+    /// Instance files (`.json`: the instance format of docs/guide.md, "Formats").
     #[arg(value_name = "FILE")]
     pub files: Vec<PathBuf>,
     /// A Moving AI `.map` file (with --scen and --agents).

@@ -56,8 +56,8 @@ pub enum Command {
     /// Run an experiment job file: instance sources × solver configurations.
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
     Run(run::RunArgs),
-    /// Generate the paper's instance set (README, "Re-running the paper's experiment") or a
-    /// variant of it.
+    /// Generate the paper's instance set (docs/guide.md, "Re-running the paper's experiment")
+    /// or a variant of it.
     #[command(
         after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
         marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"

@@ -12,7 +12,7 @@ use marrt::{Status, validate_coords};
 /// Arguments of `marrt render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// The instance file (`.json`, README "Formats").
+    /// The instance file (`.json`, docs/guide.md "Formats").
     #[arg(value_name = "INSTANCE")]
     pub instance: PathBuf,
     /// A result file (JSON lines); the solved line for INSTANCE is drawn.

@@ -12,7 +12,7 @@ use marrt::report::{REPORT_FILES, ReportOptions, read_result_files, table, write
 /// Arguments of `marrt report`.
 #[derive(Args, Debug)]
 pub struct ReportArgs {
-    /// Result files (JSON lines, README "Formats"), from any front end; read together.
+    /// Result files (JSON lines, docs/guide.md "Formats"), from any front end; read together.
     #[arg(value_name = "RESULTS.jsonl", required = true)]
     pub results: Vec<PathBuf>,
     /// The directory to write summary.md, summary.json and the two figures into.

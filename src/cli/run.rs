@@ -13,7 +13,7 @@ use marrt::engine::{BatchOptions, Parallel, run_batch};
 /// Arguments of `marrt run`.
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// The job file (JSON; see `data/jobs/README.md`).
+    /// The job file (JSON; see docs/guide.md, "Job files").
     #[arg(value_name = "JOB.json")]
     pub job: PathBuf,
     /// The results file, instead of the job's `out`.

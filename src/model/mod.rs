@@ -70,6 +70,17 @@
 //!   (`--objective soc`); see [`Objective`].
 //! - **makespan** — `T`, when the last agent arrives for good.
 //!
+//! The paper's cost is at most the classic sum of costs of the same plan, and can be less
+//! where the cheapest plan has an agent wait on its goal and later step off it. On
+//! `random-32-32-20` at `--separation 0.5` the proved optima for the scenarios' first
+//! k = 1..5 agents are, for even-1, 4, 11, 29, 66 and 102 — the published optimal sums of
+//! costs — and for random-1 36, 50, 79, 99 and 130, against published 36, 52, 81, 101 and
+//! 132. The gaps are the paper's cost: in random-1 agent 1 reaches its goal at t = 12, waits
+//! there for free, and steps off and back at t = 26–28 to let agent 0 through (cost 14),
+//! where the classic sum of costs charges the waiting (its soc is 28).
+//! `tests/optimal_movingai.rs` proves these optima with the optimal searches and checks that
+//! none exceeds the published figure.
+//!
 //! The **lower bound** used everywhere ([`Problem::lower_bound`]) is the sum over agents of
 //! the single-agent shortest-path distance from start to goal on the free grid (obstacles
 //! only, other agents ignored): no plan costs less under either objective, and a plan that

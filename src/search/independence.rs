@@ -13,7 +13,13 @@
 //!
 //! [`Independence::resolve`] takes a cap on the group size: a pair that may not merge under
 //! the cap is resolved by replanning one group around the other at any cost instead, which
-//! is what OA ([`crate::algorithms::oa`]) raises phase by phase.
+//! is what OA ([`crate::algorithms::oa`]) raises phase by phase. Both ways are tried — each a
+//! search bounded to a quarter of the node cap, since around another group's paths the
+//! time-extended space of a group that cannot avoid them may be large — and the one that
+//! raises the cost least is kept (then the one with fewer conflicts with the rest): the first
+//! plan's quality rests on these choices. When neither way finds a plan, or such replans
+//! keep chasing each other round (more than `10 · agents + 20` in one resolution), the cap is
+//! too small for this instance and OA raises it.
 
 use rustc_hash::FxHashSet;
 

@@ -16,11 +16,14 @@
 //! refuses following at a right angle, which then costs the follower one step).
 //!
 //! The result keeps the rule by construction and is never slower than the given plan's
-//! timing where every following is allowed. The execution can stall only where agents
-//! follow each other round a cycle of cells within one step (a rotation: each waits for the
-//! one ahead to leave): that is reported as [`RetimeError::Rotation`]. From a separation of 1
-//! on, agents on neighbouring cells conflict, so the classic plan's configurations are
-//! themselves illegal and retiming does not apply ([`RetimeError::Separation`]).
+//! timing where every following is allowed. It cannot do better with the visiting order
+//! fixed: each agent already moves as early as that order allows, so a cheaper plan needs a
+//! different classic plan, one with less right-angle following. The execution can stall
+//! only where agents follow each other round a cycle of cells within one step (a rotation:
+//! each waits for the one ahead to leave): that is reported as [`RetimeError::Rotation`].
+//! From a separation of 1 on, agents on neighbouring cells conflict, so the classic plan's
+//! configurations are themselves illegal and retiming does not apply
+//! ([`RetimeError::Separation`]).
 
 use thiserror::Error;
 

@@ -17,7 +17,7 @@ use crate::units::round_ms;
 
 /// The time the result line takes per cell of its plan once the search has stopped: trimming,
 /// validating and converting it to coordinates, then writing it out as JSON — about 90 ns a
-/// cell on a loaded two-core machine (README, "Time limit and memory at 1000 agents"). It is
+/// cell on a loaded two-core machine (`docs/reports/2026-12-16-time-limit-memory/`). It is
 /// reserved at the end of the time limit for the incumbent, so that a plan of millions of
 /// cells still ends on time.
 pub const FINISH_NS_PER_CELL: u64 = 100;

@@ -55,7 +55,7 @@ pub trait Solver: Send + Sync {
     /// The name used by `--algorithm` and in result lines.
     fn name(&self) -> &'static str;
 
-    /// One line for `--help` and README.
+    /// One line for `--help` and `marrt algorithms`.
     fn description(&self) -> &'static str;
 
     /// The parameters it accepts in [`Settings::params`]; any other is rejected before the

@@ -9,6 +9,13 @@
 //! only — it never decides — so the answers are exactly those of a linear scan, ties broken
 //! by the lowest vertex id; [`Index::linear`] is that scan, kept as the reference and for
 //! small trees. Coordinates are stored as `u16` pairs, `2N` contiguous per vertex.
+//!
+//! The hash pays only for few agents: the projection keeps 2 of the state's `2N`
+//! dimensions, and in the 10–20 dimensions of 5–10 agents its bound prunes almost nothing,
+//! so the packed scan is as fast or faster. Measured, the hash is faster only for at most two
+//! agents, from about 3 000 vertices on (`docs/reports/2026-12-16-marrt-ismarrt/`, "The
+//! neighbour index"), hence `index=auto` takes it up to
+//! [`AUTO_HASH_MAX_AGENTS`](super::config::AUTO_HASH_MAX_AGENTS) agents.
 
 use crate::model::Grid;
 

@@ -8,6 +8,22 @@
 //! [`shortcut`] step that shortens each new best plan. This module adds what is around one
 //! run: parsing the [`config`], warm starts, and [`restarts`] spread over threads.
 //!
+//! ## Pruning, informed sampling and shortcuts
+//! Once a plan of cost `c` exists, three additions to the paper's algorithm use it, all
+//! through admissible bounds — each agent needs at least its BFS distance from its start to
+//! come to a cell and its BFS distance to its goal to go on from it:
+//! - `prune`: a new vertex whose bound cannot beat `c` is not added ([`planner`]);
+//! - `informed`: uniform samples are drawn only from joint states whose bound beats `c`
+//!   (Gammell et al.'s informed RRT\* on the grid, [`sampler`]);
+//! - `shortcut`: each new best plan is shortened agent by agent, the others fixed, and
+//!   grafted back into the tree as a branch, so the search goes on from it ([`shortcut`];
+//!   reported apart in `stats.shortcuts`, `shortcut_gain`, `shortcut_ms`).
+//!
+//! Asymptotic optimality is RRT\*'s argument, and none of the three touches it: how a
+//! vertex's near set is formed, its parent chosen and its neighbours rewired is unchanged;
+//! pruning and informed sampling only skip states that cannot lie on a cheaper plan, and a
+//! grafted shortcut only adds vertices and edges (as `goal_connect` does, see [`planner`]).
+//!
 //! ## Restarts and threads
 //! `settings.restarts` independent trees, restart `r` seeded with `rng_for(seed, &[r])`, are
 //! spread over `min(restarts, threads)` workers: worker `w` owns restarts `w, w + W, …` and
@@ -25,9 +41,10 @@
 //!   its batch began, and at the boundary their plans are offered in restart order. The result
 //!   is then the same plan for any `threads`, unless the deadline ends the run first (then how
 //!   far each restart got depends on timing). `threads = 0` runs these on one worker.
+//!   `stats.sharing` says `"batch"`.
 //! - **Without a cap** (time-limited runs, never reproducible), each plan is offered the moment
 //!   it is found and every restart reads the run's best cost each iteration: no restart waits
-//!   for another.
+//!   for another. `stats.sharing` says `"live"`.
 //!
 //! `settings.max_iterations` and `settings.max_nodes` bound each restart (each tree), not
 //! their sum. Within a restart, a tree that has found nothing after `reseed_after`

@@ -88,8 +88,8 @@ impl Rounds {
 /// machine it still gets a core of its own. On a loaded one its CPU would otherwise come out
 /// of the calling thread's: Linux shares the CPU between sessions (autogroups), so a solve's
 /// two threads together got no more CPU than one had alone, and the calling thread's first
-/// plans came later (README, "MA-RRT\* and isMA-RRT\*", two threads). Batch sharing never
-/// calls it: every restart waits for the slowest at each boundary.
+/// plans came later (`docs/reports/2026-12-16-marrt-ismarrt/`, "Two threads"). Batch sharing
+/// never calls it: every restart waits for the slowest at each boundary.
 pub fn spare_cpu_only() {
     #[cfg(target_os = "linux")]
     // SAFETY: `setpriority` reads only its three integer arguments; on Linux `who = 0` with

@@ -6,7 +6,10 @@
 //! own. MA-RRT\* draws every component uniformly from the free cells; isMA-RRT\* draws a
 //! common time `t` and puts each agent near where its own optimal single-agent path is at `t`
 //! (Gaussian noise, snapped to the nearest free cell), which concentrates the samples where
-//! good joint plans live. Both return the joint goal with probability `p_goal`.
+//! good joint plans live; with probability `p_uniform` it draws a uniform sample instead, so
+//! that every joint state keeps a chance of being sampled, which keeps the planner
+//! probabilistically complete (`preset=original` sets it to 0, as the authors' code has it).
+//! Both return the joint goal with probability `p_goal`.
 //!
 //! **Informed sampling** (Gammell et al.'s informed RRT\*, carried to the grid): once a plan of
 //! cost `c` exists, a joint state can lie on a cheaper plan only if

@@ -6,7 +6,9 @@
 //! array, so the hot loop never allocates per vertex, and [`Tree::reset`] keeps the capacity
 //! for the next run. An edge (a greedy connection of several joint steps) is stored as its
 //! moves, one byte per agent per step, in one more flat arena; rewiring appends the new edge
-//! and leaves the old bytes as garbage until the reset. A joint state is in the tree at most
+//! and leaves the old bytes as garbage until the reset. A plan is rebuilt by replaying those
+//! moves from the root's joint state ([`Tree::path_to`]), so the intermediate states of an
+//! edge are never stored. A joint state is in the tree at most
 //! once: an open-addressing table maps a state's hash to its vertex, comparing against the
 //! stored state, with a fixed hash function so that runs are reproducible.
 

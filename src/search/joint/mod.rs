@@ -15,7 +15,25 @@
 //! - [`table`] — packed states in a flat arena with a deterministic hash index (closed set);
 //! - [`search`] — the search itself and its outcome.
 //!
-//! A group has at most [`MAX_GROUP`] agents; a larger one is an unsupported input.
+//! The four prove what they return: `optimal: true` when a search finishes (the first
+//! standard goal state popped is optimal), `infeasible` when a finite joint space is
+//! exhausted — finite because the time a state carries is clamped where the other groups'
+//! paths come to rest.
+//!
+//! Memory and time: `settings.max_nodes` caps the states one search stores (default
+//! [`DEFAULT_MAX_NODES`], a few hundred MB at most); reaching it ends the solve with
+//! `stats.stopped_by = "max_nodes"` (status `timeout` unless an earlier phase of OA already
+//! offered a plan). The closed set grows, doubling and rehashing, between expansions only
+//! when the deadline leaves room for the copy (estimated from the dearest growth so far); when
+//! it does not, the search stops as at the deadline rather than overrun it.
+//!
+//! A group has at most [`MAX_GROUP`] agents (a state's meta word holds the next agent's index
+//! in 8 bits). `ja`, `od`, `odid` and `oa` declare it as their hard limit
+//! ([`crate::solver::Capabilities::max_agents`]), so a larger team is an `error` naming the
+//! limit before the search starts, an unsupported input; no group merged from such a team can
+//! exceed it, and `oa` never raises its cap past it. A search asked for a larger group, or
+//! around paths longer than its time field holds, answers [`GroupOutcome::TooLarge`], which
+//! the solvers report as the same error ([`too_large`]).
 
 pub mod budget;
 pub mod search;

@@ -1,11 +1,12 @@
 //! A\* over the joint states of one group of agents, by full joint expansion or by operator
 //! decomposition, optionally around other groups' fixed paths.
 //!
-//! A state is the group's cells plus two small fields packed in a few `u32`
-//! words — the time `τ` (only when there are hard paths to respect, and clamped to the
-//! time they come to rest, so the space stays finite) and, for operator decomposition, the
-//! index `k` of the next agent to move with the moves of agents `0..k` already made this
-//! step. The moves are needed because the separation rule is about *moves*, not cells: agent
+//! A state is `n + 1` `u32` words, and for operator decomposition `⌈3n / 32⌉` more: one
+//! cell per agent; a meta word holding, in its low 8 bits, the index `k` of the next agent to
+//! move (operator decomposition) and above them the time `τ` (only when there are hard paths
+//! to respect, and clamped to the time they come to rest, so the space stays finite); and,
+//! for operator decomposition, 3 bits per agent for the moves of agents `0..k` already made
+//! this step. The moves are needed because the separation rule is about *moves*, not cells: agent
 //! `k`'s move is checked against the earlier agents' moves of the same step, which are their
 //! pre-move cells (post-move cell minus the move) and post-move cells. Two intermediate
 //! states are duplicates only when all of this agrees; standard states (`k = 0`) carry no

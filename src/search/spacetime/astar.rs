@@ -1,6 +1,12 @@
 //! The planner's A\* mode: best-first search over `(cell, time)` states, time folded at the
 //! fold (see [`super`]), so a state is `(cell, min(t, fold))`.
 //!
+//! The heuristic is the agent's BFS distance to its goal and, under `soc`, at least the time
+//! still to pass before the path may end — the later of `finish_min` and the first time the
+//! agent may rest on its goal for good (every step costs 1 there, waits included). Both bound
+//! the cost to go, and the distance is exact where nothing is reserved, so behind
+//! reservations that barely delay the agent the search expands little more than its path.
+//!
 //! Open-list order: lowest `f`, then fewest soft conflicts (`(g, conflicts)` is minimised
 //! lexicographically, which the heuristic `(h, 0)` keeps consistent), then the deepest node,
 //! then the oldest — deterministic. A state's best node is kept in the stamped closed table;

@@ -5,7 +5,8 @@
 //!
 //! Zeroing a page costs more than hashing the few nodes a one-off search puts in it, so the
 //! pages pay only once they are reused: pp's first plan (a search per agent) measured faster
-//! on the hash, CBS's thousands of low-level searches on the pages (README, Performance).
+//! on the hash, CBS's thousands of low-level searches on the pages
+//! (`docs/reports/2026-12-16-spacetime-planner/`).
 
 use rustc_hash::FxHashMap;
 

@@ -13,7 +13,19 @@
 //! A label is an arrival time and a cost in one interval. Arriving earlier dominates arriving
 //! later at no more than the later cost minus the waiting in between (the agent can wait);
 //! since waits on the goal are free under `cost`, a label may leave the goal at every time of
-//! its interval, and labels that no other dominates are all kept.
+//! its interval, and labels that no other dominates are all kept. SIPP ignores soft
+//! constraints: a query that minimises conflicts among equally cheap paths needs A\*
+//! ([`super::astar`]).
+//!
+//! The bound under `cost` is goal-aware: to the distance it adds the steps, from the earliest
+//! arrival `t + d` to the first time the agent may rest on its goal for good, during which the
+//! goal is busy — the agent pays those elsewhere. It is admissible, and consistent (one step
+//! moves `t + d` by at most 2 and costs 1, except a wait on the goal, which skips no busy
+//! step), and checked against the exhaustive search of `tests/spacetime.rs`. Behind a goal
+//! that stays busy until late, every state that can still reach it in time has the same `f`;
+//! the tie-breaking crosses that plateau towards the goal instead of filling it: ties in `f`
+//! go to the deeper label (larger `g`), then to the cell nearest the goal, then to the older
+//! label.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;

@@ -53,7 +53,8 @@ macro_rules! choices {
     };
 }
 
-/// How the near set of a new vertex is chosen (both rules are Karaman & Frazzoli's, 2011).
+/// How the near set of a new vertex is chosen. Both rules are Karaman & Frazzoli's (2011);
+/// the paper states neither.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Neighbours {
     /// The `⌈2e·ln n⌉` nearest vertices (k-nearest RRT\*).
@@ -136,13 +137,24 @@ choices!(WarmStart { None => "none", Incumbent => "incumbent", Pp => "pp" });
 /// A set of defaults.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Preset {
-    /// This crate's measured defaults (README, "MA-RRT\* and isMA-RRT\*").
+    /// This crate's measured defaults (`docs/reports/2026-12-16-marrt-ismarrt/`).
     Default,
-    /// The authors' code (`github:mcapino/ma-rrts`, `MultiAgentScenarioCreator`): the radius
-    /// near set with `γ = 1.2·W·N`, `η = 1.2·W·N²`, extensions of up to `1.2·W·N` steps,
-    /// Manhattan steering, goal bias 0.1, isMA-RRT\* samples only around the agents' own paths
-    /// (σ = 0.5, no uniform share), and none of reseeding, informed sampling, goal rewiring or
-    /// shortcuts.
+    /// The choices of the authors' code (`github:mcapino/ma-rrts`:
+    /// `MultiAgentScenarioCreator.solveMARRT` / `solveBMARRT`, `RRTStarPlanner`,
+    /// `JointOnGraphDomain`): the radius near set with `γ = 1.2·W·N`, `η = 1.2·W·N²`,
+    /// extensions of up to `1.2·W·N` joint steps, Manhattan greedy steering in which an agent
+    /// waits only once it is on its target, goal bias 0.1, isMA-RRT\* samples only around the
+    /// agents' own paths (σ = 0.5, no uniform share), and none of reseeding, informed
+    /// sampling, shortcuts, waiting steering (`steer_wait=never`), goal rewiring or
+    /// `goal_connect`.
+    ///
+    /// What still differs from their code: their tree keeps a revisited joint state as a
+    /// second vertex, ours improves the one vertex; their pruning tests the parent's cost plus
+    /// cost-to-go, ours the new vertex's; their near-set `n` counts inserted vertices
+    /// (duplicates included), ours the tree's vertices; their single-agent paths come from
+    /// per-agent RRT\* trees that are still converging, ours are exact BFS paths; their
+    /// separation test samples the continuous motion every separation / 4, ours is the exact
+    /// rule of [`crate::model::separation`].
     Original,
 }
 choices!(Preset { Default => "default", Original => "original" });

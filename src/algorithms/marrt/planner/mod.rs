@@ -11,9 +11,40 @@
 //!
 //! Cheap bounds keep the work small: the joint distance `D(u, x)` never exceeds the cost of
 //! any edge between them (every agent-move costs 1), so a candidate parent or rewiring whose
-//! `cost + D` cannot win is skipped without steering; and a vertex whose cost (or BFS
-//! cost-to-come bound) plus the sum of the agents' BFS distances to their goals cannot beat
-//! the bound of the [`Sharing`] is never added.
+//! `cost + D` cannot win is skipped without steering. Parent candidates are tried in order of
+//! `cost + D`, so choose-parent ends at the first that cannot win; a greedy connection is
+//! abandoned as soon as its cost so far plus the agents' remaining distances reaches the cost
+//! it must beat. A vertex whose cost (or BFS cost-to-come bound) plus the sum of the agents'
+//! BFS distances to their goals cannot beat the bound of the [`Sharing`] is never added.
+//!
+//! **Greedy goal connection** (`goal_connect`, RRT-Connect's greedy step). Until the first
+//! plan, every new vertex is also extended greedily towards the joint goal. Goal samples
+//! alone (`p_goal`) extend the joint goal's nearest vertex, which is the same one for most of
+//! them and keeps stopping at the same conflict; the new vertices are many and varied, so
+//! from some of them the agents' own shortest paths do not collide. It only adds vertices and
+//! edges, so the RRT\* iterations and their argument stand. `marrt` has it on: on the paper's
+//! 200 instances at 1 s it solves 200 instead of 192
+//! (`docs/reports/2026-12-16-marrt-ismarrt/`, "The last 8 instances of MA-RRT\*"). `ismarrt`
+//! has it off, and `steer_wait=never`: its samples follow the agents' own paths, and it solves
+//! all 200 without either.
+//!
+//! **Reseeding** (`reseed_after`, not in the paper). First-solution times are heavy-tailed: a
+//! tree can grow into a corner where greedy steps keep conflicting. A restart that has found
+//! nothing after `reseed_after` iterations plants a fresh tree with a fresh random stream
+//! (`rng_for(seed, &[restart, attempt])`), the budget doubling each time; it is counted in
+//! iterations, not time, so runs stay reproducible. Without `goal_connect`, it raises the
+//! share of the paper's 200 instances MA-RRT\* solves within 1 s from 85 % to 96.5 %
+//! (`docs/reports/2026-12-16-marrt-ismarrt/`, "Two choices beyond the paper").
+//!
+//! **Stopping.** A restart ends at the run's deadline or stop, after `max_iterations`
+//! sampling iterations or at `max_nodes` tree vertices (both per restart, see [`super`]), or
+//! when a plan's cost reaches the problem's lower bound: the run's
+//! [`SolveContext::offer`] then knows the plan is optimal and cancels every restart. A root
+//! that already is the joint goal is a plan of cost 0, handed over at its first batch. The
+//! termination is polled through one [`StopCheck`] per restart, which reads the clock once
+//! every [`CHECK_EVERY`](crate::solver::CHECK_EVERY) units of work, a unit being
+//! a sampling iteration or a greedy connection tried by choose-parent or rewiring; only the
+//! sampling iterations count against `max_iterations`.
 
 use crate::model::{Cell, Plan, Problem};
 use crate::rng::{Rng, rng_for};

@@ -10,6 +10,19 @@
 //! handful of timelines and never scans all agents; adding or removing one agent's path
 //! touches only that path's cells. This module keeps the table; `queries.rs` answers what
 //! conflicts with a move.
+//!
+//! How a check reads the table depends on the separation ([`crate::model::separation`]);
+//! none scans all agents:
+//! - below √½ the rule is the classic vertex + swap rule, and a check is three cell
+//!   look-ups: who is on the target after the step, who is on the source before it, and who
+//!   swaps;
+//! - below 1 conflicting moves always share a cell, so a check reads the four timelines the
+//!   rule can involve (source and target, before and after the step), and a wait's unsafe
+//!   times come from the cell's own lists; once the table has had 64 insertions, a dense
+//!   `(time, cell)` index of the agent there answers most look-ups without a search of the
+//!   timeline, as long as it fits in 8 M entries;
+//! - from 1 on, the tabulated offsets where the rule can hold, or each agent when the table
+//!   holds at most eight.
 
 mod queries;
 
