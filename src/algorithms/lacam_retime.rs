@@ -7,7 +7,9 @@
 //! them freely, and the classic plan's routes and visiting order survive retiming, which
 //! only inserts the waits the finer rule needs. The search forbids rotations (agents
 //! following each other round a cycle of cells in one step), the one thing retiming cannot
-//! order, so every classic plan it finds can be retimed. The distance tables are the
+//! order, so every classic plan it finds can be retimed. Rotations are common otherwise:
+//! `lacam`'s classic first plan for room-32-32-4 with 300 agents (random-1, `--separation
+//! 0.5`) turns 2 × 2 blocks of agents in most of its steps. The distance tables are the
 //! problem's own: they do not depend on the rule.
 //!
 //! It is a solver of its own rather than a `lacam` parameter because a portfolio chooses by
@@ -19,6 +21,25 @@
 //! configurations without a plan the instance is infeasible. It takes `lacam`'s
 //! parameters, but stops at its first plan unless `anytime=true`; a portfolio then runs it
 //! no more and leaves the improving to others.
+//!
+//! In `auto` it comes first in the registry among the fast first plans, so at separations in
+//! [√½, 1) with 11 agents or more it makes the first plan, and `lacam` (under the rule) gets
+//! one slice after it for its own; once it has given its plan it runs no more (not anytime,
+//! it has nothing more to give), and the members that plan under the rule — LNS from 32
+//! agents on, pp, LaCAM\* — improve the plan. At 0.5 it is no member.
+//!
+//! **What falls short.** The retimed first plans are costly where the classic plan is dense:
+//! an agent that PIBT pushes round a corner behind another costs the follower a step, and in
+//! a crowd those steps chain (den312d with 1000 agents: `lacam`'s plan under the classic rule
+//! has makespan 443 and cost 205 382; `lacam-retime`'s, retimed, makespan 9 972 and cost
+//! 6.5 million, 121× the lower bound; `docs/reports/2026-12-16-lacam-retime/`, "What falls
+//! short"). Retiming cannot do better with the classic plan's visiting order fixed
+//! ([`crate::search::retime`]); cheaper plans need a classic search that avoids right-angle
+//! following where it has a choice. The obvious PIBT rule for that — a pushed agent
+//! preferring, among cells equally near its goal, the one straight ahead of its pusher —
+//! makes the classic search much slower (no plan in 10 s on den312d with 1000 agents, the
+//! warehouse with 1000 and empty-32-32 with 500; room-32-32-4 with 300 retimed to 154 561
+//! instead of 120 198; same report), so PIBT has no such rule.
 
 use crate::model::{Problem, SeparationRule};
 use crate::search::retime::retime;

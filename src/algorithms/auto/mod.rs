@@ -38,7 +38,8 @@
 //! thread, asleep but for microseconds a millisecond, must not take a pool thread. Each
 //! member runs with `restarts = 1` and one thread, but a member declaring itself parallel
 //! ([`Capabilities::parallel`], LNS) when no other member waits for a thread: it then waits
-//! for the slices running to end and takes every free thread for its own. While others wait
+//! for the slices running to end and takes every free thread for its own
+//! (`stats.parallel_turns` counts those turns). While others wait
 //! their turns, their turns on the second thread buy more than LNS's second thread does (see
 //! `portfolio`). The portfolio owns the threads.
 //!
@@ -62,17 +63,27 @@
 //!   turn that last paid (times 1.5). So the members that pay on this
 //!   instance share the time; one whose turns give nothing beside them gets a share that
 //!   shrinks with every turn (pp and LaCAM\*'s restarts at a thousand agents, where LNS
-//!   pays), yet now and then a longer run, so a member that needs one long run (an optimal
-//!   search proving, pp's order search finding a plan) still gets it — at once, by
-//!   iterative doubling, where no member pays, later where another does. The optimal
+//!   pays: at 750–1000 agents on the warehouse and den312d, of 10 s LNS gets 4.8–6.3 s,
+//!   LaCAM\* 2.5–4.0 s — its first plan with guide paths, 1.0–2.4 s, included — and pp
+//!   1.1 s; `docs/reports/2026-12-17-auto-schedule/`), yet now and then a longer run, so a
+//!   member that needs one long run (an optimal search proving, pp's order search finding
+//!   a plan) still gets it — at once, by iterative doubling, where no member pays, later
+//!   where another does. The optimal
 //!   searches take the first turns. A member that ends before its slice without being
 //!   stopped has nothing left to give and is not run again; once the members left fit the
 //!   threads, they all run to the deadline without further turns
 //!   (`stats.concurrent_from_ms`). `stats.time_ms_by` and `stats.turns_by` give each
 //!   member's thread time and runs.
 //!
-//! Without a cap, which member runs when depends on the wall clock, so two runs with the
-//! same seed may return different plans (README, "auto").
+//! Without a cap, which member runs when depends on the wall clock, and members exchange
+//! plans when the coordinator polls them, so two runs with the same seed may return
+//! different plans — by a lot at scale, where the machine's load decides how many LNS
+//! iterations fit in a turn (warehouse with 500 agents, 10 s, one thread: 45 065, 47 113 and
+//! 50 040 from three runs of one binary). With a cap the plan is the same on 1 and 2 threads
+//! (59 958 with identical paths there, `--max-iterations 1000000 --time-limit 60s`), but the
+//! cap must fit the time limit: a run the deadline cut before `lns` had its turn gave 65 100
+//! (`docs/reports/2026-12-16-auto-vs-lacam3-10s/`, "When `auto`'s result depends on
+//! timing").
 
 mod portfolio;
 mod shares;

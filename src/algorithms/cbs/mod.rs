@@ -1,4 +1,4 @@
-//! Conflict-Based CbsSearch (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
+//! Conflict-Based Search (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
 //! the project's separation rule and both objectives.
 //!
 //! Plan each agent alone and resolve the conflicts between their paths lazily,
@@ -12,7 +12,10 @@
 //!   exhaustive test);
 //! - the low level is the space-time planner ([`crate::search::spacetime`]) in A* mode under
 //!   a [`constraint::ConstraintTable`], ties broken by a [`crate::search::spacetime::PathTable`]
-//!   of the other agents' paths (the conflict-avoidance table);
+//!   of the other agents' paths (the conflict-avoidance table), kept in sync from node to node
+//!   by swapping only the paths that differ; a path may end on its goal only after the last
+//!   constraint there, and time is folded once every constraint is past, so "no path" is a
+//!   sound answer;
 //! - [`mdd`] — which times every optimal path of an agent shares one cell (cardinality);
 //! - [`heuristic`] — minimum vertex cover for the CG heuristic;
 //! - [`high_level`] — the best-first search over the constraint tree.
@@ -21,6 +24,18 @@
 //! infeasibility only when the constraint tree runs out, which is rare: on an instance with no
 //! plan (two agents that must swap in a dead-end corridor) the tree is infinite under either
 //! objective, and the search ends at the time limit or node cap.
+//!
+//! Known limits: the rectangle, corridor and target symmetries are not reasoned about, so
+//! CBS stalls where they abound (room-32-32-4 beyond 13 agents, the warehouse beyond about
+//! 50), and at separation 0.8 on "staircase" right-angle conflicts.
+//!
+//! What each improvement buys, as the largest k proved optimal within 1 s on
+//! `random-32-32-10` (even-1, separation 0.5, `soc`): all on, 66; without cardinal
+//! prioritisation, 42; without the conflict-avoidance table, 42; without bypass, 63 (3.5× the
+//! constraint-tree nodes on k = 1..42); without CG, 65 (CG halves the nodes on room-32-32-4
+//! and random-32-32-20); plain CBS, the first three off, 42
+//! (`docs/reports/2026-12-14-optimal-searches/`; `cargo test --release --test cbs_measure --
+//! --ignored --nocapture`).
 
 pub mod conflict;
 pub mod constraint;
@@ -33,7 +48,7 @@ use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
 
 use high_level::{CbsSearch, Options, TreeOutcome};
 
-/// Conflict-Based CbsSearch, registered as `cbs`.
+/// Conflict-Based Search, registered as `cbs`.
 pub struct Cbs;
 
 const PARAMS: &[Param] = &[PRIORITIZE, BYPASS, HEURISTIC, CAT];
@@ -106,7 +121,7 @@ impl Solver for Cbs {
     }
 
     fn description(&self) -> &'static str {
-        "Conflict-Based CbsSearch (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
+        "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
     }
 
     fn capabilities(&self) -> crate::solver::Capabilities {

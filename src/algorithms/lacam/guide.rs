@@ -9,15 +9,22 @@
 //! at a time in a random order, each by a search over cells ordered by conflicts first, then
 //! by length, against a [`PathTable`] of everyone else's current guide path under the
 //! separation rule PIBT runs under (its soft counts, the conflict-avoidance counts CBS uses).
-//! Passes repeat, in fresh orders, while they lower the total of those counts. PIBT then
-//! prefers, from a cell on an agent's guide path, the next cell along it over the nearest
-//! cell to the goal (see `pibt`); an agent pushed off its guide heads for the goal again.
+//! Passes repeat, in fresh orders, while they lower the total of those counts (the first
+//! pass plans each agent against only those before it, so a second always follows), within
+//! half the time left when the search starts, as lacam3 gives it; with an iteration cap the
+//! run must be a function of its settings, so there the passes end only by converging. PIBT
+//! then prefers, from a cell on an agent's guide path, the next cell along it over the
+//! nearest cell to the goal (see `pibt`); an agent pushed off its guide heads for the goal
+//! again.
 //!
 //! A guide only orders PIBT's candidates, so it changes no proof: LaCAM with guide paths is
 //! as complete as without. The search is over cells, not times (a cell is closed the first
 //! time it is reached; its time is the number of steps to it), which keeps a guide path no
 //! longer than a search of the map, and makes a pass over a thousand agents a fraction of a
 //! second.
+//!
+//! The unit tests check that every guide leads to its goal within the margin, and that a
+//! margin lets two crossing agents' guides avoid each other.
 
 use std::time::Instant;
 

@@ -27,7 +27,39 @@
 //! (space-utilisation optimisation, as lacam3 does; see `guide`); PIBT prefers its next
 //! cell; and each expansion draws several PIBT steps and keeps the cheapest (lacam3's
 //! Monte-Carlo successors). On the warehouse with 1000 agents the two together more than
-//! halve the waiting in the first plan (README, "Guide paths").
+//! halve the waiting in the first plan (`docs/reports/2026-12-16-lacam-guide-draws/`).
+//! lacam3's refiners are the portfolio's `lns` member here ([`super::lns`]); its
+//! multi-threaded PIBT draws are not implemented (the draws run in turn).
+//!
+//! ## Memory
+//! A configuration is stored once, in 16-bit words when the map has fewer than 65 536 cells,
+//! with a 16-bit wait count per agent for PIBT's priorities — about 4 kB per configuration at
+//! 1000 agents — both in megabyte chunks that never move (a doubling vector peaks at up to
+//! three times its contents); `settings.max_nodes` caps the configurations. Once it has a
+//! plan, LaCAM\* stops refining when its search holds `-P memory_mb` megabytes (default 32;
+//! `stats.stopped_by` is then `memory`, and `stats.memory_bytes` says how much it held); the
+//! first plan is searched for without that bound. At scale refinement buys little for its
+//! memory, and the portfolio's `lns` member improves the plan far more with the time: on
+//! random-32-32-10 with 200 agents and the warehouse with 300, ten unbounded seconds of
+//! refinement gain 0.9 % and 1.7 % at 415 MB, where `lns` is 20–30 % cheaper still
+//! (`docs/reports/2026-12-16-time-limit-memory/`, "LaCAM\*'s memory budget").
+//!
+//! ## In the portfolio
+//! Declared capabilities: anytime, a fast first plan, and meant for teams beyond the paper's
+//! ten agents. So `auto` includes it from 11 agents on and asks it for the first plan before
+//! `pp`, which follows it in the registry (at separations in [√½, 1) `lacam-retime` comes
+//! first); below 11, the optimal searches prove optima that lacam's search proves only on
+//! tiny maps.
+//!
+//! ## Limits at 0.8
+//! Where `lacam` still finds no plan within 10 s at separation 0.8, the causes differ
+//! (`docs/reports/2026-12-16-lacam-sep08/`): in the rooms of room-32-32-4, 3 × 3 rooms fill
+//! and no agent can turn through a one-cell door behind another, so PIBT's steps cycle among
+//! few configurations (most expansions return to a known one) and most draws fail, on the
+//! expansion's constraint or on the step's validation; on the warehouse every expansion
+//! reaches a new configuration but the summed distance barely falls (agents circle in the
+//! aisles); den312d with 1000 agents is still far from the goal when the time ends. At
+//! scale, [`super::lacam_retime`] is the way round.
 //!
 //! Files: `pibt` (the successor generator), `guide` (the guide paths), `search`
 //! (configurations, constraints, rewiring), `table` (the configuration store and hash

@@ -10,6 +10,12 @@
 //! of every reached configuration is eventually generated: when the stack empties without
 //! reaching the goal configuration there is no plan (Okumura, AAAI 2023).
 //!
+//! One PIBT step is greedy agent by agent, so an expansion draws `draws` steps with fresh
+//! tie-breaks and keeps the one of least edge cost plus summed distances to go (lacam3's
+//! Monte-Carlo configuration generation). Before the first plan a new configuration still
+//! beats a known one, and drawing goes on, up to `attempts` draws, while every draw is known:
+//! in jams PIBT's first answer often cycles.
+//!
 //! After the first plan the search goes on (LaCAM*, IJCAI 2023). Every generated edge is
 //! kept with its cost (the agents' summed step costs, a wait on one's own goal free); when a
 //! known configuration is reached again, costs-so-far are relaxed through the edge graph and

@@ -5,7 +5,10 @@
 //! the table keeps configurations back to back in megabyte chunks ([`Rows`]: no allocation
 //! per configuration, no copy as it grows), each cell in one 16-bit word when the map has
 //! fewer than 65 536 cells (two otherwise), and an open-addressing index of ids over their
-//! hashes; a configuration's id is also its search node's id.
+//! hashes; a configuration's id is also its search node's id. The search keeps PIBT's
+//! priorities, a 16-bit wait count per agent and configuration, in [`Rows`] too: at 1000
+//! agents a configuration and its counts take about 4 kB, and hundreds of megabytes of them
+//! never pass through a doubling vector's copy (see `memory_mb` in [`super`]).
 
 use std::hash::Hasher;
 

@@ -12,6 +12,11 @@
 //! offers is valid by construction: SIPP honours the separation rule against every reserved
 //! path, an agent's rest on its goal included (see [`crate::model::separation`]).
 //!
+//! **Never worse than its warm start.** The warm start's plan is offered to the run first,
+//! and LNS only ever offers cheaper ones. The warm start decides whether there is anything to
+//! improve: pp fails on large dense instances (no order works), so at scale use
+//! `warm_start=lacam` (the first plan of LaCAM\*, run with `anytime=false`).
+//!
 //! **Parallel.** With `threads > 1` each thread runs its own copy of the plan with its own
 //! random stream (and its own share of the agents as agent-based centres). Every
 //! `sync_every` iterations the threads meet: all take the plan of the cheapest thread and

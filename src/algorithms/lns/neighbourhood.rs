@@ -12,8 +12,9 @@
 //!
 //! Adaptive selection draws a heuristic with probability proportional to its weight; after
 //! each iteration the weight of the one used moves towards the improvement it produced per
-//! replanned agent (`w ← γ·Δ/|N| + (1−γ)·w`), or decays by the same factor when it produced
-//! none, so the heuristics that pay on this instance are drawn more often.
+//! replanned agent (`w ← γ·Δ/|N| + (1−γ)·w`, with the paper's γ = 0.01), or decays by the
+//! same factor when it produced none, so the heuristics that pay on this instance are drawn
+//! more often.
 
 use std::collections::VecDeque;
 

@@ -5,12 +5,17 @@
 //! find detours that one or two cannot, while on a crowded one (a warehouse with a thousand
 //! agents, where one agent's search behind a goal others keep crossing expands tens of
 //! thousands of states) two agents at a time measured 4 % cheaper plans than eight for the
-//! same number of expansions (README, LNS). So, as in Li et al.'s adaptive destroy heuristics
-//! and the bandit-chosen sizes of later LNS work, each size keeps a running mean of the cost
-//! it removed and of the work it took — the SIPP expansions plus the path cells taken out of
-//! and put back into the table, so the measure is deterministic. After one try of each small
-//! size, the size of best gain per work is drawn, but for a share of exploring draws, so that a size
-//! that stopped paying gives way and one that starts to can come back.
+//! same number of expansions, and on random-32-32-10 with 200 agents eight beat two
+//! (`docs/reports/2026-12-16-lns-at-scale/`, the fixed-work table). So, as in Li et al.'s
+//! adaptive destroy heuristics and the bandit-chosen sizes of later LNS work, each size keeps
+//! a running mean of the cost it removed and of the work it took — the SIPP expansions plus
+//! the path cells taken out of and put back into the table, so the measure is deterministic.
+//! Each of 2, 4 and 8 is tried once; then the size with the best ratio of mean cost removed
+//! to mean work is drawn, but for 10 % of exploring draws, which pick a size with probability
+//! in proportion to 1/size (so exploring costs about as much work at every size, and 16 and 32
+//! first come up there). So a size that stopped paying gives way and one that starts to can
+//! come back. The paper's fixed size is 8 (`size=8`); `stats.lns_sizes` counts the iterations
+//! per size.
 
 use crate::rng::{Rng, unit_f64};
 

@@ -11,7 +11,11 @@
 //! Agents rest on their goals forever: an agent may only finish at a time from which no
 //! earlier agent passes near its goal, and a later agent never comes near an earlier agent's
 //! goal after that agent has arrived. The parameter `search` picks the planner's mode: A*
-//! over `(cell, time)` or SIPP over safe intervals (faster behind many reserved agents).
+//! over `(cell, time)`, the default, or SIPP over safe intervals. SIPP pays when an agent
+//! must wait long behind reserved ones (a door held shut for 200 steps: 225× faster); behind
+//! many agents that barely delay it, A* with its exact distance heuristic expands little more
+//! than the path, and SIPP's interval bookkeeping costs more
+//! (`docs/reports/2026-12-16-spacetime-planner/`).
 //!
 //! It is anytime: the first order is a fixed rule (longest distance first), then, while time
 //! remains, further orders (`orders`) — the agent that failed moved first, the most delayed

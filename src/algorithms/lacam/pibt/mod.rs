@@ -8,9 +8,21 @@
 //! classic rule: the neighbour stands on the cell being entered); such neighbours inherit the
 //! priority and must move now. If one of them cannot, it stays, which breaks the move that
 //! pushed it, and the pusher tries its next cell. An agent with no legal cell stays.
-//! From √½ on, where a pushed agent can only leave straight ahead of its pusher, the pusher
-//! may instead wait and have the occupant step aside, so the cell is free the step after
-//! (see `wait_and_clear`).
+//!
+//! From √½ on an agent may enter a cell another is leaving only straight behind it, so a
+//! pushed agent can only leave straight ahead of its pusher. When the occupant of an agent's
+//! first legal choice cannot leave that way — it fell back to waiting, or it is heading for
+//! the pusher's own cell (head on: pushing it straight would only move the pair along in the
+//! same order, and the two would never pass) — the agent waits and the occupant clears the
+//! cell in whatever legal direction suits it, so the cell is free the step after; an agent
+//! asked to vacate its own cell clears its way out the same way. The waiting agent stays on
+//! its cell, so whoever pushed it sees its move fail and tries its next cell. A budget of
+//! twice the number of agents per step bounds the clearings, which may re-decide agents that
+//! earlier clearings fixed. Without the clearing, agents walk around every resting agent in
+//! their way, and first plans at 0.8 cost several times more; without the head-on case,
+//! searches at 0.8 stall a few steps from the goal with pairs that must swap. Measured with
+//! and without it, `lacam` at 0.8 solves 18 against 13 of 28 Moving AI instances at 10 s, at
+//! 0.42× the cost on the 13 both solve (`docs/reports/2026-12-16-lacam-sep08/`).
 //!
 //! At separations below √½ this is exactly Okumura et al.'s PIBT (vertex and swap conflicts);
 //! at 0.8 it also refuses to enter a cell another agent leaves at a right angle; at 1 and
