@@ -101,3 +101,51 @@ impl<'r> StopCheck<'r> {
         self.iterations_left == 0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+    use std::time::Duration;
+
+    use super::*;
+    use crate::model::{Grid, Instance, Problem};
+    use crate::solver::Settings;
+
+    fn ctx() -> SolveContext {
+        let grid = Arc::new(Grid::new(2, 1, |_, _| true));
+        let inst = Instance::from_coords("one", grid, &[([0, 0], [1, 0])], 0.5).unwrap();
+        let settings = Settings {
+            time_limit: Duration::from_secs(60),
+            ..Settings::default()
+        };
+        SolveContext::new(&Problem::new(inst), &settings, Default::default())
+    }
+
+    #[test]
+    fn an_earlier_deadline_of_its_own_stops_the_check_and_not_the_run() {
+        let ctx = ctx();
+        let soon = Instant::now() + Duration::from_millis(1);
+        let mut check = StopCheck::new(&ctx, None).until(soon);
+        assert_eq!(check.deadline(), soon);
+        let later = StopCheck::new(&ctx, None).until(ctx.deadline() + Duration::from_secs(1));
+        assert_eq!(
+            later.deadline(),
+            ctx.deadline(),
+            "never later than the run's"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+        assert!(check.now() && check.tick(), "stopped, and it stays stopped");
+        assert!(!ctx.should_stop());
+        assert!(!StopCheck::new(&ctx, None).now());
+    }
+
+    #[test]
+    fn a_search_that_stops_itself_stays_stopped() {
+        let ctx = ctx();
+        let mut check = StopCheck::new(&ctx, Some(10));
+        assert!(!check.iteration());
+        check.stop();
+        assert!(check.stopped() && check.tick() && check.now());
+        assert!(!check.capped() && !ctx.should_stop());
+    }
+}

@@ -22,10 +22,16 @@
 //!   Reaching a cap ends the search as if the deadline had passed (`stats.stopped_by` says
 //!   which cap): the best plan so far is the answer.
 //!
-//! Searches poll through a [`StopCheck`](super::StopCheck), which reads the clock once per [`CHECK_EVERY`](super::CHECK_EVERY)
-//! units of work ([`super::stop_check`]); code between coarse steps (one agent order, one restart) may call
-//! [`crate::solver::SolveContext::should_stop`] directly. That is the whole protocol: no solver has its
-//! own polling interval or its own meaning of a cap.
+//! Searches poll through a [`StopCheck`](super::StopCheck), which reads the clock once per
+//! [`CHECK_EVERY`](super::CHECK_EVERY) units of work ([`super::stop_check`]); a phase given
+//! part of the run's time polls a check with an earlier deadline of its own
+//! ([`StopCheck::until`](super::StopCheck::until): LaCAM's guide paths get half the time
+//! left), and a search that foresees its next step would overrun the deadline stops its check
+//! ([`StopCheck::stop`](super::StopCheck::stop): a joint search's closed-set growth). Code
+//! between coarse steps (one agent order, one restart, one distance table) may call
+//! [`crate::solver::SolveContext::should_stop`] directly. That is the whole protocol: no
+//! solver has its own polling interval, its own deadline comparison or its own meaning of a
+//! cap.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};

@@ -26,8 +26,6 @@
 //! The unit tests check that every guide leads to its goal within the margin, and that a
 //! margin lets two crossing agents' guides avoid each other.
 
-use std::time::Instant;
-
 use crate::model::{Cell, DistanceTable, Problem, SeparationRule};
 use crate::rng::{Rng, shuffle};
 use crate::search::spacetime::PathTable;
@@ -67,8 +65,9 @@ impl Guide {
 
     /// Guide paths of `problem`'s agents down `dist`, each at most `margin` steps longer
     /// than its shortest path, with conflicts counted under `rule`. Passes stop when they no
-    /// longer lower the conflicts, at `until`, or when `stop` says so; an agent not yet
-    /// planned by then has no guide path.
+    /// longer lower the conflicts or when `stop` says so (its own deadline, when the guide
+    /// has only part of the run's time: see [`StopCheck::until`]); an agent not yet planned
+    /// by then has no guide path.
     pub fn build(
         problem: &Problem,
         rule: &SeparationRule,
@@ -76,7 +75,6 @@ impl Guide {
         margin: u32,
         rng: &mut Rng,
         stop: &mut StopCheck<'_>,
-        until: Option<Instant>,
     ) -> (Guide, GuideReport) {
         let (grid, n) = (problem.grid(), problem.num_agents());
         let mut table = PathTable::new(grid, rule);
@@ -94,7 +92,7 @@ impl Guide {
             let mut total = 0u64;
             for &i in &order {
                 let (start, goal) = (problem.start(i), problem.goal(i));
-                if stop.now() || until.is_some_and(|u| Instant::now() >= u) {
+                if stop.now() {
                     report.cut_short = true;
                     break 'passes;
                 }
@@ -163,7 +161,7 @@ mod tests {
         let mut stop = StopCheck::new(&ctx, None);
         let dist = p.distances();
         let mut rng = rng_for(seed, &[0x9d]);
-        Guide::build(p, p.rule(), &dist, margin, &mut rng, &mut stop, None)
+        Guide::build(p, p.rule(), &dist, margin, &mut rng, &mut stop)
     }
 
     /// Forty agents on a 16 × 16 grid with random pillars (on cells of even coordinates, so

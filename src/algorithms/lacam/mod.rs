@@ -276,13 +276,13 @@ pub(super) fn search(
         let margin: u32 = GUIDE_MARGIN.read(settings)?;
         // Half the time left, as lacam3 gives it; with an iteration cap the run is a
         // function of its settings alone, so the passes end only by converging.
-        let until = settings.max_iterations.is_none().then(|| {
-            let now = Instant::now();
-            now + ctx.deadline().saturating_duration_since(now) / 2
-        });
         let built = Instant::now();
-        let (guide, report) =
-            Guide::build(problem, rule, &dist, margin, &mut rng, &mut stop, until);
+        let mut half_time = settings.max_iterations.is_none().then(|| {
+            let half = ctx.deadline().saturating_duration_since(built) / 2;
+            StopCheck::new(ctx, None).until(built + half)
+        });
+        let guide_stop = half_time.as_mut().unwrap_or(&mut stop);
+        let (guide, report) = Guide::build(problem, rule, &dist, margin, &mut rng, guide_stop);
         ctx.set_stat("guide_passes", u64::from(report.passes));
         ctx.set_stat("guide_conflicts", report.conflicts);
         ctx.set_stat("guide_ms", millis(built.elapsed()));

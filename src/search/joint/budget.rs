@@ -26,9 +26,9 @@ pub struct Stats {
 /// counters and the closed set's growth estimate.
 pub struct Budget<'r> {
     pub(super) ctx: &'r SolveContext,
-    stop: StopCheck<'r>,
-    /// Set when a closed-set growth would overrun the deadline.
-    pub(super) stopped: bool,
+    /// The run's termination condition; a search that foresees a closed-set growth would
+    /// overrun its deadline stops it ([`StopCheck::stop`]).
+    pub(super) stop: StopCheck<'r>,
     /// The most a closed-set growth has cost per slot: predicts the next one's cost.
     pub(super) grow_ns_per_slot: f64,
     /// What the searches did.
@@ -41,7 +41,6 @@ impl<'r> Budget<'r> {
         Budget {
             ctx,
             stop: StopCheck::new(ctx, max_expansions),
-            stopped: false,
             grow_ns_per_slot: 2.0,
             stats: Stats::default(),
         }
@@ -60,23 +59,20 @@ impl<'r> Budget<'r> {
 
     /// Whether the run must stop (reads the clock now); sticky once true.
     pub fn stopped(&mut self) -> bool {
-        self.stopped |= self.stop.now();
-        self.stopped
+        self.stop.now()
     }
 
     /// Counts one unit of work (a generated move); true when the run must stop.
     #[inline(always)]
     pub(super) fn tick(&mut self) -> bool {
-        self.stopped |= self.stop.tick();
-        self.stopped
+        self.stop.tick()
     }
 
     /// Counts one expansion; true when the run must stop.
     #[inline(always)]
     pub(super) fn expand(&mut self) -> bool {
         self.stats.expansions += 1;
-        self.stopped |= self.stop.iteration();
-        self.stopped
+        self.stop.iteration()
     }
     /// Writes the counters into the run's `stats`.
     pub fn report(&self) {

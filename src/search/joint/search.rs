@@ -322,8 +322,8 @@ impl<'p> GroupSearch<'p> {
         let estimate = self.table.slot_count() as f64 * 8.0 * budget.grow_ns_per_slot;
         // An estimate beyond what an `Instant` can hold overruns any deadline.
         let done = now.checked_add(std::time::Duration::from_nanos(estimate as u64));
-        if done.is_none_or(|t| t >= budget.ctx.deadline()) {
-            budget.stopped = true;
+        if done.is_none_or(|t| t >= budget.stop.deadline()) {
+            budget.stop.stop();
             return false;
         }
         self.table.grow();
