@@ -28,6 +28,8 @@
 //!   across cores, sharding, resumable result files, progress.
 //! - [`report`] — the experiment report from result lines: summary statistics, the paper's two
 //!   figures (SVG), and an animated picture of any solution.
+//! - [`experiment`] — the paper's experiment and the scale experiment as library calls: a
+//!   typed configuration in, results, report and drawing written, the outcome returned.
 //!
 //! ## Example
 //!
@@ -80,6 +82,7 @@
 
 pub mod algorithms;
 pub mod engine;
+pub mod experiment;
 pub mod format;
 pub mod generate;
 pub mod model;

@@ -166,27 +166,3 @@ fn parse_progress(text: &str) -> Result<marrt::engine::Progress, String> {
         _ => Err(format!("`{text}`: --progress is auto, plain or off")),
     }
 }
-
-/// Prints a batch's summary line on stderr: the one summary of `batch`, `run` and `experiment`.
-pub fn print_summary(what: &str, out: &std::path::Path, s: &marrt::engine::BatchSummary) {
-    let skipped = if s.skipped > 0 {
-        format!(", {} already done", s.skipped)
-    } else {
-        String::new()
-    };
-    let torn = if s.repaired_torn_line {
-        " (cut a torn last line left by an interrupted run)"
-    } else {
-        ""
-    };
-    eprintln!(
-        "marrt {what}: {} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error in {:.1}s -> {}{torn}",
-        s.total,
-        s.solved,
-        s.timeout,
-        s.infeasible,
-        s.error,
-        s.elapsed.as_secs_f64(),
-        out.display()
-    );
-}

@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use anyhow::bail;
 use clap::Args;
 
-use super::args::{OutputArgs, ParallelArgs, SolverArgs, parse_separation, print_summary};
+use super::args::{OutputArgs, ParallelArgs, SolverArgs, parse_separation};
+use super::print_summary;
 use marrt::engine::{BatchOptions, Task, run_batch, sources_in_dir};
 
 /// Arguments of `marrt batch`.

@@ -1,18 +1,16 @@
-//! `marrt experiment`: the paper's evaluation re-run — generate the set, solve it with every
-//! algorithm through the batch engine, write the report.
+//! `marrt experiment`: the paper's evaluation or the scale experiment
+//! ([`marrt::experiment`]) — arguments in, the library's protocol run, what it did printed.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
-use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 
-use marrt::engine::{BatchOptions, Parallel, Source, Task, read_results, run_batch};
-use marrt::format::instance_to_json_pretty;
-use marrt::generate::SetSpec;
-use marrt::report::{RenderOptions, render_svg, summary::line_shape};
-use marrt::{Settings, SolveResult, Status};
+use marrt::engine::BatchSummary;
+use marrt::experiment::paper::{PaperConfig, Preset};
+use marrt::experiment::scale::ScaleConfig;
+use marrt::experiment::{ExperimentError, Prepared, RunOptions};
 
 /// How big an experiment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -24,20 +22,14 @@ pub enum Scale {
     Paper,
 }
 
-impl Scale {
-    /// Instances per cell and the time limit of each solve.
-    fn defaults(self) -> (usize, Duration) {
-        match self {
-            Scale::Quick => (QUICK_PER_CELL, QUICK_LIMIT),
-            Scale::Paper => (120, Duration::from_secs(5)),
-        }
-    }
+/// Which instance set `marrt experiment` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Suite {
+    /// The paper's generated set (grid sizes × 1–10 agents).
+    Paper,
+    /// Moving AI benchmark maps with agent ladders up to each scenario's size.
+    Movingai,
 }
-
-/// The quick scale: every (size, agents) cell of the paper once. Its worst case — every solve
-/// running to its limit — is 50 × 4 × 1 s / 2 threads = 100 s on 2 cores.
-const QUICK_PER_CELL: usize = 1;
-const QUICK_LIMIT: Duration = Duration::from_secs(1);
 
 /// Arguments of `marrt experiment`.
 #[derive(Args, Debug)]
@@ -74,233 +66,169 @@ pub struct ExperimentArgs {
     /// then `marrt report` over all the shards' results files), `--progress`.
     #[command(flatten)]
     pub output: super::args::OutputArgs,
-    /// `--suite` and the options of the Moving AI scale experiment.
-    #[command(flatten)]
-    pub movingai: super::scale::MovingAiArgs,
+    /// The instance set: `paper` (generated, the paper's evaluation) or `movingai` (the scale
+    /// experiment on Moving AI maps; default algorithm lacam, 10 s per solve).
+    #[arg(long, value_enum, default_value = "paper")]
+    pub suite: Suite,
+    /// movingai: the directory holding `<map>/<map>.map` and `<map>/<map>-random-<k>.scen`.
+    #[arg(long, value_name = "DIR", default_value = "data/movingai")]
+    pub movingai_dir: PathBuf,
+    /// movingai: maps, comma-separated (default: every map of the directory that has the
+    /// scenarios asked for).
+    #[arg(long, value_delimiter = ',')]
+    pub maps: Option<Vec<String>>,
+    /// movingai: random scenario numbers, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5")]
+    pub scenarios: Vec<u32>,
+    /// movingai: agent counts, comma-separated (default: five even steps up to each
+    /// scenario's size).
+    #[arg(long, value_delimiter = ',')]
+    pub ladder: Option<Vec<usize>>,
+    /// movingai: the separation of every instance (default 0.8; 0.5 is the classic rule).
+    #[arg(long)]
+    pub separation: Option<f64>,
+}
+
+impl ExperimentArgs {
+    fn run_options(&self) -> RunOptions {
+        RunOptions {
+            out: self.out.clone(),
+            threads: self.threads,
+            resume: self.output.resume,
+            shard: self.output.shard,
+            progress: self.output.progress,
+        }
+    }
+
+    /// The paper's experiment these arguments describe.
+    fn paper(&self) -> PaperConfig {
+        let preset = match self.scale {
+            Scale::Quick => Preset::QUICK,
+            Scale::Paper => Preset::PAPER,
+        };
+        let mut c = PaperConfig::new(preset, self.seed, self.run_options());
+        c.per_cell = self.per_cell.unwrap_or(c.per_cell);
+        c.time_limit = self.time_limit.unwrap_or(c.time_limit);
+        c.algorithms = self.algorithms.clone();
+        c.sizes = self.sizes.clone();
+        c.agents = self.agents.clone();
+        c
+    }
+
+    /// The scale experiment these arguments describe.
+    fn scale(&self) -> ScaleConfig {
+        ScaleConfig {
+            movingai_dir: self.movingai_dir.clone(),
+            maps: self.maps.clone(),
+            scenarios: self.scenarios.clone(),
+            ladder: self.ladder.clone(),
+            separation: self.separation,
+            algorithms: self.algorithms.clone(),
+            time_limit: self.time_limit,
+            seed: self.seed,
+            run: self.run_options(),
+        }
+    }
 }
 
 /// Runs `marrt experiment`.
-pub fn run(mut args: ExperimentArgs) -> anyhow::Result<ExitCode> {
-    if args.movingai.suite == super::scale::Suite::Movingai {
-        let (a, o) = (args.algorithms.as_deref(), &args.output);
-        return super::scale::run(
-            &args.movingai,
-            a,
-            args.time_limit,
-            args.seed,
-            args.threads,
-            &args.out,
-            o,
+pub fn run(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+    match args.suite {
+        Suite::Paper => run_paper(&args.paper()),
+        Suite::Movingai => run_scale(&args.scale()),
+    }
+}
+
+fn run_paper(config: &PaperConfig) -> anyhow::Result<ExitCode> {
+    let plan = marrt::experiment::paper::plan(config).map_err(flag_error)?;
+    if plan.reused {
+        eprintln!(
+            "marrt experiment: {} holds a run of the same settings: reusing its finished results",
+            config.run.out.display()
         );
     }
-    let algorithms = args
-        .algorithms
-        .take()
-        .unwrap_or_else(|| ["ja", "oa", "marrt", "ismarrt"].map(String::from).to_vec());
-    let (per_cell, limit) = args.scale.defaults();
-    let per_cell = args.per_cell.unwrap_or(per_cell);
-    let limit = args.time_limit.unwrap_or(limit);
-    if per_cell == 0 {
-        bail!("--per-cell must be at least 1");
-    }
-    if algorithms.is_empty() {
-        bail!("--algorithms: name at least one");
-    }
-    let missing: Vec<&str> = algorithms
-        .iter()
-        .map(String::as_str)
-        .filter(|a| marrt::algorithms::find(a).is_err())
-        .collect();
-    if !missing.is_empty() {
-        bail!(
-            "--algorithms: not registered in this build: {} (registered: {})",
-            missing.join(", "),
-            marrt::algorithms::names().join(", ")
-        );
-    }
-    let mut spec = SetSpec::paper(per_cell, args.seed);
-    if let Some(s) = &args.sizes {
-        spec.sizes = s.clone();
-    }
-    if let Some(a) = &args.agents {
-        spec.agents = a.clone();
-    }
-    let sources = Source::generated_set(spec.clone());
-    let settings = Settings {
-        time_limit: limit,
-        seed: args.seed,
-        threads: 1,
-        ..Settings::default()
-    };
-    // Instance-major order: a killed run has whole instances done, and each generated
-    // instance is built once for all algorithms while it is cached.
-    let mut tasks = Vec::with_capacity(sources.len() * algorithms.len());
-    for src in &sources {
-        for alg in &algorithms {
-            tasks.push(Task::new(src.clone(), alg.clone(), None, settings.clone()));
-        }
-    }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let results_path = args.out.join("results.jsonl");
-    let resume = reuse_or_refuse(&args, &spec, limit, &results_path)?;
-    let threads = marrt::engine::resolve_threads(args.threads);
-    let share = args.output.shard.map_or(1.0, |s| 1.0 / s.count as f64);
+    let p = &plan.run;
     eprintln!(
-        "marrt experiment: {} instances × {} algorithms = {} solves{}, {} s each, {threads} threads \
-         (at most about {:.0} s)",
-        sources.len(),
-        algorithms.len(),
-        tasks.len(),
-        args.output
+        "marrt experiment: {} instances × {} algorithms = {} solves{}, {}",
+        plan.instances,
+        plan.algorithms.len(),
+        p.tasks.len(),
+        p.batch
             .shard
-            .map(|s| format!(" (shard {s}: about {:.0})", tasks.len() as f64 * share))
+            .map(|s| format!(" (shard {s}: about {:.0})", p.shard_solves()))
             .unwrap_or_default(),
-        limit.as_secs_f64(),
-        tasks.len() as f64 * share * limit.as_secs_f64() / threads as f64,
+        cost(p),
     );
-    let opts = BatchOptions {
-        out: results_path.clone(),
-        threads: args.threads,
-        parallel: Parallel::Instances,
-        resume,
-        shard: args.output.shard,
-        progress: args.output.progress,
-    };
-    let batch = run_batch(tasks, &opts)?;
-    super::args::print_summary("experiment", &results_path, &batch);
-    if let Some(code) = super::interrupted_exit(
-        "experiment",
-        "the finished results are kept: rerun with --resume to do the rest",
-    ) {
+    let outcome = plan.execute()?;
+    if let Some(code) = interrupted(&outcome.results, &outcome.batch) {
         return Ok(code);
     }
-    let results = read_results(&results_path)?;
-    super::report::write_and_print(&results, &args.out, None)?;
-    if let Some(line) = example(&results) {
-        write_example(line, &sources, &args.out)?;
+    if let Some(analysis) = &outcome.report {
+        super::print_report(analysis, &config.run.out)?;
+    }
+    if let Some(e) = &outcome.example {
+        eprintln!(
+            "marrt experiment: drew {} ({}) in {} (open it in a browser: it moves)",
+            e.name,
+            e.algorithm,
+            e.svg.display()
+        );
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// The settings that decide an experiment's results, as written to `settings.json` beside
-/// them.
-fn manifest(args: &ExperimentArgs, spec: &SetSpec, limit: Duration) -> serde_json::Value {
-    serde_json::json!({
-        "per_cell": spec.per_cell,
-        "sizes": spec.sizes,
-        "agents": spec.agents,
-        "seed": args.seed,
-        "time_limit_ms": limit.as_secs_f64() * 1e3,
-        "algorithms": args.algorithms,
-        "shard": args.output.shard.map(|s| s.to_string()),
-    })
-}
-
-/// Whether to resume into `results`: a rerun of the same settings reuses what is finished
-/// (a different one is refused, naming what differs), and the settings are recorded for
-/// the next run.
-fn reuse_or_refuse(
-    args: &ExperimentArgs,
-    spec: &SetSpec,
-    limit: Duration,
-    results: &std::path::Path,
-) -> anyhow::Result<bool> {
-    let path = args.out.join("settings.json");
-    let now = manifest(args, spec, limit);
-    let has_results = std::fs::metadata(results).is_ok_and(|m| m.len() > 0);
-    let before: Option<serde_json::Value> = std::fs::read_to_string(&path)
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    let resume = match (has_results, before) {
-        (false, _) => args.output.resume,
-        (true, Some(before)) if before == now => {
-            eprintln!(
-                "marrt experiment: {} holds a run of the same settings: reusing its finished results",
-                args.out.display()
-            );
-            true
-        }
-        (true, Some(before)) => {
-            let differ: Vec<String> = now
-                .as_object()
-                .expect("the manifest is an object")
-                .iter()
-                .filter(|(k, v)| before.get(k.as_str()) != Some(v))
-                .map(|(k, v)| {
-                    let was = before
-                        .get(k.as_str())
-                        .map_or("unset".into(), |b| b.to_string());
-                    format!("{k} {v} (the results there have {was})")
-                })
-                .collect();
-            bail!(
-                "{} holds results of other settings: {}; pass --out DIR for a separate run, or remove {}",
-                args.out.display(),
-                differ.join(", "),
-                args.out.display()
-            );
-        }
-        (true, None) if args.output.resume => true,
-        (true, None) => bail!(
-            "{} holds results of unrecorded settings: pass --resume to finish that run with these \
-             settings, or --out DIR for a separate run",
-            results.display()
-        ),
-    };
-    std::fs::write(&path, serde_json::to_string_pretty(&now)? + "\n")
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(resume)
-}
-
-/// The most interesting solved line to draw: the most agents, then the largest grid; among
-/// equals the last algorithm of the list (the paper's strongest comes last).
-fn example(results: &[SolveResult]) -> Option<&SolveResult> {
-    results
-        .iter()
-        .filter(|r| r.status == Status::Solved && r.paths.is_some())
-        .max_by_key(|r| {
-            let (size, agents) = line_shape(r);
-            (
-                agents.unwrap_or(0),
-                size.map_or(0, |(w, h)| w as u64 * h as u64),
-            )
-        })
-}
-
-fn write_example(
-    line: &SolveResult,
-    sources: &[Source],
-    dir: &std::path::Path,
-) -> anyhow::Result<()> {
-    let Some(src) = sources.iter().find(|s| s.key() == line.name) else {
-        return Ok(());
-    };
-    let problem = src.problem().map_err(anyhow::Error::msg)?;
-    let instance = problem.instance();
-    let opts = RenderOptions {
-        title: Some(format!(
-            "{} — {}, cost {}",
-            line.name,
-            line.label.as_deref().unwrap_or(&line.algorithm),
-            line.cost.unwrap_or(0)
-        )),
-        ..RenderOptions::default()
-    };
-    let paths = line.paths.as_ref().expect("filtered on paths");
-    let (inst_path, svg_path) = (
-        dir.join("example-instance.json"),
-        dir.join("example-plan.svg"),
-    );
-    std::fs::write(&inst_path, instance_to_json_pretty(instance))
-        .with_context(|| format!("cannot write {}", inst_path.display()))?;
-    std::fs::write(&svg_path, render_svg(instance, paths, &opts))
-        .with_context(|| format!("cannot write {}", svg_path.display()))?;
+fn run_scale(config: &ScaleConfig) -> anyhow::Result<ExitCode> {
+    let plan = marrt::experiment::scale::plan(config).map_err(flag_error)?;
+    let p = &plan.run;
     eprintln!(
-        "marrt experiment: drew {} ({}) in {} (open it in a browser: it moves)",
-        line.name,
-        line.algorithm,
-        svg_path.display()
+        "marrt experiment --suite movingai: {} maps, {} solves, {}",
+        plan.maps.len(),
+        p.tasks.len(),
+        cost(p),
     );
-    Ok(())
+    let outcome = plan.execute()?;
+    if let Some(code) = interrupted(&outcome.results, &outcome.batch) {
+        return Ok(code);
+    }
+    if let Some(table) = &outcome.table {
+        super::print_stdout(&format!("{table}\n"))?;
+        let out = &config.run.out;
+        eprintln!(
+            "marrt experiment: wrote {}, {} and {}",
+            out.join("scale.md").display(),
+            out.join(marrt::report::scale::FIGURES[0]).display(),
+            out.join(marrt::report::scale::FIGURES[1]).display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// What a run costs: `1 s each, 2 threads (at most about 100 s)`.
+fn cost(p: &Prepared) -> String {
+    format!(
+        "{} s each, {} threads (at most about {:.0} s)",
+        p.time_limit.as_secs_f64(),
+        p.threads(),
+        p.worst_case().as_secs_f64()
+    )
+}
+
+/// Prints the batch's summary line; the exit code if the run was interrupted (then it wrote no
+/// report).
+fn interrupted(results: &Path, batch: &BatchSummary) -> Option<ExitCode> {
+    super::print_summary("experiment", results, batch);
+    super::interrupted_exit(
+        "experiment",
+        "the finished results are kept: rerun with --resume to do the rest",
+    )
+}
+
+/// A configuration error, named by the flag that set the field (`per_cell` is `--per-cell`).
+fn flag_error(e: ExperimentError) -> anyhow::Error {
+    match e {
+        ExperimentError::Invalid { field, message } => {
+            anyhow::anyhow!("--{}: {message}", field.replace('_', "-"))
+        }
+        e => e.into(),
+    }
 }

@@ -13,7 +13,6 @@ pub mod generate;
 pub mod render;
 pub mod report;
 pub mod run;
-pub mod scale;
 pub mod solve;
 pub mod stream;
 pub mod validate;
@@ -151,6 +150,30 @@ pub fn interrupted_exit(what: &str, then: &str) -> Option<ExitCode> {
     let sig = marrt::engine::interrupted()?;
     eprintln!("marrt {what}: interrupted; {then}");
     Some(ExitCode::from((128 + sig).clamp(0, 255) as u8))
+}
+
+/// Prints a batch's summary line on stderr: the one summary of `batch`, `run` and `experiment`.
+pub fn print_summary(what: &str, out: &std::path::Path, s: &marrt::engine::BatchSummary) {
+    eprintln!("marrt {what}: {}", s.describe(out));
+}
+
+/// Prints a written report: its table on stdout, its warnings and the files on stderr (the
+/// report of `marrt report` and `marrt experiment`).
+pub fn print_report(
+    analysis: &marrt::report::Analysis,
+    out: &std::path::Path,
+) -> anyhow::Result<()> {
+    let table = marrt::report::table::terminal(&analysis.summary);
+    print_stdout(&format!("{table}\n"))?;
+    for w in &analysis.summary.warnings {
+        eprintln!("marrt report: WARNING: {w}");
+    }
+    let files: Vec<String> = marrt::report::REPORT_FILES
+        .iter()
+        .map(|f| out.join(f).display().to_string())
+        .collect();
+    eprintln!("marrt report: wrote {}", files.join(", "));
+    Ok(())
 }
 
 /// Writes `text` to stdout. A closed stdout (`marrt algorithms | head`) is not an error — the

@@ -7,7 +7,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use marrt::report::{REPORT_FILES, ReportOptions, read_result_files, table, write_report};
+use marrt::report::{ReportOptions, read_result_files, write_report};
 
 /// Arguments of `marrt report`.
 #[derive(Args, Debug)]
@@ -23,29 +23,6 @@ pub struct ReportArgs {
     pub time_limit: Option<Duration>,
 }
 
-/// Writes the report of `results` into `out`, prints its table and any warnings.
-pub fn write_and_print(
-    results: &[marrt::SolveResult],
-    out: &std::path::Path,
-    time_limit: Option<Duration>,
-) -> anyhow::Result<()> {
-    let opts = ReportOptions {
-        time_limit_ms: time_limit.map(|d| d.as_secs_f64() * 1e3),
-    };
-    let analysis = write_report(results, out, &opts)
-        .with_context(|| format!("cannot write the report into {}", out.display()))?;
-    super::print_stdout(&format!("{}\n", table::terminal(&analysis.summary)))?;
-    for w in &analysis.summary.warnings {
-        eprintln!("marrt report: WARNING: {w}");
-    }
-    let files: Vec<String> = REPORT_FILES
-        .iter()
-        .map(|f| out.join(f).display().to_string())
-        .collect();
-    eprintln!("marrt report: wrote {}", files.join(", "));
-    Ok(())
-}
-
 /// Runs `marrt report`.
 pub fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
     let results = read_result_files(&args.results)?;
@@ -59,6 +36,11 @@ pub fn run(args: ReportArgs) -> anyhow::Result<ExitCode> {
                 .join(", ")
         );
     }
-    write_and_print(&results, &args.out, args.time_limit)?;
+    let opts = ReportOptions {
+        time_limit_ms: args.time_limit.map(|d| d.as_secs_f64() * 1e3),
+    };
+    let analysis = write_report(&results, &args.out, &opts)
+        .with_context(|| format!("cannot write the report into {}", args.out.display()))?;
+    super::print_report(&analysis, &args.out)?;
     Ok(ExitCode::SUCCESS)
 }

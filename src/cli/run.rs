@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 
-use super::args::{OutputArgs, print_summary};
+use super::args::OutputArgs;
+use super::print_summary;
 use marrt::engine::job::load_job;
 use marrt::engine::{BatchOptions, Parallel, run_batch};
 

@@ -201,6 +201,33 @@ pub struct BatchSummary {
     pub elapsed: Duration,
 }
 
+impl BatchSummary {
+    /// The summary in one line, for a person: `12 tasks, 2 already done; this run: 9 solved,
+    /// 1 timeout, 0 infeasible, 0 error in 3.1s -> out.jsonl`.
+    pub fn describe(&self, out: &std::path::Path) -> String {
+        let skipped = if self.skipped > 0 {
+            format!(", {} already done", self.skipped)
+        } else {
+            String::new()
+        };
+        let torn = if self.repaired_torn_line {
+            " (cut a torn last line left by an interrupted run)"
+        } else {
+            ""
+        };
+        format!(
+            "{} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error in {:.1}s -> {}{torn}",
+            self.total,
+            self.solved,
+            self.timeout,
+            self.infeasible,
+            self.error,
+            self.elapsed.as_secs_f64(),
+            out.display()
+        )
+    }
+}
+
 /// Why a batch could not run (a bad task never stops it: it becomes an error line).
 #[derive(Debug, thiserror::Error)]
 pub enum EngineError {

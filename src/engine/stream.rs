@@ -18,7 +18,7 @@ use serde_json::Value;
 use super::{Parallel, Source, Task, resolve_threads, solve_task};
 use crate::format::instance_json::{ReadOptions, instance_from_value};
 use crate::format::{SolveResult, Status};
-use crate::solver::Settings;
+use crate::solver::{Settings, SettingsBuilder};
 
 /// The per-line fields a stream line may carry besides the instance's own.
 pub const LINE_FIELDS: [&str; 4] = ["id", "algorithm", "time_limit_ms", "seed"];
@@ -273,33 +273,38 @@ fn solve_line(
 }
 
 /// The settings of one line: the stream's, with the line's `algorithm`, `time_limit_ms` and
-/// `seed` checked and applied.
+/// `seed` applied, built for the line's solver by the one [`SettingsBuilder`].
 fn line_settings(
     obj: Option<&serde_json::Map<String, Value>>,
     opts: &StreamOptions,
     src: &str,
 ) -> Result<Settings, String> {
-    let mut s = opts.settings.clone();
     let Some(obj) = obj else {
-        return Ok(s); // Not an object: the instance reader says so.
+        return Ok(opts.settings.clone()); // Not an object: the instance reader says so.
     };
-    if let Some(v) = obj.get("algorithm") {
-        let name = v
-            .as_str()
-            .ok_or_else(|| format!("{src}: algorithm: must be a string"))?;
-        crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
-    }
+    let solver = match obj.get("algorithm") {
+        Some(v) => {
+            let name = v
+                .as_str()
+                .ok_or_else(|| format!("{src}: algorithm: must be a string"))?;
+            crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?
+        }
+        None => crate::algorithms::find(&opts.algorithm).map_err(|e| format!("{src}: {e}"))?,
+    };
+    let mut b = SettingsBuilder::from(&opts.settings);
     if let Some(v) = obj.get("time_limit_ms") {
         let ms = v.as_f64().ok_or_else(|| {
             format!("{src}: time_limit_ms: must be a number of milliseconds >= 0, got {v}")
         })?;
-        s.time_limit =
-            crate::units::duration_from_ms(ms).map_err(|e| format!("{src}: time_limit_ms: {e}"))?;
+        b.time_limit = Some(
+            crate::units::duration_from_ms(ms).map_err(|e| format!("{src}: time_limit_ms: {e}"))?,
+        );
     }
     if let Some(v) = obj.get("seed") {
-        s.seed = v
-            .as_u64()
-            .ok_or_else(|| format!("{src}: seed: must be a whole number >= 0, got {v}"))?;
+        b.seed = Some(
+            v.as_u64()
+                .ok_or_else(|| format!("{src}: seed: must be a whole number >= 0, got {v}"))?,
+        );
     }
-    Ok(s)
+    b.build(solver).map_err(|e| format!("{src}: {e}"))
 }

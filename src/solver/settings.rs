@@ -132,6 +132,27 @@ pub struct SettingsBuilder {
     pub params: Vec<(String, String)>,
 }
 
+impl From<&Settings> for SettingsBuilder {
+    /// Every field of `s` set: a front end that changes some of them (a stream line's seed)
+    /// builds the result again, checked like any other input.
+    fn from(s: &Settings) -> SettingsBuilder {
+        SettingsBuilder {
+            time_limit: Some(s.time_limit),
+            seed: Some(s.seed),
+            max_iterations: s.max_iterations,
+            max_nodes: s.max_nodes,
+            restarts: Some(s.restarts),
+            threads: Some(s.threads),
+            objective: Some(s.objective),
+            params: s
+                .params
+                .iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect(),
+        }
+    }
+}
+
 impl SettingsBuilder {
     /// Adds parameter `name = value`.
     pub fn param(&mut self, name: impl Into<String>, value: impl Into<String>) -> &mut Self {
