@@ -79,6 +79,7 @@
 #![deny(missing_docs)]
 
 pub mod algorithms;
+pub mod choice;
 pub mod engine;
 pub mod format;
 pub mod generate;

@@ -52,7 +52,7 @@ fn algorithms_lists_the_registry() {
             "{} missing",
             s.name()
         );
-        for p in s.params() {
+        for p in s.declaration().params {
             assert!(
                 out.contains(&format!("-P {}={}", p.name, p.default)),
                 "{}: {}",
@@ -61,8 +61,9 @@ fn algorithms_lists_the_registry() {
             );
         }
     }
+    // An unknown name is a usage error.
     let (code, _, err) = marrt(&["algorithms", "nonesuch"]);
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(err.contains("unknown algorithm `nonesuch`"), "{err}");
 }
 

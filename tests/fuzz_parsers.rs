@@ -183,7 +183,7 @@ proptest! {
     fn solver_parameters(p in any::<prop::sample::Index>(), e in edits()) {
         let pairs: Vec<_> = marrt::algorithms::REGISTRY
             .iter()
-            .flat_map(|s| s.params().iter().map(move |p| (*s, p)))
+            .flat_map(|s| s.declaration().params.iter().map(move |p| (*s, p)))
             .collect();
         let (solver, param) = *p.get(&pairs);
         let mut settings = Settings {

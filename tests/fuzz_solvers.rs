@@ -88,7 +88,7 @@ proptest! {
             let r = solve(&problem, *solver, &settings);
             let who = format!("{} on {}", solver.name(), inst.name());
             // A solver may refuse a separation it is not meant for (lacam-retime from 1 on).
-            if r.status == Status::Error && !solver.capabilities().meant_for_separation(inst.separation()) {
+            if r.status == Status::Error && !solver.declaration().capabilities.meant_for_separation(inst.separation()) {
                 continue;
             }
             prop_assert!(r.status != Status::Error, "{}: {:?}", who, r.error);

@@ -10,7 +10,8 @@ use std::time::{Duration, Instant};
 
 use marrt::model::{Agent, Cell, Grid, Instance, Plan, Problem};
 use marrt::solver::context::FINISH_NS_PER_CELL;
-use marrt::{Settings, SolveContext, SolveError, SolveResult, Solver, Status};
+use marrt::solver::{Capabilities, Declaration};
+use marrt::{Objective, Settings, SolveContext, SolveError, SolveResult, Solver, Status};
 
 fn marrt(dir: &Path, args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_marrt"));
@@ -176,12 +177,15 @@ struct Shuttle {
 }
 
 impl Solver for Shuttle {
-    fn name(&self) -> &'static str {
-        "shuttle"
-    }
-
-    fn description(&self) -> &'static str {
-        "a long valid plan, then waiting"
+    fn declaration(&self) -> &Declaration {
+        const SHUTTLE: Declaration = Declaration {
+            name: "shuttle",
+            description: "a long valid plan, then waiting",
+            capabilities: Capabilities::DEFAULT,
+            params: &[],
+            objectives: &[Objective::Cost],
+        };
+        &SHUTTLE
     }
 
     fn solve(&self, problem: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {

@@ -7,9 +7,9 @@ use std::time::Duration;
 
 use common::oracle::{OracleObjective, optimum};
 use marrt::algorithms::marrt::{self as rrt, config::Sampling};
+use marrt::solver::Declaration;
 use marrt::{
-    Grid, Instance, Param, Plan, Problem, Settings, SolveContext, SolveError, SolveResult, Solver,
-    Status,
+    Grid, Instance, Plan, Problem, Settings, SolveContext, SolveError, SolveResult, Solver, Status,
 };
 
 fn settings(iterations: u64) -> Settings {
@@ -380,15 +380,16 @@ fn a_root_at_the_joint_goal_is_the_trivial_plan() {
 /// isMA-RRT* started from a given plan: the test's way of calling `rrt::solve_from`.
 struct FromPlan(Plan);
 
+/// A test wrapper of isMA-RRT\*, with its parameters.
+const WRAPPER: Declaration = Declaration {
+    name: "ismarrt-wrapper",
+    description: "test wrapper",
+    ..marrt::algorithms::ismarrt::DECLARATION
+};
+
 impl Solver for FromPlan {
-    fn name(&self) -> &'static str {
-        "ismarrt-from-plan"
-    }
-    fn description(&self) -> &'static str {
-        "test wrapper"
-    }
-    fn params(&self) -> &'static [Param] {
-        rrt::config::ISMARRT_PARAMS
+    fn declaration(&self) -> &Declaration {
+        &WRAPPER
     }
     fn solve(
         &self,
@@ -405,14 +406,8 @@ impl Solver for FromPlan {
 struct OfferThenIsMarrt(Plan);
 
 impl Solver for OfferThenIsMarrt {
-    fn name(&self) -> &'static str {
-        "offer-then-ismarrt"
-    }
-    fn description(&self) -> &'static str {
-        "test wrapper"
-    }
-    fn params(&self) -> &'static [Param] {
-        rrt::config::ISMARRT_PARAMS
+    fn declaration(&self) -> &Declaration {
+        &WRAPPER
     }
     fn solve(
         &self,

@@ -20,7 +20,9 @@ fn job(config: &str) -> Result<usize, String> {
     let text = format!(
         r#"{{"sources": [{{"paper": {{"sizes": [10], "agents": [1]}}}}], "configs": [{config}]}}"#
     );
-    parse_job(&text, std::path::Path::new(".")).map(|j| j.tasks.len())
+    parse_job(&text, std::path::Path::new("."))
+        .map(|j| j.tasks.len())
+        .map_err(|e| e.to_string())
 }
 
 const SWAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");

@@ -52,7 +52,8 @@ fn every_solver_answers_thin_maps_correctly() {
             let who = format!("{} on {}", solver.name(), inst.name());
             // A solver may refuse a separation it is not meant for (lacam-retime from 1 on).
             let refuses = !solver
-                .capabilities()
+                .declaration()
+                .capabilities
                 .meant_for_separation(inst.separation());
             match r.status {
                 Status::Error if refuses => continue,

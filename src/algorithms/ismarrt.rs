@@ -5,33 +5,28 @@
 //! sampler differs ([`super::marrt::sampler`], `Sampling::Informed`), and with it the
 //! parameters that shape the samples (`sigma`, `p_uniform`).
 
-use super::marrt::{Sampling, config, solve_from};
-use crate::model::Problem;
-use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
+use super::marrt::{CAPABILITIES, Sampling, config, solve_from};
+use crate::model::{Objective, Problem};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 /// isMA-RRT\*: informed sampling around the agents' own optimal paths.
 pub struct IsMarrt;
 
+/// What `ismarrt` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "ismarrt",
+    description: "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path",
+    capabilities: Capabilities {
+        meant_for: (1, 16),
+        ..CAPABILITIES
+    },
+    params: &config::ISMARRT_PARAMS,
+    objectives: &[Objective::Cost],
+};
+
 impl Solver for IsMarrt {
-    fn name(&self) -> &'static str {
-        "ismarrt"
-    }
-
-    fn description(&self) -> &'static str {
-        "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            anytime: true,
-            incumbent: crate::solver::Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
-            meant_for: (1, 16),
-            ..crate::solver::Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        config::ISMARRT_PARAMS
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

@@ -5,31 +5,30 @@
 //! primitives that keeps the separation, depth-first agent by agent so that a partial joint
 //! move is dropped at its first conflict. The machinery is [`crate::search::joint`]'s.
 
-use crate::model::Problem;
-use crate::solver::{Settings, SolveContext, SolveError, Solver};
+use crate::model::{Objective, Problem};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::joint::{self as joint, Expansion};
 
 /// Joint-state A\* (`--algorithm ja`).
 pub struct JointAStar;
 
+/// What `ja` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "ja",
+    description: "joint-state A* over all agents' moves at once (optimal, complete)",
+    capabilities: Capabilities {
+        meant_for: (1, 4),
+        superseded_by: Some("od"),
+        ..joint::CAPABILITIES
+    },
+    params: &[],
+    objectives: &[Objective::Cost],
+};
+
 impl Solver for JointAStar {
-    fn name(&self) -> &'static str {
-        "ja"
-    }
-
-    fn description(&self) -> &'static str {
-        "joint-state A* over all agents' moves at once (optimal, complete)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            meant_for: (1, 4),
-            max_agents: Some(joint::MAX_GROUP),
-            superseded_by: Some("od"),
-            ..crate::solver::Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

@@ -22,7 +22,10 @@
 
 use crate::model::{Problem, SeparationRule};
 use crate::search::retime::retime;
-use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{
+    Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext, SolveError,
+    Solver,
+};
 
 use super::lacam::{Exhausted, search, with_anytime};
 
@@ -35,6 +38,7 @@ pub struct LacamRetimed;
 const ANYTIME: Param = Param {
     name: "anytime",
     default: "false",
+    kind: ParamKind::Bool,
     help: "keep refining the classic plan after the first (LaCAM*), retiming and offering \
            each cheaper one",
 };
@@ -45,31 +49,25 @@ const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
 const CLASSIC: f64 = 0.5;
 
+/// What `lacam-retime` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "lacam-retime",
+    description: "LaCAM* under the classic rule without rotations, each plan retimed to the \
+                  separation (cell visiting order kept); for thousands of agents at \
+                  separations in [0.71, 1)",
+    capabilities: Capabilities {
+        fast_first_plan: true,
+        meant_for: (11, usize::MAX),
+        separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
+        ..Capabilities::DEFAULT
+    },
+    params: &PARAMS,
+    objectives: &[Objective::Cost, Objective::Soc],
+};
+
 impl Solver for LacamRetimed {
-    fn name(&self) -> &'static str {
-        "lacam-retime"
-    }
-
-    fn description(&self) -> &'static str {
-        "LaCAM* under the classic rule without rotations, each plan retimed to the separation \
-         (cell visiting order kept); for thousands of agents at separations in [0.71, 1)"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        &PARAMS
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            fast_first_plan: true,
-            meant_for: (11, usize::MAX),
-            separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
-            ..Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -83,7 +81,7 @@ impl Solver for LacamRetimed {
             return Err(SolveError::Unsupported(format!(
                 "algorithm `{}` needs a separation below 1 (classic configurations break \
                  the rule from 1 on); this instance has {}",
-                self.name(),
+                DECLARATION.name,
                 rule.separation()
             )));
         }

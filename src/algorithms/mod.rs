@@ -74,13 +74,21 @@ mod tests {
     fn names_are_unique_and_declarations_are_consistent() {
         let mut seen = Vec::new();
         for s in REGISTRY {
-            assert!(!seen.contains(&s.name()), "{} twice", s.name());
-            seen.push(s.name());
-            let caps = s.capabilities();
+            let d = s.declaration();
+            assert!(!seen.contains(&d.name), "{} twice", d.name);
+            seen.push(d.name);
+            assert!(
+                !d.description.is_empty() && !d.objectives.is_empty(),
+                "{}",
+                d.name
+            );
+            let caps = d.capabilities;
             if let Some(by) = caps.superseded_by {
-                let other = find(by).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
-                assert!(other.capabilities().superseded_by != Some(s.name()));
-                assert!(other.capabilities().proves_optimality >= caps.proves_optimality);
+                let other = find(by)
+                    .unwrap_or_else(|e| panic!("{}: {e}", d.name))
+                    .declaration();
+                assert!(other.capabilities.superseded_by != Some(d.name));
+                assert!(other.capabilities.proves_optimality >= caps.proves_optimality);
             }
             let (lo, hi) = caps.meant_for;
             assert!(1 <= lo && lo <= hi && caps.max_agents.is_none_or(|m| hi <= m));
@@ -91,7 +99,28 @@ mod tests {
                     settings.params.insert(k.into(), v.into());
                 }
             }
-            check_settings(*s, &settings).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+            check_settings(*s, &settings).unwrap_or_else(|e| panic!("{}: {e}", d.name));
+        }
+    }
+
+    #[test]
+    fn every_parameter_is_declared_once_and_its_default_passes_its_own_check() {
+        for s in REGISTRY {
+            let d = s.declaration();
+            for (i, p) in d.params.iter().enumerate() {
+                assert!(
+                    d.params[..i].iter().all(|q| q.name != p.name),
+                    "{}: `{}` twice",
+                    d.name,
+                    p.name
+                );
+                assert!(!p.help.is_empty(), "{}: `{}` has no help", d.name, p.name);
+                p.check(p.default)
+                    .unwrap_or_else(|e| panic!("{}: the default of {e}", d.name));
+                let mut settings = Settings::default();
+                settings.params.insert(p.name.into(), p.default.into());
+                check_settings(*s, &settings).unwrap_or_else(|e| panic!("{}: {e}", d.name));
+            }
         }
     }
 }

@@ -12,8 +12,8 @@
 //! the team's optimum, so as soon as a plan costs that sum it is optimal and OA stops; with
 //! the cap at the team size a phase is plain ODID, so OA is complete and ends optimal.
 
-use crate::model::Problem;
-use crate::solver::{Settings, SolveContext, SolveError, Solver};
+use crate::model::{Objective, Problem};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
@@ -21,23 +21,23 @@ use crate::search::joint::{self as joint, Budget};
 /// The optimal anytime algorithm (`--algorithm oa`).
 pub struct OptimalAnytime;
 
+/// What `oa` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "oa",
+    description: "Standley & Korf's optimal anytime: ID with a growing group-size cap \
+                  (anytime, optimal)",
+    capabilities: Capabilities {
+        anytime: true,
+        meant_for: (1, 64),
+        ..joint::CAPABILITIES
+    },
+    params: &[],
+    objectives: &[Objective::Cost],
+};
+
 impl Solver for OptimalAnytime {
-    fn name(&self) -> &'static str {
-        "oa"
-    }
-
-    fn description(&self) -> &'static str {
-        "Standley & Korf's optimal anytime: ID with a growing group-size cap (anytime, optimal)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            anytime: true,
-            meant_for: (1, 64),
-            max_agents: Some(joint::MAX_GROUP),
-            ..crate::solver::Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -46,7 +46,6 @@ impl Solver for OptimalAnytime {
         settings: &Settings,
         ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        joint::check(settings)?;
         let mut budget = Budget::new(ctx, settings.max_iterations);
         let mut id = Independence::new(problem, joint::node_cap(settings));
         let n = problem.num_agents();

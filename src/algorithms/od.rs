@@ -6,31 +6,31 @@
 //! against earlier ones is checked exactly, and they are never duplicates of standard states.
 //! Only successors with a low `f` are ever generated, which is the whole gain.
 
-use crate::model::Problem;
-use crate::solver::{Settings, SolveContext, SolveError, Solver};
+use crate::model::{Objective, Problem};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::joint::{self as joint, Expansion};
 
 /// A\* with operator decomposition (`--algorithm od`).
 pub struct OperatorDecomposition;
 
+/// What `od` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "od",
+    description: "A* with operator decomposition, one agent's move per expansion (optimal, \
+                  complete)",
+    capabilities: Capabilities {
+        meant_for: (1, 8),
+        superseded_by: Some("odid"),
+        ..joint::CAPABILITIES
+    },
+    params: &[],
+    objectives: &[Objective::Cost],
+};
+
 impl Solver for OperatorDecomposition {
-    fn name(&self) -> &'static str {
-        "od"
-    }
-
-    fn description(&self) -> &'static str {
-        "A* with operator decomposition, one agent's move per expansion (optimal, complete)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            meant_for: (1, 8),
-            max_agents: Some(joint::MAX_GROUP),
-            superseded_by: Some("odid"),
-            ..crate::solver::Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

@@ -4,31 +4,31 @@
 //! [`crate::search::independence`], shared with OA; here it runs without a cap on the group
 //! size, so every conflict that cannot be planned around merges and the result is optimal.
 
-use crate::model::Problem;
+use crate::model::{Objective, Problem};
 use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
-use crate::solver::{Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 /// Independence detection over OD (`--algorithm odid`).
 pub struct OdId;
 
+/// What `odid` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "odid",
+    description: "independence detection: plan agents apart, merge conflicting groups, OD \
+                  inside (optimal)",
+    capabilities: Capabilities {
+        meant_for: (1, 64),
+        superseded_by: Some("oa"),
+        ..joint::CAPABILITIES
+    },
+    params: &[],
+    objectives: &[Objective::Cost],
+};
+
 impl Solver for OdId {
-    fn name(&self) -> &'static str {
-        "odid"
-    }
-
-    fn description(&self) -> &'static str {
-        "independence detection: plan agents apart, merge conflicting groups, OD inside (optimal)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            meant_for: (1, 64),
-            max_agents: Some(joint::MAX_GROUP),
-            superseded_by: Some("oa"),
-            ..crate::solver::Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -37,7 +37,6 @@ impl Solver for OdId {
         settings: &Settings,
         ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        joint::check(settings)?;
         let mut budget = Budget::new(ctx, settings.max_iterations);
         let mut id = Independence::new(problem, joint::node_cap(settings));
         let end = match id.init(&mut budget) {

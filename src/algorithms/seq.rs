@@ -14,7 +14,10 @@
 
 use crate::model::{Cell, Plan, Problem, validate};
 use crate::rng::{below, rng_for};
-use crate::solver::{Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{
+    Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext, SolveError,
+    Solver,
+};
 
 /// The sequential baseline (see the module docs).
 pub struct Sequential;
@@ -22,32 +25,27 @@ pub struct Sequential;
 const ORDERINGS: Param = Param {
     name: "orderings",
     default: "1",
+    kind: ParamKind::at_least(1),
     help: "agent orders to try: the instance's, then seeded random ones",
 };
 
+/// What `seq` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "seq",
+    description: "trivial baseline: agents move one after another along shortest paths (may \
+                  find nothing)",
+    capabilities: Capabilities {
+        fast_first_plan: true,
+        superseded_by: Some("pp"),
+        ..Capabilities::DEFAULT
+    },
+    params: &[ORDERINGS],
+    objectives: &[Objective::Cost, Objective::Soc],
+};
+
 impl Solver for Sequential {
-    fn name(&self) -> &'static str {
-        "seq"
-    }
-
-    fn description(&self) -> &'static str {
-        "trivial baseline: agents move one after another along shortest paths (may find nothing)"
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            fast_first_plan: true,
-            superseded_by: Some("pp"),
-            ..Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        &[ORDERINGS]
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

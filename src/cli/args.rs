@@ -61,22 +61,24 @@ pub fn parse_separation(text: &str) -> Result<f64, String> {
     }
 }
 
-/// The solver settings every solving subcommand takes.
+/// The solver settings every solving subcommand takes. Their defaults are the library's,
+/// [`Settings::default`]'s (shown by `--help`), but for `--threads`: a command line uses all
+/// cores unless told otherwise.
 #[derive(Args, Debug, Clone)]
 pub struct SolverArgs {
     /// The algorithm (`marrt algorithms` lists them). `auto` runs the portfolio.
     #[arg(short, long, default_value = "auto")]
     pub algorithm: String,
     /// Wall-clock limit per solve: `5s`, `250ms` or seconds (`1.5`).
-    #[arg(long, default_value = "5s", value_parser = marrt::units::parse_duration)]
-    pub time_limit: Duration,
-    /// Master seed of every random choice [default: 1].
-    #[arg(long)]
-    pub seed: Option<u64>,
+    #[arg(long, default_value_t = TimeLimit(Settings::default().time_limit))]
+    pub time_limit: TimeLimit,
+    /// Master seed of every random choice.
+    #[arg(long, default_value_t = Settings::default().seed)]
+    pub seed: u64,
     /// Independent restarts of a randomised solver, at least 1 (run in parallel, best
-    /// returned) [default: 1].
-    #[arg(long)]
-    pub restarts: Option<usize>,
+    /// returned).
+    #[arg(long, default_value_t = Settings::default().restarts)]
+    pub restarts: usize,
     /// Threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -86,9 +88,9 @@ pub struct SolverArgs {
     /// Stop when the search holds this many nodes (a memory cap).
     #[arg(long)]
     pub max_nodes: Option<u64>,
-    /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs) [default: cost].
-    #[arg(long)]
-    pub objective: Option<Objective>,
+    /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs).
+    #[arg(long, default_value_t = Settings::default().objective)]
+    pub objective: Objective,
     /// MA-RRT*/isMA-RRT*: the tree's first branch — `pp` (a prioritized-planning plan),
     /// `incumbent` or `none` (the paper's algorithm). Same as `-P warm_start=…`.
     #[arg(long, value_name = "none|pp|incumbent")]
@@ -100,16 +102,17 @@ pub struct SolverArgs {
 
 impl SolverArgs {
     /// The library settings these arguments describe, built and checked by the same
-    /// [`SettingsBuilder`] as a job file's configurations.
+    /// [`SettingsBuilder`] as a job file's configurations: a refused one is a
+    /// [`marrt::SolveError`], which the command line exits 2 on.
     pub fn settings(&self) -> anyhow::Result<Settings> {
         let mut b = SettingsBuilder {
-            time_limit: Some(self.time_limit),
-            seed: self.seed,
+            time_limit: Some(self.time_limit.0),
+            seed: Some(self.seed),
             max_iterations: self.max_iterations,
             max_nodes: self.max_nodes,
-            restarts: self.restarts,
+            restarts: Some(self.restarts),
             threads: Some(self.threads),
-            objective: self.objective,
+            objective: Some(self.objective),
             params: Vec::new(),
         };
         for p in &self.params {
@@ -123,18 +126,35 @@ impl SolverArgs {
     }
 }
 
+/// A time limit as the command line writes it (`5s`, `250ms`, `1.5`), shown the same way.
+#[derive(Clone, Copy, Debug)]
+pub struct TimeLimit(pub Duration);
+
+impl std::str::FromStr for TimeLimit {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<TimeLimit, String> {
+        marrt::units::parse_duration(text).map(TimeLimit)
+    }
+}
+
+impl std::fmt::Display for TimeLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0.as_millis() {
+            ms if ms % 1000 == 0 => write!(f, "{}s", ms / 1000),
+            ms => write!(f, "{ms}ms"),
+        }
+    }
+}
+
 /// How a multi-instance subcommand spends its threads (`--threads` sizes the pool).
 #[derive(Args, Debug, Clone)]
 pub struct ParallelArgs {
     /// `instances`: many solves at once, one thread each (throughput); `restarts`: one solve
     /// at a time with every thread on its restarts (latency); `auto`: instances when there
     /// are at least as many solves as threads.
-    #[arg(long, default_value = "auto", value_parser = parse_parallel)]
+    #[arg(long, default_value_t)]
     pub parallel: marrt::engine::Parallel,
-}
-
-fn parse_parallel(text: &str) -> Result<marrt::engine::Parallel, String> {
-    text.parse()
 }
 
 /// Where a batch writes, and which part of it runs.
@@ -150,21 +170,12 @@ pub struct OutputArgs {
     pub shard: Option<marrt::engine::Shard>,
     /// Progress on stderr: `auto` (redrawn on a terminal, a line every 5 s otherwise),
     /// `plain` (a line every 5 s), `off`.
-    #[arg(long, default_value = "auto", value_parser = parse_progress)]
+    #[arg(long, default_value_t)]
     pub progress: marrt::engine::Progress,
 }
 
 fn parse_shard(text: &str) -> Result<marrt::engine::Shard, String> {
     text.parse()
-}
-
-fn parse_progress(text: &str) -> Result<marrt::engine::Progress, String> {
-    match text {
-        "auto" => Ok(marrt::engine::Progress::Auto),
-        "plain" => Ok(marrt::engine::Progress::Plain),
-        "off" => Ok(marrt::engine::Progress::Off),
-        _ => Err(format!("`{text}`: --progress is auto, plain or off")),
-    }
 }
 
 /// Prints a batch's summary line on stderr: the one summary of `batch`, `run` and `experiment`.

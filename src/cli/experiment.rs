@@ -126,18 +126,23 @@ pub fn run(mut args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         spec.agents = a.clone();
     }
     let sources = Source::generated_set(spec.clone());
-    let settings = Settings {
-        time_limit: limit,
-        seed: args.seed,
-        threads: 1,
-        ..Settings::default()
+    // Each algorithm's settings, built and checked by the one builder.
+    let builder = marrt::solver::SettingsBuilder {
+        time_limit: Some(limit),
+        seed: Some(args.seed),
+        threads: Some(1),
+        ..Default::default()
     };
+    let configs = algorithms
+        .iter()
+        .map(|a| Ok((a, builder.build(marrt::algorithms::find(a)?)?)))
+        .collect::<Result<Vec<(&String, Settings)>, marrt::SolveError>>()?;
     // Instance-major order: a killed run has whole instances done, and each generated
     // instance is built once for all algorithms while it is cached.
     let mut tasks = Vec::with_capacity(sources.len() * algorithms.len());
     for src in &sources {
-        for alg in &algorithms {
-            tasks.push(Task::new(src.clone(), alg.clone(), None, settings.clone()));
+        for (alg, settings) in &configs {
+            tasks.push(Task::new(src.clone(), *alg, None, settings.clone()));
         }
     }
     std::fs::create_dir_all(&args.out)

@@ -27,7 +27,17 @@ use clap::{Parser, Subcommand};
 /// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
 /// cost (README, "The problem"). Results are JSON lines, one per solve.
 #[derive(Parser, Debug)]
-#[command(name = "marrt", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "marrt",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = "Exit status:\n  0  done (a solve that ends in `timeout`, `infeasible` or `error` is a result line, \
+    not a failure)\n  1  an error: an unreadable file, an output that cannot be written, an instance \
+    `solve` could not read\n  2  a usage or settings error: a bad flag, an unknown algorithm, a parameter \
+    or setting the solver refuses (in a job file too); nothing was solved or written"
+)]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
@@ -120,9 +130,29 @@ pub fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("marrt: error: {e:#}");
-            ExitCode::FAILURE
+            if is_usage_error(&e) {
+                USAGE_ERROR.into()
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
+}
+
+/// The exit code of a usage or settings error, as clap's own usage errors have it.
+pub const USAGE_ERROR: u8 = 2;
+
+/// Whether `e` is a refusal of what the user asked for, before anything ran: settings a
+/// solver refuses (a [`marrt::SolveError`], from the one settings builder) or a job file's
+/// configuration it refuses.
+fn is_usage_error(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<marrt::SolveError>()
+            || matches!(
+                c.downcast_ref::<marrt::engine::EngineError>(),
+                Some(marrt::engine::EngineError::Settings(_))
+            )
+    })
 }
 
 /// On SIGINT or SIGTERM, stops the solves in flight and starts no more (the engine drops

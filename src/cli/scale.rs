@@ -104,12 +104,17 @@ pub fn run(
             dir.display()
         );
     }
-    let settings = Settings {
-        time_limit: limit,
-        seed,
-        threads: 1,
-        ..Settings::default()
+    // Each algorithm's settings, built and checked by the one builder.
+    let builder = marrt::solver::SettingsBuilder {
+        time_limit: Some(limit),
+        seed: Some(seed),
+        threads: Some(1),
+        ..Default::default()
     };
+    let configs = algorithms
+        .iter()
+        .map(|a| Ok((a, builder.build(marrt::algorithms::find(a)?)?)))
+        .collect::<Result<Vec<(&String, Settings)>, marrt::SolveError>>()?;
     let mut tasks = Vec::new();
     for m in &maps {
         let map = dir.join(m).join(format!("{m}.map"));
@@ -119,8 +124,8 @@ pub fn run(
             let ladder = args.ladder.clone().unwrap_or_else(|| default_ladder(size));
             for &n in ladder.iter().filter(|&&n| n <= size) {
                 let src = Source::scenario(Some(map.clone()), scen.clone(), n, args.separation);
-                for alg in &algorithms {
-                    tasks.push(Task::new(src.clone(), alg.clone(), None, settings.clone()));
+                for (alg, settings) in &configs {
+                    tasks.push(Task::new(src.clone(), *alg, None, settings.clone()));
                 }
             }
         }

@@ -2,8 +2,8 @@
 //!
 //! A job file is only a compact way to write a list of [`Task`]s, so it is read
 //! strictly — every unknown field is an error naming it, every configuration is built by
-//! the command line's [`SettingsBuilder`] and checked against its solver before anything
-//! runs — and then handed to [`super::run_batch`] like
+//! the command line's [`SettingsBuilder`] and checked against its solver (every parameter's
+//! value included) before anything runs — and then handed to [`super::run_batch`] like
 //! any batch. Relative paths in the file are relative to the file's own directory, so a job
 //! runs the same from any working directory; and instance keys are the paths as written in
 //! the file, so `--resume` and `--shard` agree wherever the job is run from.
@@ -179,56 +179,71 @@ pub fn load_job(path: &Path) -> Result<Job, EngineError> {
         message: format!("cannot read: {e}"),
     })?;
     let base = path.parent().unwrap_or(Path::new(""));
-    parse_job(&text, base).map_err(|m| EngineError::Invalid(format!("{}: {m}", path.display())))
+    parse_job(&text, base).map_err(|e| match e {
+        EngineError::Settings(m) => EngineError::Settings(format!("{}: {m}", path.display())),
+        EngineError::Invalid(m) => EngineError::Invalid(format!("{}: {m}", path.display())),
+        e => e,
+    })
 }
 
-/// Expands the job text `text`, whose relative paths are relative to `base`.
-pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
-    let job: JobFile = serde_json::from_str(text).map_err(|e| {
-        if e.is_syntax() || e.is_eof() {
-            let problem = crate::format::instance_json::json_problem(&e);
-            format!(
-                "line {}, column {}: invalid JSON: {problem}",
-                e.line(),
-                e.column()
-            )
-        } else {
-            e.to_string()
-        }
-    })?;
+/// Expands the job text `text`, whose relative paths are relative to `base`. A configuration
+/// whose settings its solver refuses is an [`EngineError::Settings`] naming the configuration;
+/// anything else wrong is [`EngineError::Invalid`].
+pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
+    let job: JobFile = serde_json::from_str(text)
+        .map_err(|e| {
+            if e.is_syntax() || e.is_eof() {
+                let problem = crate::format::instance_json::json_problem(&e);
+                format!(
+                    "line {}, column {}: invalid JSON: {problem}",
+                    e.line(),
+                    e.column()
+                )
+            } else {
+                e.to_string()
+            }
+        })
+        .map_err(EngineError::Invalid)?;
     if job.sources.is_empty() {
-        return Err("`sources` is empty".into());
+        return Err(EngineError::Invalid("`sources` is empty".into()));
     }
     if job.configs.is_empty() {
-        return Err("`configs` is empty".into());
+        return Err(EngineError::Invalid("`configs` is empty".into()));
     }
     let seeds = match (&job.seeds, job.seed, job.repetitions) {
         (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-            return Err("give `seeds`, or `seed` and `repetitions`, not both".into());
+            return Err(EngineError::Invalid(
+                "give `seeds`, or `seed` and `repetitions`, not both".into(),
+            ));
         }
-        (Some(s), _, _) if s.is_empty() => return Err("`seeds` is empty".into()),
+        (Some(s), _, _) if s.is_empty() => {
+            return Err(EngineError::Invalid("`seeds` is empty".into()));
+        }
         (Some(s), _, _) => s.clone(),
         (None, seed, reps) => {
-            let (seed, reps) = (seed.unwrap_or(1), reps.unwrap_or(1));
+            let seed = seed.unwrap_or(Settings::default().seed);
+            let reps = reps.unwrap_or(1);
             if reps == 0 {
-                return Err("`repetitions` must be at least 1".into());
+                return Err(EngineError::Invalid(
+                    "`repetitions` must be at least 1".into(),
+                ));
             }
             if reps > MAX_TASKS {
-                return Err(format!(
+                return Err(EngineError::Invalid(format!(
                     "`repetitions` {reps} is above the most tasks a job may have, {MAX_TASKS}"
-                ));
+                )));
             }
             (seed..seed.saturating_add(reps)).collect()
         }
     };
     let time_limit = match &job.time_limit {
-        Some(d) => Some(d.get("time_limit")?),
+        Some(d) => Some(d.get("time_limit").map_err(EngineError::Settings)?),
         None => None,
     };
     let parallel = match &job.parallel {
         Some(p) => Some(
             p.parse::<Parallel>()
-                .map_err(|e| format!("parallel: {e}"))?,
+                .map_err(|e| EngineError::Invalid(format!("parallel: {e}")))?,
         ),
         None => None,
     };
@@ -236,24 +251,30 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, String> {
         .configs
         .iter()
         .enumerate()
-        .map(|(i, c)| config(c, time_limit).map_err(|e| format!("configs[{i}]: {e}")))
+        .map(|(i, c)| {
+            config(c, time_limit).map_err(|e| {
+                let name = c.label.as_deref().unwrap_or(&c.algorithm);
+                EngineError::Settings(format!("configs[{i}] (`{name}`): {e}"))
+            })
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let mut labels = std::collections::BTreeSet::new();
     for (label, _, _) in &configs {
         if !labels.insert(label.as_str()) {
-            return Err(format!(
+            return Err(EngineError::Invalid(format!(
                 "two configurations have the label `{label}`: give each a distinct `label`"
-            ));
+            )));
         }
     }
     let mut tasks = Vec::new();
     for (i, s) in job.sources.iter().enumerate() {
-        let found = sources(s, base).map_err(|e| format!("sources[{i}]: {e}"))?;
+        let found =
+            sources(s, base).map_err(|e| EngineError::Invalid(format!("sources[{i}]: {e}")))?;
         let total = (tasks.len() + found.len() * configs.len() * seeds.len()) as u64;
         if total > MAX_TASKS {
-            return Err(format!(
+            return Err(EngineError::Invalid(format!(
                 "sources[{i}]: the job expands to more than {MAX_TASKS} tasks"
-            ));
+            )));
         }
         for source in found {
             for (label, algorithm, settings) in &configs {
@@ -304,12 +325,7 @@ fn config(
         ..SettingsBuilder::default()
     };
     for (k, v) in &c.params {
-        let text = match v {
-            Value::String(t) => t.clone(),
-            Value::Number(_) | Value::Bool(_) => v.to_string(),
-            _ => return Err(format!("params.{k}: must be a string, number or boolean")),
-        };
-        b.param(k.as_str(), text);
+        b.param_value(k, v).map_err(|e| e.to_string())?;
     }
     let s = b.build(solver).map_err(|e| e.to_string())?;
     let label = c.label.clone().unwrap_or_else(|| c.algorithm.clone());

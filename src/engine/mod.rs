@@ -111,20 +111,11 @@ pub enum Parallel {
     Auto,
 }
 
-impl std::str::FromStr for Parallel {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<Parallel, String> {
-        match text {
-            "instances" => Ok(Parallel::Instances),
-            "restarts" => Ok(Parallel::Restarts),
-            "auto" => Ok(Parallel::Auto),
-            _ => Err(format!(
-                "`{text}`: --parallel is instances, restarts or auto"
-            )),
-        }
-    }
-}
+crate::choice::choices!(Parallel, "a parallel mode", {
+    Instances => "instances",
+    Restarts => "restarts",
+    Auto => "auto",
+});
 
 impl Parallel {
     /// The concrete mode for `tasks` tasks on `threads` threads.
@@ -234,6 +225,10 @@ pub enum EngineError {
     /// Invalid input to the engine (a bad job file, bad options).
     #[error("{0}")]
     Invalid(String),
+    /// Settings a solver refuses (a job file's configuration with a parameter value its
+    /// solver does not accept, say): a usage error, found before anything runs.
+    #[error("{0}")]
+    Settings(String),
 }
 
 /// Solves one task: loads its instance (once per source), looks up its solver, solves, and

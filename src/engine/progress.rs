@@ -26,6 +26,7 @@ pub enum Progress {
     /// Nothing.
     Off,
 }
+crate::choice::choices!(Progress, "a progress mode", { Auto => "auto", Plain => "plain", Off => "off" });
 
 /// The counters workers bump.
 #[derive(Default)]

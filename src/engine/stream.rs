@@ -18,17 +18,18 @@ use serde_json::Value;
 use super::{Parallel, Source, Task, resolve_threads, solve_task};
 use crate::format::instance_json::{ReadOptions, instance_from_value};
 use crate::format::{SolveResult, Status};
-use crate::solver::Settings;
+use crate::solver::{Settings, SettingsBuilder};
 
 /// The per-line fields a stream line may carry besides the instance's own.
-pub const LINE_FIELDS: [&str; 4] = ["id", "algorithm", "time_limit_ms", "seed"];
+pub const LINE_FIELDS: [&str; 5] = ["id", "algorithm", "time_limit_ms", "seed", "params"];
 
 /// How to solve a stream.
 #[derive(Clone, Debug)]
 pub struct StreamOptions {
     /// The algorithm of lines that name none.
     pub algorithm: String,
-    /// The settings of every line (`time_limit_ms` and `seed` of a line override them).
+    /// The settings of every line (`time_limit_ms`, `seed` and `params` of a line override
+    /// them).
     pub settings: Settings,
     /// Overrides every instance's separation.
     pub separation: Option<f64>,
@@ -272,34 +273,46 @@ fn solve_line(
     r
 }
 
-/// The settings of one line: the stream's, with the line's `algorithm`, `time_limit_ms` and
-/// `seed` checked and applied.
+/// The settings of one line: the stream's, with the line's `time_limit_ms`, `seed` and
+/// `params` applied, built by the [`SettingsBuilder`] for the line's algorithm — so a value
+/// the solver refuses is this line's error, before anything is solved.
 fn line_settings(
     obj: Option<&serde_json::Map<String, Value>>,
     opts: &StreamOptions,
     src: &str,
 ) -> Result<Settings, String> {
-    let mut s = opts.settings.clone();
     let Some(obj) = obj else {
-        return Ok(s); // Not an object: the instance reader says so.
+        return Ok(opts.settings.clone()); // Not an object: the instance reader says so.
     };
-    if let Some(v) = obj.get("algorithm") {
-        let name = v
+    let mut b = SettingsBuilder::from(&opts.settings);
+    let name = match obj.get("algorithm") {
+        Some(v) => v
             .as_str()
-            .ok_or_else(|| format!("{src}: algorithm: must be a string"))?;
-        crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
-    }
+            .ok_or_else(|| format!("{src}: algorithm: must be a string"))?,
+        None => opts.algorithm.as_str(),
+    };
+    let solver = crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
     if let Some(v) = obj.get("time_limit_ms") {
         let ms = v.as_f64().ok_or_else(|| {
             format!("{src}: time_limit_ms: must be a number of milliseconds >= 0, got {v}")
         })?;
-        s.time_limit =
-            crate::units::duration_from_ms(ms).map_err(|e| format!("{src}: time_limit_ms: {e}"))?;
+        b.time_limit = Some(
+            crate::units::duration_from_ms(ms).map_err(|e| format!("{src}: time_limit_ms: {e}"))?,
+        );
     }
     if let Some(v) = obj.get("seed") {
-        s.seed = v
-            .as_u64()
-            .ok_or_else(|| format!("{src}: seed: must be a whole number >= 0, got {v}"))?;
+        b.seed = Some(
+            v.as_u64()
+                .ok_or_else(|| format!("{src}: seed: must be a whole number >= 0, got {v}"))?,
+        );
     }
-    Ok(s)
+    if let Some(v) = obj.get("params") {
+        let params = v
+            .as_object()
+            .ok_or_else(|| format!("{src}: params: must be an object of NAME: VALUE"))?;
+        for (k, v) in params {
+            b.param_value(k, v).map_err(|e| format!("{src}: {e}"))?;
+        }
+    }
+    b.build(solver).map_err(|e| format!("{src}: {e}"))
 }

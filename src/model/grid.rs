@@ -343,7 +343,11 @@ mod tests {
         let at = |x, y| label[g.cell_at(x, y).unwrap().index()];
         assert_eq!((at(0, 0), at(1, 0)), (0, 0));
         assert_eq!((at(3, 0), at(3, 1)), (1, 1));
-        assert_eq!((at(0, 2), at(2, 2)), (2, 2), "below the wall, not joined to (3, 1)");
+        assert_eq!(
+            (at(0, 2), at(2, 2)),
+            (2, 2),
+            "below the wall, not joined to (3, 1)"
+        );
         assert_eq!(at(2, 0), u32::MAX, "blocked");
     }
 

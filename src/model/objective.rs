@@ -11,9 +11,6 @@
 //!   its destination for good. Every step up to that time costs 1, including waits on the
 //!   destination before the agent leaves it again.
 
-use std::fmt;
-use std::str::FromStr;
-
 use super::grid::Cell;
 
 /// What a solver minimises.
@@ -26,18 +23,9 @@ pub enum Objective {
     Soc,
 }
 
+crate::choice::choices!(Objective, "an objective", { Cost => "cost", Soc => "soc" });
+
 impl Objective {
-    /// Every objective, in the order `--help` lists them.
-    pub const ALL: [Objective; 2] = [Objective::Cost, Objective::Soc];
-
-    /// The objective's name on the command line, in job files and in `stats`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Objective::Cost => "cost",
-            Objective::Soc => "soc",
-        }
-    }
-
     /// The cost of one agent-step `from → to` for an agent whose destination is `goal`.
     ///
     /// Under `soc` a step costs 1 whatever it is; the free trailing waits on the destination
@@ -72,28 +60,6 @@ impl Objective {
             .zip(goals)
             .map(|(p, &g)| self.path_cost(p.as_ref(), g))
             .sum()
-    }
-}
-
-impl fmt::Display for Objective {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// The error of parsing an objective name.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("`{0}` is not an objective (write `cost` or `soc`)")]
-pub struct UnknownObjective(pub String);
-
-impl FromStr for Objective {
-    type Err = UnknownObjective;
-
-    fn from_str(text: &str) -> Result<Objective, UnknownObjective> {
-        Objective::ALL
-            .into_iter()
-            .find(|o| o.name() == text.trim())
-            .ok_or_else(|| UnknownObjective(text.to_owned()))
     }
 }
 

@@ -35,7 +35,8 @@ pub fn solve_with_cancel(
 
     let checked = check_settings(solver, settings).and_then(|()| {
         solver
-            .capabilities()
+            .declaration()
+            .capabilities
             .check_agents(solver.name(), instance.num_agents())
     });
     if let Err(e) = checked {

@@ -7,25 +7,29 @@
 //! to the [`SolveContext`], proofs of optimality or infeasibility, counters — are pieces shared by all
 //! solvers, one module each:
 //!
-//! - [`settings`] — [`Settings`], the parameters solvers declare ([`Param`]) and the one
-//!   [`SettingsBuilder`] every front end uses;
+//! - [`declaration`] — what a solver declares about itself, as one constant
+//!   ([`Declaration`]: name, description, [`Capabilities`], parameters, objectives);
+//! - [`params`] — a declared parameter ([`Param`]) and the values it accepts ([`ParamKind`]),
+//!   checked when settings are built;
+//! - [`settings`] — [`Settings`] and the one [`SettingsBuilder`] every front end uses;
 //! - [`termination`] — when a solve ends (deadline, cancel flag, caps), and [`stop_check`]:
 //!   [`StopCheck`], the one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
-//! - [`capabilities`] — what a solver declares about itself ([`Capabilities`]);
 //! - [`checked`] — [`solve`](fn@solve): from settings to the result line.
 
-pub mod capabilities;
 pub mod checked;
 pub mod context;
+pub mod declaration;
+pub mod params;
 pub mod settings;
 pub mod stop_check;
 pub mod termination;
 
-pub use capabilities::{Capabilities, Incumbent};
 pub use checked::{solve, solve_with_cancel};
 pub use context::{Proof, SolveContext, TracePoint};
-pub use settings::{Param, Settings, SettingsBuilder};
+pub use declaration::{Capabilities, Declaration, Incumbent};
+pub use params::{Param, ParamKind};
+pub use settings::{Settings, SettingsBuilder};
 pub use stop_check::{CHECK_EVERY, StopCheck};
 pub use termination::Termination;
 
@@ -50,63 +54,55 @@ pub enum SolveError {
 }
 
 /// A cooperative pathfinding solver. Implementations are unit structs in [`crate::algorithms`],
-/// listed in its registry; front ends only ever see this trait.
+/// listed in its registry; front ends only ever see this trait. What a solver is — its name,
+/// parameters, objectives, capabilities — is data, its [`Declaration`]; only its search is
+/// code.
 pub trait Solver: Send + Sync {
-    /// The name used by `--algorithm` and in result lines.
-    fn name(&self) -> &'static str;
-
-    /// One line for `--help` and README.
-    fn description(&self) -> &'static str;
-
-    /// The parameters it accepts in [`Settings::params`]; any other is rejected before the
-    /// solve starts.
-    fn params(&self) -> &'static [Param] {
-        &[]
-    }
-
-    /// The objectives it can minimise.
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost]
-    }
-
-    /// What it declares about itself (proofs, anytime, warm starts, agent counts).
-    fn capabilities(&self) -> Capabilities {
-        Capabilities::DEFAULT
-    }
+    /// What it declares about itself.
+    fn declaration(&self) -> &Declaration;
 
     /// Searches until done or [`SolveContext::should_stop`], offering every improvement to `ctx` and
     /// declaring what it proves. The problem is feasible as far as its distance tables tell
-    /// (every goal reachable alone); a solver that proves more declares it.
+    /// (every goal reachable alone); a solver that proves more declares it. The settings
+    /// have passed [`check_settings`].
     fn solve(
         &self,
         problem: &Problem,
         settings: &Settings,
         ctx: &SolveContext,
     ) -> Result<(), SolveError>;
+
+    /// Its declared name: the one used by `--algorithm` and in result lines.
+    fn name(&self) -> &'static str {
+        self.declaration().name
+    }
 }
 
-/// Checks that `solver` accepts every parameter and the objective in `settings`, and that the
-/// counts are usable (`restarts` and `max_nodes` at least 1): the rules every front end and
-/// [`solve`] apply.
+/// Checks `settings` against what `solver` declares: every parameter is one it has, with a
+/// value that parameter accepts ([`Param::check`]), the objective is one it minimises, and the
+/// counts are usable (`restarts` and `max_nodes` at least 1) — the rules every front end
+/// applies when it builds settings ([`SettingsBuilder::build`]) and [`solve`] applies again.
 pub fn check_settings(solver: &dyn Solver, settings: &Settings) -> Result<(), SolveError> {
-    for name in settings.params.keys() {
-        if !solver.params().iter().any(|p| p.name == name) {
-            let known: Vec<&str> = solver.params().iter().map(|p| p.name).collect();
+    let d = solver.declaration();
+    for (name, value) in &settings.params {
+        let Some(param) = d.param(name) else {
+            let known: Vec<&str> = d.params.iter().map(|p| p.name).collect();
             return Err(SolveError::Settings(format!(
                 "algorithm `{}` has no parameter `{name}` (it has: {})",
-                solver.name(),
+                d.name,
                 if known.is_empty() {
                     "none".to_string()
                 } else {
                     known.join(", ")
                 }
             )));
-        }
+        };
+        param.check(value)?;
     }
-    if !solver.objectives().contains(&settings.objective) {
+    if !d.objectives.contains(&settings.objective) {
         return Err(SolveError::Unsupported(format!(
             "algorithm `{}` does not minimise `{}`",
-            solver.name(),
+            d.name,
             settings.objective.name()
         )));
     }

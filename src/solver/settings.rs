@@ -1,5 +1,5 @@
-//! The settings of one solve, the parameters solvers declare, and the one builder that turns
-//! what a user wrote (command-line flags, a job file's configuration) into checked settings.
+//! The settings of one solve, and the one builder that turns what a user wrote (command-line
+//! flags, a job file's configuration, a stream line) into checked settings.
 
 use std::collections::BTreeMap;
 use std::time::Duration;
@@ -11,8 +11,8 @@ use crate::model::Objective;
 use crate::units::round_ms;
 
 /// The settings of one solve. Algorithm-specific parameters live in `params` as text, each
-/// declared by its solver ([`Solver::params`]) and read through its declaration
-/// ([`Param::read`]). The limits are explained in [`super::termination`].
+/// declared by its solver ([`super::Declaration::params`]) and read through its declaration
+/// ([`super::Param::read`]). The limits are explained in [`super::termination`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     /// The wall-clock limit of the whole solve.
@@ -73,63 +73,50 @@ impl Settings {
     }
 }
 
-/// A parameter a solver accepts in [`Settings::params`]: its one declaration. The value's
-/// type is whatever the solver reads it as ([`Param::read`]), parsed by that type's
-/// `FromStr`, so an enum-valued parameter is an enum with `FromStr` and `Display`, not a
-/// string match.
-#[derive(Clone, Copy, Debug)]
-pub struct Param {
-    /// Its name.
-    pub name: &'static str,
-    /// Its default, as text.
-    pub default: &'static str,
-    /// One line saying what it does.
-    pub help: &'static str,
-}
-
-impl Param {
-    /// This parameter's value in `settings`, or its declared default when unset, parsed as a
-    /// `T`. The default is written once, in the declaration; a value that does not parse is
-    /// an error naming the parameter and saying what was expected (`T`'s own parse error),
-    /// never a silent default.
-    pub fn read<T>(&self, settings: &Settings) -> Result<T, SolveError>
-    where
-        T: std::str::FromStr,
-        T::Err: std::fmt::Display,
-    {
-        let text = settings
-            .params
-            .get(self.name)
-            .map_or(self.default, |s| s.as_str())
-            .trim();
-        text.parse().map_err(|e: T::Err| {
-            SolveError::Settings(format!("parameter `{}`: `{text}`: {e}", self.name))
-        })
-    }
-}
-
 /// Settings as a user writes them, every field optional: the one place where a front end's
-/// input becomes [`Settings`], so the command line and job files apply the same defaults and
-/// the same rules ([`check_settings`]: parameters the solver declares, an objective it
-/// minimises, `restarts` and `max_nodes` at least 1).
+/// input becomes [`Settings`], so the command line, job files and stream lines apply the same
+/// defaults (those of [`Settings::default`], for every field left out) and the same rules
+/// ([`check_settings`]: parameters the solver declares, each with a value it accepts, an
+/// objective it minimises, `restarts` and `max_nodes` at least 1).
 #[derive(Clone, Debug, Default)]
 pub struct SettingsBuilder {
-    /// The wall-clock limit (default 5 s).
+    /// The wall-clock limit.
     pub time_limit: Option<Duration>,
-    /// The master seed (default 1).
+    /// The master seed.
     pub seed: Option<u64>,
-    /// The iteration cap (default none).
+    /// The iteration cap.
     pub max_iterations: Option<u64>,
-    /// The node cap (default none).
+    /// The node cap.
     pub max_nodes: Option<u64>,
-    /// Restarts (default 1; 0 is an error).
+    /// Restarts (0 is an error).
     pub restarts: Option<usize>,
-    /// Threads (default 1; 0 = all cores).
+    /// Threads (0 = all cores).
     pub threads: Option<usize>,
-    /// The objective (default `cost`).
+    /// The objective.
     pub objective: Option<Objective>,
     /// Parameters `name → text`, in the order given; a later one replaces an earlier one.
     pub params: Vec<(String, String)>,
+}
+
+/// A builder holding every field of `settings`: settings already built, to change a few
+/// fields of (a stream line's seed) and build again, checked for another solver maybe.
+impl From<&Settings> for SettingsBuilder {
+    fn from(s: &Settings) -> SettingsBuilder {
+        SettingsBuilder {
+            time_limit: Some(s.time_limit),
+            seed: Some(s.seed),
+            max_iterations: s.max_iterations,
+            max_nodes: s.max_nodes,
+            restarts: Some(s.restarts),
+            threads: Some(s.threads),
+            objective: Some(s.objective),
+            params: s
+                .params
+                .iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect(),
+        }
+    }
 }
 
 impl SettingsBuilder {
@@ -137,6 +124,21 @@ impl SettingsBuilder {
     pub fn param(&mut self, name: impl Into<String>, value: impl Into<String>) -> &mut Self {
         self.params.push((name.into(), value.into()));
         self
+    }
+
+    /// Adds parameter `name` with a JSON value, as job files and stream lines give them: a
+    /// string, or a number or boolean written as JSON writes it.
+    pub fn param_value(&mut self, name: &str, value: &Value) -> Result<&mut Self, SolveError> {
+        let text = match value {
+            Value::String(t) => t.clone(),
+            Value::Number(_) | Value::Bool(_) => value.to_string(),
+            _ => {
+                return Err(SolveError::Settings(format!(
+                    "params.{name}: must be a string, number or boolean"
+                )));
+            }
+        };
+        Ok(self.param(name, text))
     }
 
     /// Adds a parameter written `NAME=VALUE`.
@@ -155,8 +157,8 @@ impl SettingsBuilder {
         let s = Settings {
             time_limit: self.time_limit.unwrap_or(d.time_limit),
             seed: self.seed.unwrap_or(d.seed),
-            max_iterations: self.max_iterations,
-            max_nodes: self.max_nodes,
+            max_iterations: self.max_iterations.or(d.max_iterations),
+            max_nodes: self.max_nodes.or(d.max_nodes),
             restarts: self.restarts.unwrap_or(d.restarts),
             threads: self.threads.unwrap_or(d.threads),
             objective: self.objective.unwrap_or(d.objective),

@@ -83,8 +83,8 @@ use serde_json::{Map, Value};
 
 use crate::model::Problem;
 use crate::solver::{
-    Capabilities, Incumbent, Objective, Param, Settings, SolveContext, SolveError, Solver,
-    check_settings,
+    Capabilities, Declaration, Incumbent, Objective, Param, ParamKind, Settings, SolveContext,
+    SolveError, Solver, check_settings,
 };
 use portfolio::portfolio;
 
@@ -94,6 +94,10 @@ pub struct Auto;
 const MEMBERS: Param = Param {
     name: "members",
     default: "all",
+    kind: ParamKind::Checked {
+        accepts: "comma-separated registered algorithms but `auto`, `all` or `optimal`",
+        check: check_members,
+    },
     help: "comma-separated solver names, `optimal` (the optimal searches `all` takes) or `all` \
            (every solver not superseded, meant for this many agents, minimising the objective)",
 };
@@ -101,43 +105,36 @@ const MEMBERS: Param = Param {
 const SLICE_MS: Param = Param {
     name: "slice_ms",
     default: "0",
+    kind: ParamKind::at_least(0),
     help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
 };
 
 const BACKOFF: Param = Param {
     name: "backoff",
     default: "2",
+    kind: ParamKind::float(1.0, 1000.0),
     help: "in time slices, what each turn in a row that gives no cheaper plan multiplies a \
            member's claim on the threads by, 1 to 1000 (1: equal shares, gain or not)",
 };
 
-const PARAMS: &[Param] = &[MEMBERS, SLICE_MS, BACKOFF];
+/// What `auto` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "auto",
+    description: "portfolio: every solver whose declared capabilities fit the instance, \
+                  sharing one incumbent, fast first plans first; the best plan of all",
+    capabilities: Capabilities {
+        anytime: true,
+        fast_first_plan: true,
+        incumbent: Incumbent::Prunes,
+        ..Capabilities::DEFAULT
+    },
+    params: &[MEMBERS, SLICE_MS, BACKOFF],
+    objectives: &[Objective::Cost, Objective::Soc],
+};
 
 impl Solver for Auto {
-    fn name(&self) -> &'static str {
-        "auto"
-    }
-
-    fn description(&self) -> &'static str {
-        "portfolio: every solver whose declared capabilities fit the instance, sharing one \
-         incumbent, fast first plans first; the best plan of all"
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            anytime: true,
-            fast_first_plan: true,
-            incumbent: Incumbent::Prunes,
-            ..Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        PARAMS
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -149,11 +146,6 @@ impl Solver for Auto {
         let spec: String = MEMBERS.read(settings)?;
         let slice_ms: u64 = SLICE_MS.read(settings)?;
         let backoff: f64 = BACKOFF.read(settings)?;
-        if !(1.0..=1000.0).contains(&backoff) {
-            return Err(SolveError::Settings(format!(
-                "parameter `backoff`: {backoff} is not between 1 and 1000"
-            )));
-        }
         let mut skipped = Map::new();
         let members = choose_members(
             &spec,
@@ -165,6 +157,31 @@ impl Solver for Auto {
         )?;
         portfolio(problem, settings, ctx, &members, skipped, slice_ms, backoff)
     }
+}
+
+/// The names in a `members` list, blanks around them and empty entries ignored.
+fn member_names(spec: &str) -> impl Iterator<Item = &str> {
+    spec.split(',').map(str::trim).filter(|s| !s.is_empty())
+}
+
+/// The check of `members`: at least one name, each `all`, `optimal` or a registered solver's
+/// but the portfolio's own.
+fn check_members(spec: &str) -> Result<(), String> {
+    if member_names(spec).next().is_none() {
+        return Err("no member named: name at least one, or `all`".into());
+    }
+    for name in member_names(spec) {
+        if name == DECLARATION.name {
+            return Err("auto cannot be a member of itself".into());
+        }
+        if !matches!(name, "all" | "optimal") && crate::algorithms::find(name).is_err() {
+            return Err(format!(
+                "no algorithm `{name}` (known: all, optimal, {})",
+                crate::algorithms::names().join(", ")
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A member: the registered solver, what it declares, and the settings it runs with.
@@ -186,23 +203,23 @@ fn choose_members(
     skipped: &mut Map<String, Value>,
 ) -> Result<Vec<Member>, SolveError> {
     let fits = |s: &&'static dyn Solver| {
-        let caps = s.capabilities();
-        s.name() != Auto.name()
-            && caps.superseded_by.is_none()
-            && caps.meant_for(agents)
-            && caps.meant_for_separation(separation)
-            && s.objectives().contains(&settings.objective)
+        let d = s.declaration();
+        d.name != DECLARATION.name
+            && d.capabilities.superseded_by.is_none()
+            && d.capabilities.meant_for(agents)
+            && d.capabilities.meant_for_separation(separation)
+            && d.objectives.contains(&settings.objective)
     };
     let mut chosen: Vec<&'static dyn Solver> = Vec::new();
-    for name in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+    for name in member_names(spec) {
         let found: Vec<&'static dyn Solver> = match name {
             "all" => registry.iter().copied().filter(fits).collect(),
             "optimal" => registry
                 .iter()
                 .copied()
-                .filter(|s| fits(s) && s.capabilities().proves_optimality)
+                .filter(|s| fits(s) && s.declaration().capabilities.proves_optimality)
                 .collect(),
-            _ if name == Auto.name() => {
+            _ if name == DECLARATION.name => {
                 return Err(SolveError::Settings(
                     "auto cannot be a member of itself".into(),
                 ));
@@ -226,7 +243,7 @@ fn choose_members(
     }
     let mut out = Vec::new();
     for solver in chosen {
-        let caps = solver.capabilities();
+        let caps = solver.declaration().capabilities;
         let mut ms = settings.clone();
         ms.params.clear();
         if let Incumbent::WarmStarts(params) = caps.incumbent {

@@ -31,29 +31,37 @@ fn corridor() -> (Problem, Plan) {
     (p, plan)
 }
 
-/// A test member: its name, what it declares and what its search does.
+/// A test member: what it declares and what its search does.
 struct Stub {
-    name: &'static str,
-    caps: Capabilities,
-    objectives: &'static [Objective],
+    declaration: Declaration,
     search: fn(&Problem, &SolveContext) -> Result<(), SolveError>,
 }
 
 impl Solver for Stub {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        "test member"
-    }
-    fn capabilities(&self) -> Capabilities {
-        self.caps
-    }
-    fn objectives(&self) -> &'static [Objective] {
-        self.objectives
+    fn declaration(&self) -> &Declaration {
+        &self.declaration
     }
     fn solve(&self, problem: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         (self.search)(problem, ctx)
+    }
+}
+
+/// A member called `name`, declaring `caps` and `objectives`, searching with `search`.
+const fn member(
+    name: &'static str,
+    caps: Capabilities,
+    objectives: &'static [Objective],
+    search: fn(&Problem, &SolveContext) -> Result<(), SolveError>,
+) -> Stub {
+    Stub {
+        declaration: Declaration {
+            name,
+            description: "test member",
+            capabilities: caps,
+            params: &[],
+            objectives,
+        },
+        search,
     }
 }
 
@@ -62,12 +70,7 @@ const fn stub(
     name: &'static str,
     search: fn(&Problem, &SolveContext) -> Result<(), SolveError>,
 ) -> Stub {
-    Stub {
-        name,
-        caps: Capabilities::DEFAULT,
-        objectives: &[Objective::Cost],
-        search,
-    }
+    member(name, Capabilities::DEFAULT, &[Objective::Cost], search)
 }
 
 /// A stand-in for an optimal search: needs 30 ms of its own run, then offers the
@@ -116,11 +119,8 @@ fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
 struct Fixed(Vec<&'static dyn Solver>, u64);
 
 impl Solver for Fixed {
-    fn name(&self) -> &'static str {
-        "auto"
-    }
-    fn description(&self) -> &'static str {
-        "test portfolio"
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
     fn solve(
         &self,
@@ -197,12 +197,7 @@ const fn declared(
     caps: Capabilities,
     objectives: &'static [Objective],
 ) -> Stub {
-    Stub {
-        name,
-        caps,
-        objectives,
-        search: |_, _| Ok(()),
-    }
+    member(name, caps, objectives, |_, _| Ok(()))
 }
 
 const PROVER: Capabilities = Capabilities {

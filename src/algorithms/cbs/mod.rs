@@ -1,4 +1,4 @@
-//! Conflict-Based CbsSearch (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
+//! Conflict-Based Search (Sharon et al. 2015) with the improvements of ICBS and CBSH, under
 //! the project's separation rule and both objectives.
 //!
 //! Plan each agent alone and resolve the conflicts between their paths lazily,
@@ -29,33 +29,50 @@ pub mod high_level;
 pub mod mdd;
 
 use crate::model::{Objective, Problem};
-use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{
+    Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError, Solver,
+};
 
 use high_level::{CbsSearch, Options, TreeOutcome};
 
-/// Conflict-Based CbsSearch, registered as `cbs`.
+/// Conflict-Based Search, registered as `cbs`.
 pub struct Cbs;
 
-const PARAMS: &[Param] = &[PRIORITIZE, BYPASS, HEURISTIC, CAT];
+/// What `cbs` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "cbs",
+    description: "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)",
+    capabilities: Capabilities {
+        proves_optimality: true,
+        meant_for: (1, 128),
+        ..Capabilities::DEFAULT
+    },
+    params: &[PRIORITIZE, BYPASS, HEURISTIC, CAT],
+    objectives: &[Objective::Cost, Objective::Soc],
+};
 
 const PRIORITIZE: Param = Param {
     name: "prioritize",
     default: "true",
+    kind: ParamKind::Bool,
     help: "split cardinal, then semi-cardinal conflicts first (classified with MDDs)",
 };
 const BYPASS: Param = Param {
     name: "bypass",
     default: "true",
+    kind: ParamKind::Bool,
     help: "adopt a child's path when it costs no more and has fewer conflicts",
 };
 const HEURISTIC: Param = Param {
     name: "heuristic",
     default: "cg",
+    kind: ParamKind::Choice(&CbsHeuristic::NAMES),
     help: "high-level heuristic: `none` or `cg` (min vertex cover of cardinal conflicts)",
 };
 const CAT: Param = Param {
     name: "cat",
     default: "true",
+    kind: ParamKind::Bool,
     help: "break low-level ties by fewest conflicts with the other agents' paths",
 };
 
@@ -67,26 +84,7 @@ pub enum CbsHeuristic {
     /// A minimum vertex cover of the node's cardinal-conflict graph (Felner et al. 2018).
     Cg,
 }
-
-impl std::fmt::Display for CbsHeuristic {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            CbsHeuristic::None => "none",
-            CbsHeuristic::Cg => "cg",
-        })
-    }
-}
-
-impl std::str::FromStr for CbsHeuristic {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<CbsHeuristic, String> {
-        [CbsHeuristic::None, CbsHeuristic::Cg]
-            .into_iter()
-            .find(|h| h.to_string() == text)
-            .ok_or_else(|| "expected `none` or `cg`".to_owned())
-    }
-}
+crate::choice::choices!(CbsHeuristic, "a CBS heuristic", { None => "none", Cg => "cg" });
 
 impl Cbs {
     /// The options `settings` asks for.
@@ -101,28 +99,8 @@ impl Cbs {
 }
 
 impl Solver for Cbs {
-    fn name(&self) -> &'static str {
-        "cbs"
-    }
-
-    fn description(&self) -> &'static str {
-        "Conflict-Based CbsSearch (optimal; ICBS cardinal conflicts, bypass, CG heuristic)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            meant_for: (1, 128),
-            ..crate::solver::Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        PARAMS
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

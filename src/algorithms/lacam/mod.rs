@@ -43,7 +43,8 @@ use std::time::Instant;
 use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{
-    Capabilities, Objective, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
+    Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext, SolveError,
+    Solver, StopCheck,
 };
 use crate::units::millis;
 
@@ -54,10 +55,14 @@ use search::{ConfigSearch, SearchOutcome};
 /// LaCAM\*: configuration search with PIBT successors, complete and anytime.
 pub struct Lacam;
 
+/// The count parameters' range: what a `u32` holds, from 1.
+const COUNT: ParamKind = ParamKind::int(1, u32::MAX as u64);
+
 /// Whether to keep improving after the first plan.
 const ANYTIME: Param = Param {
     name: "anytime",
     default: "true",
+    kind: ParamKind::Bool,
     help: "keep searching and rewiring after the first plan (LaCAM*); false stops at the \
            first plan (LaCAM)",
 };
@@ -66,6 +71,7 @@ const ANYTIME: Param = Param {
 const RESTART_RATE: Param = Param {
     name: "restart_rate",
     default: "0.001",
+    kind: ParamKind::PROBABILITY,
     help: "probability, on reaching a known configuration, of continuing from the start \
            configuration instead (diversifies the refinement)",
 };
@@ -74,6 +80,7 @@ const RESTART_RATE: Param = Param {
 const ATTEMPTS: Param = Param {
     name: "attempts",
     default: "4",
+    kind: COUNT,
     help: "before the first plan, PIBT steps drawn per expansion (with fresh tie-breaks) \
            while they only reach known configurations; 1 draws once",
 };
@@ -82,6 +89,7 @@ const ATTEMPTS: Param = Param {
 const DRAWS: Param = Param {
     name: "draws",
     default: "10",
+    kind: COUNT,
     help: "PIBT steps drawn per expansion (fresh tie-breaks), the one of least edge cost plus \
            summed distances kept (lacam3's Monte-Carlo successors, which draw 10)",
 };
@@ -90,6 +98,7 @@ const DRAWS: Param = Param {
 const MEMORY_MB: Param = Param {
     name: "memory_mb",
     default: "32",
+    kind: ParamKind::at_least(0),
     help: "megabytes of configurations, priorities and edges the search may hold once it has \
            a plan; refinement stops there (`stats.stopped_by` = memory); a first plan is \
            searched for without this bound",
@@ -99,6 +108,7 @@ const MEMORY_MB: Param = Param {
 const GUIDE: Param = Param {
     name: "guide",
     default: "true",
+    kind: ParamKind::Bool,
     help: "before searching, give every agent a guide path spread away from the others' \
            (space-utilisation optimisation; at most half the time left); PIBT prefers its \
            next cell",
@@ -108,6 +118,7 @@ const GUIDE: Param = Param {
 const GUIDE_MARGIN: Param = Param {
     name: "guide_margin",
     default: "10",
+    kind: ParamKind::int(0, u32::MAX as u64),
     help: "steps a guide path may exceed the agent's shortest path by",
 };
 
@@ -139,35 +150,28 @@ const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
+/// What `lacam` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "lacam",
+    description: "LaCAM*: depth-first search over configurations with PIBT successors; \
+                  complete, anytime, for hundreds to thousands of agents",
+    capabilities: Capabilities {
+        // Only by exhausting the configurations: in reach on tiny instances alone.
+        proves_optimality: true,
+        anytime: true,
+        fast_first_plan: true,
+        // Beyond the paper's ten agents, where the joint-space and optimal searches stop
+        // reaching; below, those prove optima that lacam's search only proves on tiny maps.
+        meant_for: (11, usize::MAX),
+        ..Capabilities::DEFAULT
+    },
+    params: &PARAMS,
+    objectives: &[Objective::Cost, Objective::Soc],
+};
+
 impl Solver for Lacam {
-    fn name(&self) -> &'static str {
-        "lacam"
-    }
-
-    fn description(&self) -> &'static str {
-        "LaCAM*: depth-first search over configurations with PIBT successors; complete, \
-         anytime, for hundreds to thousands of agents"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        &PARAMS
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            // Only by exhausting the configurations: in reach on tiny instances alone.
-            proves_optimality: true,
-            anytime: true,
-            fast_first_plan: true,
-            // Beyond the paper's ten agents, where the joint-space and optimal searches stop
-            // reaching; below, those prove optima that lacam's search only proves on tiny maps.
-            meant_for: (11, usize::MAX),
-            ..Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -211,23 +215,8 @@ pub(super) fn search(
     mut on_plan: impl FnMut(Plan) -> bool,
 ) -> Result<Option<Exhausted>, SolveError> {
     let restart_rate: f64 = RESTART_RATE.read(settings)?;
-    if !(0.0..=1.0).contains(&restart_rate) {
-        return Err(SolveError::Settings(format!(
-            "parameter `restart_rate`: {restart_rate} is not a probability"
-        )));
-    }
     let attempts: u32 = ATTEMPTS.read(settings)?;
-    if attempts == 0 {
-        return Err(SolveError::Settings(
-            "parameter `attempts`: must be at least 1".into(),
-        ));
-    }
     let draws: u32 = DRAWS.read(settings)?;
-    if draws == 0 {
-        return Err(SolveError::Settings(
-            "parameter `draws`: must be at least 1".into(),
-        ));
-    }
     let mut stop = StopCheck::new(ctx, settings.max_iterations);
     // Each table is allocated on first use (the run's lower bound has usually grown it to its
     // start already); the clock is read between agents so a thousand allocations of a large

@@ -34,7 +34,8 @@ use parking_lot::Mutex;
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
 use crate::solver::{
-    Capabilities, Incumbent, Param, Settings, SolveContext, SolveError, Solver, StopCheck,
+    Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext, SolveError,
+    Solver, StopCheck,
 };
 
 pub use neighbourhood::Kind;
@@ -51,6 +52,10 @@ pub struct Lns;
 const WARM_START: Param = Param {
     name: "warm_start",
     default: "pp",
+    kind: ParamKind::Checked {
+        accepts: "a registered algorithm but `lns`",
+        check: warm::check_name,
+    },
     help: "the registered solver whose first plan LNS starts from (`pp`, `lacam`, …); the \
            run's incumbent, when there is one, takes precedence",
 };
@@ -59,6 +64,7 @@ const WARM_START: Param = Param {
 const NEIGHBOURHOOD: Param = Param {
     name: "neighbourhood",
     default: "adaptive",
+    kind: ParamKind::Choice(&Kind::NAMES),
     help: "destroy heuristic: `random`, `agent` (a delayed agent and those blocking it), \
            `map` (agents around an intersection) or `adaptive` (weighted by past gains)",
 };
@@ -67,6 +73,7 @@ const NEIGHBOURHOOD: Param = Param {
 const SIZE: Param = Param {
     name: "size",
     default: "adaptive",
+    kind: ParamKind::Or("adaptive", &ParamKind::int(2, usize::MAX as u64)),
     help: "agents replanned per iteration: a number (at least 2), or `adaptive` (2, 4, 8, 16 \
            or 32, drawn by the improvement each has bought per unit of search work)",
 };
@@ -75,41 +82,33 @@ const SIZE: Param = Param {
 const SYNC_EVERY: Param = Param {
     name: "sync_every",
     default: "16",
+    kind: ParamKind::at_least(1),
     help: "iterations each thread runs between two exchanges of improvements (threads > 1)",
 };
 
-const PARAMS: &[Param] = &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY];
+/// What `lns` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "lns",
+    description: "large neighbourhood search: replans a few agents at a time with SIPP from a \
+                  warm start (pp or lacam); anytime, parallel over threads",
+    capabilities: Capabilities {
+        anytime: true,
+        incumbent: Incumbent::WarmStarts(&[]),
+        parallel: true,
+        // Below a few dozen agents pp's orders and the optimal searches do better.
+        meant_for: (32, usize::MAX),
+        ..Capabilities::DEFAULT
+    },
+    params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY],
+    objectives: &[Objective::Cost, Objective::Soc],
+};
 
 /// The random streams of LNS under the master seed, one per thread.
 const STREAM: u64 = 0x1a5;
 
 impl Solver for Lns {
-    fn name(&self) -> &'static str {
-        "lns"
-    }
-
-    fn description(&self) -> &'static str {
-        "large neighbourhood search: replans a few agents at a time with SIPP from a warm \
-         start (pp or lacam); anytime, parallel over threads"
-    }
-
-    fn params(&self) -> &'static [Param] {
-        PARAMS
-    }
-
-    fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            anytime: true,
-            incumbent: Incumbent::WarmStarts(&[]),
-            parallel: true,
-            // Below a few dozen agents pp's orders and the optimal searches do better.
-            meant_for: (32, usize::MAX),
-            ..Capabilities::DEFAULT
-        }
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -122,11 +121,6 @@ impl Solver for Lns {
         let kind: Kind = NEIGHBOURHOOD.read(settings)?;
         let size: Size = SIZE.read(settings)?;
         let sync_every: u64 = SYNC_EVERY.read(settings)?;
-        if sync_every == 0 {
-            return Err(SolveError::Settings(
-                "parameter `sync_every`: must be at least 1".into(),
-            ));
-        }
         let Some((plan, from_incumbent)) = warm_start(problem, settings, ctx, &warm)? else {
             return Ok(()); // no first plan before the run had to stop
         };

@@ -34,39 +34,16 @@ pub enum Kind {
     Map,
 }
 
-impl Kind {
-    /// Every kind, as parameters name them.
-    pub const ALL: [Kind; 4] = [Kind::Adaptive, Kind::Random, Kind::Agent, Kind::Map];
+crate::choice::choices!(Kind, "a neighbourhood", {
+    Adaptive => "adaptive",
+    Random => "random",
+    Agent => "agent",
+    Map => "map",
+});
 
+impl Kind {
     /// The heuristics adaptive selection chooses among (index = weight slot).
     const HEURISTICS: [Kind; 3] = [Kind::Random, Kind::Agent, Kind::Map];
-
-    /// The kind's name in parameters.
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::Adaptive => "adaptive",
-            Kind::Random => "random",
-            Kind::Agent => "agent",
-            Kind::Map => "map",
-        }
-    }
-}
-
-impl std::fmt::Display for Kind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Kind {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<Kind, String> {
-        Kind::ALL
-            .into_iter()
-            .find(|k| k.name() == text)
-            .ok_or_else(|| "expected `adaptive`, `random`, `agent` or `map`".to_owned())
-    }
 }
 
 /// The reaction factor γ of the adaptive weights (the paper's 0.01).

@@ -32,17 +32,17 @@ impl std::fmt::Display for Size {
     }
 }
 
+/// Reads what `size`'s declaration accepts, `adaptive` or a number of at least 2.
 impl std::str::FromStr for Size {
     type Err = String;
 
     fn from_str(text: &str) -> Result<Size, String> {
-        if text == "adaptive" {
-            return Ok(Size::Adaptive);
-        }
-        match text.parse::<usize>() {
-            Ok(n) if n >= 2 => Ok(Size::Fixed(n)),
-            Ok(n) => Err(format!("{n} is below 2")),
-            Err(_) => Err("expected `adaptive` or a number of agents (at least 2)".into()),
+        match (text, text.parse::<usize>()) {
+            ("adaptive", _) => Ok(Size::Adaptive),
+            (_, Ok(n)) if n >= 2 => Ok(Size::Fixed(n)),
+            _ => Err(format!(
+                "`{text}` is not `adaptive` or a number of at least 2"
+            )),
         }
     }
 }

@@ -7,6 +7,15 @@ use std::time::Instant;
 use crate::model::{Plan, Problem};
 use crate::solver::{Settings, SolveContext, SolveError, Solver, check_settings};
 
+/// The check of `warm_start`: a registered solver's name, not `lns`'s own.
+pub(super) fn check_name(name: &str) -> Result<(), String> {
+    let solver = crate::algorithms::find(name).map_err(|e| e.to_string())?;
+    if solver.name() == super::DECLARATION.name {
+        return Err("lns cannot warm-start itself".into());
+    }
+    Ok(())
+}
+
 /// The first plan and whether it is the run's incumbent: that, else the first plan of the
 /// solver named `name` (offered to the run, tagged with its name). `None` when it found none
 /// before the run had to stop.
@@ -21,11 +30,6 @@ pub(super) fn warm_start(
         return Ok(Some((plan, true)));
     }
     let solver = crate::algorithms::find(name)?;
-    if solver.name() == "lns" {
-        return Err(SolveError::Settings(
-            "parameter `warm_start`: lns cannot warm-start itself".into(),
-        ));
-    }
     ctx.set_stat("warm_start", solver.name());
     let plan = if solver.name() == "pp" {
         // pp's fixed first order, deterministic and unoffered.
@@ -50,7 +54,7 @@ fn first_plan_of(
 ) -> Result<Option<Plan>, SolveError> {
     let mut s = settings.clone();
     s.params.clear();
-    if solver.params().iter().any(|p| p.name == "anytime") {
+    if solver.declaration().param("anytime").is_some() {
         s.params.insert("anytime".into(), "false".into());
     }
     s.threads = 1;

@@ -46,8 +46,10 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::model::{Plan, Problem, validate};
-use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
+use crate::model::{Objective, Plan, Problem, validate};
+use crate::solver::{
+    Capabilities, Declaration, Incumbent, Settings, SolveContext, SolveError, Solver,
+};
 
 pub use config::Sampling;
 use config::{RrtConfig, WarmStart};
@@ -59,30 +61,33 @@ use sampler::Sampler;
 /// restart and, with an iteration cap, where restarts share their plans.
 pub const BATCH: u64 = 256;
 
+/// What MA-RRT\* and isMA-RRT\* both declare (each adds the agent counts it is meant for):
+/// anytime, and a warm start from the run's incumbent with `warm_start=incumbent`.
+pub const CAPABILITIES: Capabilities = Capabilities {
+    anytime: true,
+    incumbent: Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
+    ..Capabilities::DEFAULT
+};
+
 /// MA-RRT\*: uniform sampling.
 pub struct Marrt;
 
+/// What `marrt` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "marrt",
+    description: "MA-RRT*: anytime RRT* in the joint state space with uniform sampling",
+    capabilities: Capabilities {
+        meant_for: (1, 10),
+        superseded_by: Some("ismarrt"),
+        ..CAPABILITIES
+    },
+    params: &config::MARRT_PARAMS,
+    objectives: &[Objective::Cost],
+};
+
 impl Solver for Marrt {
-    fn name(&self) -> &'static str {
-        "marrt"
-    }
-
-    fn description(&self) -> &'static str {
-        "MA-RRT*: anytime RRT* in the joint state space with uniform sampling"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            anytime: true,
-            incumbent: crate::solver::Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
-            meant_for: (1, 10),
-            superseded_by: Some("ismarrt"),
-            ..crate::solver::Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        config::MARRT_PARAMS
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

@@ -41,49 +41,43 @@
 mod orders;
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
-use crate::solver::{Param, Settings, SolveContext, SolveError, Solver, StopCheck};
+use crate::solver::{
+    Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext, SolveError,
+    Solver, StopCheck,
+};
 
 use crate::search::spacetime::{Free, Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
 use orders::{Best, Feedback, Orders};
-
-/// pp's parameters.
-const PARAMS: &[Param] = &[SEARCH];
 
 /// The planner mode of each agent's search.
 const SEARCH: Param = Param {
     name: "search",
     default: "astar",
+    kind: ParamKind::Choice(&Mode::NAMES),
     help: "each agent's search: `astar` over (cell, time) or `sipp` over safe intervals",
+};
+
+/// What `pp` is.
+pub const DECLARATION: Declaration = Declaration {
+    name: "pp",
+    description: "prioritized planning: space-time A* per agent in priority order, anytime \
+                  over orders (fast, incomplete)",
+    capabilities: Capabilities {
+        anytime: true,
+        fast_first_plan: true,
+        incumbent: Incumbent::Prunes,
+        ..Capabilities::DEFAULT
+    },
+    params: &[SEARCH],
+    objectives: &[Objective::Cost, Objective::Soc],
 };
 
 /// Prioritized planning: space-time A* per agent in priority order, anytime over orders.
 pub struct Pp;
 
 impl Solver for Pp {
-    fn name(&self) -> &'static str {
-        "pp"
-    }
-
-    fn description(&self) -> &'static str {
-        "prioritized planning: space-time A* per agent in priority order, anytime over \
-         orders (fast, incomplete)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            anytime: true,
-            fast_first_plan: true,
-            incumbent: crate::solver::Incumbent::Prunes,
-            ..crate::solver::Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        PARAMS
-    }
-
-    fn objectives(&self) -> &'static [Objective] {
-        &[Objective::Cost, Objective::Soc]
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

@@ -26,7 +26,15 @@ pub use search::{Expansion, Found, GroupOutcome, GroupQuery, GroupSearch, MAX_GR
 
 use crate::search::spacetime::PathTable;
 
-use crate::solver::{Settings, SolveError};
+use crate::solver::{Capabilities, Settings, SolveError};
+
+/// What every solver built on this search declares (each adds the agent counts it is meant
+/// for): it proves optimality, and it plans at most [`MAX_GROUP`] agents together.
+pub const CAPABILITIES: Capabilities = Capabilities {
+    proves_optimality: true,
+    max_agents: Some(MAX_GROUP),
+    ..Capabilities::DEFAULT
+};
 
 /// The node cap of one search when `settings.max_nodes` is unset: 4 million stored states,
 /// about 50–110 bytes each with the hash slots and the open list (1–10 agents), so a few
@@ -41,14 +49,6 @@ pub fn node_cap(settings: &Settings) -> usize {
         .min(u32::MAX as u64 / 2) as usize
 }
 
-/// Rejects settings these solvers cannot use.
-pub fn check(settings: &Settings) -> Result<(), SolveError> {
-    if settings.max_nodes == Some(0) {
-        return Err(SolveError::Settings("max_nodes must be at least 1".into()));
-    }
-    Ok(())
-}
-
 /// Solves the whole team as one group (JA, OD): offers the optimal plan and proves it
 /// optimal, proves infeasibility when the finite joint space is exhausted, or stops.
 pub fn solve_whole(
@@ -57,7 +57,6 @@ pub fn solve_whole(
     ctx: &crate::solver::SolveContext,
     expansion: Expansion,
 ) -> Result<(), SolveError> {
-    check(settings)?;
     let agents: Vec<usize> = (0..problem.num_agents()).collect();
     let mut search = GroupSearch::new(problem);
     let mut budget = Budget::new(ctx, settings.max_iterations);

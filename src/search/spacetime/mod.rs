@@ -114,35 +114,7 @@ pub enum Mode {
     Sipp,
 }
 
-impl Mode {
-    /// Every mode, as parameters name them.
-    pub const ALL: [Mode; 2] = [Mode::AStar, Mode::Sipp];
-
-    /// The mode's name in parameters (`search=sipp`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::AStar => "astar",
-            Mode::Sipp => "sipp",
-        }
-    }
-}
-
-impl std::fmt::Display for Mode {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Mode {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<Mode, String> {
-        Mode::ALL
-            .into_iter()
-            .find(|m| m.name() == text)
-            .ok_or_else(|| "expected `astar` or `sipp`".to_owned())
-    }
-}
+crate::choice::choices!(Mode, "a search mode", { AStar => "astar", Sipp => "sipp" });
 
 /// One single-agent planning task.
 #[derive(Clone, Copy)]

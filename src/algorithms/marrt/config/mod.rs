@@ -1,12 +1,11 @@
-//! The planner's parameters: each declared once (name, default, help) in [`params`](mod@params), read
-//! with [`Param::read`](crate::solver::Param::read) into a plain [`RrtConfig`] before the search
-//! starts, and echoed in `stats`.
+//! The planner's parameters: each declared once (name, default, accepted values, help) in
+//! [`params`](mod@params), read with [`Param::read`](crate::solver::Param::read) into a plain
+//! [`RrtConfig`] before the search starts, and echoed in `stats`.
 //!
 //! A typo is an error before any work, and the result line records exactly the configuration
 //! that produced it. `preset=original` replaces the defaults (never a value given explicitly)
 //! with the choices of the authors' code, see [`Preset::Original`].
 
-use std::fmt;
 use std::str::FromStr;
 
 use serde_json::{Map, Value};
@@ -18,41 +17,6 @@ pub mod params;
 
 pub use params::*;
 
-/// A text-named choice: its names are written once, in [`choices!`], for both directions.
-macro_rules! choices {
-    ($ty:ident { $($var:ident => $name:literal),+ $(,)? }) => {
-        impl $ty {
-            /// Every value, in the order the help text lists them.
-            pub const ALL: &'static [$ty] = &[$($ty::$var),+];
-
-            /// The name used in `-P` and in `stats`.
-            pub fn name(self) -> &'static str {
-                match self {
-                    $($ty::$var => $name),+
-                }
-            }
-        }
-
-        impl fmt::Display for $ty {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str(self.name())
-            }
-        }
-
-        impl FromStr for $ty {
-            type Err = String;
-
-            fn from_str(text: &str) -> Result<$ty, String> {
-                $ty::ALL.iter().copied().find(|v| v.name() == text).ok_or_else(|| {
-                    let names: Vec<String> =
-                        $ty::ALL.iter().map(|v| format!("`{}`", v.name())).collect();
-                    format!("expected one of {}", names.join(", "))
-                })
-            }
-        }
-    };
-}
-
 /// How the near set of a new vertex is chosen (both rules are Karaman & Frazzoli's, 2011).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Neighbours {
@@ -61,7 +25,7 @@ pub enum Neighbours {
     /// Every vertex within `min(γ·(ln n / n)^{1/(2N)}, η)` (the shrinking ball).
     Radius,
 }
-choices!(Neighbours { Knn => "knn", Radius => "radius" });
+crate::choice::choices!(Neighbours, "a near-set rule", { Knn => "knn", Radius => "radius" });
 
 /// The distance a greedy step towards an agent's own goal follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,7 +35,7 @@ pub enum SteerHeuristic {
     /// Manhattan everywhere (the authors' code).
     Manhattan,
 }
-choices!(SteerHeuristic { Bfs => "bfs", Manhattan => "manhattan" });
+crate::choice::choices!(SteerHeuristic, "a steering distance", { Bfs => "bfs", Manhattan => "manhattan" });
 
 /// When greedy steering resolves a conflict by making an agent wait.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,7 +47,7 @@ pub enum SteerWait {
     /// On every extension and connection.
     Always,
 }
-choices!(SteerWait { Never => "never", Goal => "goal", Always => "always" });
+crate::choice::choices!(SteerWait, "a steering wait rule", { Never => "never", Goal => "goal", Always => "always" });
 
 /// When choose-parent and rewiring start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,7 +57,7 @@ pub enum Rewire {
     /// From the first plan on; plain RRT until then.
     AfterFirst,
 }
-choices!(Rewire { Always => "always", AfterFirst => "after_first" });
+crate::choice::choices!(Rewire, "a rewiring rule", { Always => "always", AfterFirst => "after_first" });
 
 /// Which neighbour index answers nearest and near queries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,7 +70,7 @@ pub enum IndexKind {
     /// A linear scan: the reference.
     Linear,
 }
-choices!(IndexKind { Auto => "auto", Hash => "hash", Linear => "linear" });
+crate::choice::choices!(IndexKind, "a neighbour index", { Auto => "auto", Hash => "hash", Linear => "linear" });
 
 /// The most agents for which `index = auto` picks the spatial hash.
 pub const AUTO_HASH_MAX_AGENTS: usize = 2;
@@ -119,7 +83,7 @@ pub enum Sampling {
     /// isMA-RRT\*: around the agents' own optimal paths at a common time.
     Informed,
 }
-choices!(Sampling { Uniform => "uniform", Informed => "informed" });
+crate::choice::choices!(Sampling, "a sampling", { Uniform => "uniform", Informed => "informed" });
 
 /// Where the tree's first branch comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -131,7 +95,7 @@ pub enum WarmStart {
     /// The first plan of prioritized planning ([`crate::algorithms::pp::first_plan`]).
     Pp,
 }
-choices!(WarmStart { None => "none", Incumbent => "incumbent", Pp => "pp" });
+crate::choice::choices!(WarmStart, "a warm start", { None => "none", Incumbent => "incumbent", Pp => "pp" });
 
 /// A set of defaults.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -145,7 +109,7 @@ pub enum Preset {
     /// shortcuts.
     Original,
 }
-choices!(Preset { Default => "default", Original => "original" });
+crate::choice::choices!(Preset, "a preset", { Default => "default", Original => "original" });
 
 impl Preset {
     /// The values this preset gives `problem`'s parameters, as `-P` text.
@@ -175,35 +139,17 @@ impl Preset {
     }
 }
 
-/// A probability: a number in `[0, 1]`.
-#[derive(Clone, Copy, Debug)]
-struct Probability(f64);
-
-impl FromStr for Probability {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<Probability, String> {
-        match text.parse::<f64>() {
-            Ok(p) if (0.0..=1.0).contains(&p) => Ok(Probability(p)),
-            _ => Err("expected a probability in [0, 1]".into()),
-        }
-    }
-}
-
-/// `auto` or a positive number.
+/// `auto` (`None`) or a number: what `gamma` and `eta` accept.
 #[derive(Clone, Copy, Debug)]
 struct AutoOr(Option<f64>);
 
 impl FromStr for AutoOr {
-    type Err = String;
+    type Err = std::num::ParseFloatError;
 
-    fn from_str(text: &str) -> Result<AutoOr, String> {
-        if text == "auto" {
-            return Ok(AutoOr(None));
-        }
-        match text.parse::<f64>() {
-            Ok(v) if v.is_finite() && v > 0.0 => Ok(AutoOr(Some(v))),
-            _ => Err("expected `auto` or a positive number".into()),
+    fn from_str(text: &str) -> Result<AutoOr, Self::Err> {
+        match text {
+            "auto" => Ok(AutoOr(None)),
+            _ => text.parse().map(|v| AutoOr(Some(v))),
         }
     }
 }
@@ -279,17 +225,7 @@ impl RrtConfig {
         }
         let s = &effective;
         let max_steps: u32 = MAX_STEPS.read(s)?;
-        if max_steps == 0 {
-            return Err(SolveError::Settings(
-                "parameter `max_steps`: `0`: expected a positive number of steps".into(),
-            ));
-        }
         let sigma: f64 = SIGMA.read(s)?;
-        if !(sigma.is_finite() && sigma >= 0.0) {
-            return Err(SolveError::Settings(format!(
-                "parameter `sigma`: `{sigma}`: expected a non-negative number"
-            )));
-        }
         let n = problem.num_agents() as f64;
         let g = problem.grid();
         let gamma: AutoOr = GAMMA.read(s)?;
@@ -297,10 +233,10 @@ impl RrtConfig {
         Ok(RrtConfig {
             sampling,
             preset,
-            p_goal: P_GOAL.read::<Probability>(s)?.0,
+            p_goal: P_GOAL.read(s)?,
             max_steps,
             sigma,
-            p_uniform: P_UNIFORM.read::<Probability>(s)?.0,
+            p_uniform: P_UNIFORM.read(s)?,
             neighbours: NEIGHBOURS.read(s)?,
             gamma: gamma.0.unwrap_or(n * (g.width() + g.height()) as f64 / 2.0),
             eta: eta.0.unwrap_or(n * max_steps as f64),

@@ -1,9 +1,72 @@
-//! What a solver declares about itself, so that a portfolio (and `marrt algorithms`) can
-//! choose among solvers without knowing their names.
+//! What a solver declares about itself, as one constant: its [`Declaration`] — name,
+//! description, [`Capabilities`], parameters and objectives. Front ends check settings
+//! against it, a portfolio chooses among solvers by it without knowing their names, and
+//! `marrt algorithms` (with `--markdown`, the parameter tables of `docs/algorithms.md`)
+//! prints it.
 
 use std::fmt;
 
-use super::SolveError;
+use super::{Param, SolveError};
+use crate::model::Objective;
+
+/// Everything a solver declares about itself: data, written once in the solver's module
+/// (`DECLARATION`) and read through [`super::Solver::declaration`].
+#[derive(Clone, Copy, Debug)]
+pub struct Declaration {
+    /// The name used by `--algorithm` and in result lines.
+    pub name: &'static str,
+    /// One line for `marrt algorithms` and the docs.
+    pub description: &'static str,
+    /// What it declares about its search (proofs, anytime, warm starts, agent counts).
+    pub capabilities: Capabilities,
+    /// The parameters it accepts in [`super::Settings::params`]; any other, and any value a
+    /// parameter does not accept, is refused before the solve starts.
+    pub params: &'static [Param],
+    /// The objectives it can minimise.
+    pub objectives: &'static [Objective],
+}
+
+impl Declaration {
+    /// The parameter called `name`.
+    pub fn param(&self, name: &str) -> Option<&'static Param> {
+        self.params.iter().find(|p| p.name == name)
+    }
+
+    /// Its objectives, comma-separated: `cost, soc`.
+    pub fn objective_names(&self) -> String {
+        let names: Vec<&str> = self.objectives.iter().map(|o| o.name()).collect();
+        names.join(", ")
+    }
+
+    /// Its block of `docs/algorithms.md`, markers included: the objectives and capabilities
+    /// line, then the table of its parameters (name, default, what it accepts, what it
+    /// does). `marrt algorithms --markdown` prints these; a test holds the docs to them.
+    pub fn markdown(&self) -> String {
+        let mut md = format!("<!-- params:{} -->\n", self.name);
+        md += &format!(
+            "Objectives: {}. Capabilities: {}.\n\n",
+            self.objective_names(),
+            self.capabilities
+        );
+        if self.params.is_empty() {
+            md += "No `-P` parameters.\n";
+        } else {
+            md += "| parameter | default | accepts | what it does |\n| --- | --- | --- | --- |\n";
+            for p in self.params {
+                let cell = |t: &str| t.replace('|', "\\|");
+                md += &format!(
+                    "| `{}` | `{}` | {} | {} |\n",
+                    p.name,
+                    p.default,
+                    cell(&p.kind.accepts()),
+                    cell(p.help)
+                );
+            }
+        }
+        md += &format!("<!-- /params:{} -->\n", self.name);
+        md
+    }
+}
 
 /// How a solver treats a plan already in its run when it starts (the run's incumbent).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -16,8 +79,8 @@ pub enum Incumbent {
     WarmStarts(&'static [(&'static str, &'static str)]),
 }
 
-/// A solver's declared capabilities ([`super::Solver::capabilities`]). The objectives it
-/// minimises are declared beside them, by [`super::Solver::objectives`].
+/// A solver's declared capabilities ([`Declaration::capabilities`]). The objectives it
+/// minimises are declared beside them ([`Declaration::objectives`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Capabilities {
     /// When its search finishes, the best plan is proved optimal (or the instance infeasible).
