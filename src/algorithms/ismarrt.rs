@@ -3,25 +3,29 @@
 //!
 //! The tree, steering, rewiring and restarts are MA-RRT\*'s ([`super::marrt`]); only the
 //! sampler differs ([`super::marrt::sampler`], `Sampling::Informed`), and with it the
-//! parameters that shape the samples (`sigma`, `p_uniform`).
+//! parameters that shape the samples (`sigma`, `p_uniform`). Two defaults differ too:
+//! `goal_connect=false` and `steer_wait=never`, since samples that follow the agents' own
+//! paths already lead the tree to the goal (see [`super::marrt::planner`]).
 
-use super::marrt::{CAPABILITIES, Sampling, config, solve_from};
-use crate::model::{Objective, Problem};
+use super::marrt::{self, Sampling, config, solve_from};
+use crate::model::Problem;
 use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 /// isMA-RRT\*: informed sampling around the agents' own optimal paths.
 pub struct IsMarrt;
 
-/// What `ismarrt` is.
+/// What `ismarrt` is: `marrt`'s declaration, with its own name, parameters (two more, two
+/// defaults changed) and agent counts, superseded by none.
 pub const DECLARATION: Declaration = Declaration {
     name: "ismarrt",
     description: "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path",
     capabilities: Capabilities {
         meant_for: (1, 16),
-        ..CAPABILITIES
+        superseded_by: None,
+        ..marrt::DECLARATION.capabilities
     },
     params: &config::ISMARRT_PARAMS,
-    objectives: &[Objective::Cost],
+    ..marrt::DECLARATION
 };
 
 impl Solver for IsMarrt {

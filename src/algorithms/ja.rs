@@ -5,7 +5,7 @@
 //! primitives that keeps the separation, depth-first agent by agent so that a partial joint
 //! move is dropped at its first conflict. The machinery is [`crate::search::joint`]'s.
 
-use crate::model::{Objective, Problem};
+use crate::model::Problem;
 use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::joint::{self as joint, Expansion};
@@ -14,17 +14,15 @@ use crate::search::joint::{self as joint, Expansion};
 pub struct JointAStar;
 
 /// What `ja` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "ja",
-    description: "joint-state A* over all agents' moves at once (optimal, complete)",
-    capabilities: Capabilities {
+pub const DECLARATION: Declaration = joint::declaration(
+    "ja",
+    "joint-state A* over all agents' moves at once (optimal, complete)",
+    Capabilities {
         meant_for: (1, 4),
         superseded_by: Some("od"),
         ..joint::CAPABILITIES
     },
-    params: &[],
-    objectives: &[Objective::Cost],
-};
+);
 
 impl Solver for JointAStar {
     fn declaration(&self) -> &Declaration {

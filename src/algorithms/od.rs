@@ -6,7 +6,7 @@
 //! against earlier ones is checked exactly, and they are never duplicates of standard states.
 //! Only successors with a low `f` are ever generated, which is the whole gain.
 
-use crate::model::{Objective, Problem};
+use crate::model::Problem;
 use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::joint::{self as joint, Expansion};
@@ -15,18 +15,16 @@ use crate::search::joint::{self as joint, Expansion};
 pub struct OperatorDecomposition;
 
 /// What `od` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "od",
-    description: "A* with operator decomposition, one agent's move per expansion (optimal, \
-                  complete)",
-    capabilities: Capabilities {
+pub const DECLARATION: Declaration = joint::declaration(
+    "od",
+    "A* with operator decomposition, one agent's move per expansion (optimal, \
+     complete)",
+    Capabilities {
         meant_for: (1, 8),
         superseded_by: Some("odid"),
         ..joint::CAPABILITIES
     },
-    params: &[],
-    objectives: &[Objective::Cost],
-};
+);
 
 impl Solver for OperatorDecomposition {
     fn declaration(&self) -> &Declaration {

@@ -4,7 +4,7 @@
 //! [`crate::search::independence`], shared with OA; here it runs without a cap on the group
 //! size, so every conflict that cannot be planned around merges and the result is optimal.
 
-use crate::model::{Objective, Problem};
+use crate::model::Problem;
 use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
 use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
@@ -13,18 +13,16 @@ use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveErro
 pub struct OdId;
 
 /// What `odid` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "odid",
-    description: "independence detection: plan agents apart, merge conflicting groups, OD \
-                  inside (optimal)",
-    capabilities: Capabilities {
+pub const DECLARATION: Declaration = joint::declaration(
+    "odid",
+    "independence detection: plan agents apart, merge conflicting groups, OD \
+     inside (optimal)",
+    Capabilities {
         meant_for: (1, 64),
         superseded_by: Some("oa"),
         ..joint::CAPABILITIES
     },
-    params: &[],
-    objectives: &[Objective::Cost],
-};
+);
 
 impl Solver for OdId {
     fn declaration(&self) -> &Declaration {

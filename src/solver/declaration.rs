@@ -169,6 +169,7 @@ impl fmt::Display for Capabilities {
         match self.incumbent {
             Incumbent::Ignored => {}
             Incumbent::Prunes => kinds.push("prunes against the incumbent".to_owned()),
+            Incumbent::WarmStarts([]) => kinds.push("warm-starts from the incumbent".to_owned()),
             Incumbent::WarmStarts(params) => {
                 let p: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 kinds.push(format!("warm-starts from the incumbent ({})", p.join(" ")));
