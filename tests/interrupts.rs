@@ -9,9 +9,9 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use marrt::model::{Agent, Cell, Grid, Instance, Plan, Problem};
+use marrt::solver::Declaration;
 use marrt::solver::context::FINISH_NS_PER_CELL;
-use marrt::solver::{Capabilities, Declaration};
-use marrt::{Objective, Settings, SolveContext, SolveError, SolveResult, Solver, Status};
+use marrt::{Settings, SolveContext, SolveError, SolveResult, Solver, Status};
 
 fn marrt(dir: &Path, args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_marrt"));
@@ -178,13 +178,7 @@ struct Shuttle {
 
 impl Solver for Shuttle {
     fn declaration(&self) -> &Declaration {
-        const SHUTTLE: Declaration = Declaration {
-            name: "shuttle",
-            description: "a long valid plan, then waiting",
-            capabilities: Capabilities::DEFAULT,
-            params: &[],
-            objectives: &[Objective::Cost],
-        };
+        const SHUTTLE: Declaration = Declaration::new("shuttle", "a long valid plan, then waiting");
         &SHUTTLE
     }
 

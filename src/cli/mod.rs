@@ -13,7 +13,6 @@ pub mod generate;
 pub mod render;
 pub mod report;
 pub mod run;
-pub mod scale;
 pub mod solve;
 pub mod stream;
 pub mod validate;
@@ -142,12 +141,26 @@ pub fn main() -> ExitCode {
 /// The exit code of a usage or settings error, as clap's own usage errors have it.
 pub const USAGE_ERROR: u8 = 2;
 
+/// A flag's value a subcommand refuses itself (clap refuses the malformed ones): a usage
+/// error, exit 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
 /// Whether `e` is a refusal of what the user asked for, before anything ran: settings a
-/// solver refuses (a [`marrt::SolveError`], from the one settings builder) or a job file's
-/// configuration it refuses.
+/// solver refuses (a [`marrt::SolveError`], from the one settings builder), a job file's
+/// configuration it refuses, or a [`UsageError`].
 fn is_usage_error(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.is::<marrt::SolveError>()
+            || c.is::<UsageError>()
             || matches!(
                 c.downcast_ref::<marrt::engine::EngineError>(),
                 Some(marrt::engine::EngineError::Settings(_))
@@ -181,6 +194,30 @@ pub fn interrupted_exit(what: &str, then: &str) -> Option<ExitCode> {
     let sig = marrt::engine::interrupted()?;
     eprintln!("marrt {what}: interrupted; {then}");
     Some(ExitCode::from((128 + sig).clamp(0, 255) as u8))
+}
+
+/// Prints a batch's summary line on stderr: the one summary of `batch`, `run` and `experiment`.
+pub fn print_summary(what: &str, out: &std::path::Path, s: &marrt::engine::BatchSummary) {
+    eprintln!("marrt {what}: {}", s.describe(out));
+}
+
+/// Prints a written report: its table on stdout, its warnings and the files on stderr (the
+/// report of `marrt report` and `marrt experiment`).
+pub fn print_report(
+    analysis: &marrt::report::Analysis,
+    out: &std::path::Path,
+) -> anyhow::Result<()> {
+    let table = marrt::report::table::terminal(&analysis.summary);
+    print_stdout(&format!("{table}\n"))?;
+    for w in &analysis.summary.warnings {
+        eprintln!("marrt report: WARNING: {w}");
+    }
+    let files: Vec<String> = marrt::report::REPORT_FILES
+        .iter()
+        .map(|f| out.join(f).display().to_string())
+        .collect();
+    eprintln!("marrt report: wrote {}", files.join(", "));
+    Ok(())
 }
 
 /// Writes `text` to stdout. A closed stdout (`marrt algorithms | head`) is not an error — the

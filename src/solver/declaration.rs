@@ -27,6 +27,19 @@ pub struct Declaration {
 }
 
 impl Declaration {
+    /// A solver called `name` that declares nothing more: [`Capabilities::DEFAULT`], no
+    /// parameters, the paper's cost alone. The rest is changed with struct update syntax,
+    /// `Declaration { params: &[…], ..Declaration::new(name, description) }`.
+    pub const fn new(name: &'static str, description: &'static str) -> Declaration {
+        Declaration {
+            name,
+            description,
+            capabilities: Capabilities::DEFAULT,
+            params: &[],
+            objectives: &[Objective::Cost],
+        }
+    }
+
     /// The parameter called `name`.
     pub fn param(&self, name: &str) -> Option<&'static Param> {
         self.params.iter().find(|p| p.name == name)

@@ -15,6 +15,8 @@
 //! - [`termination`] — when a solve ends (deadline, cancel flag, caps), and [`stop_check`]:
 //!   [`StopCheck`], the one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
+//! - [`subrun`] — [`SubRun`], the one way to run a solver: inside another's solve on a share
+//!   of its time, or as the outermost solve; its panic caught, its [`Outcome`] handed back;
 //! - [`checked`] — [`solve`](fn@solve): from settings to the result line.
 
 pub mod checked;
@@ -23,14 +25,16 @@ pub mod declaration;
 pub mod params;
 pub mod settings;
 pub mod stop_check;
+pub mod subrun;
 pub mod termination;
 
 pub use checked::{solve, solve_with_cancel};
-pub use context::{Proof, SolveContext, TracePoint};
+pub use context::{Outcome, Proof, SolveContext, TracePoint};
 pub use declaration::{Capabilities, Declaration, Incumbent};
 pub use params::{Param, ParamKind};
 pub use settings::{Settings, SettingsBuilder};
 pub use stop_check::{CHECK_EVERY, StopCheck};
+pub use subrun::SubRun;
 pub use termination::Termination;
 
 pub use crate::model::Objective;

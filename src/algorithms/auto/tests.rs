@@ -55,11 +55,9 @@ const fn member(
 ) -> Stub {
     Stub {
         declaration: Declaration {
-            name,
-            description: "test member",
             capabilities: caps,
-            params: &[],
             objectives,
+            ..Declaration::new(name, "test member")
         },
         search,
     }

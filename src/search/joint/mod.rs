@@ -44,7 +44,6 @@ pub use search::{Expansion, Found, GroupOutcome, GroupQuery, GroupSearch, MAX_GR
 
 use crate::search::spacetime::PathTable;
 
-use crate::model::Objective;
 use crate::solver::{Capabilities, Declaration, Settings, SolveError};
 
 /// What every solver built on this search declares (each adds the agent counts it is meant
@@ -63,11 +62,8 @@ pub const fn declaration(
     capabilities: Capabilities,
 ) -> Declaration {
     Declaration {
-        name,
-        description,
         capabilities,
-        params: &[],
-        objectives: &[Objective::Cost],
+        ..Declaration::new(name, description)
     }
 }
 
