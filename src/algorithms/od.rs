@@ -7,30 +7,28 @@
 //! Only successors with a low `f` are ever generated, which is the whole gain.
 
 use crate::model::Problem;
-use crate::solver::{Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::joint::{self as joint, Expansion};
 
 /// A\* with operator decomposition (`--algorithm od`).
 pub struct OperatorDecomposition;
 
+/// What `od` is.
+pub const DECLARATION: Declaration = joint::declaration(
+    "od",
+    "A* with operator decomposition, one agent's move per expansion (optimal, \
+     complete)",
+    Capabilities {
+        meant_for: (1, 8),
+        superseded_by: Some("odid"),
+        ..joint::CAPABILITIES
+    },
+);
+
 impl Solver for OperatorDecomposition {
-    fn name(&self) -> &'static str {
-        "od"
-    }
-
-    fn description(&self) -> &'static str {
-        "A* with operator decomposition, one agent's move per expansion (optimal, complete)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            meant_for: (1, 8),
-            max_agents: Some(joint::MAX_GROUP),
-            superseded_by: Some("odid"),
-            ..crate::solver::Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

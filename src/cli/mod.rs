@@ -26,7 +26,17 @@ use clap::{Parser, Subcommand};
 /// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
 /// cost (README, "The problem"). Results are JSON lines, one per solve.
 #[derive(Parser, Debug)]
-#[command(name = "marrt", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "marrt",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = "Exit status:\n  0  done (a solve that ends in `timeout`, `infeasible` or `error` is a result line, \
+    not a failure)\n  1  an error: an unreadable file, an output that cannot be written, an instance \
+    `solve` could not read\n  2  a usage or settings error: a bad flag, an unknown algorithm, a parameter \
+    or setting the solver refuses (in a job file too); nothing was solved or written"
+)]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
@@ -119,9 +129,43 @@ pub fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("marrt: error: {e:#}");
-            ExitCode::FAILURE
+            if is_usage_error(&e) {
+                USAGE_ERROR.into()
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
+}
+
+/// The exit code of a usage or settings error, as clap's own usage errors have it.
+pub const USAGE_ERROR: u8 = 2;
+
+/// A flag's value a subcommand refuses itself (clap refuses the malformed ones): a usage
+/// error, exit 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// Whether `e` is a refusal of what the user asked for, before anything ran: settings a
+/// solver refuses (a [`marrt::SolveError`], from the one settings builder), a job file's
+/// configuration it refuses, or a [`UsageError`].
+fn is_usage_error(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<marrt::SolveError>()
+            || c.is::<UsageError>()
+            || matches!(
+                c.downcast_ref::<marrt::engine::EngineError>(),
+                Some(marrt::engine::EngineError::Settings(_))
+            )
+    })
 }
 
 /// On SIGINT or SIGTERM, stops the solves in flight and starts no more (the engine drops
