@@ -81,6 +81,7 @@
 #![deny(missing_docs)]
 
 pub mod algorithms;
+pub mod choice;
 pub mod engine;
 pub mod experiment;
 pub mod format;

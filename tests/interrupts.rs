@@ -9,6 +9,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use marrt::model::{Agent, Cell, Grid, Instance, Plan, Problem};
+use marrt::solver::Declaration;
 use marrt::solver::context::FINISH_NS_PER_CELL;
 use marrt::{Settings, SolveContext, SolveError, SolveResult, Solver, Status};
 
@@ -176,12 +177,9 @@ struct Shuttle {
 }
 
 impl Solver for Shuttle {
-    fn name(&self) -> &'static str {
-        "shuttle"
-    }
-
-    fn description(&self) -> &'static str {
-        "a long valid plan, then waiting"
+    fn declaration(&self) -> &Declaration {
+        const SHUTTLE: Declaration = Declaration::new("shuttle", "a long valid plan, then waiting");
+        &SHUTTLE
     }
 
     fn solve(&self, problem: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {

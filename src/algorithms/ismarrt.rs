@@ -7,33 +7,30 @@
 //! `goal_connect=false` and `steer_wait=never`, since samples that follow the agents' own
 //! paths already lead the tree to the goal (see [`super::marrt::planner`]).
 
-use super::marrt::{Sampling, config, solve_from};
+use super::marrt::{self, Sampling, config, solve_from};
 use crate::model::Problem;
-use crate::solver::{Param, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 /// isMA-RRT\*: informed sampling around the agents' own optimal paths.
 pub struct IsMarrt;
 
+/// What `ismarrt` is: `marrt`'s declaration, with its own name, parameters (two more, two
+/// defaults changed) and agent counts, superseded by none.
+pub const DECLARATION: Declaration = Declaration {
+    name: "ismarrt",
+    description: "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path",
+    capabilities: Capabilities {
+        meant_for: (1, 16),
+        superseded_by: None,
+        ..marrt::DECLARATION.capabilities
+    },
+    params: &config::ISMARRT_PARAMS,
+    ..marrt::DECLARATION
+};
+
 impl Solver for IsMarrt {
-    fn name(&self) -> &'static str {
-        "ismarrt"
-    }
-
-    fn description(&self) -> &'static str {
-        "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            anytime: true,
-            incumbent: crate::solver::Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
-            meant_for: (1, 16),
-            ..crate::solver::Capabilities::DEFAULT
-        }
-    }
-
-    fn params(&self) -> &'static [Param] {
-        config::ISMARRT_PARAMS
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(

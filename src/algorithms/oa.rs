@@ -16,7 +16,7 @@
 //! joint-state search holds, which is also the largest team `oa` accepts.
 
 use crate::model::Problem;
-use crate::solver::{Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
 
 use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
@@ -24,23 +24,21 @@ use crate::search::joint::{self as joint, Budget};
 /// The optimal anytime algorithm (`--algorithm oa`).
 pub struct OptimalAnytime;
 
+/// What `oa` is.
+pub const DECLARATION: Declaration = joint::declaration(
+    "oa",
+    "Standley & Korf's optimal anytime: ID with a growing group-size cap \
+     (anytime, optimal)",
+    Capabilities {
+        anytime: true,
+        meant_for: (1, 64),
+        ..joint::CAPABILITIES
+    },
+);
+
 impl Solver for OptimalAnytime {
-    fn name(&self) -> &'static str {
-        "oa"
-    }
-
-    fn description(&self) -> &'static str {
-        "Standley & Korf's optimal anytime: ID with a growing group-size cap (anytime, optimal)"
-    }
-
-    fn capabilities(&self) -> crate::solver::Capabilities {
-        crate::solver::Capabilities {
-            proves_optimality: true,
-            anytime: true,
-            meant_for: (1, 64),
-            max_agents: Some(joint::MAX_GROUP),
-            ..crate::solver::Capabilities::DEFAULT
-        }
+    fn declaration(&self) -> &Declaration {
+        &DECLARATION
     }
 
     fn solve(
@@ -49,7 +47,6 @@ impl Solver for OptimalAnytime {
         settings: &Settings,
         ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        joint::check(settings)?;
         let mut budget = Budget::new(ctx, settings.max_iterations);
         let mut id = Independence::new(problem, joint::node_cap(settings));
         let n = problem.num_agents();

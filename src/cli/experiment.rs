@@ -227,7 +227,7 @@ fn interrupted(results: &Path, batch: &BatchSummary) -> Option<ExitCode> {
 fn flag_error(e: ExperimentError) -> anyhow::Error {
     match e {
         ExperimentError::Invalid { field, message } => {
-            anyhow::anyhow!("--{}: {message}", field.replace('_', "-"))
+            super::UsageError(format!("--{}: {message}", field.replace('_', "-"))).into()
         }
         e => e.into(),
     }

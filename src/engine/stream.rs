@@ -21,14 +21,15 @@ use crate::format::{SolveResult, Status};
 use crate::solver::{Settings, SettingsBuilder};
 
 /// The per-line fields a stream line may carry besides the instance's own.
-pub const LINE_FIELDS: [&str; 4] = ["id", "algorithm", "time_limit_ms", "seed"];
+pub const LINE_FIELDS: [&str; 5] = ["id", "algorithm", "time_limit_ms", "seed", "params"];
 
 /// How to solve a stream.
 #[derive(Clone, Debug)]
 pub struct StreamOptions {
     /// The algorithm of lines that name none.
     pub algorithm: String,
-    /// The settings of every line (`time_limit_ms` and `seed` of a line override them).
+    /// The settings of every line (`time_limit_ms`, `seed` and `params` of a line override
+    /// them).
     pub settings: Settings,
     /// Overrides every instance's separation.
     pub separation: Option<f64>,
@@ -272,8 +273,9 @@ fn solve_line(
     r
 }
 
-/// The settings of one line: the stream's, with the line's `algorithm`, `time_limit_ms` and
-/// `seed` applied, built for the line's solver by the one [`SettingsBuilder`].
+/// The settings of one line: the stream's, with the line's `time_limit_ms`, `seed` and
+/// `params` applied, built by the [`SettingsBuilder`] for the line's algorithm — so a value
+/// the solver refuses is this line's error, before anything is solved.
 fn line_settings(
     obj: Option<&serde_json::Map<String, Value>>,
     opts: &StreamOptions,
@@ -282,16 +284,14 @@ fn line_settings(
     let Some(obj) = obj else {
         return Ok(opts.settings.clone()); // Not an object: the instance reader says so.
     };
-    let solver = match obj.get("algorithm") {
-        Some(v) => {
-            let name = v
-                .as_str()
-                .ok_or_else(|| format!("{src}: algorithm: must be a string"))?;
-            crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?
-        }
-        None => crate::algorithms::find(&opts.algorithm).map_err(|e| format!("{src}: {e}"))?,
-    };
     let mut b = SettingsBuilder::from(&opts.settings);
+    let name = match obj.get("algorithm") {
+        Some(v) => v
+            .as_str()
+            .ok_or_else(|| format!("{src}: algorithm: must be a string"))?,
+        None => opts.algorithm.as_str(),
+    };
+    let solver = crate::algorithms::find(name).map_err(|e| format!("{src}: algorithm: {e}"))?;
     if let Some(v) = obj.get("time_limit_ms") {
         let ms = v.as_f64().ok_or_else(|| {
             format!("{src}: time_limit_ms: must be a number of milliseconds >= 0, got {v}")
@@ -305,6 +305,14 @@ fn line_settings(
             v.as_u64()
                 .ok_or_else(|| format!("{src}: seed: must be a whole number >= 0, got {v}"))?,
         );
+    }
+    if let Some(v) = obj.get("params") {
+        let params = v
+            .as_object()
+            .ok_or_else(|| format!("{src}: params: must be an object of NAME: VALUE"))?;
+        for (k, v) in params {
+            b.param_value(k, v).map_err(|e| format!("{src}: {e}"))?;
+        }
     }
     b.build(solver).map_err(|e| format!("{src}: {e}"))
 }

@@ -202,11 +202,10 @@ mod tests {
     struct Panicking;
 
     impl Solver for Panicking {
-        fn name(&self) -> &'static str {
-            "panicking"
-        }
-        fn description(&self) -> &'static str {
-            "test solver"
+        fn declaration(&self) -> &crate::solver::Declaration {
+            const PANICKING: crate::solver::Declaration =
+                crate::solver::Declaration::new("panicking", "test solver");
+            &PANICKING
         }
         fn solve(&self, _: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
             ctx.set_stat("before", 1u64);
