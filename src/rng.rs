@@ -5,7 +5,7 @@
 //! of what it serves (an instance's grid size, agent count and index; a restart's number), so
 //! no result depends on time, thread order or the process.
 
-use rand_core::{RngCore, SeedableRng};
+use rand_core::{Rng as _, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The project's random number generator.
@@ -93,6 +93,25 @@ mod tests {
         let c = rng_for(7, &[30, 5, 18]).next_u64();
         assert_eq!(a, b);
         assert_ne!(a[0], c);
+    }
+
+    /// The streams are part of every seeded result: a dependency update that changed them
+    /// would change every randomised solver's answers, so their first values are pinned.
+    #[test]
+    fn the_streams_are_the_same_in_every_build() {
+        let mut r = rng_for(7, &[30, 5, 17]);
+        let first: Vec<u64> = (0..3).map(|_| r.next_u64()).collect();
+        assert_eq!(
+            first,
+            [
+                14541001772875862865,
+                542095465727296203,
+                12020408765101786819
+            ]
+        );
+        let mut r = rng_for(1, &[]);
+        assert_eq!(below(&mut r, 1000), 438);
+        assert_eq!(unit_f64(&mut r), 0.3083429344519919);
     }
 
     #[test]

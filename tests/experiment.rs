@@ -132,4 +132,11 @@ fn the_paper_experiment_runs_from_the_library_and_reuses_its_results() {
     config.seed = 6;
     let err = marrt::experiment::paper::plan(&config).unwrap_err();
     assert!(err.to_string().contains("seed 6"), "{err}");
+    config.seed = 5;
+    config.algorithms = Some(vec!["pp".into(), "seq".into()]);
+    let err = marrt::experiment::paper::plan(&config).unwrap_err();
+    assert!(
+        err.to_string().contains(r#"algorithms ["pp","seq"]"#),
+        "{err}"
+    );
 }

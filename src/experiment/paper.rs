@@ -192,7 +192,7 @@ impl PaperPlan {
         };
         let analysis = crate::report::write_report(&results, &dir, &ReportOptions::default())
             .map_err(|e| ExperimentError::io(&dir, "cannot write the report", e))?;
-        let example = match example(&results) {
+        let example = match example(&results, &self.algorithms) {
             Some(line) => write_example(line, &self.sources, &dir)?,
             None => None,
         };
@@ -260,8 +260,9 @@ fn reuse_or_refuse(config: &PaperConfig, spec: &SetSpec) -> Result<(bool, bool),
 }
 
 /// The most interesting solved line to draw: the most agents, then the largest grid; among
-/// equals the last algorithm of the list (the paper's strongest comes last).
-fn example(results: &[SolveResult]) -> Option<&SolveResult> {
+/// equals the last of `algorithms` (the paper's strongest comes last), then the first
+/// instance by name — never the order of the lines, which is the order the solves finished.
+fn example<'a>(results: &'a [SolveResult], algorithms: &[String]) -> Option<&'a SolveResult> {
     results
         .iter()
         .filter(|r| r.status == Status::Solved && r.paths.is_some())
@@ -270,6 +271,8 @@ fn example(results: &[SolveResult]) -> Option<&SolveResult> {
             (
                 agents.unwrap_or(0),
                 size.map_or(0, |(w, h)| w as u64 * h as u64),
+                algorithms.iter().position(|a| *a == r.algorithm),
+                std::cmp::Reverse(&r.name),
             )
         })
 }
@@ -312,4 +315,39 @@ fn write_example(
         instance: inst_path,
         svg: svg_path,
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solved(name: &str, algorithm: &str) -> SolveResult {
+        let mut r = SolveResult::new(name, algorithm, 1);
+        r.status = Status::Solved;
+        r.paths = Some(vec![vec![[0, 0]]]);
+        r
+    }
+
+    #[test]
+    fn the_example_does_not_depend_on_the_order_the_solves_finished() {
+        let algorithms = ["seq", "cbs", "odid"].map(String::from);
+        let mut lines = vec![
+            solved("paper-30x30-n05-001", "odid"),
+            solved("paper-30x30-n05-000", "cbs"),
+            solved("paper-30x30-n05-000", "odid"),
+            solved("paper-90x90-n04-000", "odid"),
+            solved("paper-10x10-n05-000", "seq"),
+        ];
+        for _ in 0..lines.len() {
+            lines.rotate_left(1);
+            let e = example(&lines, &algorithms).unwrap();
+            assert_eq!(
+                (e.name.as_str(), e.algorithm.as_str()),
+                ("paper-30x30-n05-000", "odid")
+            );
+            let mut reversed = lines.clone();
+            reversed.reverse();
+            assert_eq!(example(&reversed, &algorithms), Some(e));
+        }
+    }
 }

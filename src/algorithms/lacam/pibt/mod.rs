@@ -46,7 +46,7 @@ mod swap;
 use super::guide::Guide;
 use crate::model::{Cell, DistanceTable, Grid, SeparationRule};
 use crate::rng::Rng;
-use rand_core::RngCore;
+use rand_core::Rng as _;
 
 const NO_AGENT: u32 = u32::MAX;
 
