@@ -1,7 +1,7 @@
 //! Named choices: the one way an enum whose values a user writes by name (an objective, a
 //! parameter such as `neighbours=knn`, `--parallel instances`) is read and written.
 //!
-//! [`choices!`] declares the names once, for both directions: it gives the enum `ALL` and
+//! `choices!` declares the names once, for both directions: it gives the enum `ALL` and
 //! `NAMES` (in the order help texts list them), `name()`, `Display` and a `FromStr` whose
 //! error, a [`ChoiceError`], says what was written and lists what would have been accepted.
 //! A solver's parameter declares its choices with the same `NAMES`, so the value check run
@@ -30,7 +30,7 @@ pub fn list(names: &[&str]) -> String {
 }
 
 /// The value of `all` whose name, by `name`, is `text` (surrounding blanks ignored): what
-/// every [`choices!`] `FromStr` runs.
+/// every `choices!` `FromStr` runs.
 pub fn parse<T: Copy>(
     text: &str,
     all: &[T],

@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use common::oracle::{OracleObjective, optimum};
 use marrt::algorithms::marrt::{self as rrt, config::Sampling};
-use marrt::solver::Declaration;
+use marrt::solver::{Algorithm, Declaration};
 use marrt::{
     Grid, Instance, Plan, Problem, Settings, SolveContext, SolveError, SolveResult, Solver, Status,
 };
@@ -384,7 +384,7 @@ struct FromPlan(Plan);
 const WRAPPER: Declaration = Declaration {
     name: "ismarrt-wrapper",
     description: "test wrapper",
-    ..marrt::algorithms::ismarrt::DECLARATION
+    ..<marrt::algorithms::ismarrt::IsMarrt as Algorithm>::DECLARATION
 };
 
 impl Solver for FromPlan {

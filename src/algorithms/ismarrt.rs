@@ -9,36 +9,27 @@
 
 use super::marrt::{self, Sampling, config, solve_from};
 use crate::model::Problem;
-use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Algorithm, Capabilities, Declaration, Settings, SolveContext, SolveError};
 
 /// isMA-RRT\*: informed sampling around the agents' own optimal paths.
 pub struct IsMarrt;
 
-/// What `ismarrt` is: `marrt`'s declaration, with its own name, parameters (two more, two
-/// defaults changed) and agent counts, superseded by none.
-pub const DECLARATION: Declaration = Declaration {
-    name: "ismarrt",
-    description: "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path",
-    capabilities: Capabilities {
-        meant_for: (1, 16),
-        superseded_by: None,
-        ..marrt::DECLARATION.capabilities
-    },
-    params: &config::ISMARRT_PARAMS,
-    ..marrt::DECLARATION
-};
+impl Algorithm for IsMarrt {
+    /// What `ismarrt` is: `marrt`'s declaration, with its own name, parameters (two more, two
+    /// defaults changed) and agent counts, superseded by none.
+    const DECLARATION: Declaration = Declaration {
+        name: "ismarrt",
+        description: "isMA-RRT*: MA-RRT* sampling around each agent's optimal single-agent path",
+        capabilities: Capabilities {
+            meant_for: (1, 16),
+            superseded_by: None,
+            ..marrt::Marrt::DECLARATION.capabilities
+        },
+        params: &config::ISMARRT_PARAMS,
+        ..marrt::Marrt::DECLARATION
+    };
 
-impl Solver for IsMarrt {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         solve_from(problem, settings, ctx, Sampling::Informed, None)
     }
 }

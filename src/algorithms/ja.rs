@@ -6,35 +6,26 @@
 //! move is dropped at its first conflict. The machinery is [`crate::search::joint`]'s.
 
 use crate::model::Problem;
-use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Algorithm, Capabilities, Declaration, Settings, SolveContext, SolveError};
 
 use crate::search::joint::{self as joint, Expansion};
 
 /// Joint-state A\* (`--algorithm ja`).
 pub struct JointAStar;
 
-/// What `ja` is.
-pub const DECLARATION: Declaration = joint::declaration(
-    "ja",
-    "joint-state A* over all agents' moves at once (optimal, complete)",
-    Capabilities {
-        meant_for: (1, 4),
-        superseded_by: Some("od"),
-        ..joint::CAPABILITIES
-    },
-);
+impl Algorithm for JointAStar {
+    /// What `ja` is.
+    const DECLARATION: Declaration = joint::declaration(
+        "ja",
+        "joint-state A* over all agents' moves at once (optimal, complete)",
+        Capabilities {
+            meant_for: (1, 4),
+            superseded_by: Some("od"),
+            ..joint::CAPABILITIES
+        },
+    );
 
-impl Solver for JointAStar {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         joint::solve_whole(problem, settings, ctx, Expansion::Joint)
     }
 }

@@ -41,11 +41,10 @@
 //! warehouse with 1000 and empty-32-32 with 500; room-32-32-4 with 300 retimed to 154 561
 //! instead of 120 198; same report), so PIBT has no such rule.
 
-use crate::model::{Problem, SeparationRule};
+use crate::model::{Objective, Problem, SeparationRule};
 use crate::search::retime::retime;
 use crate::solver::{
-    Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext, SolveError,
-    Solver,
+    Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
 };
 
 use super::lacam::{Exhausted, search, with_anytime};
@@ -70,39 +69,30 @@ const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
 const CLASSIC: f64 = 0.5;
 
-/// What `lacam-retime` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "lacam-retime",
-    description: "LaCAM* under the classic rule without rotations, each plan retimed to the \
-                  separation (cell visiting order kept); for thousands of agents at \
-                  separations in [0.71, 1)",
-    capabilities: Capabilities {
-        fast_first_plan: true,
-        meant_for: (11, usize::MAX),
-        separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
-        ..Capabilities::DEFAULT
-    },
-    params: &PARAMS,
-    objectives: &[Objective::Cost, Objective::Soc],
-};
+impl Algorithm for LacamRetimed {
+    /// What `lacam-retime` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "lacam-retime",
+        description: "LaCAM* under the classic rule without rotations, each plan retimed to the \
+                      separation (cell visiting order kept); for thousands of agents at \
+                      separations in [0.71, 1)",
+        capabilities: Capabilities {
+            fast_first_plan: true,
+            meant_for: (11, usize::MAX),
+            separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
+            ..Capabilities::DEFAULT
+        },
+        params: &PARAMS,
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-impl Solver for LacamRetimed {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let rule = problem.rule();
         if rule.separation() >= 1.0 {
             return Err(SolveError::Unsupported(format!(
                 "algorithm `{}` needs a separation below 1 (classic configurations break \
                  the rule from 1 on); this instance has {}",
-                DECLARATION.name,
+                Self::DECLARATION.name,
                 rule.separation()
             )));
         }

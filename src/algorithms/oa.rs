@@ -16,7 +16,7 @@
 //! joint-state search holds, which is also the largest team `oa` accepts.
 
 use crate::model::Problem;
-use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Algorithm, Capabilities, Declaration, Settings, SolveContext, SolveError};
 
 use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
@@ -24,29 +24,20 @@ use crate::search::joint::{self as joint, Budget};
 /// The optimal anytime algorithm (`--algorithm oa`).
 pub struct OptimalAnytime;
 
-/// What `oa` is.
-pub const DECLARATION: Declaration = joint::declaration(
-    "oa",
-    "Standley & Korf's optimal anytime: ID with a growing group-size cap \
-     (anytime, optimal)",
-    Capabilities {
-        anytime: true,
-        meant_for: (1, 64),
-        ..joint::CAPABILITIES
-    },
-);
+impl Algorithm for OptimalAnytime {
+    /// What `oa` is.
+    const DECLARATION: Declaration = joint::declaration(
+        "oa",
+        "Standley & Korf's optimal anytime: ID with a growing group-size cap \
+         (anytime, optimal)",
+        Capabilities {
+            anytime: true,
+            meant_for: (1, 64),
+            ..joint::CAPABILITIES
+        },
+    );
 
-impl Solver for OptimalAnytime {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let mut budget = Budget::new(ctx, settings.max_iterations);
         let mut id = Independence::new(problem, joint::node_cap(settings));
         let n = problem.num_agents();

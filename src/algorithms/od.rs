@@ -7,36 +7,27 @@
 //! Only successors with a low `f` are ever generated, which is the whole gain.
 
 use crate::model::Problem;
-use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Algorithm, Capabilities, Declaration, Settings, SolveContext, SolveError};
 
 use crate::search::joint::{self as joint, Expansion};
 
 /// A\* with operator decomposition (`--algorithm od`).
 pub struct OperatorDecomposition;
 
-/// What `od` is.
-pub const DECLARATION: Declaration = joint::declaration(
-    "od",
-    "A* with operator decomposition, one agent's move per expansion (optimal, \
-     complete)",
-    Capabilities {
-        meant_for: (1, 8),
-        superseded_by: Some("odid"),
-        ..joint::CAPABILITIES
-    },
-);
+impl Algorithm for OperatorDecomposition {
+    /// What `od` is.
+    const DECLARATION: Declaration = joint::declaration(
+        "od",
+        "A* with operator decomposition, one agent's move per expansion (optimal, \
+         complete)",
+        Capabilities {
+            meant_for: (1, 8),
+            superseded_by: Some("odid"),
+            ..joint::CAPABILITIES
+        },
+    );
 
-impl Solver for OperatorDecomposition {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         joint::solve_whole(problem, settings, ctx, Expansion::Decomposed)
     }
 }

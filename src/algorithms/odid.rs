@@ -7,34 +7,25 @@
 use crate::model::Problem;
 use crate::search::independence::{Independence, Resolution};
 use crate::search::joint::{self as joint, Budget};
-use crate::solver::{Capabilities, Declaration, Settings, SolveContext, SolveError, Solver};
+use crate::solver::{Algorithm, Capabilities, Declaration, Settings, SolveContext, SolveError};
 
 /// Independence detection over OD (`--algorithm odid`).
 pub struct OdId;
 
-/// What `odid` is.
-pub const DECLARATION: Declaration = joint::declaration(
-    "odid",
-    "independence detection: plan agents apart, merge conflicting groups, OD \
-     inside (optimal)",
-    Capabilities {
-        meant_for: (1, 64),
-        superseded_by: Some("oa"),
-        ..joint::CAPABILITIES
-    },
-);
+impl Algorithm for OdId {
+    /// What `odid` is.
+    const DECLARATION: Declaration = joint::declaration(
+        "odid",
+        "independence detection: plan agents apart, merge conflicting groups, OD \
+         inside (optimal)",
+        Capabilities {
+            meant_for: (1, 64),
+            superseded_by: Some("oa"),
+            ..joint::CAPABILITIES
+        },
+    );
 
-impl Solver for OdId {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let mut budget = Budget::new(ctx, settings.max_iterations);
         let mut id = Independence::new(problem, joint::node_cap(settings));
         let end = match id.init(&mut budget) {

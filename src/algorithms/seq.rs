@@ -12,11 +12,10 @@
 //! It is no competitor for MA-RRT\*: it exists so that front ends, benchmarks and tests have a
 //! real, fast, deterministic solver, and as a floor every real solver must beat.
 
-use crate::model::{Cell, Plan, Problem, validate};
+use crate::model::{Cell, Objective, Plan, Problem, validate};
 use crate::rng::{below, rng_for};
 use crate::solver::{
-    Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext, SolveError,
-    Solver,
+    Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
 };
 
 /// The sequential baseline (see the module docs).
@@ -29,31 +28,22 @@ const ORDERINGS: Param = Param {
     help: "agent orders to try: the instance's, then seeded random ones",
 };
 
-/// What `seq` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "seq",
-    description: "trivial baseline: agents move one after another along shortest paths (may \
-                  find nothing)",
-    capabilities: Capabilities {
-        fast_first_plan: true,
-        superseded_by: Some("pp"),
-        ..Capabilities::DEFAULT
-    },
-    params: &[ORDERINGS],
-    objectives: &[Objective::Cost, Objective::Soc],
-};
+impl Algorithm for Sequential {
+    /// What `seq` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "seq",
+        description: "trivial baseline: agents move one after another along shortest paths (may \
+                      find nothing)",
+        capabilities: Capabilities {
+            fast_first_plan: true,
+            superseded_by: Some("pp"),
+            ..Capabilities::DEFAULT
+        },
+        params: &[ORDERINGS],
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-impl Solver for Sequential {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let orderings: u64 = ORDERINGS.read(settings)?;
         let limit = orderings.min(settings.max_iterations.unwrap_or(u64::MAX));
         let n = problem.num_agents();

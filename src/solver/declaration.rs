@@ -9,8 +9,8 @@ use std::fmt;
 use super::{Param, SolveError};
 use crate::model::Objective;
 
-/// Everything a solver declares about itself: data, written once in the solver's module
-/// (`DECLARATION`) and read through [`super::Solver::declaration`].
+/// Everything a solver declares about itself: data, written once — a registered solver's
+/// [`super::Algorithm::DECLARATION`] — and read through [`super::Solver::declaration`].
 #[derive(Clone, Copy, Debug)]
 pub struct Declaration {
     /// The name used by `--algorithm` and in result lines.

@@ -57,10 +57,10 @@ pub enum SolveError {
     Internal(String),
 }
 
-/// A cooperative pathfinding solver. Implementations are unit structs in [`crate::algorithms`],
-/// listed in its registry; front ends only ever see this trait. What a solver is — its name,
-/// parameters, objectives, capabilities — is data, its [`Declaration`]; only its search is
-/// code.
+/// A cooperative pathfinding solver. The registered ones are unit structs in
+/// [`crate::algorithms`], each an [`Algorithm`]; front ends only ever see this trait. What a
+/// solver is — its name, parameters, objectives, capabilities — is data, its
+/// [`Declaration`]; only its search is code.
 pub trait Solver: Send + Sync {
     /// What it declares about itself.
     fn declaration(&self) -> &Declaration;
@@ -79,6 +79,33 @@ pub trait Solver: Send + Sync {
     /// Its declared name: the one used by `--algorithm` and in result lines.
     fn name(&self) -> &'static str {
         self.declaration().name
+    }
+}
+
+/// A registered solver (every one in [`crate::algorithms`]): what it declares is a
+/// constant, and its search needs nothing but the problem, the settings and the context — no
+/// state of its own. Every `Algorithm` is a [`Solver`]; one that carries state (a wrapper
+/// around a plan, a test's stand-in) implements [`Solver`] itself.
+pub trait Algorithm: Send + Sync + 'static {
+    /// What it declares about itself.
+    const DECLARATION: Declaration;
+
+    /// Its search, as [`Solver::solve`] describes it.
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError>;
+}
+
+impl<A: Algorithm> Solver for A {
+    fn declaration(&self) -> &Declaration {
+        &A::DECLARATION
+    }
+
+    fn solve(
+        &self,
+        problem: &Problem,
+        settings: &Settings,
+        ctx: &SolveContext,
+    ) -> Result<(), SolveError> {
+        <A as Algorithm>::solve(problem, settings, ctx)
     }
 }
 

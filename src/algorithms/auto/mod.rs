@@ -96,8 +96,8 @@ use serde_json::{Map, Value};
 
 use crate::model::Problem;
 use crate::solver::{
-    Capabilities, Declaration, Incumbent, Objective, Param, ParamKind, Settings, SolveContext,
-    SolveError, Solver, check_settings,
+    Algorithm, Capabilities, Declaration, Incumbent, Objective, Param, ParamKind, Settings,
+    SolveContext, SolveError, Solver, check_settings,
 };
 use portfolio::portfolio;
 
@@ -130,32 +130,23 @@ const BACKOFF: Param = Param {
            member's claim on the threads by, 1 to 1000 (1: equal shares, gain or not)",
 };
 
-/// What `auto` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "auto",
-    description: "portfolio: every solver whose declared capabilities fit the instance, \
-                  sharing one incumbent, fast first plans first; the best plan of all",
-    capabilities: Capabilities {
-        anytime: true,
-        fast_first_plan: true,
-        incumbent: Incumbent::Prunes,
-        ..Capabilities::DEFAULT
-    },
-    params: &[MEMBERS, SLICE_MS, BACKOFF],
-    objectives: &[Objective::Cost, Objective::Soc],
-};
+impl Algorithm for Auto {
+    /// What `auto` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "auto",
+        description: "portfolio: every solver whose declared capabilities fit the instance, \
+                      sharing one incumbent, fast first plans first; the best plan of all",
+        capabilities: Capabilities {
+            anytime: true,
+            fast_first_plan: true,
+            incumbent: Incumbent::Prunes,
+            ..Capabilities::DEFAULT
+        },
+        params: &[MEMBERS, SLICE_MS, BACKOFF],
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-impl Solver for Auto {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let spec: String = MEMBERS.read(settings)?;
         let slice_ms: u64 = SLICE_MS.read(settings)?;
         let backoff: f64 = BACKOFF.read(settings)?;
@@ -184,7 +175,7 @@ fn check_members(spec: &str) -> Result<(), String> {
         return Err("no member named: name at least one, or `all`".into());
     }
     for name in member_names(spec) {
-        if name == DECLARATION.name {
+        if name == Auto::DECLARATION.name {
             return Err("auto cannot be a member of itself".into());
         }
         if !matches!(name, "all" | "optimal") && crate::algorithms::find(name).is_err() {
@@ -217,7 +208,7 @@ fn choose_members(
 ) -> Result<Vec<Member>, SolveError> {
     let fits = |s: &&'static dyn Solver| {
         let d = s.declaration();
-        d.name != DECLARATION.name
+        d.name != Auto::DECLARATION.name
             && d.capabilities.superseded_by.is_none()
             && d.capabilities.meant_for(agents)
             && d.capabilities.meant_for_separation(separation)
@@ -232,7 +223,7 @@ fn choose_members(
                 .copied()
                 .filter(|s| fits(s) && s.declaration().capabilities.proves_optimality)
                 .collect(),
-            _ if name == DECLARATION.name => {
+            _ if name == Auto::DECLARATION.name => {
                 return Err(SolveError::Settings(
                     "auto cannot be a member of itself".into(),
                 ));

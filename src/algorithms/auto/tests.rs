@@ -118,16 +118,10 @@ struct Fixed(Vec<&'static dyn Solver>, u64);
 
 impl Solver for Fixed {
     fn declaration(&self) -> &Declaration {
-        &DECLARATION
+        &Auto::DECLARATION
     }
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
-        let m = members(settings, &self.0);
-        portfolio(problem, settings, ctx, &m, Map::new(), self.1, 2.0)
+    fn solve(&self, p: &Problem, s: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
+        portfolio(p, s, ctx, &members(s, &self.0), Map::new(), self.1, 2.0)
     }
 }
 

@@ -45,26 +45,13 @@ pub mod mdd;
 
 use crate::model::{Objective, Problem};
 use crate::solver::{
-    Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError, Solver,
+    Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
 };
 
 use high_level::{CbsSearch, Options, TreeOutcome};
 
 /// Conflict-Based Search, registered as `cbs`.
 pub struct Cbs;
-
-/// What `cbs` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "cbs",
-    description: "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)",
-    capabilities: Capabilities {
-        proves_optimality: true,
-        meant_for: (1, 128),
-        ..Capabilities::DEFAULT
-    },
-    params: &[PRIORITIZE, BYPASS, HEURISTIC, CAT],
-    objectives: &[Objective::Cost, Objective::Soc],
-};
 
 const PRIORITIZE: Param = Param {
     name: "prioritize",
@@ -113,17 +100,21 @@ impl Cbs {
     }
 }
 
-impl Solver for Cbs {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
+impl Algorithm for Cbs {
+    /// What `cbs` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "cbs",
+        description: "Conflict-Based Search (optimal; ICBS cardinal conflicts, bypass, CG heuristic)",
+        capabilities: Capabilities {
+            proves_optimality: true,
+            meant_for: (1, 128),
+            ..Capabilities::DEFAULT
+        },
+        params: &[PRIORITIZE, BYPASS, HEURISTIC, CAT],
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let opts = Cbs::options(settings)?;
         let mut search = CbsSearch::new(problem, settings.objective, opts);
         match search.run(ctx, settings.max_nodes, settings.max_iterations)? {

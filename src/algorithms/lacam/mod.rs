@@ -75,8 +75,8 @@ use std::time::Instant;
 use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
 use crate::solver::{
-    Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext, SolveError,
-    Solver, StopCheck,
+    Algorithm, Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext,
+    SolveError, StopCheck,
 };
 use crate::units::millis;
 
@@ -182,36 +182,27 @@ const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
-/// What `lacam` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "lacam",
-    description: "LaCAM*: depth-first search over configurations with PIBT successors; \
-                  complete, anytime, for hundreds to thousands of agents",
-    capabilities: Capabilities {
-        // Only by exhausting the configurations: in reach on tiny instances alone.
-        proves_optimality: true,
-        anytime: true,
-        fast_first_plan: true,
-        // Beyond the paper's ten agents, where the joint-space and optimal searches stop
-        // reaching; below, those prove optima that lacam's search only proves on tiny maps.
-        meant_for: (11, usize::MAX),
-        ..Capabilities::DEFAULT
-    },
-    params: &PARAMS,
-    objectives: &[Objective::Cost, Objective::Soc],
-};
+impl Algorithm for Lacam {
+    /// What `lacam` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "lacam",
+        description: "LaCAM*: depth-first search over configurations with PIBT successors; \
+                      complete, anytime, for hundreds to thousands of agents",
+        capabilities: Capabilities {
+            // Only by exhausting the configurations: in reach on tiny instances alone.
+            proves_optimality: true,
+            anytime: true,
+            fast_first_plan: true,
+            // Beyond the paper's ten agents, where the joint-space and optimal searches stop
+            // reaching; below, those prove optima that lacam's search only proves on tiny maps.
+            meant_for: (11, usize::MAX),
+            ..Capabilities::DEFAULT
+        },
+        params: &PARAMS,
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-impl Solver for Lacam {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let anytime: bool = ANYTIME.read(settings)?;
         let outcome = search(problem, settings, ctx, problem.rule(), false, |plan| {
             ctx.offer(plan);

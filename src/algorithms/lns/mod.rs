@@ -39,8 +39,8 @@ use parking_lot::Mutex;
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
 use crate::solver::{
-    Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext, SolveError,
-    Solver, StopCheck,
+    Algorithm, Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext,
+    SolveError, StopCheck,
 };
 
 pub use neighbourhood::Kind;
@@ -91,37 +91,28 @@ const SYNC_EVERY: Param = Param {
     help: "iterations each thread runs between two exchanges of improvements (threads > 1)",
 };
 
-/// What `lns` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "lns",
-    description: "large neighbourhood search: replans a few agents at a time with SIPP from a \
-                  warm start (pp or lacam); anytime, parallel over threads",
-    capabilities: Capabilities {
-        anytime: true,
-        incumbent: Incumbent::WarmStarts(&[]),
-        parallel: true,
-        // Below a few dozen agents pp's orders and the optimal searches do better.
-        meant_for: (32, usize::MAX),
-        ..Capabilities::DEFAULT
-    },
-    params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY],
-    objectives: &[Objective::Cost, Objective::Soc],
-};
-
 /// The random streams of LNS under the master seed, one per thread.
 const STREAM: u64 = 0x1a5;
 
-impl Solver for Lns {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
+impl Algorithm for Lns {
+    /// What `lns` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "lns",
+        description: "large neighbourhood search: replans a few agents at a time with SIPP from a \
+                      warm start (pp or lacam); anytime, parallel over threads",
+        capabilities: Capabilities {
+            anytime: true,
+            incumbent: Incumbent::WarmStarts(&[]),
+            parallel: true,
+            // Below a few dozen agents pp's orders and the optimal searches do better.
+            meant_for: (32, usize::MAX),
+            ..Capabilities::DEFAULT
+        },
+        params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY],
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let warm: String = WARM_START.read(settings)?;
         let kind: Kind = NEIGHBOURHOOD.read(settings)?;
         let size: Size = SIZE.read(settings)?;

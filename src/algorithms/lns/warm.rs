@@ -2,12 +2,14 @@
 //! parameter names, found on the calling thread.
 
 use crate::model::{Plan, Problem};
-use crate::solver::{Proof, Settings, SolveContext, SolveError, Solver, SubRun, check_settings};
+use crate::solver::{
+    Algorithm, Proof, Settings, SolveContext, SolveError, Solver, SubRun, check_settings,
+};
 
 /// The check of `warm_start`: a registered solver's name, not `lns`'s own.
 pub(super) fn check_name(name: &str) -> Result<(), String> {
     let solver = crate::algorithms::find(name).map_err(|e| e.to_string())?;
-    if solver.name() == super::DECLARATION.name {
+    if solver.name() == super::Lns::DECLARATION.name {
         return Err("lns cannot warm-start itself".into());
     }
     Ok(())

@@ -65,7 +65,7 @@ use rayon::prelude::*;
 
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::solver::{
-    Capabilities, Declaration, Incumbent, Settings, SolveContext, SolveError, Solver,
+    Algorithm, Capabilities, Declaration, Incumbent, Settings, SolveContext, SolveError,
 };
 
 pub use config::Sampling;
@@ -81,33 +81,24 @@ pub const BATCH: u64 = 256;
 /// MA-RRT\*: uniform sampling.
 pub struct Marrt;
 
-/// What `marrt` is; `ismarrt`'s declaration is this one with its own name, parameters and
-/// agent counts.
-pub const DECLARATION: Declaration = Declaration {
-    name: "marrt",
-    description: "MA-RRT*: anytime RRT* in the joint state space with uniform sampling",
-    capabilities: Capabilities {
-        anytime: true,
-        incumbent: Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
-        meant_for: (1, 10),
-        superseded_by: Some("ismarrt"),
-        ..Capabilities::DEFAULT
-    },
-    params: &config::MARRT_PARAMS,
-    objectives: &[Objective::Cost],
-};
+impl Algorithm for Marrt {
+    /// What `marrt` is; `ismarrt`'s declaration is this one with its own name, parameters and
+    /// agent counts.
+    const DECLARATION: Declaration = Declaration {
+        name: "marrt",
+        description: "MA-RRT*: anytime RRT* in the joint state space with uniform sampling",
+        capabilities: Capabilities {
+            anytime: true,
+            incumbent: Incumbent::WarmStarts(&[("warm_start", "incumbent")]),
+            meant_for: (1, 10),
+            superseded_by: Some("ismarrt"),
+            ..Capabilities::DEFAULT
+        },
+        params: &config::MARRT_PARAMS,
+        objectives: &[Objective::Cost],
+    };
 
-impl Solver for Marrt {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
-
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         solve_from(problem, settings, ctx, Sampling::Uniform, None)
     }
 }

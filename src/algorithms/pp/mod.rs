@@ -46,8 +46,8 @@ mod orders;
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
 use crate::solver::{
-    Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext, SolveError,
-    Solver, StopCheck,
+    Algorithm, Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext,
+    SolveError, StopCheck,
 };
 
 use crate::search::spacetime::{Free, Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
@@ -61,35 +61,26 @@ const SEARCH: Param = Param {
     help: "each agent's search: `astar` over (cell, time) or `sipp` over safe intervals",
 };
 
-/// What `pp` is.
-pub const DECLARATION: Declaration = Declaration {
-    name: "pp",
-    description: "prioritized planning: space-time A* per agent in priority order, anytime \
-                  over orders (fast, incomplete)",
-    capabilities: Capabilities {
-        anytime: true,
-        fast_first_plan: true,
-        incumbent: Incumbent::Prunes,
-        ..Capabilities::DEFAULT
-    },
-    params: &[SEARCH],
-    objectives: &[Objective::Cost, Objective::Soc],
-};
-
 /// Prioritized planning: space-time A* per agent in priority order, anytime over orders.
 pub struct Pp;
 
-impl Solver for Pp {
-    fn declaration(&self) -> &Declaration {
-        &DECLARATION
-    }
+impl Algorithm for Pp {
+    /// What `pp` is.
+    const DECLARATION: Declaration = Declaration {
+        name: "pp",
+        description: "prioritized planning: space-time A* per agent in priority order, anytime \
+                      over orders (fast, incomplete)",
+        capabilities: Capabilities {
+            anytime: true,
+            fast_first_plan: true,
+            incumbent: Incumbent::Prunes,
+            ..Capabilities::DEFAULT
+        },
+        params: &[SEARCH],
+        objectives: &[Objective::Cost, Objective::Soc],
+    };
 
-    fn solve(
-        &self,
-        problem: &Problem,
-        settings: &Settings,
-        ctx: &SolveContext,
-    ) -> Result<(), SolveError> {
+    fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let mut planner = PriorityPlanner::new(problem, settings, SEARCH.read(settings)?);
         planner.anytime(ctx, false);
         planner.report(ctx);
