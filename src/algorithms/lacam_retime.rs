@@ -43,6 +43,7 @@
 
 use crate::model::{Objective, Problem, SeparationRule};
 use crate::search::retime::retime;
+use crate::solver::stats::RetimeStats;
 use crate::solver::{
     Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
 };
@@ -102,8 +103,11 @@ impl Algorithm for LacamRetimed {
         let mut failures = 0u64;
         let outcome = search(problem, settings, ctx, &classic, true, |plan| {
             // What retiming costs: the classic plan's figures beside the result's.
-            ctx.set_stat("classic_cost", plan.objective(settings.objective, &goals));
-            ctx.set_stat("classic_makespan", plan.horizon() as u64);
+            ctx.record(&RetimeStats {
+                classic_cost: Some(plan.objective(settings.objective, &goals)),
+                classic_makespan: Some(plan.horizon() as u64),
+                retime_failures: None,
+            });
             match retime(&plan, problem.grid(), rule) {
                 Ok(p) => {
                     ctx.offer(p);
@@ -113,9 +117,10 @@ impl Algorithm for LacamRetimed {
             }
             anytime
         })?;
-        if failures > 0 {
-            ctx.set_stat("retime_failures", failures);
-        }
+        ctx.record(&RetimeStats {
+            retime_failures: (failures > 0).then_some(failures),
+            ..RetimeStats::default()
+        });
         // Below √½ a plan may need a rotation, which this search never makes.
         if let Some(Exhausted { goal_cost: None }) = outcome
             && rule.separation() >= std::f64::consts::FRAC_1_SQRT_2

@@ -16,6 +16,7 @@
 //! joint-state search holds, which is also the largest team `oa` accepts.
 
 use crate::model::Problem;
+use crate::solver::stats::OaStats;
 use crate::solver::{Algorithm, Capabilities, Declaration, Settings, SolveContext, SolveError};
 
 use crate::search::independence::{Independence, Resolution};
@@ -48,7 +49,9 @@ impl Algorithm for OptimalAnytime {
         };
         while end == Resolution::Solved || end == Resolution::CapTooSmall {
             end = id.resolve(cap, &mut budget);
-            ctx.set_stat("group_cap", cap as u64);
+            ctx.record(&OaStats {
+                group_cap: cap as u64,
+            });
             if end == Resolution::Solved {
                 ctx.offer(id.plan_now());
                 if id.cost() == id.lower_bound() {

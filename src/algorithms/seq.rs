@@ -14,6 +14,7 @@
 
 use crate::model::{Cell, Objective, Plan, Problem, validate};
 use crate::rng::{below, rng_for};
+use crate::solver::stats::SeqStats;
 use crate::solver::{
     Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
 };
@@ -80,12 +81,10 @@ impl Algorithm for Sequential {
                 Err(e) => rejected = rejected.or(Some(e.to_string())),
             }
         }
-        ctx.set_stat("orderings_tried", tried);
-        if ctx.best_cost().is_none()
-            && let Some(e) = rejected
-        {
-            ctx.set_stat("seq_rejected", e);
-        }
+        ctx.record(&SeqStats {
+            orderings_tried: tried,
+            seq_rejected: rejected.filter(|_| ctx.best_cost().is_none()),
+        });
         Ok(())
     }
 }

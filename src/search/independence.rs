@@ -25,6 +25,7 @@ use rustc_hash::FxHashSet;
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
 use crate::search::conflicts;
+use crate::solver::stats::{IndependenceStats, StoppedBy};
 use crate::solver::{SolveContext, SolveError};
 
 use crate::search::joint::{
@@ -63,7 +64,7 @@ pub enum Resolution {
 
 /// Counters of the independence detection.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct IdStats {
+pub struct IdCounters {
     /// Groups merged.
     pub merges: u64,
     /// Successful replans at the same cost around another group.
@@ -95,7 +96,7 @@ pub struct Independence<'p> {
     /// Pairs of group ids that have conflicted before.
     tried: FxHashSet<(usize, usize)>,
     /// What it did.
-    pub stats: IdStats,
+    pub stats: IdCounters,
 }
 
 impl<'p> Independence<'p> {
@@ -123,7 +124,7 @@ impl<'p> Independence<'p> {
                 .collect(),
             paths: vec![Vec::new(); n],
             tried: FxHashSet::default(),
-            stats: IdStats::default(),
+            stats: IdCounters::default(),
         }
     }
 
@@ -439,13 +440,15 @@ impl<'p> Independence<'p> {
         self.groups().map(|g| g.lb).sum()
     }
 
-    /// Writes the counters into the run's `stats`.
+    /// Records the counters in the run's `stats`.
     pub fn report(&self, ctx: &SolveContext) {
-        ctx.set_stat("merges", self.stats.merges);
-        ctx.set_stat("same_cost_replans", self.stats.same_cost_replans);
-        ctx.set_stat("avoid_replans", self.stats.avoid_replans);
-        ctx.set_stat("largest_group", self.stats.largest_group as u64);
-        ctx.set_stat("groups", self.groups().count() as u64);
+        ctx.record(&IndependenceStats {
+            merges: self.stats.merges,
+            same_cost_replans: self.stats.same_cost_replans,
+            avoid_replans: self.stats.avoid_replans,
+            largest_group: self.stats.largest_group as u64,
+            groups: self.groups().count() as u64,
+        });
     }
 
     /// Ends a solve whose resolution ended in `end`: the counters go into `ctx`'s stats, and an
@@ -457,13 +460,15 @@ impl<'p> Independence<'p> {
         budget: &Budget,
         ctx: &SolveContext,
     ) -> Result<(), SolveError> {
-        budget.report();
+        budget.report((end == Resolution::NodeLimit).then_some(StoppedBy::MaxNodes));
         self.report(ctx);
         match end {
             Resolution::Infeasible => ctx.prove_infeasible(),
-            Resolution::NodeLimit => ctx.set_stat("stopped_by", "max_nodes"),
             Resolution::TooLarge(n) => return Err(joint::too_large(n)),
-            Resolution::Solved | Resolution::CapTooSmall | Resolution::Stopped => {}
+            Resolution::Solved
+            | Resolution::CapTooSmall
+            | Resolution::Stopped
+            | Resolution::NodeLimit => {}
         }
         Ok(())
     }

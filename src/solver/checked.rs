@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use super::context::Outcome;
+use super::stats::{SolveStats, merge};
 use super::subrun::SubRun;
 use super::{Proof, Settings, SolveError, Solver, check_settings};
 use crate::format::result_line::{SolveResult, Status};
@@ -52,9 +53,11 @@ pub fn solve_with_cancel(
     let start = run.ctx().start();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;
-        result
-            .stats
-            .insert("unreachable_agent".into(), agent.into());
+        let found = SolveStats {
+            unreachable_agent: Some(agent),
+            ..SolveStats::default()
+        };
+        merge(&mut result.stats, &found);
         result.time_ms = millis(start.elapsed());
         return result;
     }
@@ -62,11 +65,11 @@ pub fn solve_with_cancel(
     result.time_ms = millis(start.elapsed());
     result.lower_bound = problem.known_lower_bound().flatten();
     result.stats.extend(outcome.stats);
-    if outcome.trace_by.iter().any(|t| !t.is_empty()) {
-        result
-            .stats
-            .insert("trace_by".into(), outcome.trace_by.clone().into());
-    }
+    let found = SolveStats {
+        trace_by: (outcome.trace_by.iter().any(|t| !t.is_empty())).then_some(outcome.trace_by),
+        ..SolveStats::default()
+    };
+    merge(&mut result.stats, &found);
     if let Some(e) = outcome.error {
         result.status = Status::Error;
         result.error = Some(e.to_string());

@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
+use serde::Serialize;
 use serde_json::{Map, Value};
 
 use super::{Settings, SolveError, Termination};
@@ -237,16 +238,12 @@ impl SolveContext {
         self.state.lock().proof
     }
 
-    /// Sets a counter or setting in the result's `stats`.
-    pub fn set_stat(&self, key: &str, value: impl Into<Value>) {
-        self.state.lock().stats.insert(key.to_owned(), value.into());
-    }
-
-    /// Adds to a numeric counter in `stats` (parallel restarts sum their counters).
-    pub fn add_stat(&self, key: &str, amount: u64) {
-        let mut s = self.state.lock();
-        let v = s.stats.get(key).and_then(Value::as_u64).unwrap_or(0);
-        s.stats.insert(key.to_owned(), (v + amount).into());
+    /// Records `stats`, one of the structs of [`super::stats`], into the result's `stats`:
+    /// its present fields are written under their names, over what was there.
+    pub fn record(&self, stats: &impl Serialize) {
+        let mut fields = Map::new();
+        super::stats::merge(&mut fields, stats);
+        self.state.lock().stats.extend(fields);
     }
 
     /// A copy of the incumbent plan.

@@ -15,6 +15,7 @@
 //! - [`termination`] — when a solve ends (deadline, cancel flag, caps), and [`stop_check`]:
 //!   [`StopCheck`], the one way a search polls it;
 //! - [`context`] — [`SolveContext`], the shared state of one solve: incumbent, trace, proofs, stats;
+//! - [`stats`] — the typed stats solvers record: every key of the result line's `stats`;
 //! - [`subrun`] — [`SubRun`], the one way to run a solver: inside another's solve on a share
 //!   of its time, or as the outermost solve; its panic caught, its [`Outcome`] handed back;
 //! - [`checked`] — [`solve`](fn@solve): from settings to the result line.
@@ -24,6 +25,7 @@ pub mod context;
 pub mod declaration;
 pub mod params;
 pub mod settings;
+pub mod stats;
 pub mod stop_check;
 pub mod subrun;
 pub mod termination;

@@ -6,6 +6,7 @@ use std::time::Duration;
 
 use serde_json::{Map, Value};
 
+use super::stats::{SettingsStats, merge};
 use super::{SolveError, Solver, check_settings};
 use crate::model::Objective;
 use crate::units::round_ms;
@@ -51,21 +52,18 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// The settings as `stats` entries (the common ones; solvers add their own).
+    /// The settings as `stats` entries: [`SettingsStats`] and each parameter given, as
+    /// given (solvers add their own).
     pub fn to_stats(&self) -> Map<String, Value> {
         let mut m = Map::new();
-        m.insert(
-            "time_limit_ms".into(),
-            round_ms(self.time_limit.as_secs_f64() * 1e3).into(),
-        );
-        if let Some(n) = self.max_iterations {
-            m.insert("max_iterations".into(), n.into());
-        }
-        if let Some(n) = self.max_nodes {
-            m.insert("max_nodes".into(), n.into());
-        }
-        m.insert("restarts".into(), self.restarts.into());
-        m.insert("objective".into(), self.objective.name().into());
+        let common = SettingsStats {
+            time_limit_ms: round_ms(self.time_limit.as_secs_f64() * 1e3),
+            max_iterations: self.max_iterations,
+            max_nodes: self.max_nodes,
+            restarts: self.restarts,
+            objective: self.objective.name(),
+        };
+        merge(&mut m, &common);
         for (k, v) in &self.params {
             m.insert(k.clone(), v.clone().into());
         }

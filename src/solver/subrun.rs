@@ -198,7 +198,7 @@ mod tests {
         assert!(other.ctx().should_stop() && started.ctx().should_stop());
     }
 
-    /// A solver that panics after offering a plan and counting something.
+    /// A solver that panics after counting something.
     struct Panicking;
 
     impl Solver for Panicking {
@@ -208,7 +208,10 @@ mod tests {
             &PANICKING
         }
         fn solve(&self, _: &Problem, _: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
-            ctx.set_stat("before", 1u64);
+            ctx.record(&crate::solver::stats::SeqStats {
+                orderings_tried: 1,
+                seq_rejected: None,
+            });
             panic!("at the {}", "disco")
         }
     }
@@ -224,7 +227,7 @@ mod tests {
                 "panicking panicked: at the disco".into()
             ))
         );
-        assert_eq!(outcome.stats["before"], 1);
+        assert_eq!(outcome.stats["orderings_tried"], 1);
         assert!(!outer.ctx().should_stop(), "a sub-run's failure is its own");
     }
 }

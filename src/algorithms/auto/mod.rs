@@ -92,7 +92,7 @@ mod shares;
 #[cfg(test)]
 mod tests;
 
-use serde_json::{Map, Value};
+use std::collections::BTreeMap;
 
 use crate::model::Problem;
 use crate::solver::{
@@ -150,7 +150,7 @@ impl Algorithm for Auto {
         let spec: String = MEMBERS.read(settings)?;
         let slice_ms: u64 = SLICE_MS.read(settings)?;
         let backoff: f64 = BACKOFF.read(settings)?;
-        let mut skipped = Map::new();
+        let mut skipped = BTreeMap::new();
         let members = choose_members(
             &spec,
             crate::algorithms::REGISTRY,
@@ -204,7 +204,7 @@ fn choose_members(
     agents: usize,
     separation: f64,
     settings: &Settings,
-    skipped: &mut Map<String, Value>,
+    skipped: &mut BTreeMap<&'static str, String>,
 ) -> Result<Vec<Member>, SolveError> {
     let fits = |s: &&'static dyn Solver| {
         let d = s.declaration();
@@ -265,7 +265,7 @@ fn choose_members(
                 settings: ms,
             }),
             Err(e) => {
-                skipped.insert(solver.name().into(), e.to_string().into());
+                skipped.insert(solver.name(), e.to_string());
             }
         }
     }

@@ -1,15 +1,15 @@
 //! The portfolio's coordinator: first plans, members on their threads or in time slices,
 //! improvements forwarded between their runs, proofs collected.
 
+use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use serde_json::{Map, Value};
-
 use super::Member;
 use super::shares::Shares;
 use crate::model::Problem;
+use crate::solver::stats::AutoStats;
 use crate::solver::{Proof, Settings, SolveContext, SolveError, SubRun};
 use crate::units::round_ms;
 
@@ -23,18 +23,17 @@ pub(super) fn portfolio(
     settings: &Settings,
     ctx: &SolveContext,
     members: &[Member],
-    skipped: Map<String, Value>,
+    skipped: BTreeMap<&'static str, String>,
     slice_ms: u64,
     backoff: f64,
 ) -> Result<(), SolveError> {
-    ctx.set_stat(
-        "members",
-        members.iter().map(|m| m.solver.name()).collect::<Vec<_>>(),
-    );
-    if !skipped.is_empty() {
-        ctx.set_stat("skipped", skipped);
-    }
+    let stats = AutoStats {
+        members: members.iter().map(|m| m.solver.name()).collect(),
+        skipped: (!skipped.is_empty()).then_some(skipped),
+        ..AutoStats::default()
+    };
     if members.is_empty() {
+        ctx.record(&stats);
         return Err(SolveError::Unsupported(
             "auto: none of its members can run with these settings".into(),
         ));
@@ -42,11 +41,11 @@ pub(super) fn portfolio(
     let mut p = Portfolio {
         problem,
         ctx,
-        best_by: None,
-        proved_by: None,
-        errors: Map::new(),
-        time_by: Map::new(),
-        turns_by: Map::new(),
+        stats: AutoStats {
+            time_ms_by: Some(BTreeMap::new()),
+            turns_by: Some(BTreeMap::new()),
+            ..stats
+        },
     };
     let limit = settings.time_limit;
     let first_slice = match slice_ms {
@@ -85,38 +84,28 @@ pub(super) fn portfolio(
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         t => t,
     };
-    ctx.set_stat("workers", workers.min(shares.left()) as u64);
+    p.stats.workers = Some(workers.min(shares.left()) as u64);
     if ctx.should_stop() || shares.left() == 0 {
         // A first plan met the lower bound.
     } else if settings.max_iterations.is_some() {
-        ctx.set_stat("mode", "sequential");
-        ctx.set_stat("workers", 1u64);
+        p.stats.mode = Some("sequential");
+        p.stats.workers = Some(1);
         p.schedule(&order, shares, 1, true);
     } else if workers >= shares.left() {
-        ctx.set_stat("mode", "concurrent");
+        p.stats.mode = Some("concurrent");
         p.schedule(&order, shares, workers, true);
     } else {
-        ctx.set_stat("mode", "sliced");
-        ctx.set_stat("first_slice_ms", first_slice.as_secs_f64() * 1e3);
+        p.stats.mode = Some("sliced");
+        p.stats.first_slice_ms = Some(first_slice.as_secs_f64() * 1e3);
         for (k, used, fruitful) in first_turns {
             shares.record(k, used, 1, fruitful);
         }
         p.schedule(&order, shares, workers, false);
     }
-    ctx.set_stat("time_ms_by", std::mem::take(&mut p.time_by));
-    ctx.set_stat("turns_by", std::mem::take(&mut p.turns_by));
-    if let Some(by) = p.best_by {
-        ctx.set_stat("best_by", by);
+    if ctx.proof() == Proof::Optimal && p.stats.proved_by.is_none() {
+        p.stats.proved_by = Some("lower_bound");
     }
-    if ctx.proof() == Proof::Optimal && p.proved_by.is_none() {
-        p.proved_by = Some("lower_bound");
-    }
-    if let Some(by) = p.proved_by {
-        ctx.set_stat("proved_by", by);
-    }
-    if !p.errors.is_empty() {
-        ctx.set_stat("member_errors", p.errors);
-    }
+    ctx.record(&p.stats);
     Ok(())
 }
 
@@ -124,13 +113,8 @@ pub(super) fn portfolio(
 struct Portfolio<'a> {
     problem: &'a Problem,
     ctx: &'a SolveContext,
-    best_by: Option<&'static str>,
-    proved_by: Option<&'static str>,
-    errors: Map<String, Value>,
-    /// Milliseconds of thread time each member's runs have taken (`stats.time_ms_by`).
-    time_by: Map<String, Value>,
-    /// How many runs each member has had, its first plan's included (`stats.turns_by`).
-    turns_by: Map<String, Value>,
+    /// What it records when it ends.
+    stats: AutoStats,
 }
 
 impl<'a> Portfolio<'a> {
@@ -182,25 +166,37 @@ impl<'a> Portfolio<'a> {
         if !self.ctx.offer_tagged(plan, name) {
             return FirstPlan::NotCheaper;
         }
-        self.best_by = Some(name);
+        self.stats.best_by = Some(name);
         if self.ctx.proof() == Proof::Optimal {
-            self.proved_by = Some(name);
+            self.stats.proved_by = Some(name);
         }
         FirstPlan::Cheaper
+    }
+
+    /// Records `member`'s failure (`stats.member_errors`).
+    fn error(&mut self, member: &'static str, error: String) {
+        self.stats
+            .member_errors
+            .get_or_insert_default()
+            .insert(member, error);
     }
 
     /// Adds a run of `member` that took `thread_time` to its stats.
     fn account(&mut self, member: &Member, thread_time: Duration) {
         let name = member.solver.name();
         let ms = self
-            .time_by
-            .get(name)
-            .and_then(Value::as_f64)
-            .unwrap_or(0.0);
-        let ms = round_ms(ms + thread_time.as_secs_f64() * 1e3);
-        self.time_by.insert(name.into(), ms.into());
-        let turns = self.turns_by.get(name).and_then(Value::as_u64).unwrap_or(0);
-        self.turns_by.insert(name.into(), (turns + 1).into());
+            .stats
+            .time_ms_by
+            .get_or_insert_default()
+            .entry(name)
+            .or_default();
+        *ms = round_ms(*ms + thread_time.as_secs_f64() * 1e3);
+        *self
+            .stats
+            .turns_by
+            .get_or_insert_default()
+            .entry(name)
+            .or_default() += 1;
     }
 
     /// Runs the members in `order` on `workers` threads, forwarding improvements between
@@ -238,16 +234,16 @@ impl<'a> Portfolio<'a> {
                     let slice = if last {
                         if sliced && !concurrent_from {
                             concurrent_from = true;
-                            ctx.set_stat("concurrent_from_ms", round_ms(ctx.elapsed_ms()));
+                            self.stats.concurrent_from_ms = Some(round_ms(ctx.elapsed_ms()));
                         }
                         None
                     } else {
                         sliced = true;
-                        ctx.add_stat("slices", 1u64);
+                        *self.stats.slices.get_or_insert(0) += 1;
                         Some(shares.slice(k))
                     };
                     if threads > 1 {
-                        ctx.add_stat("parallel_turns", 1u64);
+                        *self.stats.parallel_turns.get_or_insert(0) += 1;
                     }
                     let sub = Arc::new(self.sub_run(order[k], shares.turns(k), slice, threads));
                     let done = Arc::new(AtomicBool::new(false));
@@ -307,7 +303,7 @@ impl<'a> Portfolio<'a> {
             && let Some(plan) = sub.best_plan()
             && self.ctx.offer_tagged(plan, member.solver.name())
         {
-            self.best_by = Some(member.solver.name());
+            self.stats.best_by = Some(member.solver.name());
             return true;
         }
         false
@@ -343,22 +339,22 @@ impl<'a> Portfolio<'a> {
         let failed = match outcome {
             Ok(()) => false,
             Err(e) => {
-                self.errors.insert(name.into(), e.to_string().into());
+                self.error(name, e.to_string());
                 true
             }
         };
         match sub.proof() {
-            Proof::Optimal if self.proved_by.is_none() => {
-                self.proved_by = Some(name);
+            Proof::Optimal if self.stats.proved_by.is_none() => {
+                self.stats.proved_by = Some(name);
                 self.ctx.prove_optimal();
             }
             Proof::Infeasible if self.ctx.best_cost().is_none() => {
-                self.proved_by = Some(name);
+                self.stats.proved_by = Some(name);
                 self.ctx.prove_infeasible();
             }
             Proof::Infeasible => {
-                self.errors.insert(
-                    name.into(),
+                self.error(
+                    name,
                     "claimed infeasibility although a plan is known".into(),
                 );
             }

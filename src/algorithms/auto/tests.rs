@@ -109,7 +109,7 @@ fn members(settings: &Settings, extra: &[&'static dyn Solver]) -> Vec<Member> {
     let mut registry = vec![crate::algorithms::find("pp").unwrap()];
     registry.extend_from_slice(extra);
     let names: Vec<&str> = registry.iter().map(|s| s.name()).collect();
-    let mut skipped = Map::new();
+    let mut skipped = BTreeMap::new();
     choose_members(&names.join(","), &registry, 2, 0.8, settings, &mut skipped).unwrap()
 }
 
@@ -121,7 +121,15 @@ impl Solver for Fixed {
         &Auto::DECLARATION
     }
     fn solve(&self, p: &Problem, s: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
-        portfolio(p, s, ctx, &members(s, &self.0), Map::new(), self.1, 2.0)
+        portfolio(
+            p,
+            s,
+            ctx,
+            &members(s, &self.0),
+            BTreeMap::new(),
+            self.1,
+            2.0,
+        )
     }
 }
 
@@ -232,7 +240,7 @@ fn chosen(spec: &str, agents: usize, objective: Objective) -> Result<Vec<&'stati
         objective,
         ..settings(1)
     };
-    let mut skipped = Map::new();
+    let mut skipped = BTreeMap::new();
     choose_members(spec, &registry, agents, 0.8, &s, &mut skipped)
         .map(|m| m.iter().map(|m| m.solver.name()).collect())
         .map_err(|e| e.to_string())
@@ -270,7 +278,7 @@ fn members_are_chosen_by_their_capabilities() {
 
 #[test]
 fn the_registry_default_is_pp_ismarrt_and_two_optimal_searches() {
-    let mut skipped = Map::new();
+    let mut skipped = BTreeMap::new();
     let s = settings(1);
     let names = |m: Vec<Member>| m.iter().map(|m| m.solver.name()).collect::<Vec<_>>();
     let all = choose_members("all", crate::algorithms::REGISTRY, 5, 0.8, &s, &mut skipped).unwrap();
@@ -295,13 +303,13 @@ fn the_registry_default_is_pp_ismarrt_and_two_optimal_searches() {
         &mut skipped,
     );
     assert_eq!(names(m.unwrap()), ["pp"]);
-    assert!(skipped["ja"].as_str().unwrap().contains("at most 255"));
+    assert!(skipped["ja"].contains("at most 255"));
     assert!(skipped.len() == 1, "{skipped:?}");
 }
 
 #[test]
 fn the_retimed_search_is_a_member_only_between_one_over_root_two_and_one() {
-    let mut skipped = Map::new();
+    let mut skipped = BTreeMap::new();
     let s = settings(1);
     let names = |sep: f64| {
         let m = choose_members(
@@ -310,7 +318,7 @@ fn the_retimed_search_is_a_member_only_between_one_over_root_two_and_one() {
             300,
             sep,
             &s,
-            &mut Map::new(),
+            &mut BTreeMap::new(),
         );
         m.unwrap()
             .iter()

@@ -19,6 +19,7 @@ use std::collections::BinaryHeap;
 
 use crate::model::{Cell, Objective, Plan, Problem};
 use crate::search::spacetime::{Free, Mode, PathOutcome, PathPlanner, PathQuery, PathTable};
+use crate::solver::stats::CbsStats;
 use crate::solver::{SolveContext, SolveError, StopCheck};
 
 use super::conflict::{Cardinality, Conflict, first_conflict};
@@ -58,9 +59,11 @@ struct CtNode {
     conflicts: Vec<Conflict>,
 }
 
-/// The counters reported in `stats`.
+/// The counters reported in `stats`, as [`CbsStats`].
 #[derive(Default, Debug)]
 struct CbsCounters {
+    /// The root's cost, once it is planned.
+    root_cost: Option<u64>,
     generated: u64,
     expanded: u64,
     low_level_calls: u64,
@@ -179,7 +182,7 @@ impl<'a> CbsSearch<'a> {
                 }
             }
         }
-        ctx.set_stat("root_cost", cost);
+        self.n.root_cost = Some(cost);
         self.add_node(
             CtNode {
                 parent: u32::MAX,
@@ -543,16 +546,19 @@ impl<'a> CbsSearch<'a> {
 
     fn report(&self, ctx: &SolveContext) {
         let n = &self.n;
-        ctx.set_stat("ct_generated", n.generated);
-        ctx.set_stat("ct_expanded", n.expanded);
-        ctx.set_stat("low_level_calls", n.low_level_calls);
-        ctx.set_stat("low_level_expansions", self.low.expansions);
-        ctx.set_stat("low_level_peak_nodes", self.low.peak_nodes as u64);
-        ctx.set_stat("bypasses", n.bypasses);
-        ctx.set_stat("mdds", n.mdds);
-        ctx.set_stat("split_cardinal", n.cardinal);
-        ctx.set_stat("split_semi_cardinal", n.semi_cardinal);
-        ctx.set_stat("split_non_cardinal", n.non_cardinal);
-        ctx.set_stat("h_raised", n.h_raised);
+        ctx.record(&CbsStats {
+            root_cost: n.root_cost,
+            ct_generated: n.generated,
+            ct_expanded: n.expanded,
+            low_level_calls: n.low_level_calls,
+            low_level_expansions: self.low.expansions,
+            low_level_peak_nodes: self.low.peak_nodes as u64,
+            bypasses: n.bypasses,
+            mdds: n.mdds,
+            split_cardinal: n.cardinal,
+            split_semi_cardinal: n.semi_cardinal,
+            split_non_cardinal: n.non_cardinal,
+            h_raised: n.h_raised,
+        });
     }
 }

@@ -74,6 +74,7 @@ use std::time::Instant;
 
 use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
+use crate::solver::stats::{GuideStats, LacamStats, StoppedBy};
 use crate::solver::{
     Algorithm, Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext,
     SolveError, StopCheck,
@@ -263,12 +264,12 @@ pub(super) fn search(
         });
         let guide_stop = half_time.as_mut().unwrap_or(&mut stop);
         let (guide, report) = Guide::build(problem, rule, &dist, margin, &mut rng, guide_stop);
-        ctx.set_stat("guide_passes", u64::from(report.passes));
-        ctx.set_stat("guide_conflicts", report.conflicts);
-        ctx.set_stat("guide_ms", millis(built.elapsed()));
-        if report.cut_short {
-            ctx.set_stat("guide_cut_short", true);
-        }
+        ctx.record(&GuideStats {
+            guide_passes: u64::from(report.passes),
+            guide_conflicts: report.conflicts,
+            guide_ms: millis(built.elapsed()),
+            guide_cut_short: report.cut_short,
+        });
         if stop.now() {
             return Ok(None);
         }
@@ -286,20 +287,20 @@ pub(super) fn search(
     let outcome = search.run(&mut stop, max_nodes, memory, |s| {
         s.plan(give_up).is_none_or(&mut on_plan)
     });
-    ctx.set_stat("configurations", search.configurations() as u64);
-    ctx.set_stat("constraints", search.constraint_count() as u64);
-    ctx.set_stat("expansions", search.counters.expansions);
     let [by_constraint, stuck, invalid] = search.pibt_fails();
-    ctx.set_stat("pibt_failures", search.counters.pibt_failures);
-    ctx.set_stat("pibt_failures_constraint", by_constraint);
-    ctx.set_stat("pibt_failures_stuck", stuck);
-    ctx.set_stat("pibt_failures_invalid", invalid);
-    ctx.set_stat("rewired", search.counters.rewired);
-    ctx.set_stat("min_h", search.counters.min_h);
-    ctx.set_stat("memory_bytes", search.bytes() as u64);
-    if search.memory_capped {
-        ctx.set_stat("stopped_by", "memory");
-    }
+    ctx.record(&LacamStats {
+        configurations: search.configurations() as u64,
+        constraints: search.constraint_count() as u64,
+        expansions: search.counters.expansions,
+        pibt_failures: search.counters.pibt_failures,
+        pibt_failures_constraint: by_constraint,
+        pibt_failures_stuck: stuck,
+        pibt_failures_invalid: invalid,
+        rewired: search.counters.rewired,
+        min_h: search.counters.min_h,
+        memory_bytes: search.bytes() as u64,
+        stopped_by: search.memory_capped.then_some(StoppedBy::Memory),
+    });
     Ok((outcome == SearchOutcome::Exhausted).then(|| Exhausted {
         goal_cost: search.goal_cost(),
     }))

@@ -31,6 +31,7 @@ pub mod size;
 mod warm;
 pub mod worker;
 
+use std::collections::BTreeMap;
 use std::sync::Barrier;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -38,6 +39,7 @@ use parking_lot::Mutex;
 
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
+use crate::solver::stats::LnsStats;
 use crate::solver::{
     Algorithm, Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext,
     SolveError, StopCheck,
@@ -129,12 +131,15 @@ impl Algorithm for Lns {
                 SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
             })?;
         }
-        ctx.set_stat("warm_start_cost", ctx.objective_of(&plan));
         let threads = match settings.threads {
             0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
             t => t,
         };
-        ctx.set_stat("threads", threads);
+        ctx.record(&LnsStats {
+            warm_start_cost: Some(ctx.objective_of(&plan)),
+            threads: Some(threads),
+            ..LnsStats::default()
+        });
         let cfg = LnsConfig {
             problem,
             settings,
@@ -229,35 +234,35 @@ impl LnsConfig<'_> {
             }
         }
         let sum = |f: &dyn Fn(&ThreadOutcome) -> u64| outcomes.iter().map(f).sum::<u64>();
-        let ctx = self.ctx;
-        ctx.add_stat("lns_iterations", sum(&|o| o.iterations));
-        ctx.add_stat("lns_expansions", sum(&|o| o.expansions));
-        // Every thread replays the same changes: thread 0's count is the number kept.
-        ctx.add_stat("lns_merged", outcomes[0].merged);
         let by = |f: &dyn Fn(&ThreadOutcome) -> [u64; 3]| -> Vec<u64> {
             (0..3)
                 .map(|h| outcomes.iter().map(|o| f(o)[h]).sum())
                 .collect()
         };
-        ctx.set_stat("lns_neighbourhoods", by(&|o| o.used));
-        // Iterations per neighbourhood size, over all threads: `{"2": n, "4": m, …}`.
-        let mut sizes = serde_json::Map::new();
+        // Iterations per neighbourhood size, over all threads.
+        let mut sizes = BTreeMap::new();
         for o in &outcomes {
             for &(size, n) in &o.sizes {
-                let e = sizes.entry(size.to_string()).or_insert(0u64.into());
-                *e = (e.as_u64().unwrap_or(0) + n).into();
+                *sizes.entry(size.to_string()).or_insert(0) += n;
             }
         }
-        ctx.set_stat("lns_sizes", sizes);
-        ctx.set_stat("lns_improving", by(&|o| o.improved));
-        ctx.set_stat(
-            "lns_weights",
-            outcomes[0]
-                .weights
-                .iter()
-                .map(|w| (w * 1e3).round() / 1e3)
-                .collect::<Vec<f64>>(),
-        );
+        self.ctx.record(&LnsStats {
+            lns_iterations: Some(sum(&|o| o.iterations)),
+            lns_expansions: Some(sum(&|o| o.expansions)),
+            // Every thread replays the same changes: thread 0's count is the number kept.
+            lns_merged: Some(outcomes[0].merged),
+            lns_neighbourhoods: Some(by(&|o| o.used)),
+            lns_sizes: Some(sizes),
+            lns_improving: Some(by(&|o| o.improved)),
+            lns_weights: Some(
+                outcomes[0]
+                    .weights
+                    .iter()
+                    .map(|w| (w * 1e3).round() / 1e3)
+                    .collect(),
+            ),
+            ..LnsStats::default()
+        });
     }
 
     /// The meeting of thread `w` with the others' deposits in `set`: its plan becomes the

@@ -2,6 +2,7 @@
 //! parameter names, found on the calling thread.
 
 use crate::model::{Plan, Problem};
+use crate::solver::stats::LnsStats;
 use crate::solver::{
     Algorithm, Proof, Settings, SolveContext, SolveError, Solver, SubRun, check_settings,
 };
@@ -25,11 +26,17 @@ pub(super) fn warm_start(
     name: &str,
 ) -> Result<Option<(Plan, bool)>, SolveError> {
     if let Some(plan) = ctx.best_plan() {
-        ctx.set_stat("warm_start", "incumbent");
+        ctx.record(&LnsStats {
+            warm_start: Some("incumbent"),
+            ..LnsStats::default()
+        });
         return Ok(Some((plan, true)));
     }
     let solver = crate::algorithms::find(name)?;
-    ctx.set_stat("warm_start", solver.name());
+    ctx.record(&LnsStats {
+        warm_start: Some(solver.name()),
+        ..LnsStats::default()
+    });
     let plan = if solver.name() == "pp" {
         // pp's fixed first order, deterministic and unoffered.
         crate::algorithms::pp::first_plan(problem, ctx, settings)

@@ -68,6 +68,7 @@ use crate::solver::{
     Algorithm, Capabilities, Declaration, Incumbent, Settings, SolveContext, SolveError,
 };
 
+use crate::solver::stats::RrtStats;
 pub use config::Sampling;
 use config::{RrtConfig, WarmStart};
 use planner::{RrtCounters, RrtStar, Sharing};
@@ -115,9 +116,7 @@ pub fn solve_from(
     initial: Option<&Plan>,
 ) -> Result<(), SolveError> {
     let cfg = RrtConfig::from_settings(problem, settings, sampling)?;
-    for (k, v) in cfg.to_stats() {
-        ctx.set_stat(&k, v);
-    }
+    ctx.record(&cfg.to_stats());
     let incumbent = match (initial, cfg.warm_start) {
         (None, WarmStart::Incumbent) => ctx.best_plan(),
         (None, WarmStart::Pp) => {
@@ -135,7 +134,6 @@ pub fn solve_from(
         validate(problem.instance(), plan).map_err(|e| {
             SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
         })?;
-        ctx.set_stat("warm_start_cost", ctx.objective_of(plan));
     }
     let sampler = Sampler::new(problem, &cfg);
     let restarts = settings.restarts.max(1);
@@ -147,10 +145,7 @@ pub fn solve_from(
     }
     .min(restarts)
     .max(1);
-    ctx.set_stat("threads", workers);
-    ctx.set_stat("sharing", if batched { "batch" } else { "live" });
     let hashed = cfg.hashed_index(problem.num_agents());
-    ctx.set_stat("index_used", if hashed { "hash" } else { "linear" });
     let rounds = Rounds::new(restarts);
     let start = Instant::now();
     let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> RrtCounters {
@@ -253,33 +248,28 @@ pub fn solve_from(
     for c in &results {
         add(&mut total, c);
     }
-    ctx.set_stat("iterations", total.iterations);
-    ctx.set_stat("tree_vertices", total.tree_vertices);
-    ctx.set_stat("failed_extensions", total.failed_extensions);
-    ctx.set_stat("duplicates", total.duplicates);
-    ctx.set_stat("pruned", total.pruned);
-    ctx.set_stat("connections", total.connections);
-    ctx.set_stat("rewires", total.rewires);
-    ctx.set_stat("reseeds", total.reseeds);
-    ctx.set_stat("tree_bytes", total.tree_bytes);
-    if cfg.shortcut {
-        ctx.set_stat("shortcuts", total.shortcuts);
-        ctx.set_stat("shortcut_gain", total.shortcut_gain);
-        ctx.set_stat(
-            "shortcut_ms",
-            crate::units::round_ms(total.shortcut_us as f64 / 1e3),
-        );
-    }
-    if total.node_cap {
-        ctx.set_stat("node_cap_reached", true);
-    }
     let secs = start.elapsed().as_secs_f64();
-    if secs > 0.0 {
-        ctx.set_stat(
-            "iterations_per_s",
-            (total.iterations as f64 / secs).round() as u64,
-        );
-    }
+    let shortcut = cfg.shortcut;
+    ctx.record(&RrtStats {
+        warm_start_cost: initial.map(|plan| ctx.objective_of(plan)),
+        threads: workers,
+        sharing: if batched { "batch" } else { "live" },
+        index_used: if hashed { "hash" } else { "linear" },
+        iterations: total.iterations,
+        tree_vertices: total.tree_vertices,
+        failed_extensions: total.failed_extensions,
+        duplicates: total.duplicates,
+        pruned: total.pruned,
+        connections: total.connections,
+        rewires: total.rewires,
+        reseeds: total.reseeds,
+        tree_bytes: total.tree_bytes,
+        shortcuts: shortcut.then_some(total.shortcuts),
+        shortcut_gain: shortcut.then_some(total.shortcut_gain),
+        shortcut_ms: shortcut.then(|| crate::units::round_ms(total.shortcut_us as f64 / 1e3)),
+        node_cap_reached: total.node_cap,
+        iterations_per_s: (secs > 0.0).then(|| (total.iterations as f64 / secs).round() as u64),
+    });
     Ok(())
 }
 

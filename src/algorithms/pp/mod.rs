@@ -45,6 +45,7 @@
 mod orders;
 
 use crate::model::{Cell, Objective, Plan, Problem, trim_final_waits};
+use crate::solver::stats::PpStats;
 use crate::solver::{
     Algorithm, Capabilities, Declaration, Incumbent, Param, ParamKind, Settings, SolveContext,
     SolveError, StopCheck,
@@ -259,14 +260,16 @@ impl<'a> PriorityPlanner<'a> {
         OrderOutcome::Planned
     }
 
-    /// Adds this run's counters to the run's `stats`.
+    /// Records this run's counters in the run's `stats`.
     fn report(&self, ctx: &SolveContext) {
-        ctx.add_stat("orders_tried", self.orders.tried() as u64);
-        ctx.add_stat("orders_planned", self.planned);
-        ctx.add_stat("orders_failed", self.failed);
-        ctx.add_stat("orders_pruned", self.pruned);
-        ctx.add_stat("expansions", self.searcher.expansions);
-        ctx.set_stat("peak_nodes", self.searcher.peak_nodes as u64);
-        ctx.set_stat("all_orders_tried", self.orders.exhausted());
+        ctx.record(&PpStats {
+            orders_tried: self.orders.tried() as u64,
+            orders_planned: self.planned,
+            orders_failed: self.failed,
+            orders_pruned: self.pruned,
+            expansions: self.searcher.expansions,
+            peak_nodes: self.searcher.peak_nodes as u64,
+            all_orders_tried: self.orders.exhausted(),
+        });
     }
 }

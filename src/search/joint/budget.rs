@@ -4,11 +4,12 @@
 //! cancel flag and the expansion budget (`settings.max_iterations`) belong to the solve: one
 //! [`Budget`] is threaded through all of them, polling the run's [`StopCheck`].
 
+use crate::solver::stats::{JointStats, StoppedBy};
 use crate::solver::{SolveContext, StopCheck};
 
-/// Counters of a solve's searches, reported in `stats`.
+/// Counters of a solve's searches, reported in `stats` as [`JointStats`].
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Stats {
+pub struct JointCounters {
     /// Searches run.
     pub searches: u64,
     /// States expanded.
@@ -32,7 +33,7 @@ pub struct Budget<'r> {
     /// The most a closed-set growth has cost per slot: predicts the next one's cost.
     pub(super) grow_ns_per_slot: f64,
     /// What the searches did.
-    pub stats: Stats,
+    pub stats: JointCounters,
 }
 
 impl<'r> Budget<'r> {
@@ -42,7 +43,7 @@ impl<'r> Budget<'r> {
             ctx,
             stop: StopCheck::new(ctx, max_expansions),
             grow_ns_per_slot: 2.0,
-            stats: Stats::default(),
+            stats: JointCounters::default(),
         }
     }
 
@@ -74,13 +75,17 @@ impl<'r> Budget<'r> {
         self.stats.expansions += 1;
         self.stop.iteration()
     }
-    /// Writes the counters into the run's `stats`.
-    pub fn report(&self) {
+    /// Records the counters in the run's `stats`, with `stopped_by` when a cap of the
+    /// searches' own ended the solve.
+    pub fn report(&self, stopped_by: Option<StoppedBy>) {
         let s = &self.stats;
-        self.ctx.set_stat("searches", s.searches);
-        self.ctx.set_stat("expansions", s.expansions);
-        self.ctx.set_stat("generated", s.generated);
-        self.ctx.set_stat("max_stored_states", s.max_stored);
-        self.ctx.set_stat("max_closed_set_mb", s.max_bytes >> 20);
+        self.ctx.record(&JointStats {
+            searches: s.searches,
+            expansions: s.expansions,
+            generated: s.generated,
+            max_stored_states: s.max_stored,
+            max_closed_set_mb: s.max_bytes >> 20,
+            stopped_by,
+        });
     }
 }

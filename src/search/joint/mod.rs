@@ -39,11 +39,12 @@ pub mod budget;
 pub mod search;
 pub mod table;
 
-pub use budget::{Budget, Stats};
+pub use budget::{Budget, JointCounters};
 pub use search::{Expansion, Found, GroupOutcome, GroupQuery, GroupSearch, MAX_GROUP};
 
 use crate::search::spacetime::PathTable;
 
+use crate::solver::stats::StoppedBy;
 use crate::solver::{Capabilities, Declaration, Settings, SolveError};
 
 /// What every solver built on this search declares (each adds the agent counts it is meant
@@ -99,15 +100,14 @@ pub fn solve_whole(
     };
     let none = PathTable::new(problem.grid(), problem.rule());
     let outcome = search.search(&query, &none, &none, &mut budget);
-    budget.report();
+    budget.report(matches!(outcome, GroupOutcome::NodeLimit).then_some(StoppedBy::MaxNodes));
     match outcome {
         GroupOutcome::Found(found) => {
             ctx.offer(crate::model::Plan::new(found.paths));
             ctx.prove_optimal();
         }
         GroupOutcome::Exhausted => ctx.prove_infeasible(),
-        GroupOutcome::NodeLimit => ctx.set_stat("stopped_by", "max_nodes"),
-        GroupOutcome::Stopped => {}
+        GroupOutcome::NodeLimit | GroupOutcome::Stopped => {}
         GroupOutcome::TooLarge => return Err(too_large(agents.len())),
     }
     Ok(())

@@ -8,9 +8,8 @@
 
 use std::str::FromStr;
 
-use serde_json::{Map, Value};
-
 use crate::model::Problem;
+use crate::solver::stats::RrtConfigStats;
 use crate::solver::{Settings, SolveError};
 
 pub mod params;
@@ -273,39 +272,32 @@ impl RrtConfig {
         })
     }
 
-    /// The configuration as `stats` entries, every parameter with its effective value.
-    pub fn to_stats(&self) -> Map<String, Value> {
-        let mut m = Map::new();
-        let mut put = |k: &str, v: Value| {
-            m.insert(k.into(), v);
-        };
-        put("sampling", self.sampling.name().into());
-        put(PRESET.name, self.preset.name().into());
-        put(P_GOAL.name, self.p_goal.into());
-        put(MAX_STEPS.name, self.max_steps.into());
-        if self.sampling == Sampling::Informed {
-            put(SIGMA.name, self.sigma.into());
-            put(P_UNIFORM.name, self.p_uniform.into());
+    /// The configuration as stats: every parameter with its effective value.
+    pub fn to_stats(&self) -> RrtConfigStats {
+        let informed = self.sampling == Sampling::Informed;
+        let radius = self.neighbours == Neighbours::Radius;
+        RrtConfigStats {
+            sampling: self.sampling.name(),
+            preset: self.preset.name(),
+            p_goal: self.p_goal,
+            max_steps: self.max_steps,
+            sigma: informed.then_some(self.sigma),
+            p_uniform: informed.then_some(self.p_uniform),
+            neighbours: self.neighbours.name(),
+            gamma: radius.then_some(self.gamma),
+            eta: radius.then_some(self.eta),
+            heuristic: self.heuristic.name(),
+            index: self.index.name(),
+            prune: self.prune,
+            informed: self.informed,
+            goal_rewire: self.goal_rewire,
+            goal_connect: self.goal_connect,
+            shortcut: self.shortcut,
+            rewire: self.rewire.name(),
+            steer_wait: self.steer_wait.name(),
+            warm_start: self.warm_start.name(),
+            reseed_after: self.reseed_after,
+            stop_at_first: self.stop_at_first,
         }
-        put(NEIGHBOURS.name, self.neighbours.name().into());
-        if self.neighbours == Neighbours::Radius {
-            put(GAMMA.name, self.gamma.into());
-            put(ETA.name, self.eta.into());
-        }
-        put(HEURISTIC.name, self.heuristic.name().into());
-        put(INDEX.name, self.index.name().into());
-        put(PRUNE.name, self.prune.into());
-        put(INFORMED.name, self.informed.into());
-        put(GOAL_REWIRE.name, self.goal_rewire.into());
-        put(GOAL_CONNECT_MARRT.name, self.goal_connect.into());
-        put(SHORTCUT.name, self.shortcut.into());
-        put(REWIRE.name, self.rewire.name().into());
-        put(STEER_WAIT_MARRT.name, self.steer_wait.name().into());
-        put(WARM_START.name, self.warm_start.name().into());
-        put(RESEED_AFTER.name, self.reseed_after.into());
-        if self.stop_at_first {
-            put(STOP_AT_FIRST.name, true.into());
-        }
-        m
     }
 }
