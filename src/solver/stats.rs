@@ -308,9 +308,9 @@ pub struct RrtConfigStats {
     pub stop_at_first: bool,
 }
 
-/// MA-RRT\*'s and isMA-RRT\*'s search (`marrt`, `ismarrt`), summed over the restarts.
+/// How MA-RRT\* and isMA-RRT\* ran (`marrt`, `ismarrt`).
 #[derive(Serialize, Default, Debug)]
-pub struct RrtStats {
+pub struct RrtRunStats {
     /// The warm-start plan's objective value, when the tree started from one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub warm_start_cost: Option<u64>,
@@ -320,39 +320,79 @@ pub struct RrtStats {
     pub sharing: &'static str,
     /// The nearest-neighbour index used: `hash` or `linear`.
     pub index_used: &'static str,
-    /// Iterations run.
-    pub iterations: u64,
-    /// Vertices in the final trees.
-    pub tree_vertices: u64,
-    /// Extensions that did not make even one step.
-    pub failed_extensions: u64,
-    /// Extensions that ended on a state already in the tree.
-    pub duplicates: u64,
-    /// New states skipped because they could not beat the best plan.
-    pub pruned: u64,
-    /// Greedy connections attempted.
-    pub connections: u64,
-    /// Successful rewirings.
-    pub rewires: u64,
-    /// Fresh trees started because no solution had been found.
-    pub reseeds: u64,
-    /// Bytes held by the trees' arrays at the end.
-    pub tree_bytes: u64,
-    /// Plans shortened by the shortcut step (with `shortcut=true`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub shortcuts: Option<u64>,
-    /// Cost the shortcut step removed (with `shortcut=true`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub shortcut_gain: Option<u64>,
-    /// Milliseconds spent in the shortcut step (with `shortcut=true`).
+    /// Milliseconds spent in the shortcut step, over the restarts (with `shortcut=true`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shortcut_ms: Option<f64>,
-    /// Present (`true`) when the node cap ended a restart.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    pub node_cap_reached: bool,
     /// Iterations per second of wall time, when any time passed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub iterations_per_s: Option<u64>,
+}
+
+/// MA-RRT\*'s and isMA-RRT\*'s search counters (`marrt`, `ismarrt`): one restart's as it
+/// runs, their sum ([`RrtStats::add`]) on the line.
+#[derive(Serialize, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RrtStats {
+    /// Iterations run.
+    pub iterations: u64,
+    /// Vertices in the final tree.
+    pub tree_vertices: u64,
+    /// Extensions that did not make even one step.
+    pub failed_extensions: u64,
+    /// Extensions that ended on a state already in the tree (which was then improved).
+    pub duplicates: u64,
+    /// New states skipped because they could not beat the best plan.
+    pub pruned: u64,
+    /// Greedy connections attempted (choose-parent and rewire).
+    pub connections: u64,
+    /// Successful rewirings (including new parents of improved vertices).
+    pub rewires: u64,
+    /// Bytes held by the tree's arrays at the end (the largest restart's, summed).
+    pub tree_bytes: u64,
+    /// Fresh trees started because no solution had been found (see `reseed_after`).
+    pub reseeds: u64,
+    /// Plans shortened by the shortcut step (with `shortcut=true`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shortcuts: Option<u64>,
+    /// Cost removed by the shortcut step, summed over the plans it shortened (with
+    /// `shortcut=true`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shortcut_gain: Option<u64>,
+    /// Microseconds spent in the shortcut step: not a key of its own, it is written as
+    /// [`RrtRunStats::shortcut_ms`].
+    #[serde(skip)]
+    pub shortcut_us: u64,
+    /// Present (`true`) when the node cap ended a restart.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub node_cap_reached: bool,
+}
+
+impl RrtStats {
+    /// The counters before a restart runs: the shortcut's count from 0 when it shortcuts.
+    pub fn new(shortcut: bool) -> RrtStats {
+        RrtStats {
+            shortcuts: shortcut.then_some(0),
+            shortcut_gain: shortcut.then_some(0),
+            ..RrtStats::default()
+        }
+    }
+
+    /// Adds another restart's counters (the tree's bytes: the larger).
+    pub fn add(&mut self, other: &RrtStats) {
+        let sum = |a: Option<u64>, b: Option<u64>| a.zip(b).map(|(a, b)| a + b).or(a).or(b);
+        self.iterations += other.iterations;
+        self.tree_vertices += other.tree_vertices;
+        self.failed_extensions += other.failed_extensions;
+        self.duplicates += other.duplicates;
+        self.pruned += other.pruned;
+        self.connections += other.connections;
+        self.rewires += other.rewires;
+        self.tree_bytes = self.tree_bytes.max(other.tree_bytes);
+        self.reseeds += other.reseeds;
+        self.shortcuts = sum(self.shortcuts, other.shortcuts);
+        self.shortcut_gain = sum(self.shortcut_gain, other.shortcut_gain);
+        self.shortcut_us += other.shortcut_us;
+        self.node_cap_reached |= other.node_cap_reached;
+    }
 }
 
 /// The sequential baseline (`seq`).
@@ -463,6 +503,7 @@ pub const WRITERS: &[(&str, &[StatsType])] = &[
         "marrt",
         &[
             stats_type!(RrtConfigStats),
+            stats_type!(RrtRunStats),
             stats_type!(RrtStats),
             stats_type!(PpStats),
         ],
@@ -471,6 +512,7 @@ pub const WRITERS: &[(&str, &[StatsType])] = &[
         "ismarrt",
         &[
             stats_type!(RrtConfigStats),
+            stats_type!(RrtRunStats),
             stats_type!(RrtStats),
             stats_type!(PpStats),
         ],

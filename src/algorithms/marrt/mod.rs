@@ -68,10 +68,10 @@ use crate::solver::{
     Algorithm, Capabilities, Declaration, Incumbent, Settings, SolveContext, SolveError,
 };
 
-use crate::solver::stats::RrtStats;
+use crate::solver::stats::{RrtRunStats, RrtStats};
 pub use config::Sampling;
 use config::{RrtConfig, WarmStart};
-use planner::{RrtCounters, RrtStar, Sharing};
+use planner::{RrtStar, Sharing};
 use restarts::{Rounds, spare_cpu_only};
 use sampler::Sampler;
 
@@ -148,7 +148,7 @@ pub fn solve_from(
     let hashed = cfg.hashed_index(problem.num_agents());
     let rounds = Rounds::new(restarts);
     let start = Instant::now();
-    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> RrtCounters {
+    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> RrtStats {
         // A restart's planner is built just before its first batch, so a worker's later
         // restarts cost nothing (allocation, page faults) before its first one has had its go.
         let mut mine: Vec<(usize, Option<RrtStar>)> =
@@ -198,13 +198,13 @@ pub fn solve_from(
                 bound = rounds.end_round(ctx, &mut deposits);
             }
         }
-        let mut total = RrtCounters::default();
+        let mut total = RrtStats::default();
         for p in mine.iter().filter_map(|(_, p)| p.as_ref()) {
-            add(&mut total, &p.counters);
+            total.add(&p.counters);
         }
         total
     };
-    let results: Vec<RrtCounters> = if workers == 1 {
+    let results: Vec<RrtStats> = if workers == 1 {
         vec![worker(0, &mut || {})]
     } else if settings.threads == 0 {
         (0..workers)
@@ -244,47 +244,23 @@ pub fn solve_from(
             v
         })
     };
-    let mut total = RrtCounters::default();
+    // Summed from the counters of a restart that has not run, so that the shortcut's
+    // counts are there (zero) even when none ran.
+    let mut total = RrtStats::new(cfg.shortcut);
     for c in &results {
-        add(&mut total, c);
+        total.add(c);
     }
     let secs = start.elapsed().as_secs_f64();
-    let shortcut = cfg.shortcut;
-    ctx.record(&RrtStats {
+    ctx.record(&RrtRunStats {
         warm_start_cost: initial.map(|plan| ctx.objective_of(plan)),
         threads: workers,
         sharing: if batched { "batch" } else { "live" },
         index_used: if hashed { "hash" } else { "linear" },
-        iterations: total.iterations,
-        tree_vertices: total.tree_vertices,
-        failed_extensions: total.failed_extensions,
-        duplicates: total.duplicates,
-        pruned: total.pruned,
-        connections: total.connections,
-        rewires: total.rewires,
-        reseeds: total.reseeds,
-        tree_bytes: total.tree_bytes,
-        shortcuts: shortcut.then_some(total.shortcuts),
-        shortcut_gain: shortcut.then_some(total.shortcut_gain),
-        shortcut_ms: shortcut.then(|| crate::units::round_ms(total.shortcut_us as f64 / 1e3)),
-        node_cap_reached: total.node_cap,
+        shortcut_ms: cfg
+            .shortcut
+            .then(|| crate::units::round_ms(total.shortcut_us as f64 / 1e3)),
         iterations_per_s: (secs > 0.0).then(|| (total.iterations as f64 / secs).round() as u64),
     });
+    ctx.record(&total);
     Ok(())
-}
-
-fn add(total: &mut RrtCounters, c: &RrtCounters) {
-    total.iterations += c.iterations;
-    total.tree_vertices += c.tree_vertices;
-    total.failed_extensions += c.failed_extensions;
-    total.duplicates += c.duplicates;
-    total.pruned += c.pruned;
-    total.connections += c.connections;
-    total.rewires += c.rewires;
-    total.reseeds += c.reseeds;
-    total.shortcuts += c.shortcuts;
-    total.shortcut_gain += c.shortcut_gain;
-    total.shortcut_us += c.shortcut_us;
-    total.tree_bytes = total.tree_bytes.max(c.tree_bytes);
-    total.node_cap |= c.node_cap;
 }

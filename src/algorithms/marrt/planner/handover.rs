@@ -37,8 +37,8 @@ impl RrtStar<'_> {
             self.counters.shortcut_us += t.elapsed().as_micros() as u64;
             short.map(|s| {
                 let sc = s.objective(Objective::Cost, &self.problem.instance().goals());
-                self.counters.shortcuts += 1;
-                self.counters.shortcut_gain += c - sc;
+                *self.counters.shortcuts.get_or_insert(0) += 1;
+                *self.counters.shortcut_gain.get_or_insert(0) += c - sc;
                 (s, sc)
             })
         } else {

@@ -48,6 +48,7 @@
 
 use crate::model::{Cell, Plan, Problem};
 use crate::rng::{Rng, rng_for};
+use crate::solver::stats::RrtStats;
 use crate::solver::{SolveContext, StopCheck};
 
 use super::config::{Neighbours, Rewire, RrtConfig};
@@ -57,37 +58,6 @@ use super::steer::{Edge, Reach, Steer};
 use super::tree::{NONE, Tree};
 
 mod handover;
-
-/// The counters of one restart, summed into `stats`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct RrtCounters {
-    /// Iterations run.
-    pub iterations: u64,
-    /// Vertices in the final tree.
-    pub tree_vertices: u64,
-    /// Extensions that did not make even one step.
-    pub failed_extensions: u64,
-    /// Extensions that ended on a state already in the tree (which was then improved).
-    pub duplicates: u64,
-    /// New states skipped because they could not beat the best plan.
-    pub pruned: u64,
-    /// Greedy connections attempted (choose-parent and rewire).
-    pub connections: u64,
-    /// Successful rewirings (including new parents of improved vertices).
-    pub rewires: u64,
-    /// Bytes held by the tree's arrays at the end (the largest over restarts when summed).
-    pub tree_bytes: u64,
-    /// Fresh trees started because no solution had been found (see `reseed_after`).
-    pub reseeds: u64,
-    /// Plans shortened by the shortcut step.
-    pub shortcuts: u64,
-    /// Cost removed by the shortcut step, summed over the plans it shortened.
-    pub shortcut_gain: u64,
-    /// Microseconds spent in the shortcut step.
-    pub shortcut_us: u64,
-    /// Whether the node cap ended the restart.
-    pub node_cap: bool,
-}
 
 /// How a restart learns the bound it prunes against and hands over its plans.
 pub enum Sharing<'r> {
@@ -137,8 +107,8 @@ pub struct RrtStar<'a> {
     since: u64,
     attempt: u64,
     done: bool,
-    /// RrtCounters of this restart.
-    pub counters: RrtCounters,
+    /// The counters of this restart.
+    pub counters: RrtStats,
 }
 
 impl<'a> RrtStar<'a> {
@@ -194,7 +164,7 @@ impl<'a> RrtStar<'a> {
             since: 0,
             attempt: 0,
             done: false,
-            counters: RrtCounters::default(),
+            counters: RrtStats::new(cfg.shortcut),
         };
         p.plant(initial);
         p
@@ -214,7 +184,7 @@ impl<'a> RrtStar<'a> {
                 break;
             }
             if self.tree.len() as u64 >= self.max_nodes {
-                self.counters.node_cap = true;
+                self.counters.node_cap_reached = true;
                 self.done = true;
                 break;
             }
