@@ -68,9 +68,10 @@ use crate::solver::{
     Algorithm, Capabilities, Declaration, Incumbent, Settings, SolveContext, SolveError,
 };
 
+use crate::solver::stats::{RrtRunStats, RrtStats};
 pub use config::Sampling;
 use config::{RrtConfig, WarmStart};
-use planner::{RrtCounters, RrtStar, Sharing};
+use planner::{RrtStar, Sharing};
 use restarts::{Rounds, spare_cpu_only};
 use sampler::Sampler;
 
@@ -115,9 +116,7 @@ pub fn solve_from(
     initial: Option<&Plan>,
 ) -> Result<(), SolveError> {
     let cfg = RrtConfig::from_settings(problem, settings, sampling)?;
-    for (k, v) in cfg.to_stats() {
-        ctx.set_stat(&k, v);
-    }
+    ctx.record(&cfg.to_stats());
     let incumbent = match (initial, cfg.warm_start) {
         (None, WarmStart::Incumbent) => ctx.best_plan(),
         (None, WarmStart::Pp) => {
@@ -135,7 +134,6 @@ pub fn solve_from(
         validate(problem.instance(), plan).map_err(|e| {
             SolveError::Settings(format!("the warm-start plan is not a solution: {e}"))
         })?;
-        ctx.set_stat("warm_start_cost", ctx.objective_of(plan));
     }
     let sampler = Sampler::new(problem, &cfg);
     let restarts = settings.restarts.max(1);
@@ -147,13 +145,10 @@ pub fn solve_from(
     }
     .min(restarts)
     .max(1);
-    ctx.set_stat("threads", workers);
-    ctx.set_stat("sharing", if batched { "batch" } else { "live" });
     let hashed = cfg.hashed_index(problem.num_agents());
-    ctx.set_stat("index_used", if hashed { "hash" } else { "linear" });
     let rounds = Rounds::new(restarts);
     let start = Instant::now();
-    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> RrtCounters {
+    let worker = |w: usize, after_first_pass: &mut dyn FnMut()| -> RrtStats {
         // A restart's planner is built just before its first batch, so a worker's later
         // restarts cost nothing (allocation, page faults) before its first one has had its go.
         let mut mine: Vec<(usize, Option<RrtStar>)> =
@@ -203,13 +198,13 @@ pub fn solve_from(
                 bound = rounds.end_round(ctx, &mut deposits);
             }
         }
-        let mut total = RrtCounters::default();
+        let mut total = RrtStats::default();
         for p in mine.iter().filter_map(|(_, p)| p.as_ref()) {
-            add(&mut total, &p.counters);
+            total.add(&p.counters);
         }
         total
     };
-    let results: Vec<RrtCounters> = if workers == 1 {
+    let results: Vec<RrtStats> = if workers == 1 {
         vec![worker(0, &mut || {})]
     } else if settings.threads == 0 {
         (0..workers)
@@ -249,52 +244,23 @@ pub fn solve_from(
             v
         })
     };
-    let mut total = RrtCounters::default();
+    // Summed from the counters of a restart that has not run, so that the shortcut's
+    // counts are there (zero) even when none ran.
+    let mut total = RrtStats::new(cfg.shortcut);
     for c in &results {
-        add(&mut total, c);
-    }
-    ctx.set_stat("iterations", total.iterations);
-    ctx.set_stat("tree_vertices", total.tree_vertices);
-    ctx.set_stat("failed_extensions", total.failed_extensions);
-    ctx.set_stat("duplicates", total.duplicates);
-    ctx.set_stat("pruned", total.pruned);
-    ctx.set_stat("connections", total.connections);
-    ctx.set_stat("rewires", total.rewires);
-    ctx.set_stat("reseeds", total.reseeds);
-    ctx.set_stat("tree_bytes", total.tree_bytes);
-    if cfg.shortcut {
-        ctx.set_stat("shortcuts", total.shortcuts);
-        ctx.set_stat("shortcut_gain", total.shortcut_gain);
-        ctx.set_stat(
-            "shortcut_ms",
-            crate::units::round_ms(total.shortcut_us as f64 / 1e3),
-        );
-    }
-    if total.node_cap {
-        ctx.set_stat("node_cap_reached", true);
+        total.add(c);
     }
     let secs = start.elapsed().as_secs_f64();
-    if secs > 0.0 {
-        ctx.set_stat(
-            "iterations_per_s",
-            (total.iterations as f64 / secs).round() as u64,
-        );
-    }
+    ctx.record(&RrtRunStats {
+        warm_start_cost: initial.map(|plan| ctx.objective_of(plan)),
+        threads: workers,
+        sharing: if batched { "batch" } else { "live" },
+        index_used: if hashed { "hash" } else { "linear" },
+        shortcut_ms: cfg
+            .shortcut
+            .then(|| crate::units::round_ms(total.shortcut_us as f64 / 1e3)),
+        iterations_per_s: (secs > 0.0).then(|| (total.iterations as f64 / secs).round() as u64),
+    });
+    ctx.record(&total);
     Ok(())
-}
-
-fn add(total: &mut RrtCounters, c: &RrtCounters) {
-    total.iterations += c.iterations;
-    total.tree_vertices += c.tree_vertices;
-    total.failed_extensions += c.failed_extensions;
-    total.duplicates += c.duplicates;
-    total.pruned += c.pruned;
-    total.connections += c.connections;
-    total.rewires += c.rewires;
-    total.reseeds += c.reseeds;
-    total.shortcuts += c.shortcuts;
-    total.shortcut_gain += c.shortcut_gain;
-    total.shortcut_us += c.shortcut_us;
-    total.tree_bytes = total.tree_bytes.max(c.tree_bytes);
-    total.node_cap |= c.node_cap;
 }
