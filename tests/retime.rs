@@ -240,13 +240,22 @@ fn settings(ms: u64) -> Settings {
 fn lacam_retime_and_auto_solve_a_crowded_room_at_0_8() {
     // 300 agents in room-32-32-4: auto without the retimed search found no plan in 10 s.
     let p: Problem = movingai_problem("room-32-32-4", 300, 0.8);
-    let mut once = settings(20_000);
-    once.params.insert("anytime".into(), "false".into());
-    let r = marrt::solve_by_name(&p, "lacam-retime", &once).unwrap();
-    assert_eq!(r.status, Status::Solved, "{:?}", r.error);
-    let r = marrt::solve_by_name(&p, "auto", &settings(3_000)).unwrap();
+    // The portfolio's first plan is lacam-retime's, and LNS improves on it. An iteration cap makes the
+    // schedule a function of the settings (members one after another), not of how fast the
+    // machine is; lacam under the rule, which would spend its whole cap here, is left out.
+    let mut capped = settings(120_000);
+    capped.max_iterations = Some(10_000);
+    capped
+        .params
+        .insert("members".into(), "lacam-retime,lns".into());
+    let r = marrt::solve_by_name(&p, "auto", &capped).unwrap();
     assert_eq!(r.status, Status::Solved, "{:?}", r.error);
     assert_eq!(r.stats["trace_by"][0], "lacam-retime");
+    assert!(
+        r.trace.len() >= 2,
+        "LNS improved on the retimed plan: {:?}",
+        r.trace
+    );
     // From 1 on it does not apply.
     let p = Problem::new(common::random_instance(1, 8, 8, 3, 0.0, 1.0));
     let r = marrt::solve_by_name(&p, "lacam-retime", &settings(1_000)).unwrap();
