@@ -262,3 +262,28 @@ fn lacam_retime_and_auto_solve_a_crowded_room_at_0_8() {
     assert_eq!(r.status, Status::Error);
     assert!(r.error.unwrap().contains("below 1"));
 }
+
+#[test]
+fn lacam_retime_tries_the_rule_itself_first_and_keeps_the_cheaper_plan() {
+    // 500 agents on empty-32-32 at 0.8: the quick search under the rule itself finds a plan
+    // there, cheaper than the classic plan retimed (whose crowd turns corners behind one
+    // another, a step lost each time). Iteration caps make both runs functions of their
+    // settings.
+    let p: Problem = movingai_problem("empty-32-32", 500, 0.8);
+    let run = |native_try: &str| {
+        let mut s = settings(120_000);
+        s.max_iterations = Some(20_000);
+        s.params.insert("native_try".into(), native_try.into());
+        let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
+        assert_eq!(r.status, Status::Solved, "native_try={native_try}: {:?}", r.error);
+        let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
+            .expect("a valid plan at 0.8");
+        assert_eq!(Some(metrics.cost), r.cost);
+        r.cost.unwrap()
+    };
+    let (tried, retimed) = (run("true"), run("false"));
+    assert!(
+        tried < retimed,
+        "trying the rule first: {tried}, the retimed classic plan: {retimed}"
+    );
+}

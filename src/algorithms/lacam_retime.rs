@@ -41,6 +41,8 @@
 //! warehouse with 1000 and empty-32-32 with 500; room-32-32-4 with 300 retimed to 154 561
 //! instead of 120 198; same report), so PIBT has no such rule.
 
+use std::time::Instant;
+
 use crate::model::{Objective, Problem, SeparationRule};
 use crate::search::retime::retime;
 use crate::solver::stats::RetimeStats;
@@ -48,7 +50,7 @@ use crate::solver::{
     Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
 };
 
-use super::lacam::{Exhausted, search, with_anytime};
+use super::lacam::{Ended, SearchMode, search, with_anytime};
 
 /// LaCAM\* under the classic rule, retimed to the instance's.
 pub struct LacamRetimed;
@@ -64,8 +66,21 @@ const ANYTIME: Param = Param {
            each cheaper one",
 };
 
-/// `lacam-retime`'s parameters: the search's, with its own `anytime`.
-const PARAMS: [Param; 7] = with_anytime(ANYTIME);
+/// Whether to try the rule itself first.
+const NATIVE_TRY: Param = Param {
+    name: "native_try",
+    default: "true",
+    kind: ParamKind::Bool,
+    help: "first a quick search under the rule itself (one PIBT draw per expansion, no guide \
+           paths, given up after 100 expansions without progress or a quarter of the time \
+           left); its plan, if any, is offered with the first retimed one, the cheaper first",
+};
+
+/// `lacam-retime`'s parameters: the search's, with its own `anytime`, and `native_try`.
+const PARAMS: [Param; 8] = {
+    let s = with_anytime(ANYTIME);
+    [s[0], s[1], s[2], s[3], s[4], s[5], s[6], NATIVE_TRY]
+};
 
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
 const CLASSIC: f64 = 0.5;
@@ -98,10 +113,39 @@ impl Algorithm for LacamRetimed {
             )));
         }
         let anytime: bool = ANYTIME.read(settings)?;
+        let native_first: bool = NATIVE_TRY.read(settings)?;
+        // The quick attempt under the rule: its plan, if any, is offered with the first
+        // retimed one, the cheaper first (a run ending at its first plan takes that one).
+        let mut native = None;
+        if native_first {
+            // A quarter of the time left at most, unless an iteration cap makes the run a
+            // function of its settings.
+            let until = settings.max_iterations.is_none().then(|| {
+                let now = Instant::now();
+                now + ctx.deadline().saturating_duration_since(now) / 4
+            });
+            let mode = SearchMode {
+                stall_after: Some(STALL_AFTER),
+                until,
+                ..SearchMode::under(rule)
+            };
+            let ended = search(problem, settings, ctx, &mode, |plan| {
+                native = Some(plan);
+                false
+            })?;
+            if let Ended::Exhausted { goal_cost: None } = ended {
+                ctx.prove_infeasible();
+                return Ok(());
+            }
+        }
         let classic = SeparationRule::new(CLASSIC);
+        let mode = SearchMode {
+            no_rotations: true,
+            ..SearchMode::under(&classic)
+        };
         let goals = problem.instance().goals();
         let mut failures = 0u64;
-        let outcome = search(problem, settings, ctx, &classic, true, |plan| {
+        let outcome = search(problem, settings, ctx, &mode, |plan| {
             // What retiming costs: the classic plan's figures beside the result's.
             ctx.record(&RetimeStats {
                 classic_cost: Some(plan.objective(settings.objective, &goals)),
@@ -109,20 +153,35 @@ impl Algorithm for LacamRetimed {
                 retime_failures: None,
             });
             match retime(&plan, problem.grid(), rule) {
-                Ok(p) => {
-                    ctx.offer(p);
-                }
+                Ok(p) => match native.take() {
+                    Some(n) if ctx.objective_of(&n) < ctx.objective_of(&p) => {
+                        ctx.offer(n);
+                        ctx.offer(p);
+                    }
+                    Some(n) => {
+                        ctx.offer(p);
+                        ctx.offer(n);
+                    }
+                    None => {
+                        ctx.offer(p);
+                    }
+                },
                 // Rotations are forbidden, so only a broken classic plan lands here.
                 Err(_) => failures += 1,
             }
             anytime
         })?;
+        if let Some(n) = native {
+            ctx.offer(n);
+        }
         ctx.record(&RetimeStats {
             retime_failures: (failures > 0).then_some(failures),
             ..RetimeStats::default()
         });
-        // Below √½ a plan may need a rotation, which this search never makes.
-        if let Some(Exhausted { goal_cost: None }) = outcome
+        // Below √½ a plan may need a rotation, which this search never makes. Moves are
+        // reversible, so a configuration reached from the start has a plan exactly when the
+        // start has.
+        if let Ended::Exhausted { goal_cost: None } = outcome
             && rule.separation() >= std::f64::consts::FRAC_1_SQRT_2
         {
             ctx.prove_infeasible();
@@ -130,3 +189,7 @@ impl Algorithm for LacamRetimed {
         Ok(())
     }
 }
+
+/// Expansions without a configuration nearer the goal after which the quick search under
+/// the rule gives up.
+const STALL_AFTER: u64 = 100;

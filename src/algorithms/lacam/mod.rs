@@ -205,11 +205,11 @@ impl Algorithm for Lacam {
 
     fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let anytime: bool = ANYTIME.read(settings)?;
-        let outcome = search(problem, settings, ctx, problem.rule(), false, |plan| {
+        let outcome = search(problem, settings, ctx, &SearchMode::under(problem.rule()), |plan| {
             ctx.offer(plan);
             anytime
         })?;
-        if let Some(Exhausted { goal_cost }) = outcome {
+        if let Ended::Exhausted { goal_cost } = outcome {
             match goal_cost {
                 None => ctx.prove_infeasible(),
                 Some(_) if settings.objective == Objective::Cost => ctx.prove_optimal(),
@@ -220,40 +220,77 @@ impl Algorithm for Lacam {
     }
 }
 
-/// A search that reached every configuration it could improve on: the goal's cost, if it was
-/// reached at all.
-pub(super) struct Exhausted {
-    pub(super) goal_cost: Option<u64>,
+/// How a search ended.
+pub(super) enum Ended {
+    /// The run's stop (deadline, cancel, caps) or `on_plan` ended it.
+    Stopped,
+    /// It reached every configuration it could improve on: the goal's cost, if it was
+    /// reached at all.
+    Exhausted {
+        /// The goal's cost.
+        goal_cost: Option<u64>,
+    },
+    /// It gave up without a plan (see [`SearchMode::stall_after`]).
+    Stalled,
 }
 
-/// Runs LaCAM\* on `problem` with PIBT under `rule` (forbidding rotations when asked), the
-/// parameters read from `settings`, handing every plan it finds to `on_plan` (which says
-/// whether to go on) and its counters to `ctx`'s stats. `Some` when the search exhausted the
-/// configurations, `None` when it was stopped.
+/// What PIBT decides under and when the search gives up.
+pub(super) struct SearchMode<'r> {
+    /// The rule PIBT's moves keep.
+    pub rule: &'r SeparationRule,
+    /// Whether PIBT may move agents round a cycle of cells within one step.
+    pub no_rotations: bool,
+    /// A quick attempt: one PIBT step drawn per expansion, no guide paths, and giving up
+    /// before the first plan after this many expansions in a row that bring no
+    /// configuration nearer the goal.
+    pub stall_after: Option<u64>,
+    /// When the search must end if the run's deadline does not come first.
+    pub until: Option<Instant>,
+}
+
+impl<'r> SearchMode<'r> {
+    /// PIBT under `rule`, rotations allowed where the rule allows them, never giving up.
+    pub fn under(rule: &'r SeparationRule) -> Self {
+        SearchMode {
+            rule,
+            no_rotations: false,
+            stall_after: None,
+            until: None,
+        }
+    }
+}
+
+/// Runs LaCAM\* on `problem` in `mode`, the parameters read from `settings`, handing every
+/// plan it finds to `on_plan` (which says whether to go on) and its counters to `ctx`'s
+/// stats.
 pub(super) fn search(
     problem: &Problem,
     settings: &Settings,
     ctx: &SolveContext,
-    rule: &SeparationRule,
-    no_rotations: bool,
+    mode: &SearchMode,
     mut on_plan: impl FnMut(Plan) -> bool,
-) -> Result<Option<Exhausted>, SolveError> {
+) -> Result<Ended, SolveError> {
+    let rule = mode.rule;
+    let quick = mode.stall_after.is_some();
     let restart_rate: f64 = RESTART_RATE.read(settings)?;
     let attempts: u32 = ATTEMPTS.read(settings)?;
-    let draws: u32 = DRAWS.read(settings)?;
+    let draws: u32 = if quick { 1 } else { DRAWS.read(settings)? };
     let mut stop = StopCheck::new(ctx, settings.max_iterations);
+    if let Some(until) = mode.until {
+        stop = stop.until(until);
+    }
     // Each table is allocated on first use (the run's lower bound has usually grown it to its
     // start already); the clock is read between agents so a thousand allocations of a large
     // map cannot run far past the deadline.
     let mut dist = Vec::with_capacity(problem.num_agents());
     for i in 0..problem.num_agents() {
         if stop.now() {
-            return Ok(None);
+            return Ok(Ended::Stopped);
         }
         dist.push(problem.distance(i));
     }
     let mut rng = rng_for(settings.seed, &[STREAM]);
-    let guide = if GUIDE.read(settings)? && problem.num_agents() > 1 {
+    let guide = if GUIDE.read(settings)? && !quick && problem.num_agents() > 1 {
         let margin: u32 = GUIDE_MARGIN.read(settings)?;
         // Half the time left, as lacam3 gives it; with an iteration cap the run is a
         // function of its settings alone, so the passes end only by converging.
@@ -271,14 +308,17 @@ pub(super) fn search(
             guide_cut_short: report.cut_short,
         });
         if stop.now() {
-            return Ok(None);
+            return Ok(Ended::Stopped);
         }
         Some(guide)
     } else {
         None
     };
-    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, no_rotations);
+    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, mode.no_rotations);
     let mut search = ConfigSearch::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
+    if let Some(expansions) = mode.stall_after {
+        search = search.stalling_after(expansions);
+    }
     let max_nodes = settings.max_nodes.map_or(usize::MAX, |m| m as usize);
     let memory_mb: u64 = MEMORY_MB.read(settings)?;
     let memory = usize::try_from(memory_mb.saturating_mul(1 << 20)).unwrap_or(usize::MAX);
@@ -301,9 +341,13 @@ pub(super) fn search(
         memory_bytes: search.bytes() as u64,
         stopped_by: search.memory_capped.then_some(StoppedBy::Memory),
     });
-    Ok((outcome == SearchOutcome::Exhausted).then(|| Exhausted {
-        goal_cost: search.goal_cost(),
-    }))
+    Ok(match outcome {
+        SearchOutcome::Exhausted => Ended::Exhausted {
+            goal_cost: search.goal_cost(),
+        },
+        SearchOutcome::Stopped => Ended::Stopped,
+        SearchOutcome::Stalled => Ended::Stalled,
+    })
 }
 
 /// PIBT steps on their own, outside a search: what `benches/scale.rs` times, and a way to

@@ -71,6 +71,9 @@ pub(super) enum SearchOutcome {
     Exhausted,
     /// The termination condition (deadline, cancel, caps) stopped it.
     Stopped,
+    /// Before any plan, the summed distance to go had not fallen for the expansions
+    /// [`ConfigSearch::stalling_after`] allows.
+    Stalled,
 }
 
 /// LacamCounters for the result's `stats`.
@@ -121,6 +124,11 @@ pub(super) struct ConfigSearch<'a> {
     pub counters: LacamCounters,
     /// Whether the memory budget ended the search.
     pub memory_capped: bool,
+    /// Expansions since the least summed distance to go so far was reached.
+    since_best: u64,
+    /// Expansions without a new least summed distance after which a search without a plan
+    /// gives up ([`SearchOutcome::Stalled`]); `u64::MAX`: never.
+    stall_after: u64,
 }
 
 impl<'a> ConfigSearch<'a> {
@@ -175,6 +183,8 @@ impl<'a> ConfigSearch<'a> {
             queue: VecDeque::new(),
             counters: LacamCounters::default(),
             memory_capped: false,
+            since_best: 0,
+            stall_after: u64::MAX,
             goals,
             dist,
         };
@@ -192,6 +202,13 @@ impl<'a> ConfigSearch<'a> {
             s.goal = Some(0);
         }
         s
+    }
+
+    /// This search, giving up before a plan once `expansions` in a row have not lowered the
+    /// least summed distance to go ([`SearchOutcome::Stalled`]).
+    pub fn stalling_after(mut self, expansions: u64) -> Self {
+        self.stall_after = expansions;
+        self
     }
 
     fn h(&self, config: &[Cell]) -> u64 {
@@ -311,6 +328,10 @@ impl<'a> ConfigSearch<'a> {
                 continue;
             };
             self.counters.expansions += 1;
+            self.since_best += 1;
+            if self.goal.is_none() && self.since_best > self.stall_after {
+                return SearchOutcome::Stalled;
+            }
             self.compute_order(k);
             if self.current_of != k {
                 self.table.read(k, &mut self.current);
@@ -457,6 +478,7 @@ impl<'a> ConfigSearch<'a> {
         let h = self.h(config);
         if self.counters.min_h == 0 || h < self.counters.min_h {
             self.counters.min_h = h;
+            self.since_best = 0;
         }
         self.nodes.push(ConfigNode {
             parent,
