@@ -12,6 +12,22 @@
 //! 0.5`) turns 2 × 2 blocks of agents in most of its steps. The distance tables are the
 //! problem's own: they do not depend on the rule.
 //!
+//! **First, the rule itself.** Unless `native_try=false`, a quick LaCAM search under the
+//! instance's rule runs first: one PIBT draw per expansion and no guide paths, given up
+//! once 100 expansions in a row have brought no configuration nearer the goal, or after a
+//! quarter of the time left (no time bound under an iteration cap, so a capped run stays a
+//! function of its settings). Where the crowd is thin enough for PIBT under the rule not to
+//! jam, its plan re-decides every step from where the agents are, so a refused right-angle
+//! following costs the follower a step but no place in a visiting order: on empty-32-32
+//! with 500 agents (random-1) it costs 49 883 against the retimed 66 758, on random-2
+//! 53 875 against 75 534. Where it jams (den312d from 500 agents, room-32-32-4 with 300,
+//! maze-32-32-2 from 200) it gives up and the retimed plan is the only one. Its plan is kept
+//! until the first retimed plan and then offered with it, the cheaper first, so a run that
+//! ends at its first plan (a portfolio's first turn) returns the cheaper of the two; the
+//! retimed plan can be the cheaper (random-32-32-10 with 400 agents, random-2: 59 029
+//! against 65 502). `docs/reports/2026-12-22-rule08/` has the figures and what was tried and
+//! dropped.
+//!
 //! It is a solver of its own rather than a `lacam` parameter because a portfolio chooses by
 //! what solvers declare: it applies only in [√½, 1) (below √½ the classic plan needs no
 //! retiming and `lacam` is the same search; from 1 on classic configurations break the rule
