@@ -46,7 +46,7 @@ use rayon::prelude::*;
 use rustc_hash::FxHashSet;
 use serde_json::Value;
 
-pub use interrupt::{interrupt, interrupted};
+pub use interrupt::{Interrupt, interrupt, interrupted};
 pub use output::read_results;
 pub use progress::Progress;
 pub use shard::{Shard, fnv1a64};
@@ -299,6 +299,22 @@ pub fn execute<F>(
 where
     F: Fn(&Task, SolveResult) -> bool + Sync,
 {
+    execute_with(tasks, threads, parallel, Interrupt::process(), on_result)
+}
+
+/// [`execute`] under `interrupt` instead of the process's: once it is raised, in-flight solves
+/// are cancelled, their results dropped, and no task starts. A caller that goes on after an
+/// interrupt (a Python session after Ctrl-C) passes a fresh one per run.
+pub fn execute_with<F>(
+    tasks: Vec<Task>,
+    threads: usize,
+    parallel: Parallel,
+    interrupt: &Interrupt,
+    on_result: F,
+) -> Result<(), EngineError>
+where
+    F: Fn(&Task, SolveResult) -> bool + Sync,
+{
     let threads = resolve_threads(threads);
     let mode = parallel.resolve(tasks.len(), threads);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -307,14 +323,14 @@ where
         .map_err(|e| EngineError::Invalid(format!("cannot start {threads} threads: {e}")))?;
     let stop = AtomicBool::new(false);
     let one = |mut task: Task, solve_threads: usize| {
-        if stop.load(Ordering::Relaxed) || interrupted().is_some() {
+        if stop.load(Ordering::Relaxed) || interrupt.signal().is_some() {
             return;
         }
         task.settings.threads = solve_threads;
-        let flight = interrupt::InFlight::register();
-        let r = solve_task_with_cancel(&task, flight.0.clone());
+        let flight = interrupt.register();
+        let r = solve_task_with_cancel(&task, flight.flag.clone());
         drop(flight);
-        if interrupted().is_some() {
+        if interrupt.signal().is_some() {
             return;
         }
         if !on_result(&task, r) {

@@ -28,6 +28,7 @@ struct Inner {
 #[derive(Clone)]
 enum Loader {
     Ready(Instance),
+    Prepared(Arc<Problem>),
     File {
         path: PathBuf,
         separation: Option<f64>,
@@ -68,7 +69,7 @@ impl Loader {
             Loader::Scenario {
                 agents, separation, ..
             } => (Some(*agents), *separation),
-            Loader::Ready(_) | Loader::Generated { .. } => (None, None),
+            Loader::Ready(_) | Loader::Prepared(_) | Loader::Generated { .. } => (None, None),
         };
         let mut suffix = agents.map_or_else(String::new, |k| format!("#k{k}"));
         if let Some(d) = separation {
@@ -94,6 +95,13 @@ impl Source {
     pub fn instance(instance: Instance) -> Source {
         let name = instance.name().to_owned();
         Source::new(name.clone(), name, Loader::Ready(instance))
+    }
+
+    /// A problem already built (a library caller's, solved again and again): its tables,
+    /// grown by earlier solves, are shared, not derived anew. Its key is its instance's name.
+    pub fn prepared(problem: Arc<Problem>) -> Source {
+        let name = problem.instance().name().to_owned();
+        Source::new(name.clone(), name, Loader::Prepared(problem))
     }
 
     /// An instance file (`.json`, see [`crate::format::instance_json`]), read when first
@@ -184,13 +192,17 @@ impl Source {
     pub fn problem(&self) -> Result<Arc<Problem>, String> {
         self.0
             .problem
-            .get_or_init(|| self.load().map(|i| Arc::new(Problem::new(i))))
+            .get_or_init(|| match &self.0.loader {
+                Loader::Prepared(p) => Ok(p.clone()),
+                _ => self.load().map(|i| Arc::new(Problem::new(i))),
+            })
             .clone()
     }
 
     fn load(&self) -> Result<Instance, String> {
         match &self.0.loader {
             Loader::Ready(i) => Ok(i.clone()),
+            Loader::Prepared(p) => Ok(p.instance().clone()),
             Loader::File { path, separation } => {
                 let (instance, id) = crate::format::load_instance_with_id(path, *separation)
                     .map_err(|e| e.to_string())?;
