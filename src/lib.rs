@@ -93,6 +93,9 @@ pub mod search;
 pub mod solver;
 pub mod units;
 
+/// The crate's version, as its `Cargo.toml` says (the Python package reports the same).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 pub use algorithms::solve_by_name;
 pub use format::{FormatError, SolveResult, Status, load_instance, load_scenario};
 pub use model::{
