@@ -70,7 +70,11 @@ fn raising_a_runs_own_interrupt_cancels_that_run_only() {
         "the run took {:?} after its interrupt",
         start.elapsed()
     );
-    assert_eq!(results.load(Ordering::SeqCst), 0, "a cancelled solve's result was kept");
+    assert_eq!(
+        results.load(Ordering::SeqCst),
+        0,
+        "a cancelled solve's result was kept"
+    );
     assert_eq!(interrupt.signal(), Some(2));
     assert_eq!(interrupted(), None, "the process's interrupt was raised");
 
