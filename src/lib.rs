@@ -86,6 +86,7 @@ pub mod engine;
 pub mod experiment;
 pub mod format;
 pub mod generate;
+pub mod limits;
 pub mod model;
 pub mod report;
 pub mod rng;

@@ -53,6 +53,27 @@ pub fn parse_duration(text: &str) -> Result<Duration, String> {
     Ok(Duration::from_secs_f64(secs))
 }
 
+/// A bare number of seconds above which [`bare_seconds_warning`] asks whether milliseconds
+/// were meant: an hour.
+pub const BARE_SECONDS_WARN_ABOVE: f64 = 3600.0;
+
+/// The warning for a duration written as a bare number above [`BARE_SECONDS_WARN_ABOVE`]
+/// (`5000`: 83 minutes, most likely meant as milliseconds), or `None`. A number with a unit
+/// is taken as written.
+pub fn bare_seconds_warning(text: &str) -> Option<String> {
+    let v: f64 = text.trim().parse().ok()?;
+    (v > BARE_SECONDS_WARN_ABOVE).then(|| {
+        format!(
+            "`{}` is a bare number, read as seconds: {:.0} minutes; write `{}ms` for \
+             milliseconds, or `{}s` to keep seconds without this warning",
+            text.trim(),
+            v / 60.0,
+            text.trim(),
+            text.trim()
+        )
+    })
+}
+
 /// A duration given as a number of milliseconds (`time_limit_ms` of a stream line): finite,
 /// non-negative, at most [`MAX_DURATION`].
 pub fn duration_from_ms(ms: f64) -> Result<Duration, String> {
@@ -78,6 +99,12 @@ mod tests {
         assert_eq!(parse_duration("1.5"), Ok(Duration::from_millis(1500)));
         assert_eq!(parse_duration("2m"), Ok(Duration::from_secs(120)));
         assert!(parse_duration("fast").is_err());
+        // A bare number above an hour is read as seconds, with a warning naming the unit.
+        let w = bare_seconds_warning("5000").unwrap();
+        assert!(w.contains("seconds") && w.contains("83 minutes") && w.contains("5000ms"));
+        for quiet in ["3600", "5000s", "5000ms", "2m", "1.5"] {
+            assert_eq!(bare_seconds_warning(quiet), None, "{quiet}");
+        }
         assert!(parse_duration("-1s").is_err());
     }
 

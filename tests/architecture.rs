@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// The top-level modules from the bottom layer up. A module may import from any module of a
 /// lower rank, never from its own rank or a higher one.
 const LAYERS: &[&[&str]] = &[
-    &["units", "rng", "choice"],
+    &["units", "rng", "choice", "limits"],
     &["model"],
     &["format", "generate"],
     &["solver"],

@@ -261,3 +261,91 @@ fn a_stream_line_with_a_bad_parameter_is_an_error_line_and_the_stream_goes_on() 
         r[3].error
     );
 }
+
+/// The edge values of `kind` the issue names (not a number, infinities, a negative, a float
+/// beyond `f64`) and its own bounds just outside.
+fn edges(kind: &ParamKind) -> Vec<String> {
+    let mut v: Vec<String> = ["NaN", "inf", "-1", "1e400"].map(String::from).to_vec();
+    match *kind {
+        ParamKind::Int { min, max } => {
+            if min > 0 {
+                v.push((min - 1).to_string());
+            }
+            if max < u64::MAX {
+                v.push((max as u128 + 1).to_string());
+            }
+        }
+        ParamKind::Float { min, max } => {
+            v.push(format!("{}", min - 1.0));
+            if max < f64::MAX {
+                v.push(format!("{}", max + 1.0));
+            }
+        }
+        ParamKind::Or(_, other) => v.extend(edges(other).into_iter().skip(4)),
+        _ => {}
+    }
+    // A value its kind accepts is not an edge of it (`-1` is a choice of none, say).
+    v.retain(|t| kind.check(t).is_err());
+    v
+}
+
+/// Every registered parameter's edge values through `batch`, `solve` and a job file (each
+/// value to one of them, in turn, so each parameter meets all three): exit 2, one message
+/// naming the parameter, no result line and no output file.
+#[test]
+fn every_parameters_edge_values_are_refused_by_every_front_end_before_any_solve() {
+    let dir = workdir();
+    let p = dir.path();
+    let mut tried = [0usize; 3];
+    let mut turn = 0usize;
+    for solver in marrt::algorithms::REGISTRY {
+        let d = solver.declaration();
+        for param in d.params {
+            for value in edges(&param.kind) {
+                turn += 1;
+                let front = turn % 3;
+                let assignment = format!("{}={value}", param.name);
+                let (code, out, err) = match front {
+                    0 => marrt(
+                        &[
+                            "batch",
+                            "inst",
+                            "-a",
+                            d.name,
+                            "-P",
+                            &assignment,
+                            "--out",
+                            "r.jsonl",
+                        ],
+                        p,
+                        "",
+                    ),
+                    1 => marrt(
+                        &["solve", "inst/swap.json", "-a", d.name, "-P", &assignment],
+                        p,
+                        "",
+                    ),
+                    _ => {
+                        let job = serde_json::json!({
+                            "out": "r.jsonl",
+                            "sources": [{"dir": "inst"}],
+                            "configs": [{"algorithm": d.name, "params": {param.name: value}}],
+                        });
+                        std::fs::write(p.join("job.json"), job.to_string()).unwrap();
+                        marrt(&["run", "job.json"], p, "")
+                    }
+                };
+                let what = format!("{} front {front}: {assignment}: {err}", d.name);
+                assert_eq!(code, 2, "{what}");
+                assert!(
+                    err.contains(&format!("parameter `{}`", param.name)),
+                    "{what}"
+                );
+                assert!(out.is_empty(), "no result line: {what}: {out}");
+                assert!(!p.join("r.jsonl").exists(), "no output file: {what}");
+                tried[front] += 1;
+            }
+        }
+    }
+    assert!(tried.iter().all(|&n| n > 30), "{tried:?}");
+}

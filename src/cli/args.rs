@@ -70,7 +70,7 @@ pub struct SolverArgs {
     #[arg(short, long, default_value = "auto")]
     pub algorithm: String,
     /// Wall-clock limit per solve: `5s`, `250ms` or seconds (`1.5`).
-    #[arg(long, default_value_t = TimeLimit(Settings::default().time_limit))]
+    #[arg(long, default_value_t = TimeLimit(Settings::default().time_limit, None))]
     pub time_limit: TimeLimit,
     /// Master seed of every random choice.
     #[arg(long, default_value_t = Settings::default().seed)]
@@ -105,6 +105,14 @@ impl SolverArgs {
     /// [`SettingsBuilder`] as a job file's configurations: a refused one is a
     /// [`marrt::SolveError`], which the command line exits 2 on.
     pub fn settings(&self) -> anyhow::Result<Settings> {
+        if let Some(w) = self
+            .time_limit
+            .1
+            .as_deref()
+            .and_then(marrt::units::bare_seconds_warning)
+        {
+            eprintln!("marrt: warning: --time-limit {w}");
+        }
         let mut b = SettingsBuilder {
             time_limit: Some(self.time_limit.0),
             seed: Some(self.seed),
@@ -126,15 +134,16 @@ impl SolverArgs {
     }
 }
 
-/// A time limit as the command line writes it (`5s`, `250ms`, `1.5`), shown the same way.
-#[derive(Clone, Copy, Debug)]
-pub struct TimeLimit(pub Duration);
+/// A time limit as the command line writes it (`5s`, `250ms`, `1.5`), shown the same way, with
+/// the text it was read from (`None` for the default), for the bare-number warning.
+#[derive(Clone, Debug)]
+pub struct TimeLimit(pub Duration, pub Option<String>);
 
 impl std::str::FromStr for TimeLimit {
     type Err = String;
 
     fn from_str(text: &str) -> Result<TimeLimit, String> {
-        marrt::units::parse_duration(text).map(TimeLimit)
+        marrt::units::parse_duration(text).map(|d| TimeLimit(d, Some(text.to_owned())))
     }
 }
 

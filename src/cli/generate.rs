@@ -97,13 +97,17 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     let set = pool.install(|| spec.generate())?;
     if args.jsonl {
         let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        for inst in &set {
-            if writeln!(out, "{}", instance_to_json_line(inst)).is_err() {
-                return Ok(ExitCode::SUCCESS);
+        let written = set
+            .iter()
+            .try_for_each(|inst| writeln!(out, "{}", instance_to_json_line(inst)))
+            .and_then(|()| out.flush());
+        return match written {
+            // A closed stdout (`| head`) ends the command quietly; any other error fails it.
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                Err(anyhow::Error::new(e).context("cannot write the instances to stdout"))
             }
-        }
-        let _ = out.flush();
-        return Ok(ExitCode::SUCCESS);
+            _ => Ok(ExitCode::SUCCESS),
+        };
     }
     let dir = args.out.expect("clap requires --out without --jsonl");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;

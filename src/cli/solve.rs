@@ -67,6 +67,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         t.key = k.to_string();
     }
     let good = tasks.len();
+    let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
     execute(
         tasks,
         args.solver.threads,
@@ -82,17 +83,21 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
                 o.pending.remove(&n)
             } {
                 o.next += 1;
-                if writeln!(out, "{}", r.to_json_line())
-                    .and_then(|_| out.flush())
-                    .is_err()
-                {
-                    // A closed stdout (`| head`) ends the command quietly.
+                if let Err(e) = writeln!(out, "{}", r.to_json_line()).and_then(|_| out.flush()) {
+                    // A closed stdout (`| head`) ends the command quietly; any other write
+                    // error (a full disk) is the command's failure.
+                    if e.kind() != std::io::ErrorKind::BrokenPipe {
+                        write_error.lock().get_or_insert(e);
+                    }
                     return false;
                 }
             }
             true
         },
     )?;
+    if let Some(e) = write_error.into_inner() {
+        return Err(anyhow::Error::new(e).context("cannot write a result line to stdout"));
+    }
     if let Some(code) = super::interrupted_exit(
         "solve",
         "the lines printed are whole; the unfinished solves are not printed",

@@ -36,6 +36,12 @@ pub fn run(args: StreamArgs) -> anyhow::Result<ExitCode> {
     let stdin = std::io::BufReader::with_capacity(1 << 16, std::io::stdin());
     // Unbuffered by us: every line is flushed as it is written anyway.
     let summary = run_stream(stdin, std::io::stdout().lock(), &opts);
+    if let Some(e) = &summary.write_error {
+        anyhow::bail!(
+            "cannot write a result line to stdout: {e} ({} written before)",
+            plural(summary.lines, "line")
+        );
+    }
     if summary.output_closed {
         // A closed stdout (`| head`) ends the stream quietly; in-flight solves are abandoned.
         return Ok(ExitCode::SUCCESS);

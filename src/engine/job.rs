@@ -47,9 +47,7 @@ use super::{EngineError, Parallel, Source, Task, sources_in_dir};
 use crate::generate::SetSpec;
 use crate::solver::{Objective, Settings, SettingsBuilder};
 
-/// The most tasks a job may expand to: ten million result lines is far beyond any one
-/// experiment, and a typo (`"repetitions": 1e9`) is refused before it exhausts memory.
-pub const MAX_TASKS: u64 = 10_000_000;
+pub use crate::limits::MAX_TASKS;
 
 /// A job file read and expanded.
 #[derive(Clone, Debug)]
@@ -174,9 +172,9 @@ impl DurationSpec {
 
 /// Reads and expands a job file.
 pub fn load_job(path: &Path) -> Result<Job, EngineError> {
-    let text = std::fs::read_to_string(path).map_err(|e| EngineError::Io {
+    let text = crate::limits::read_text(path).map_err(|e| EngineError::Io {
         path: path.to_path_buf(),
-        message: format!("cannot read: {e}"),
+        message: e.to_string(),
     })?;
     let base = path.parent().unwrap_or(Path::new(""));
     parse_job(&text, base).map_err(|e| match e {

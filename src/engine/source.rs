@@ -227,8 +227,7 @@ impl Source {
 
 /// The map a scenario names on its first agent line, next to the scenario file.
 fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
-    let text = std::fs::read_to_string(scen)
-        .map_err(|e| format!("{}: cannot read: {e}", scen.display()))?;
+    let text = crate::limits::read_text(scen).map_err(|e| format!("{}: {e}", scen.display()))?;
     let agents =
         crate::format::parse_scen(&text, &scen.display().to_string()).map_err(|e| e.to_string())?;
     let first = agents

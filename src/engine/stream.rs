@@ -63,14 +63,19 @@ pub struct StreamSummary {
     pub lines: usize,
     /// Of those, `status: "error"`.
     pub errors: usize,
-    /// Whether it stopped early because the output was closed.
+    /// Whether it stopped early because the output was closed (a broken pipe: the reader
+    /// has what it wanted).
     pub output_closed: bool,
+    /// The error that stopped it early when the output failed otherwise (a full disk): the
+    /// stream's failure, unlike a closed pipe.
+    pub write_error: Option<String>,
 }
 
 /// Solves every line of `input`, writing one result line per input line to `output` in
 /// input order, each flushed when it and all before it are done. Returns at end of input
-/// once every line is written, or as soon as `output` refuses a write (a closed pipe): then
-/// the remaining work is abandoned (its threads end on their own).
+/// once every line is written, or as soon as `output` refuses a write (a closed pipe, or
+/// another error, which [`StreamSummary::write_error`] holds): then the remaining work is
+/// abandoned (its threads end on their own).
 pub fn run_stream<R, W>(input: R, mut output: W, opts: &StreamOptions) -> StreamSummary
 where
     R: BufRead + Send + 'static,
@@ -141,13 +146,16 @@ where
         while let Some(r) = pending.remove(&next) {
             let mut line = r.to_json_line();
             line.push('\n');
-            if output
+            if let Err(e) = output
                 .write_all(line.as_bytes())
                 .and_then(|_| output.flush())
-                .is_err()
             {
                 closed.store(true, Ordering::Relaxed);
-                summary.output_closed = true;
+                if e.kind() == std::io::ErrorKind::BrokenPipe {
+                    summary.output_closed = true;
+                } else {
+                    summary.write_error = Some(e.to_string());
+                }
                 return summary;
             }
             summary.lines += 1;

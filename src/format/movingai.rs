@@ -232,10 +232,10 @@ pub fn parse_scen(text: &str, source: &str) -> Result<Vec<ScenAgent>, FormatErro
     Ok(out)
 }
 
-/// Reads a file to a string, naming it in the error.
+/// Reads a file to a string, within [`crate::limits::MAX_FILE_BYTES`], naming it in the error.
 pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| FormatError::whole(path.display().to_string(), format!("cannot read: {e}")))
+    crate::limits::read_text(path)
+        .map_err(|e| FormatError::whole(path.display().to_string(), e.to_string()))
 }
 
 /// The grid as a Moving AI `.map` file (`.` free, `@` blocked), as [`parse_map`] reads it.
