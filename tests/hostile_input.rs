@@ -49,3 +49,18 @@ fn a_bare_time_limit_above_an_hour_is_warned_about_naming_seconds() {
         assert!(!err.contains("warning"), "{quiet}: {err}");
     }
 }
+
+#[test]
+fn a_restart_count_beyond_memory_is_refused_before_anything_is_allocated() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out, err) = marrt(
+        &["solve", SWAP, "-a", "marrt", "--restarts", "1000000000"],
+        dir.path(),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(
+        err.contains("restarts") && err.contains("MAX_RESTARTS"),
+        "{err}"
+    );
+}

@@ -78,6 +78,10 @@ pub enum InstanceError {
         /// The row.
         y: u32,
     },
+    /// More agents than [`crate::limits::MAX_AGENTS`], or more than their distance tables'
+    /// memory allows on this map ([`crate::limits::MAX_TABLE_BYTES`]).
+    #[error("{0}")]
+    Limit(crate::limits::LimitError),
     /// Two starts (or two goals) are not more than the separation apart.
     #[error(
         "agents[{first}].{field} and agents[{second}].{field} are not more than the separation {separation} apart"
@@ -94,6 +98,76 @@ pub enum InstanceError {
     },
 }
 
+/// Checks `agents` against [`crate::limits::MAX_AGENTS`] and, with the bytes each agent's
+/// distance table reserves on `grid`, against [`crate::limits::MAX_TABLE_BYTES`].
+fn check_agent_count(grid: &Grid, agents: usize) -> Result<(), InstanceError> {
+    use crate::limits::{LimitError, MAX_AGENTS, MAX_TABLE_BYTES, bytes, check_count};
+    check_count("MAX_AGENTS", agents as u64, MAX_AGENTS as u64, "agents")
+        .map_err(InstanceError::Limit)?;
+    let per_agent = super::distance::DistanceTable::reserved_bytes(grid);
+    let total = per_agent.saturating_mul(agents as u64);
+    if total > MAX_TABLE_BYTES {
+        return Err(InstanceError::Limit(LimitError {
+            name: "MAX_TABLE_BYTES",
+            limit: bytes(MAX_TABLE_BYTES),
+            what: format!(
+                "the distance tables of {agents} agents on this {}×{} map ({} each, {} in all)",
+                grid.width(),
+                grid.height(),
+                bytes(per_agent),
+                bytes(total)
+            ),
+        }));
+    }
+    Ok(())
+}
+
+/// The first pair `(i, j)`, `i < j`, of `cells` not more than `separation` apart: the least
+/// `j`, and for it the least `i`. Within [`MAX_SEPARATION`] each cell is looked up at every
+/// offset the separation reaches, in a hash of the cells so far — linear in the agents, where
+/// comparing every pair took 8.8 s at 50 000 agents. Beyond it (an instance refused anyway)
+/// the pairs are compared: agents more than 100 cells apart are few on any map, and a
+/// conflict ends the scan.
+fn first_too_close(grid: &Grid, cells: &[Cell], separation: f64) -> Option<(usize, usize)> {
+    let sep_sq = separation * separation;
+    let xy = |c: Cell| {
+        let (x, y) = grid.xy(c);
+        (i64::from(x), i64::from(y))
+    };
+    if separation > MAX_SEPARATION {
+        for j in 0..cells.len() {
+            for i in 0..j {
+                let ((ax, ay), (bx, by)) = (xy(cells[i]), xy(cells[j]));
+                if conflicts_exact((ax - bx, ay - by), (0, 0), sep_sq) {
+                    return Some((i, j));
+                }
+            }
+        }
+        return None;
+    }
+    let reach = separation.floor() as i64;
+    let offsets: Vec<(i64, i64)> = (-reach..=reach)
+        .flat_map(|dy| (-reach..=reach).map(move |dx| (dx, dy)))
+        .filter(|&r| conflicts_exact(r, (0, 0), sep_sq))
+        .collect();
+    let mut seen: rustc_hash::FxHashMap<Cell, usize> = rustc_hash::FxHashMap::default();
+    seen.reserve(cells.len());
+    for (j, &c) in cells.iter().enumerate() {
+        let (x, y) = xy(c);
+        let first = offsets
+            .iter()
+            .filter_map(|&(dx, dy)| grid.cell_at(x + dx, y + dy))
+            .filter_map(|n| seen.get(&n).copied())
+            .min();
+        if let Some(i) = first {
+            return Some((i, j));
+        }
+        // The cells so far are pairwise apart, so no cell is seen twice.
+        seen.insert(c, j);
+    }
+    None
+}
+
 impl Instance {
     /// Builds an instance from agents given as `(start, goal)` coordinates `[x, y]`,
     /// checking everything the problem's definition ([`crate::model`]) asks of an input.
@@ -103,6 +177,7 @@ impl Instance {
         agents: &[([i64; 2], [i64; 2])],
         separation: f64,
     ) -> Result<Instance, InstanceError> {
+        check_agent_count(&grid, agents.len())?;
         let mut out = Vec::with_capacity(agents.len());
         for (i, &(s, g)) in agents.iter().enumerate() {
             let start = locate(&grid, i, "start", s)?;
@@ -125,6 +200,7 @@ impl Instance {
         if agents.is_empty() {
             return Err(InstanceError::NoAgents);
         }
+        check_agent_count(&grid, agents.len())?;
         for (i, a) in agents.iter().enumerate() {
             for (field, c) in [("start", a.start), ("goal", a.goal)] {
                 assert!(c.index() < grid.len(), "cell {c:?} is not on the grid");
@@ -141,24 +217,18 @@ impl Instance {
         }
         // Standing still, the rule is the exact distance test, whatever the separation: a pair
         // too close is reported as such even when the separation is also too large.
-        let sep_sq = separation * separation;
         for field in ["start", "goal"] {
-            let cell = |a: &Agent| {
-                let (x, y) = grid.xy(if field == "start" { a.start } else { a.goal });
-                (x as i64, y as i64)
-            };
-            for j in 0..agents.len() {
-                for i in 0..j {
-                    let ((ax, ay), (bx, by)) = (cell(&agents[i]), cell(&agents[j]));
-                    if conflicts_exact((ax - bx, ay - by), (0, 0), sep_sq) {
-                        return Err(InstanceError::TooClose {
-                            first: i,
-                            second: j,
-                            field,
-                            separation,
-                        });
-                    }
-                }
+            let cells: Vec<Cell> = agents
+                .iter()
+                .map(|a| if field == "start" { a.start } else { a.goal })
+                .collect();
+            if let Some((first, second)) = first_too_close(&grid, &cells, separation) {
+                return Err(InstanceError::TooClose {
+                    first,
+                    second,
+                    field,
+                    separation,
+                });
             }
         }
         if separation > MAX_SEPARATION {
@@ -324,5 +394,61 @@ mod tests {
     fn a_start_may_equal_its_own_goal() {
         let g = open(3, 3);
         assert!(Instance::from_coords("t", g, &[([0, 0], [0, 0])], 0.8).is_ok());
+    }
+
+    #[test]
+    fn the_hashed_distinctness_check_finds_the_pair_comparing_every_pair_finds() {
+        // Every pair compared, as the definition says: the least second agent, then the least
+        // first.
+        let brute = |grid: &Grid, cells: &[Cell], sep: f64| {
+            (0..cells.len()).find_map(|j| {
+                (0..j)
+                    .find(|&i| {
+                        let ((ax, ay), (bx, by)) = (grid.xy(cells[i]), grid.xy(cells[j]));
+                        let r = (i64::from(ax) - i64::from(bx), i64::from(ay) - i64::from(by));
+                        conflicts_exact(r, (0, 0), sep * sep)
+                    })
+                    .map(|i| (i, j))
+            })
+        };
+        let grid = Grid::new(23, 17, |_, _| true);
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        let mut found = 0;
+        for round in 0..400 {
+            let n = 1 + next(40) as usize;
+            let cells: Vec<Cell> = (0..n)
+                .map(|_| Cell(next(grid.len() as u64) as u32))
+                .collect();
+            for sep in [0.5, 0.8, 1.0, 1.5, 2.3, 4.0, 150.0] {
+                let want = brute(&grid, &cells, sep);
+                assert_eq!(first_too_close(&grid, &cells, sep), want, "{round} {sep}");
+                found += usize::from(want.is_some());
+            }
+        }
+        assert!(found > 1000, "{found}");
+    }
+
+    #[test]
+    fn agent_counts_beyond_the_limits_are_refused_before_the_agents_are_read() {
+        let g = open(4, 4);
+        let too_many = vec![([0, 0], [0, 0]); crate::limits::MAX_AGENTS + 1];
+        let e = Instance::from_coords("t", g, &too_many, 0.5).unwrap_err();
+        assert!(e.to_string().contains("MAX_AGENTS"), "{e}");
+        // On a tiled map each agent's table reserves its index of tiles up front.
+        let big = Arc::new(Grid::new(1024, 1024, |_, _| true));
+        let per = crate::model::DistanceTable::reserved_bytes(&big);
+        let n = (crate::limits::MAX_TABLE_BYTES / per + 1) as usize;
+        let agents: Vec<([i64; 2], [i64; 2])> = (0..n as i64)
+            .map(|i| ([i % 1024, i / 1024], [i % 1024, i / 1024]))
+            .collect();
+        let e = Instance::from_coords("t", big.clone(), &agents, 0.5).unwrap_err();
+        assert!(e.to_string().contains("MAX_TABLE_BYTES"), "{e}");
+        assert!(Instance::from_coords("t", big, &agents[..n - 1], 0.5).is_ok());
     }
 }

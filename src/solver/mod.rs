@@ -142,6 +142,13 @@ pub fn check_settings(solver: &dyn Solver, settings: &Settings) -> Result<(), So
     if settings.restarts == 0 {
         return Err(SolveError::Settings("restarts: must be at least 1".into()));
     }
+    crate::limits::check_count(
+        "MAX_RESTARTS",
+        settings.restarts as u64,
+        crate::limits::MAX_RESTARTS as u64,
+        "restarts",
+    )
+    .map_err(|e| SolveError::Settings(format!("restarts: {e}")))?;
     if settings.max_nodes == Some(0) {
         return Err(SolveError::Settings("max_nodes: must be at least 1".into()));
     }

@@ -56,6 +56,13 @@ impl DistanceTable {
     /// The value of an unreachable (or blocked) cell.
     pub const UNREACHABLE: u32 = u32::MAX;
 
+    /// Bytes a [`DistanceTable::lazy`] table on `grid` allocates before its search reaches
+    /// any cell (its array, or its index of tiles): what every agent of a problem costs up
+    /// front, checked against [`crate::limits::MAX_TABLE_BYTES`] by [`crate::model::Instance::new`].
+    pub fn reserved_bytes(grid: &Grid) -> u64 {
+        Store::reserved_bytes(grid)
+    }
+
     /// A table that runs its BFS from `target` only as far as reads require.
     pub fn lazy(grid: Arc<Grid>, target: Cell) -> DistanceTable {
         // Tiles cost a lookup per read (whole-process, LaCAM's first plan for 1000 agents:

@@ -100,6 +100,22 @@ fn tile_of(x: u32, y: u32, across: usize) -> (usize, usize) {
 }
 
 impl Store {
+    /// Bytes a lazy table on `grid` allocates before its BFS reaches a cell: the whole array
+    /// of a dense one, the tile index of a tiled one.
+    pub(super) fn reserved_bytes(grid: &Grid) -> u64 {
+        if grid.len() >= TILED_FROM_CELLS {
+            let tiles = grid.width().div_ceil(TILE) as u64 * grid.height().div_ceil(TILE) as u64;
+            tiles * std::mem::size_of::<OnceLock<Cells>>() as u64
+        } else {
+            let width = if grid.free_cells().len() <= usize::from(u16::MAX) {
+                2
+            } else {
+                4
+            };
+            grid.len() as u64 * width
+        }
+    }
+
     pub(super) fn tiled(grid: Arc<Grid>) -> Store {
         let across = grid.width().div_ceil(TILE) as usize;
         let down = grid.height().div_ceil(TILE) as usize;
