@@ -9,7 +9,7 @@ import pytest
 
 import marrt
 import plan_check
-from conftest import MAP, SCEN, grid_obstacles
+from conftest import MAP, REPO, SCEN, grid_obstacles
 
 # Iteration caps, not the clock, end the anytime solves: the results are reproducible.
 CAPPED = dict(time_limit=60.0, threads=1, seed=1, max_iterations=2000)
@@ -125,7 +125,8 @@ def test_paths_array_pads_every_path_by_waiting_at_its_goal(movingai_problem):
 
 
 def test_no_plan_means_no_paths(grid_problem):
-    r = marrt.solve(grid_problem, algorithm="marrt", time_limit=0.0)
+    # One expansion of joint-state A* is too few for any plan of the grid.
+    r = marrt.solve(grid_problem, algorithm="ja", time_limit=30.0, max_iterations=1)
     assert r.status == "timeout" and r.paths is None and r.paths_array() is None
     assert r.cost is None and json.loads(r.to_json())["paths"] is None
 
@@ -144,16 +145,19 @@ def test_the_result_line_is_the_command_lines(tmp_path, grid_problem, cli):
     assert set(mine["stats"]) == set(line["stats"])
 
 
-def test_a_solve_releases_the_gil(grid_problem):
-    # MA-RRT* runs to its limit on this instance (it cannot prove its plan optimal): while
+def test_a_solve_releases_the_gil():
+    # MA-RRT* runs to its limit on the swap (it cannot prove its plan optimal there): while
     # it runs, this thread must keep running Python.
+    swap = marrt.Problem.load(REPO / "data" / "examples" / "swap.json")
     done = threading.Event()
+    results = []
     t = threading.Thread(
-        target=lambda: (marrt.solve(grid_problem, "marrt", time_limit=1.0), done.set())
+        target=lambda: (results.append(marrt.solve(swap, "marrt", time_limit=1.0)), done.set())
     )
     t.start()
     ticks = 0
     while not done.is_set() and ticks < 10**9:
         ticks += 1
     t.join()
+    assert results[0].time_ms >= 900, results[0]
     assert ticks > 10_000, f"the main thread ran {ticks} loops during a 1 s solve"
