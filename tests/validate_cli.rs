@@ -210,3 +210,213 @@ fn exported_plan_files_validate_and_tampering_is_caught() {
         );
     }
 }
+
+const MAP: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/data/movingai/random-32-32-10/random-32-32-10.map"
+);
+const SCEN: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/data/movingai/random-32-32-10/random-32-32-10-random-1.scen"
+);
+
+/// Runs the binary with `stdin`; exit code, stdout and stderr.
+fn marrt(args: &[&str], stdin: &str) -> (i32, String, String) {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// A plan lacam finds at separation 0.5 on 40 agents of a Moving AI scenario (an iteration
+/// cap, so the same plan on any machine), as its result line.
+fn solved_at_half(objective: &str) -> String {
+    let (code, out, err) = marrt(
+        &[
+            "solve",
+            "--map",
+            MAP,
+            "--scen",
+            SCEN,
+            "--agents",
+            "40",
+            "--separation",
+            "0.5",
+            "--objective",
+            objective,
+            "-a",
+            "lacam",
+            "--max-iterations",
+            "100",
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains(r#""status":"solved""#), "{out}");
+    out.trim().to_owned()
+}
+
+fn validate_movingai(extra: &[&str], lines: &str) -> (i32, String, String) {
+    let mut args = vec!["validate", "--map", MAP, "--scen", SCEN, "--agents", "40"];
+    args.extend_from_slice(extra);
+    args.push("-");
+    marrt(&args, lines)
+}
+
+/// Each line is checked at the separation it records, not at the default: a plan solved at
+/// 0.5 passes without `--separation 0.5`, the same plan recorded as 0.8 fails as it should,
+/// and a flag that contradicts the line is an error naming both.
+#[test]
+fn a_line_is_checked_at_its_recorded_separation() {
+    let line = solved_at_half("cost");
+    let (code, out, err) = validate_movingai(&[], &line);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("standard input line 1: random-32-32-10-random-1-k40 (lacam): valid")
+            && out.contains("at separation 0.5"),
+        "{out}"
+    );
+    assert!(
+        err.contains("1 plans checked (1 valid, 0 invalid)"),
+        "{err}"
+    );
+    // The plan needs the classic rule: at 0.8 two of its agents come too close.
+    let at_08 = line.replace(r#""separation":0.5"#, r#""separation":0.8"#);
+    assert_ne!(at_08, line);
+    let (code, out, _) = validate_movingai(&[], &at_08);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("INVALID") && out.contains("(separation 0.8)"),
+        "{out}"
+    );
+    let (code, out, err) = validate_movingai(&["--separation", "0.8"], &line);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("the line records separation 0.5, --separation says 0.8"),
+        "{out}"
+    );
+    assert!(err.contains("1 whose recorded fields disagree"), "{err}");
+    let (code, out, _) = validate_movingai(&["--separation", "0.5"], &line);
+    assert_eq!(code, 0, "{out}");
+}
+
+/// The trace is checked under the line's objective: a soc line's trace ends at its soc; the
+/// same line claiming the paper's cost does not hold up, and `--objective` must agree.
+#[test]
+fn a_line_is_checked_under_its_recorded_objective() {
+    let line = solved_at_half("soc");
+    let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+    let (cost, soc) = (v["cost"].as_u64().unwrap(), v["soc"].as_u64().unwrap());
+    assert_ne!(cost, soc, "the test needs a plan whose soc and cost differ");
+    assert_eq!(v["trace"].as_array().unwrap().last().unwrap()[1], soc);
+    let (code, out, _) = validate_movingai(&[], &line);
+    assert_eq!(code, 0, "{out}");
+    let as_cost = line.replace(r#""objective":"soc""#, r#""objective":"cost""#);
+    let (code, out, _) = validate_movingai(&[], &as_cost);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains(&format!(
+            "the trace ends at {soc}, but the plan's cost (the line's objective) is {cost}"
+        )),
+        "{out}"
+    );
+    let (code, out, _) = validate_movingai(&["--objective", "cost"], &line);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("the line records objective soc, --objective says cost"),
+        "{out}"
+    );
+}
+
+/// The verdict counts plans checked, lines without a plan by status, and lines whose
+/// recorded fields disagree with the instance; an error line fails the run, timeouts do not.
+#[test]
+fn the_verdict_counts_plans_lines_without_one_and_disagreements() {
+    let good = solved_at_half("cost");
+    let v: serde_json::Value = serde_json::from_str(&good).unwrap();
+    let set = |field: &str, value: serde_json::Value| {
+        let mut w = v.clone();
+        w[field] = value;
+        w.to_string()
+    };
+    let timeout = {
+        let mut w = v.clone();
+        for f in ["paths", "cost", "soc", "makespan", "first_cost"] {
+            w[f] = serde_json::Value::Null;
+        }
+        w["status"] = "timeout".into();
+        w["trace"] = serde_json::json!([]);
+        w
+    };
+    let error = {
+        let mut w = timeout.clone();
+        w["status"] = "error".into();
+        w["error"] = "lacam: out of memory".into();
+        w.to_string()
+    };
+    let optimal_timeout = {
+        let mut w = timeout.clone();
+        w["optimal"] = true.into();
+        w.to_string()
+    };
+    // lacam's first plan is above the bound, and lacam's proof is only when its search ends;
+    // `pp` proves nothing: its `optimal: true` cannot be backed.
+    assert!(v["cost"].as_u64() > v["lower_bound"].as_u64());
+    let unproved = {
+        let mut w = v.clone();
+        w["algorithm"] = "pp".into();
+        w["optimal"] = true.into();
+        w.to_string()
+    };
+    let lines = [
+        good.clone(),
+        timeout.to_string(),
+        error,
+        set("num_agents", 39.into()),
+        set("width", 31.into()),
+        optimal_timeout,
+        unproved,
+    ];
+    let (code, out, err) = validate_movingai(&[], &lines.join("\n"));
+    assert_eq!(code, 1, "{out}{err}");
+    for want in [
+        "line 1: random-32-32-10-random-1-k40 (lacam): valid",
+        "line 2: random-32-32-10-random-1-k40 (lacam): no plan to check (status timeout)",
+        "line 3: ERROR: random-32-32-10-random-1-k40 (lacam): error line: lacam: out of memory",
+        "line 4: INVALID: random-32-32-10-random-1-k40 (lacam): records num_agents 39, the instance has 40",
+        "line 5: INVALID: random-32-32-10-random-1-k40 (lacam): records width 31, the instance has 32",
+        "line 6: INVALID: random-32-32-10-random-1-k40 (lacam): claims optimal: true with status timeout",
+        "line 7: INVALID: random-32-32-10-random-1-k40 (pp): claims optimal: true, but its cost",
+    ] {
+        assert!(out.contains(want), "{want:?} in {out}");
+    }
+    assert!(
+        err.contains(
+            "7 lines: 1 plans checked (1 valid, 0 invalid); 2 without a plan (1 timeout, 1 error); \
+             4 whose recorded fields disagree"
+        ),
+        "{err}"
+    );
+    // Timeouts are answers: alone, they pass; an error line alone does not.
+    let (code, _, err) = validate_movingai(&[], &timeout.to_string());
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 plans checked") && err.contains("1 without a plan (1 timeout)"));
+    let (code, _, _) = validate_movingai(&[], &lines[2]);
+    assert_eq!(code, 1);
+}

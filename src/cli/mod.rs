@@ -72,10 +72,14 @@ pub enum Command {
         marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"
     )]
     Gen(generate::GenArgs),
-    /// Check result lines against an instance: paths, separation and reported costs.
+    /// Check result lines against an instance: paths, separation and reported costs, each
+    /// line at the separation and objective it records.
     #[command(
         after_help = "Examples:\n  marrt validate instance.json results.jsonl\n  \
-        marrt validate instances/ results.jsonl   (matches each line to its instance by name)"
+        marrt validate instances/ results.jsonl   (matches each line to its instance by name)\n  \
+        marrt solve ... | marrt validate --map M.map --scen S.scen --agents 50 -\n\n\
+        Exit status: 0 when some line was judged and none is invalid, disagrees with its \
+        instance or is an `error` line (timeouts are answers); 1 otherwise; 2 for a usage error."
     )]
     Validate(validate::ValidateArgs),
     /// Re-run the paper's experiment and write its report.

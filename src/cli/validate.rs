@@ -1,4 +1,5 @@
-//! `marrt validate`: check result lines against their instances, one verdict per line.
+//! `marrt validate`: check result lines against their instances, one verdict per line, and a
+//! count of what was checked.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -7,15 +8,16 @@ use std::process::ExitCode;
 use anyhow::bail;
 use clap::Args;
 
-use marrt::Instance;
-use marrt::format::claim::{Claim, check_claim};
-use marrt::format::{FormatError, parse_plan_text};
+use marrt::format::claim::{CheckOptions, Claim, Verdict, judge};
+use marrt::format::{FormatError, Status, parse_plan_text};
+use marrt::{Instance, Objective};
 
 /// Arguments of `marrt validate`.
 #[derive(Args, Debug)]
 pub struct ValidateArgs {
     /// `INSTANCE RESULTS.jsonl`, or just `RESULTS.jsonl` with --map/--scen/--agents. INSTANCE
-    /// may be a directory: each line is matched to the instance file of its name.
+    /// may be a directory: each line is matched to the instance file of its name. RESULTS may
+    /// be `-` for standard input.
     #[arg(value_name = "INSTANCE RESULTS", num_args = 1..=2, required = true)]
     pub paths: Vec<PathBuf>,
     /// A Moving AI map (with --scen and --agents) instead of INSTANCE.
@@ -27,9 +29,15 @@ pub struct ValidateArgs {
     /// How many agents of the scenario.
     #[arg(long, requires_all = ["map", "scen"])]
     pub agents: Option<usize>,
-    /// Override the instances' separation (as the solve did).
+    /// The separation the plans were solved at, for lines that do not record one (a line
+    /// that records another is reported, naming both; without this flag each line is checked
+    /// at the separation it records).
     #[arg(long, value_parser = super::args::parse_separation)]
     pub separation: Option<f64>,
+    /// The objective the plans were solved for, likewise: lines recording another are
+    /// reported.
+    #[arg(long)]
+    pub objective: Option<Objective>,
 }
 
 /// The instances lines may refer to, by name.
@@ -85,72 +93,164 @@ fn instance_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-/// Checks one claim; `Ok` holds the verdict text of a valid one.
-fn check(claim: &Claim, instances: &Instances) -> Result<String, String> {
+/// Judges one claim against the instance it names.
+fn check(claim: &Claim, instances: &Instances, opts: &CheckOptions) -> Verdict {
     let inst = match (&claim.name, &instances.single) {
         (None, Some(s)) => &instances.by_name[s],
         (None, None) => {
-            return Err(
+            return Verdict::Invalid(
                 "no `name`: with a directory of instances, a line must name its instance".into(),
             );
         }
         (Some(name), single) => match instances.by_name.get(name) {
             Some(i) => i,
-            None => match single {
-                Some(s) => return Err(format!("the line is for `{name}`, the instance is `{s}`")),
-                None => return Err(format!("no instance named `{name}`")),
-            },
+            None => {
+                return Verdict::Disagrees(match single {
+                    Some(s) => format!("the line is for `{name}`, the instance is `{s}`"),
+                    None => format!("no instance named `{name}`"),
+                });
+            }
         },
     };
     let head = match &claim.algorithm {
         Some(a) => format!("{} ({a})", inst.name()),
         None => inst.name().to_owned(),
     };
-    check_claim(inst, claim, &head)
+    judge(inst, claim, opts, &head)
 }
 
-/// Prints one verdict per line (or one for a plan file); exits 0 only when every one is
-/// valid. Result lines are JSON; a file with a `solution=` line that does not start as JSON
-/// is a plan file (lacam's output, see [`marrt::format::plan_text`]).
+/// Whether the registered algorithm `name` proves the optima it claims (`None`: not one of
+/// marrt's algorithms).
+fn proves_optimality(name: &str) -> Option<bool> {
+    marrt::algorithms::find(name)
+        .ok()
+        .map(|s| s.declaration().capabilities.proves_optimality)
+}
+
+/// The verdicts of a run, counted by kind.
+#[derive(Default)]
+struct Tally {
+    valid: usize,
+    invalid: usize,
+    disagree: usize,
+    /// Lines without a plan, by status (`timeout`, `infeasible`, `error`), in that order.
+    no_plan: [usize; 3],
+    text: String,
+}
+
+impl Tally {
+    fn add(&mut self, at: &str, v: Verdict) {
+        let mark = match &v {
+            Verdict::Valid(_) => {
+                self.valid += 1;
+                ""
+            }
+            Verdict::NoPlan(s, _) => {
+                let k = match s {
+                    Status::Timeout => 0,
+                    Status::Infeasible => 1,
+                    _ => 2,
+                };
+                self.no_plan[k] += 1;
+                if k == 2 { "ERROR: " } else { "" }
+            }
+            Verdict::Invalid(_) => {
+                self.invalid += 1;
+                "INVALID: "
+            }
+            Verdict::Disagrees(_) => {
+                self.disagree += 1;
+                "INVALID: "
+            }
+        };
+        self.text += &format!("{at}: {mark}{}\n", v.text());
+    }
+
+    fn lines(&self) -> usize {
+        self.valid + self.invalid + self.disagree + self.no_plan.iter().sum::<usize>()
+    }
+
+    /// Passes when some line was judged and none is invalid, disagrees or is an error line.
+    fn passes(&self) -> bool {
+        self.lines() > 0 && self.invalid == 0 && self.disagree == 0 && self.no_plan[2] == 0
+    }
+
+    /// `12 lines: 10 plans checked (9 valid, 1 invalid); 2 without a plan (1 timeout, 1
+    /// error); 0 disagree with the instance`.
+    fn summary(&self) -> String {
+        let no_plan: usize = self.no_plan.iter().sum();
+        let by_status: Vec<String> = ["timeout", "infeasible", "error"]
+            .iter()
+            .zip(self.no_plan)
+            .filter(|(_, n)| *n > 0)
+            .map(|(s, n)| format!("{n} {s}"))
+            .collect();
+        format!(
+            "{} lines: {} plans checked ({} valid, {} invalid); {no_plan} without a plan{}; \
+             {} whose recorded fields disagree with the instance or the flags",
+            self.lines(),
+            self.valid + self.invalid,
+            self.valid,
+            self.invalid,
+            if by_status.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", by_status.join(", "))
+            },
+            self.disagree,
+        )
+    }
+}
+
+/// Prints one verdict per line (or one for a plan file) and the count; exits 0 only when
+/// some line was judged and none is invalid, disagrees with its instance or is an error line.
+/// Result lines are JSON; a file with a `solution=` line that does not start as JSON is a plan
+/// file (lacam's output, see [`marrt::format::plan_text`]).
 pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     let (instances, results) = load_instances(&args)?;
-    let file = results.display().to_string();
-    let text = std::fs::read_to_string(&results)
-        .map_err(|e| FormatError::whole(&file, format!("cannot read: {e}")))?;
-    let (mut ok, mut bad) = (0usize, 0usize);
-    let mut verdicts = String::new();
-    let mut verdict = |at: String, v: Result<String, String>| match v {
-        Ok(v) => {
-            ok += 1;
-            verdicts += &format!("{at}: {v}\n");
-        }
-        Err(v) => {
-            bad += 1;
-            verdicts += &format!("{at}: INVALID: {v}\n");
-        }
+    let opts = CheckOptions {
+        separation: args.separation,
+        objective: args.objective,
+        proves_optimality,
     };
+    let (file, text) = if results.as_os_str() == "-" {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin().lock(), &mut text)
+            .map_err(|e| FormatError::whole("standard input", format!("cannot read: {e}")))?;
+        ("standard input".to_owned(), text)
+    } else {
+        let file = results.display().to_string();
+        let text = std::fs::read_to_string(&results)
+            .map_err(|e| FormatError::whole(&file, format!("cannot read: {e}")))?;
+        (file, text)
+    };
+    let mut tally = Tally::default();
     let first = text.lines().map(str::trim).find(|l| !l.is_empty());
     let plan_file = text
         .lines()
         .any(|l| l.trim_start().starts_with("solution="));
     if plan_file && first.is_some_and(|l| !l.starts_with('{')) {
         let plan = parse_plan_text(&text, &file)?;
-        let v = Claim::from_plan_text(&plan).and_then(|c| check(&c, &instances));
-        verdict(file.clone(), v);
+        let v = match Claim::from_plan_text(&plan) {
+            Ok(c) => check(&c, &instances, &opts),
+            Err(e) => Verdict::Invalid(e),
+        };
+        tally.add(&file, v);
     } else {
         for (i, line) in text.lines().enumerate() {
             if line.trim().is_empty() {
                 continue;
             }
-            let v = Claim::from_json_line(line)
-                .map_err(|e| format!("not a result line: {e}"))
-                .and_then(|c| check(&c, &instances));
-            verdict(format!("{file} line {}", i + 1), v);
+            let v = match Claim::from_json_line(line) {
+                Ok(c) => check(&c, &instances, &opts),
+                Err(e) => Verdict::Invalid(format!("not a result line: {e}")),
+            };
+            tally.add(&format!("{file} line {}", i + 1), v);
         }
     }
-    super::print_stdout(&verdicts)?;
-    eprintln!("marrt validate: {ok} valid, {bad} invalid");
-    Ok(if bad == 0 && ok > 0 {
+    super::print_stdout(&tally.text)?;
+    eprintln!("marrt validate: {}", tally.summary());
+    Ok(if tally.passes() {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE

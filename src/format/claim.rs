@@ -1,15 +1,21 @@
 //! A plan someone claims solves an instance, and what else they claim about it — read from a
 //! result line of this or another tool, or from a plan file — checked from scratch.
 //!
-//! A line needs only its `paths`; `name`, `algorithm`, `status`, `cost`, `soc`, `makespan`,
-//! `lower_bound` and `trace` are checked when present, and any other field is left alone, so
-//! lines written by other tools validate as they are.
+//! A line needs only its `paths`; `name`, `algorithm`, `status`, `optimal`, `cost`, `soc`,
+//! `makespan`, `lower_bound`, `first_cost`, `trace`, `num_agents`, `width`, `height`,
+//! `separation` and the `objective` and `proved_by` of its `stats` are checked when present,
+//! and any other field is left alone, so lines written by other tools validate as they are.
+//!
+//! A line is judged under the conditions it records: the plan is checked at the line's
+//! `separation` (the one it was solved at, whatever the instance file says) and its trace
+//! under its `objective`. A condition the checker is told (`marrt validate --separation`)
+//! that disagrees with the line's is itself a finding, naming both.
 
 use serde_json::Value;
 
 use super::plan_text::PlanText;
 use super::result_line::Status;
-use crate::model::{Instance, Problem, validate_coords};
+use crate::model::{Instance, Objective, Problem, validate_coords};
 
 /// What a line or plan file claims.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -20,6 +26,22 @@ pub struct Claim {
     pub algorithm: Option<String>,
     /// How the solve ended, when it says (absent: a plan is claimed).
     pub status: Option<Status>,
+    /// What went wrong, for a line with status `error`.
+    pub error: Option<String>,
+    /// Whether the cost is claimed proved optimal.
+    pub optimal: Option<bool>,
+    /// Who proved it (`stats.proved_by` of a portfolio's line).
+    pub proved_by: Option<String>,
+    /// The objective the solve minimised (`stats.objective`).
+    pub objective: Option<Objective>,
+    /// The separation the plan was solved at.
+    pub separation: Option<f64>,
+    /// The number of agents recorded.
+    pub num_agents: Option<u64>,
+    /// The grid's width recorded.
+    pub width: Option<u64>,
+    /// The grid's height recorded.
+    pub height: Option<u64>,
     /// The paper's cost claimed.
     pub cost: Option<u64>,
     /// The classic sum of costs claimed.
@@ -28,6 +50,8 @@ pub struct Claim {
     pub makespan: Option<u64>,
     /// The lower bound claimed.
     pub lower_bound: Option<u64>,
+    /// The objective of the first plan found, claimed.
+    pub first_cost: Option<u64>,
     /// Improvements `[ms, cost]` claimed.
     pub trace: Vec<(f64, u64)>,
     /// The plan: per agent, its cells `[x, y]` per second.
@@ -45,16 +69,18 @@ impl Claim {
             )
         })?;
         let obj = v.as_object().ok_or("not a JSON object")?;
+        let stats = obj.get("stats").and_then(Value::as_object);
         let field = |k: &str| obj.get(k).filter(|v| !v.is_null());
-        let text = |k: &str| -> Result<Option<String>, String> {
-            field(k)
-                .map(|v| {
-                    v.as_str()
-                        .map(str::to_owned)
-                        .ok_or(format!("{k}: must be a string"))
-                })
-                .transpose()
+        let stat = |k: &str| stats.and_then(|s| s.get(k)).filter(|v| !v.is_null());
+        let string = |v: Option<&Value>, k: &str| -> Result<Option<String>, String> {
+            v.map(|v| {
+                v.as_str()
+                    .map(str::to_owned)
+                    .ok_or(format!("{k}: must be a string"))
+            })
+            .transpose()
         };
+        let text = |k: &str| string(field(k), k);
         let count = |k: &str| -> Result<Option<u64>, String> {
             field(k)
                 .map(|v| {
@@ -88,14 +114,35 @@ impl Claim {
             (None, Some(Status::Solved)) => return Err("status solved but no paths".into()),
             _ => {}
         }
+        let optimal = field("optimal")
+            .map(|v| v.as_bool().ok_or("optimal: must be true or false"))
+            .transpose()?;
+        let separation = field("separation")
+            .map(|v| v.as_f64().ok_or("separation: must be a number"))
+            .transpose()?;
+        let objective = string(stat("objective"), "stats.objective")?
+            .map(|o| {
+                o.parse::<Objective>()
+                    .map_err(|e| format!("stats.objective: {e}"))
+            })
+            .transpose()?;
         Ok(Claim {
             name: text("name")?,
             algorithm: text("algorithm")?,
             status,
+            error: text("error")?,
+            optimal,
+            proved_by: string(stat("proved_by"), "stats.proved_by")?,
+            objective,
+            separation,
+            num_agents: count("num_agents")?,
+            width: count("width")?,
+            height: count("height")?,
             cost: count("cost")?,
             soc: count("soc")?,
             makespan: count("makespan")?,
             lower_bound: count("lower_bound")?,
+            first_cost: count("first_cost")?,
             trace,
             paths,
         })
@@ -113,6 +160,7 @@ impl Claim {
         };
         Ok(Claim {
             algorithm: plan.get("solver").map(str::to_owned),
+            num_agents: count("agents")?,
             cost: count("sum_of_loss")?,
             soc: count("soc")?,
             makespan: count("makespan")?,
@@ -122,18 +170,133 @@ impl Claim {
     }
 }
 
-/// Checks `claim` against `instance` from scratch: the plan is valid under the separation
-/// rule and every claimed figure is what the plan gives. `Ok` is the verdict of a valid
-/// claim, `Err` says what is wrong; both start with `head` (who claims what).
-pub fn check_claim(instance: &Instance, claim: &Claim, head: &str) -> Result<String, String> {
-    let paths = match (claim.status, &claim.paths) {
-        (Some(s), _) if s != Status::Solved => {
-            return Ok(format!("{head}: no plan to check (status {})", s.as_str()));
+/// What a claim is checked under beyond what it records: the conditions the checker was told,
+/// and what it knows of the solvers.
+#[derive(Clone, Copy, Debug)]
+pub struct CheckOptions {
+    /// The separation the checker was told; a line recording another disagrees.
+    pub separation: Option<f64>,
+    /// The objective the checker was told; a line recording another disagrees.
+    pub objective: Option<Objective>,
+    /// Whether an algorithm of this name proves its plans optimal when it says so (`None`:
+    /// not known, so its `optimal: true` is taken on trust).
+    pub proves_optimality: fn(&str) -> Option<bool>,
+}
+
+impl Default for CheckOptions {
+    fn default() -> CheckOptions {
+        CheckOptions {
+            separation: None,
+            objective: None,
+            proves_optimality: |_| None,
         }
-        (_, None) => return Err(format!("{head}: status solved but no paths")),
-        (_, Some(p)) => p,
+    }
+}
+
+/// The verdict on one claim; every text starts with the `head` it was judged under.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    /// The plan is valid and every figure claimed about it holds.
+    Valid(String),
+    /// The claim has no plan to check: its status says so (`error` lines included).
+    NoPlan(Status, String),
+    /// The plan is not valid, or a figure claimed about it is not what the plan gives.
+    Invalid(String),
+    /// What the claim records disagrees with the instance or the conditions the checker was
+    /// told: its number of agents, grid size, separation or objective, or an `optimal: true`
+    /// it cannot back.
+    Disagrees(String),
+}
+
+impl Verdict {
+    /// The verdict's text.
+    pub fn text(&self) -> &str {
+        match self {
+            Verdict::Valid(t)
+            | Verdict::NoPlan(_, t)
+            | Verdict::Invalid(t)
+            | Verdict::Disagrees(t) => t,
+        }
+    }
+}
+
+/// Checks `claim` against `instance` from scratch (see [`judge`]): `Ok` for a valid plan or
+/// a claim with no plan, `Err` for anything wrong; both start with `head`.
+pub fn check_claim(instance: &Instance, claim: &Claim, head: &str) -> Result<String, String> {
+    match judge(instance, claim, &CheckOptions::default(), head) {
+        Verdict::Valid(t) | Verdict::NoPlan(_, t) => Ok(t),
+        Verdict::Invalid(t) | Verdict::Disagrees(t) => Err(t),
+    }
+}
+
+/// Judges `claim` against `instance` under the conditions the claim records (its separation,
+/// its objective) and those `opts` was told: the recorded shape matches the instance, the plan
+/// is valid under the separation rule, and every claimed figure is what the plan gives.
+pub fn judge(instance: &Instance, claim: &Claim, opts: &CheckOptions, head: &str) -> Verdict {
+    let disagree = |m: String| Verdict::Disagrees(format!("{head}: {m}"));
+    let invalid = |m: String| Verdict::Invalid(format!("{head}: {m}"));
+    if let (Some(line), Some(told)) = (claim.separation, opts.separation)
+        && line != told
+    {
+        return disagree(format!(
+            "the line records separation {line}, --separation says {told}"
+        ));
+    }
+    if let (Some(line), Some(told)) = (claim.objective, opts.objective)
+        && line != told
+    {
+        return disagree(format!(
+            "the line records objective {line}, --objective says {told}"
+        ));
+    }
+    let at_separation;
+    let instance = match claim.separation {
+        Some(s) if s != instance.separation() => match instance.with_separation(s) {
+            Ok(i) => {
+                at_separation = i;
+                &at_separation
+            }
+            Err(e) => return disagree(format!("separation {s}: {e}")),
+        },
+        _ => instance,
     };
-    let m = validate_coords(instance, paths).map_err(|e| format!("{head}: {e}"))?;
+    let (w, h) = (instance.grid().width(), instance.grid().height());
+    for (field, got, want) in [
+        ("num_agents", claim.num_agents, instance.num_agents() as u64),
+        ("width", claim.width, u64::from(w)),
+        ("height", claim.height, u64::from(h)),
+    ] {
+        if let Some(got) = got
+            && got != want
+        {
+            return disagree(format!("records {field} {got}, the instance has {want}"));
+        }
+    }
+    let status = claim.status.unwrap_or(Status::Solved);
+    if claim.optimal == Some(true) && status != Status::Solved {
+        return disagree(format!(
+            "claims optimal: true with status {}, which has no plan",
+            status.as_str()
+        ));
+    }
+    let paths = match (status, &claim.paths) {
+        (Status::Error, _) => {
+            let why = claim.error.as_deref().unwrap_or("no message");
+            return Verdict::NoPlan(status, format!("{head}: error line: {why}"));
+        }
+        (Status::Solved, Some(p)) => p,
+        (Status::Solved, None) => return invalid("status solved but no paths".into()),
+        (s, _) => {
+            return Verdict::NoPlan(
+                s,
+                format!("{head}: no plan to check (status {})", s.as_str()),
+            );
+        }
+    };
+    let m = match validate_coords(instance, paths) {
+        Ok(m) => m,
+        Err(e) => return invalid(format!("{e} (separation {})", instance.separation())),
+    };
     for (field, got, want) in [
         ("cost", claim.cost, m.cost),
         ("soc", claim.soc, m.soc),
@@ -142,36 +305,75 @@ pub fn check_claim(instance: &Instance, claim: &Claim, head: &str) -> Result<Str
         if let Some(got) = got
             && got != want
         {
-            return Err(format!(
-                "{head}: reports {field} {got}, the paths give {want}"
-            ));
+            return invalid(format!("reports {field} {got}, the paths give {want}"));
         }
     }
     let lb = Problem::new(instance.clone()).lower_bound();
     if claim.lower_bound.is_some() && claim.lower_bound != lb {
-        return Err(format!(
-            "{head}: reports lower_bound {:?}, it is {lb:?}",
+        return invalid(format!(
+            "reports lower_bound {:?}, it is {lb:?}",
             claim.lower_bound
         ));
     }
     if lb.is_some_and(|lb| m.cost < lb) {
-        return Err(format!(
-            "{head}: cost {} is below the lower bound {lb:?}",
-            m.cost
-        ));
+        return invalid(format!("cost {} is below the lower bound {lb:?}", m.cost));
     }
     if claim
         .trace
         .windows(2)
         .any(|w| w[1].1 >= w[0].1 || w[1].0 < w[0].0)
     {
-        return Err(format!(
-            "{head}: trace is not strictly improving in time order"
+        return invalid("trace is not strictly improving in time order".into());
+    }
+    if let (Some(first), Some(&(_, t0))) = (claim.first_cost, claim.trace.first())
+        && first != t0
+    {
+        return invalid(format!(
+            "reports first_cost {first}, its trace starts at {t0}"
         ));
     }
-    Ok(format!(
-        "{head}: valid (cost {}, soc {}, makespan {})",
-        m.cost, m.soc, m.makespan
+    let objective = claim.objective.or(opts.objective);
+    let value = |o: Objective| match o {
+        Objective::Cost => m.cost,
+        Objective::Soc => m.soc,
+    };
+    // The trace records the objective the solve minimised; its last point is the plan returned.
+    if let (Some(o), Some(&(_, last))) = (objective, claim.trace.last())
+        && last != value(o)
+    {
+        return invalid(format!(
+            "the trace ends at {last}, but the plan's {o} (the line's objective) is {}",
+            value(o)
+        ));
+    }
+    if claim.optimal == Some(true) {
+        let at_bound = lb == Some(value(objective.unwrap_or(Objective::Cost)));
+        let proves = |a: &str| (opts.proves_optimality)(a);
+        let prover = claim.algorithm.as_deref().and_then(proves);
+        let proved_by = claim.proved_by.as_deref().and_then(proves);
+        if !at_bound && prover == Some(false) && proved_by != Some(true) {
+            return disagree(format!(
+                "claims optimal: true, but its {} {} is above the lower bound {} and `{}` \
+                 proves no optimum{}",
+                objective.unwrap_or(Objective::Cost),
+                value(objective.unwrap_or(Objective::Cost)),
+                lb.map_or("(none)".to_owned(), |b| b.to_string()),
+                claim.algorithm.as_deref().unwrap_or_default(),
+                claim
+                    .proved_by
+                    .as_deref()
+                    .map_or(String::new(), |p| format!(
+                        " (nor does `{p}`, its proved_by)"
+                    ))
+            ));
+        }
+    }
+    Verdict::Valid(format!(
+        "{head}: valid (cost {}, soc {}, makespan {}) at separation {}",
+        m.cost,
+        m.soc,
+        m.makespan,
+        instance.separation()
     ))
 }
 
@@ -193,5 +395,49 @@ mod tests {
         assert!(e(r#"{"paths": [], "status": "done"}"#).contains("`done` is not solved"));
         assert!(e("nonsense").contains("bare word"));
         assert!(Claim::from_json_line(r#"{"status": "timeout", "paths": null}"#).is_ok());
+    }
+    /// A 3×2 open grid with one agent crossing the first row.
+    fn corridor() -> Instance {
+        let grid = crate::format::parse_map("type octile\nheight 2\nwidth 3\nmap\n...\n...\n", "m")
+            .unwrap();
+        Instance::from_coords("c", std::sync::Arc::new(grid), &[([0, 0], [2, 0])], 0.8).unwrap()
+    }
+
+    #[test]
+    fn an_optimal_claim_above_the_bound_needs_a_prover() {
+        // Cost 4 (a detour through the second row), lower bound 2.
+        let line = |alg: &str, proved_by: &str| {
+            format!(
+                r#"{{"algorithm": "{alg}", "status": "solved", "optimal": true, "cost": 4,
+                "paths": [[[0,0],[0,1],[1,1],[2,1],[2,0]]], "stats": {{"proved_by": {proved_by}}}}}"#
+            )
+            .replace('\n', " ")
+        };
+        let opts = CheckOptions {
+            proves_optimality: |a| match a {
+                "cbs" => Some(true),
+                "pp" | "auto" => Some(false),
+                _ => None,
+            },
+            ..CheckOptions::default()
+        };
+        let judge_line =
+            |l: String| judge(&corridor(), &Claim::from_json_line(&l).unwrap(), &opts, "c");
+        assert!(matches!(judge_line(line("cbs", "null")), Verdict::Valid(_)));
+        assert!(matches!(
+            judge_line(line("auto", r#""cbs""#)),
+            Verdict::Valid(_)
+        ));
+        assert!(matches!(
+            judge_line(line("other-tool", "null")),
+            Verdict::Valid(_)
+        ));
+        for l in [line("pp", "null"), line("auto", r#""pp""#)] {
+            let v = judge_line(l);
+            assert!(
+                matches!(&v, Verdict::Disagrees(t) if t.contains("cost 4 is above the lower bound 2")),
+                "{v:?}"
+            );
+        }
     }
 }
