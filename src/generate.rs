@@ -1,4 +1,5 @@
-//! The paper's instance generator: random obstacles, random starts and goals.
+//! The seeded instance generators: the paper's set (random obstacles, random starts and
+//! goals) and random scenarios on a given map at any size ([`random_scenario`]).
 //!
 //! The paper's set: grid sizes 10×10, 30×30, 50×50, 70×70 and 90×90; 1 to 10 agents; 120
 //! instances for each of the 50 combinations (6000 in all; `per_cell` chooses how many). In
@@ -12,12 +13,21 @@
 //! the set (grid size, number of agents, index), through [`crate::rng::rng_for`]. So the set
 //! can be generated in any order, on any number of threads or machines, and every instance is
 //! byte-identical everywhere; adding instances to a cell never changes the ones before.
+//!
+//! A random scenario on a map ([`random_scenario`], `marrt gen --map`) draws its starts and
+//! goals from the map's largest connected component (the one of lowest label among equals,
+//! as [`Grid::components`] numbers them): the starts a uniform random sequence of distinct
+//! cells, the goals another, from two streams of the seed. A partial Fisher–Yates shuffle
+//! draws the `k`-th cell the same whatever the number of agents, so the scenario of `n`
+//! agents is the first `n` lines of the scenario of any larger number with the same seed —
+//! "the first `k` agents of a scenario" is an instance, as with the Moving AI files. An agent
+//! may get its start as its goal (probability one in the component's size).
 
 use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::model::{Cell, Grid, Instance};
+use crate::model::{Cell, DistanceTable, Grid, Instance};
 use crate::rng::{Rng, below, rng_for};
 
 /// The largest grid side generated: 4096 × 4096 is 16 M cells, about half a gigabyte of
@@ -175,4 +185,93 @@ fn draw_agent(
         }
     }
     None
+}
+
+/// One agent of a [`random_scenario`]: its start, its goal and the length of its shortest
+/// 4-connected path between them (obstacles only, other agents ignored).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ScenarioAgent {
+    /// Where it starts.
+    pub start: Cell,
+    /// Where it ends.
+    pub goal: Cell,
+    /// Moves on a shortest path from start to goal.
+    pub optimal: u32,
+}
+
+/// The random streams of a scenario's starts and goals under its seed.
+const SCENARIO_STARTS: u64 = 0x5ce5;
+const SCENARIO_GOALS: u64 = 0x5ce6;
+
+/// `agents` agents with distinct starts and distinct goals, all in the largest connected
+/// component of `grid`, drawn from `seed` (see the module docs), each with its shortest path
+/// length. Runs the length searches on the current rayon pool; the result does not depend on
+/// its size.
+pub fn random_scenario(
+    grid: &Arc<Grid>,
+    agents: usize,
+    seed: u64,
+) -> Result<Vec<ScenarioAgent>, GenerateError> {
+    if agents == 0 {
+        return Err(GenerateError::Impossible(
+            "a scenario needs at least 1 agent".into(),
+        ));
+    }
+    let component = largest_component(grid);
+    if component.len() < agents {
+        return Err(GenerateError::Impossible(format!(
+            "{agents} agents but the map's largest connected component has only {} free cells \
+             (distinct starts and distinct goals need one each)",
+            component.len()
+        )));
+    }
+    let starts = distinct_cells(&component, agents, rng_for(seed, &[SCENARIO_STARTS]));
+    let goals = distinct_cells(&component, agents, rng_for(seed, &[SCENARIO_GOALS]));
+    Ok(starts
+        .into_par_iter()
+        .zip(goals)
+        .map(|(start, goal)| {
+            // A whole table: on a 256×256 map a lazy one, tiled, takes twice as long.
+            let optimal = DistanceTable::new(grid, goal).get(start);
+            ScenarioAgent {
+                start,
+                goal,
+                optimal,
+            }
+        })
+        .collect())
+}
+
+/// The cells of the largest connected component, in cell order; of several as large, the
+/// one of lowest label.
+fn largest_component(grid: &Grid) -> Vec<Cell> {
+    let label = grid.components();
+    let mut size: Vec<usize> = Vec::new();
+    for &c in grid.free_cells() {
+        let l = label[c.index()] as usize;
+        if size.len() <= l {
+            size.resize(l + 1, 0);
+        }
+        size[l] += 1;
+    }
+    let Some(best) = (0..size.len()).max_by_key(|&l| (size[l], std::cmp::Reverse(l))) else {
+        return Vec::new();
+    };
+    grid.free_cells()
+        .iter()
+        .copied()
+        .filter(|c| label[c.index()] as usize == best)
+        .collect()
+}
+
+/// The first `n` cells of a uniform random permutation of `cells` (partial Fisher–Yates:
+/// the `k`-th draw does not depend on `n`).
+fn distinct_cells(cells: &[Cell], n: usize, mut rng: Rng) -> Vec<Cell> {
+    let mut cells = cells.to_vec();
+    for k in 0..n {
+        let j = k + below(&mut rng, (cells.len() - k) as u64) as usize;
+        cells.swap(k, j);
+    }
+    cells.truncate(n);
+    cells
 }

@@ -23,7 +23,7 @@
 //! - [`search`] — the search machinery algorithms share and no user selects: single-agent
 //!   space-time planning, joint-state A\*, retiming.
 //! - [`algorithms`] — the algorithms `--algorithm` names, one module each, and the registry.
-//! - [`generate`] — the paper's seeded instance generator.
+//! - [`generate`] — the seeded instance generators: the paper's set, random scenarios on a map.
 //! - [`engine`] — the batch engine behind `batch`, `ctx`, `stream` and `experiment`: tasks
 //!   across cores, sharding, resumable result files, progress.
 //! - [`report`] — the experiment report from result lines: summary statistics, the paper's two

@@ -1,5 +1,5 @@
 //! `marrt gen`: write the paper's instance set ([`marrt::generate`]), or a variant, as files or
-//! JSON lines.
+//! JSON lines; or, with `--map`, a random Moving AI scenario of any size on a given map.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -8,8 +8,8 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use marrt::format::{instance_to_json_line, instance_to_json_pretty};
-use marrt::generate::SetSpec;
+use marrt::format::{instance_to_json_line, instance_to_json_pretty, load_map, scen_to_text};
+use marrt::generate::{SetSpec, random_scenario};
 
 /// Arguments of `marrt gen`.
 #[derive(Args, Debug)]
@@ -36,7 +36,13 @@ pub struct GenArgs {
     /// Separation written into every instance.
     #[arg(long, default_value_t = 0.8, value_parser = super::args::parse_separation)]
     pub separation: f64,
-    /// Output directory: one file per instance, `paper-30x30-n05-017.json`.
+    /// Instead of a set, a random scenario on this Moving AI `.map`: `--agents N` distinct
+    /// starts and distinct goals in its largest connected component, written to `--out` as a
+    /// `.scen` file.
+    #[arg(long, value_name = "MAP", conflicts_with_all = ["paper", "per_cell", "sizes", "obstacles", "separation", "jsonl"])]
+    pub map: Option<PathBuf>,
+    /// Output directory: one file per instance, `paper-30x30-n05-017.json` (with `--map`, the
+    /// `.scen` file to write).
     #[arg(long, value_name = "DIR", required_unless_present = "jsonl")]
     pub out: Option<PathBuf>,
     /// Write the set to stdout as JSON lines instead (for `marrt stream`).
@@ -77,6 +83,9 @@ fn parse_agents(text: &str) -> Result<AgentCounts, String> {
 
 /// Generates the set (in parallel; each instance depends only on its coordinates) and writes it.
 pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
+    if let Some(map) = &args.map {
+        return scenario(map, &args);
+    }
     if args.per_cell == 0 {
         bail!("--per-cell must be at least 1");
     }
@@ -116,6 +125,41 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         "marrt gen: wrote {} instances to {}",
         set.len(),
         dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `marrt gen --map`: one random scenario, written as a `.scen` file.
+fn scenario(map: &std::path::Path, args: &GenArgs) -> anyhow::Result<ExitCode> {
+    let &[agents] = args.agents.0.as_slice() else {
+        bail!("--map needs one number of agents: --agents N");
+    };
+    let out = args
+        .out
+        .as_ref()
+        .expect("clap requires --out without --jsonl");
+    let grid = std::sync::Arc::new(load_map(map)?);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build()?;
+    let agents = pool
+        .install(|| random_scenario(&grid, agents, args.seed))
+        .with_context(|| format!("{}", map.display()))?;
+    let name = map
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let text = scen_to_text(
+        &name,
+        &grid,
+        agents.iter().map(|a| (a.start, a.goal, a.optimal)),
+    );
+    std::fs::write(out, text).with_context(|| format!("cannot write {}", out.display()))?;
+    eprintln!(
+        "marrt gen: wrote {} agents on {} to {}",
+        agents.len(),
+        map.display(),
+        out.display()
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -66,10 +66,11 @@ pub enum Command {
     #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
     Run(run::RunArgs),
     /// Generate the paper's instance set (docs/guide.md, "Re-running the paper's experiment")
-    /// or a variant of it.
+    /// or a variant of it, or a random Moving AI scenario of any size on a map (`--map`).
     #[command(
         after_help = "Examples:\n  marrt gen --paper --per-cell 4 --seed 1 --out instances/\n  \
-        marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/"
+        marrt gen --sizes 10,20 --agents 2,4 --per-cell 3 --out small/\n  \
+        marrt gen --map data/movingai/random-32-32-20/random-32-32-20.map --agents 100 --seed 1 --out r100.scen"
     )]
     Gen(generate::GenArgs),
     /// Check result lines against an instance: paths, separation and reported costs.

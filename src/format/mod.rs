@@ -19,6 +19,6 @@ pub use instance_json::{
     ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance,
     load_instance_with_id, parse_instance,
 };
-pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen};
+pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen, scen_to_text};
 pub use plan_text::{PlanText, parse_plan_text, write_plan_text};
 pub use result_line::{SolveResult, Status};

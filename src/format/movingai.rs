@@ -8,15 +8,17 @@
 //!
 //! A scenario names agents by line, so "the first `k` agents of a scenario" is an instance
 //! (named `<scen stem>-k<k>`, at the separation given, 0.8 by default); the scenario's width
-//! and height must match the map's. Its last column is an 8-connected optimal length and is
-//! deliberately ignored: the motion here is 4-connected.
+//! and height must match the map's. Its last column is an 8-connected optimal length in the
+//! Moving AI files and is deliberately ignored: the motion here is 4-connected. The scenarios
+//! this crate writes ([`scen_to_text`]) put the 4-connected length there instead, and a bucket
+//! of `length / 4` as the Moving AI files do with theirs.
 
 use std::path::Path;
 use std::sync::Arc;
 
 use super::error::FormatError;
 use crate::model::grid::MAX_SIDE;
-use crate::model::{Grid, Instance};
+use crate::model::{Cell, Grid, Instance};
 
 /// Whether a Moving AI map character is free (`.` `G` `S`), blocked (`@` `O` `T` `W`), or
 /// unknown (`None`).
@@ -248,6 +250,28 @@ pub fn map_to_text(grid: &Grid) -> String {
     for row in grid.to_rows() {
         s.push_str(&row);
         s.push('\n');
+    }
+    s
+}
+
+/// A `.scen` file of `agents` — `(start, goal, shortest length)` on `grid`, whose map file
+/// is named `map` — as [`parse_scen`] reads it: a `version 1` line, then one tab-separated
+/// line per agent, `length / 4` as its bucket.
+pub fn scen_to_text(
+    map: &str,
+    grid: &Grid,
+    agents: impl IntoIterator<Item = (Cell, Cell, u32)>,
+) -> String {
+    use std::fmt::Write;
+    let (w, h) = (grid.width(), grid.height());
+    let mut s = String::from("version 1\n");
+    for (start, goal, length) in agents {
+        let ((sx, sy), (gx, gy)) = (grid.xy(start), grid.xy(goal));
+        let bucket = length / 4;
+        let _ = writeln!(
+            s,
+            "{bucket}\t{map}\t{w}\t{h}\t{sx}\t{sy}\t{gx}\t{gy}\t{length}"
+        );
     }
     s
 }
