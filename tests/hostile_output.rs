@@ -110,3 +110,184 @@ fn a_closed_stdout_still_ends_quietly() {
         assert!(!err.contains("error"), "{args:?}: {err}");
     }
 }
+
+fn batch(dir: &Path, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec!["batch", "inst", "-a", "seq", "--out", "r.jsonl"];
+    args.extend_from_slice(extra);
+    marrt(&args, dir, Stdio::piped())
+}
+
+fn keys_and_status(path: &Path) -> Vec<(String, String)> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            (
+                v["key"].as_str().unwrap().to_owned(),
+                v["status"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect()
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn resume_reads_only_a_regular_file_and_refuses_a_device() {
+    let dir = workdir();
+    for device in ["/dev/full", "/dev/zero"] {
+        let (code, out, err) = marrt(
+            &["batch", "inst", "-a", "seq", "--out", device, "--resume"],
+            dir.path(),
+            Stdio::piped(),
+        );
+        assert_eq!(code, 1, "{device}: {err}");
+        assert!(out.is_empty());
+        assert!(
+            err.contains(device) && err.contains("not a regular file"),
+            "{device}: {err}"
+        );
+    }
+    // Without --resume a full device is a write error naming it.
+    let (code, _, err) = marrt(
+        &["batch", "inst", "-a", "seq", "--out", "/dev/full"],
+        dir.path(),
+        Stdio::piped(),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("/dev/full") && err.contains("No space left"),
+        "{err}"
+    );
+}
+
+#[test]
+fn resume_redoes_error_lines_replacing_them_and_says_so() {
+    let dir = workdir();
+    let p = dir.path();
+    std::fs::write(
+        p.join("inst/broken.json"),
+        "{\"map\": [\"..\"], \"agents\": [}",
+    )
+    .unwrap();
+    let (code, _, err) = batch(p, &[]);
+    assert_eq!(code, 0, "{err}");
+    let first = keys_and_status(&p.join("r.jsonl"));
+    assert_eq!(first.len(), 2);
+    assert!(first.contains(&("inst/broken.json|seq|seed=1".into(), "error".into())));
+    // The input is fixed: --resume solves it again, and its error line is gone.
+    std::fs::copy(SWAP, p.join("inst/broken.json")).unwrap();
+    let (code, _, err) = batch(p, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("1 already done") && err.contains("1 redone"),
+        "{err}"
+    );
+    let after = keys_and_status(&p.join("r.jsonl"));
+    assert_eq!(after.len(), 2, "one line per key: {after:?}");
+    assert!(after.iter().all(|(_, s)| s != "error"), "{after:?}");
+    let (_, _, err) = batch(p, &["--resume"]);
+    assert!(
+        err.contains("2 already done") && !err.contains("redone"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_second_run_on_one_output_is_refused_while_the_first_holds_it() {
+    let dir = workdir();
+    let p = dir.path();
+    // Tasks that each run to their time limit: MA-RRT* on a swap in a corridor, which has
+    // no plan and which it cannot prove has none.
+    let corridor = r#"{"map": [".."], "agents": [{"start": [0, 0], "goal": [1, 0]},
+        {"start": [1, 0], "goal": [0, 0]}]}"#;
+    for i in 0..12 {
+        std::fs::write(p.join(format!("inst/c{i:02}.json")), corridor).unwrap();
+    }
+    let args = [
+        "batch",
+        "inst",
+        "-a",
+        "marrt",
+        "--out",
+        "r.jsonl",
+        "--resume",
+        "--threads",
+        "1",
+        "--time-limit",
+        "150ms",
+        "--progress",
+        "off",
+    ];
+    let mut first = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args(args)
+        .current_dir(p)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for its first line: it holds the lock by then.
+    let t = std::time::Instant::now();
+    while std::fs::metadata(p.join("r.jsonl")).map_or(0, |m| m.len()) == 0 {
+        assert!(t.elapsed().as_secs() < 20, "the first run wrote nothing");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let (code, _, err) = marrt(&args, p, Stdio::piped());
+    // The first run has ten or more tasks of 150 ms left.
+    assert!(
+        first.try_wait().unwrap().is_none(),
+        "the first run ended early"
+    );
+    // The second run waits for the first with --wait, then finds everything done.
+    let mut waiting = args.to_vec();
+    waiting.push("--wait");
+    let (wcode, _, werr) = marrt(&waiting, p, Stdio::piped());
+    let out = first.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("r.jsonl") && err.contains("another marrt run"),
+        "{err}"
+    );
+    assert_eq!(wcode, 0, "{werr}");
+    assert!(
+        werr.contains("waiting") && werr.contains("13 tasks, 13 already done"),
+        "{werr}"
+    );
+    let keys = keys_and_status(&p.join("r.jsonl"));
+    let distinct: std::collections::BTreeSet<_> = keys.iter().map(|(k, _)| k).collect();
+    assert_eq!(distinct.len(), keys.len(), "a key twice");
+    assert_eq!(keys.len(), 13, "every task once");
+}
+
+#[test]
+fn a_missing_output_directory_is_created_and_said_so_and_a_file_named_twice_is_named() {
+    let dir = workdir();
+    let p = dir.path();
+    let (code, _, err) = marrt(
+        &["batch", "inst", "-a", "seq", "--out", "new/sub/r.jsonl"],
+        p,
+        Stdio::piped(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("created the directory new/sub"), "{err}");
+    assert!(p.join("new/sub/r.jsonl").exists());
+    let (code, _, err) = marrt(
+        &[
+            "batch",
+            "inst/swap.json",
+            "inst/swap.json",
+            "-a",
+            "seq",
+            "--out",
+            "d.jsonl",
+        ],
+        p,
+        Stdio::piped(),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("`inst/swap.json` is named twice") && !err.contains("(give the"),
+        "{err}"
+    );
+}

@@ -173,6 +173,10 @@ pub struct OutputArgs {
     /// was killed, with no duplicates. Without it, an existing non-empty output is an error.
     #[arg(long)]
     pub resume: bool,
+    /// When another run is writing the output (it holds the file's lock), wait for it to
+    /// finish instead of refusing.
+    #[arg(long)]
+    pub wait: bool,
     /// Run only share I of N (0-based), split by a fixed hash of each instance's key: the N
     /// shares' outputs together are one whole run (`--shard $SLURM_ARRAY_TASK_ID/N`).
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]

@@ -101,6 +101,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         threads: args.solver.threads,
         parallel: args.parallel.parallel,
         resume: args.output.resume,
+        wait: args.output.wait,
         shard: args.output.shard,
         progress: args.output.progress,
     };

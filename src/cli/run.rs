@@ -43,6 +43,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         threads: args.threads.or(job.threads).unwrap_or(0),
         parallel: args.parallel.or(job.parallel).unwrap_or_default(),
         resume: args.output.resume,
+        wait: args.output.wait,
         shard: args.output.shard,
         progress: args.output.progress,
     };

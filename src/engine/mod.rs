@@ -146,9 +146,11 @@ pub struct BatchOptions {
     pub threads: usize,
     /// How to spend them.
     pub parallel: Parallel,
-    /// Skip the tasks whose key `out` already holds. Without it an existing non-empty `out`
-    /// is an error.
+    /// Skip the tasks whose key `out` already holds an answer for (and redo those it holds
+    /// only error lines for). Without it an existing non-empty `out` is an error.
     pub resume: bool,
+    /// When another run holds `out`'s lock, wait for it instead of refusing.
+    pub wait: bool,
     /// Run only this share of the tasks.
     pub shard: Option<Shard>,
     /// Progress on stderr.
@@ -163,6 +165,7 @@ impl BatchOptions {
             threads: 0,
             parallel: Parallel::Auto,
             resume: false,
+            wait: false,
             shard: None,
             progress: Progress::Auto,
         }
@@ -184,8 +187,12 @@ pub struct BatchSummary {
     pub infeasible: usize,
     /// Error lines (unreadable instance, bad settings, solver failure).
     pub error: usize,
+    /// Of those, tasks `--resume` redid because the output held only error lines for them
+    /// (those lines were removed first: a key keeps one line).
+    pub redone_errors: usize,
     /// Whether `--resume` cut a torn last line off the output.
     pub repaired_torn_line: bool,
+
     /// The signal that interrupted the run (its unfinished tasks are not in the output).
     pub interrupted: Option<i32>,
     /// Wall-clock time of the run.
@@ -201,13 +208,21 @@ impl BatchSummary {
         } else {
             String::new()
         };
+        let redone = if self.redone_errors > 0 {
+            format!(
+                ", {} redone whose old lines were errors (those lines removed)",
+                self.redone_errors
+            )
+        } else {
+            String::new()
+        };
         let torn = if self.repaired_torn_line {
             " (cut a torn last line left by an interrupted run)"
         } else {
             ""
         };
         format!(
-            "{} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error in {:.1}s -> {}{torn}",
+            "{} tasks{skipped}{redone}; this run: {} solved, {} timeout, {} infeasible, {} error in {:.1}s -> {}{torn}",
             self.total,
             self.solved,
             self.timeout,
@@ -247,8 +262,15 @@ pub enum EngineError {
         message: String,
     },
     /// Two tasks share a key.
-    #[error("two tasks have the key `{0}` (give the configurations distinct labels)")]
+    #[error("two tasks have the key `{0}` ({hint})", hint = duplicate_hint(.0))]
     DuplicateKey(String),
+    /// Another run holds the output's lock.
+    #[error(
+        "{}: another marrt run is writing it (it holds the file's lock); wait for that run, \
+         pass --wait to wait for it, or write to another file",
+        .0.display()
+    )]
+    Locked(PathBuf),
     /// Invalid input to the engine (a bad job file, bad options).
     #[error("{0}")]
     Invalid(String),
@@ -256,6 +278,18 @@ pub enum EngineError {
     /// solver does not accept, say): a usage error, found before anything runs.
     #[error("{0}")]
     Settings(String),
+}
+
+/// What to do about two tasks with one key, `<instance>|<label>|seed=<seed>`: the same
+/// instance under the same configuration and seed twice. Configurations' labels are checked
+/// distinct where a job is read, so it is most often an instance named twice.
+fn duplicate_hint(key: &str) -> String {
+    let instance = key.split('|').next().unwrap_or(key);
+    format!(
+        "the instance `{instance}` is named twice with the same configuration and seed: name \
+         each instance file once (not a file and a directory holding it), and give each \
+         configuration a distinct label"
+    )
 }
 
 /// Solves one task: loads its instance (once per source), looks up its solver, solves, and
@@ -352,12 +386,22 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         None => tasks,
     };
     let total = tasks.len();
-    let (writer, done, repaired) = output::open_output(&opts.out, opts.resume)?;
+    let opened = output::open_output(&opts.out, opts.resume, opts.wait)?;
+    let writer = opened.writer;
     let todo: Vec<Task> = tasks
         .into_iter()
-        .filter(|t| !done.contains(&t.key))
+        .filter(|t| !opened.done.contains(&t.key))
         .collect();
-    drop(done);
+    drop(opened.done);
+    let redo: FxHashSet<String> = todo
+        .iter()
+        .filter(|t| opened.errors.contains(&t.key))
+        .map(|t| t.key.clone())
+        .collect();
+    drop(opened.errors);
+    if !redo.is_empty() {
+        writer.drop_error_lines(&redo)?;
+    }
     let skipped = total - todo.len();
     let mode = if todo.is_empty() {
         Progress::Off
@@ -390,7 +434,9 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         timeout: counts.get(Status::Timeout),
         infeasible: counts.get(Status::Infeasible),
         error: counts.get(Status::Error),
-        repaired_torn_line: repaired,
+        redone_errors: redo.len(),
+        repaired_torn_line: opened.torn,
+
         interrupted: interrupted(),
         elapsed: start.elapsed(),
     })

@@ -1,26 +1,27 @@
-//! The results file of a batch: appended one whole line at a time, read back tolerantly.
+//! The results file of a batch: one writer at a time, appended one whole line at a time, read
+//! back line by line in bounded memory.
 //!
-//! Every result line is serialised first and then written with a single
-//! `write` of line + newline to an unbuffered append-mode file, so after a crash or Ctrl-C the
-//! file holds whole lines plus at most one torn last line. Resuming reads the valid prefix,
-//! truncates the torn tail so the file is clean JSON lines again, and skips the keys it holds.
+//! Every result line is serialised first and then written with a single `write` of line +
+//! newline to an unbuffered append-mode file; a write that fails part-way (a full disk) is
+//! cut back to the line before it, so the file holds whole lines plus, after a crash or a
+//! kill, at most one torn last line. Resuming reads the lines one at a time (each at most
+//! [`MAX_LINE_BYTES`]), truncates a torn tail so the file is clean JSON lines again, skips the
+//! keys whose lines are answers and redoes the keys whose lines are errors, whose old lines
+//! it removes first (rewriting the file beside it and renaming it into place) so a key has
+//! one line. Only a regular file is resumed from. A run holds an advisory lock on the file
+//! (`flock`) from before it reads it to its end: a second run on the same file refuses, or
+//! waits for it.
 
 use std::fs::{File, OpenOptions};
-use std::io::Write;
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use parking_lot::Mutex;
 use rustc_hash::FxHashSet;
 
 use super::EngineError;
-use crate::format::SolveResult;
-
-/// The valid lines of a results file and the byte length of the prefix they fill.
-struct Scan {
-    results: Vec<SolveResult>,
-    valid_len: u64,
-    torn: bool,
-}
+use crate::format::{SolveResult, Status};
+use crate::limits::{BoundedLine, MAX_LINE_BYTES, read_line_bounded};
 
 fn io_error(path: &Path, what: &str, e: std::io::Error) -> EngineError {
     EngineError::Io {
@@ -29,23 +30,62 @@ fn io_error(path: &Path, what: &str, e: std::io::Error) -> EngineError {
     }
 }
 
-fn scan(path: &Path) -> Result<Scan, EngineError> {
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => return Err(io_error(path, "read", e)),
-    };
-    let mut results = Vec::new();
-    let mut pos = 0usize;
+/// How a scan of a results file ended: the length of its valid prefix, and whether a torn
+/// last line follows it.
+struct ScanEnd {
+    valid_len: u64,
+    torn: bool,
+}
+
+/// Reads the result lines of `input` (named `path` in errors) one at a time, each handed to
+/// `each` with its raw bytes. A line without its newline, or a bad last line, is a torn tail
+/// (a run killed mid-write); a bad line before the last is an error naming it.
+fn scan<R: BufRead>(
+    mut input: R,
+    path: &Path,
+    mut each: impl FnMut(SolveResult, &[u8]) -> Result<(), EngineError>,
+) -> Result<ScanEnd, EngineError> {
+    let mut pos = 0u64;
     let mut line_no = 0usize;
-    while pos < bytes.len() {
+    // A bad line is an error only if another line follows it.
+    let mut pending: Option<(usize, String)> = None;
+    loop {
+        let next =
+            read_line_bounded(&mut input, MAX_LINE_BYTES).map_err(|e| io_error(path, "read", e))?;
+        let Some((line, newline)) = next else {
+            return Ok(ScanEnd {
+                valid_len: pos,
+                torn: pending.is_some(),
+            });
+        };
+        if let Some((line, message)) = pending.take() {
+            return Err(EngineError::BadOutput {
+                path: path.to_path_buf(),
+                line,
+                message,
+            });
+        }
         line_no += 1;
-        let end = bytes[pos..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map(|i| pos + i);
-        let line = &bytes[pos..end.unwrap_or(bytes.len())];
-        let parsed = std::str::from_utf8(line)
+        // A line without its newline was cut mid-write, even if it happens to parse.
+        if !newline {
+            return Ok(ScanEnd {
+                valid_len: pos,
+                torn: true,
+            });
+        }
+        let bytes = match line {
+            BoundedLine::Line(b) => b,
+            BoundedLine::TooLong(n) => {
+                pending = Some((
+                    line_no,
+                    format!(
+                        "a line of {n} bytes is above the limit of {MAX_LINE_BYTES} (MAX_LINE_BYTES)"
+                    ),
+                ));
+                continue;
+            }
+        };
+        let parsed = std::str::from_utf8(&bytes)
             .map_err(|e| e.to_string())
             .and_then(|l| {
                 if l.trim().is_empty() {
@@ -56,48 +96,34 @@ fn scan(path: &Path) -> Result<Scan, EngineError> {
                         .map_err(|e| e.to_string())
                 }
             });
-        let last = end.is_none_or(|e| e + 1 == bytes.len());
-        match (parsed, end) {
-            // A line without its newline was cut mid-write, even if it happens to parse.
-            (_, None) => {
-                return Ok(Scan {
-                    results,
-                    valid_len: pos as u64,
-                    torn: true,
-                });
+        match parsed {
+            Ok(r) => {
+                if let Some(r) = r {
+                    each(r, &bytes)?;
+                }
+                pos += bytes.len() as u64 + 1;
             }
-            (Ok(r), Some(e)) => {
-                results.extend(r);
-                pos = e + 1;
-            }
-            (Err(_), Some(_)) if last => {
-                return Ok(Scan {
-                    results,
-                    valid_len: pos as u64,
-                    torn: true,
-                });
-            }
-            (Err(message), Some(_)) => {
-                return Err(EngineError::BadOutput {
-                    path: path.to_path_buf(),
-                    line: line_no,
-                    message,
-                });
-            }
+            Err(message) => pending = Some((line_no, message)),
         }
     }
-    Ok(Scan {
-        results,
-        valid_len: pos as u64,
-        torn: false,
-    })
 }
 
 /// Reads a results file: every whole, valid line, in file order. A torn or unreadable last
 /// line (a run killed mid-write) is ignored; a bad line before it is an error naming it. A
 /// missing file holds no results.
 pub fn read_results(path: impl AsRef<Path>) -> Result<Vec<SolveResult>, EngineError> {
-    scan(path.as_ref()).map(|s| s.results)
+    let path = path.as_ref();
+    let file = match File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(io_error(path, "read", e)),
+    };
+    let mut results = Vec::new();
+    scan(BufReader::new(file), path, |r, _| {
+        results.push(r);
+        Ok(())
+    })?;
+    Ok(results)
 }
 
 /// The key `--resume` matches a line by.
@@ -105,93 +131,262 @@ pub(crate) fn line_key(r: &SolveResult) -> Option<&str> {
     r.key.as_deref()
 }
 
-/// A results file open for appending, shared by the workers.
+/// Where result lines go: a file, or in tests a file on a disk that fills up. A write that
+/// fails part-way is cut back to `len`.
+pub(crate) trait Sink: Write + Send {
+    /// Cuts the output back to `len` bytes.
+    fn cut(&mut self, len: u64) -> std::io::Result<()>;
+}
+
+impl Sink for File {
+    fn cut(&mut self, len: u64) -> std::io::Result<()> {
+        self.set_len(len)
+    }
+}
+
+struct Open {
+    sink: Box<dyn Sink>,
+    /// Bytes of whole lines in the output.
+    len: u64,
+}
+
+/// A results file open for appending, shared by the workers, locked against other runs while
+/// it lives (a regular file; a device is written unlocked).
 pub(crate) struct ResultWriter {
     path: PathBuf,
-    file: Mutex<File>,
+    open: Mutex<Open>,
+}
+
+/// A results file opened for a batch: its writer and what the file already held.
+pub(crate) struct Opened {
+    /// The writer.
+    pub writer: ResultWriter,
+    /// Keys with an answer (any line but an error line).
+    pub done: FxHashSet<String>,
+    /// Keys whose only lines are error lines: `--resume` redoes them.
+    pub errors: FxHashSet<String>,
+    /// Whether a torn last line was cut off.
+    pub torn: bool,
+}
+
+/// The identity of a file: device and inode.
+#[cfg(unix)]
+fn identity(m: &std::fs::Metadata) -> (u64, u64) {
+    use std::os::unix::fs::MetadataExt;
+    (m.dev(), m.ino())
+}
+
+#[cfg(not(unix))]
+fn identity(_: &std::fs::Metadata) -> (u64, u64) {
+    (0, 0)
+}
+
+/// Opens the regular file at `path` for reading and appending (creating it), holding its
+/// lock: refused when another run holds it, unless `wait`. A run that rewrote the file while
+/// this one waited has renamed another file into place: then that one is opened.
+fn open_locked(path: &Path, wait: bool) -> Result<File, EngineError> {
+    loop {
+        let file = OpenOptions::new()
+            .read(true)
+            .append(true)
+            .create(true)
+            .open(path)
+            .map_err(|e| io_error(path, "open", e))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) if wait => {
+                eprintln!(
+                    "marrt: {}: another run is writing it; waiting for it to finish (--wait)",
+                    path.display()
+                );
+                file.lock().map_err(|e| io_error(path, "lock", e))?;
+            }
+            Err(std::fs::TryLockError::WouldBlock) => return Err(EngineError::Locked(path.into())),
+            Err(std::fs::TryLockError::Error(e)) => return Err(io_error(path, "lock", e)),
+        }
+        let held = file.metadata().map_err(|e| io_error(path, "read", e))?;
+        match std::fs::metadata(path) {
+            Ok(now) if identity(&now) == identity(&held) => return Ok(file),
+            _ => continue,
+        }
+    }
 }
 
 /// Opens `path` for a batch. Without `resume` an existing non-empty file is an error (a rerun
-/// would duplicate it); with `resume` its torn last line is cut off and the keys it holds are
-/// returned.
-pub(crate) fn open_output(
-    path: &Path,
-    resume: bool,
-) -> Result<(ResultWriter, FxHashSet<String>, bool), EngineError> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+/// would duplicate it); with `resume` it must be a regular file: its torn last line is cut
+/// off and the keys it holds are returned. A missing directory is created, and said so on
+/// stderr. The file stays locked while the writer lives (`wait`: wait for
+/// another run's lock instead of refusing).
+pub(crate) fn open_output(path: &Path, resume: bool, wait: bool) -> Result<Opened, EngineError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
+        && !dir.exists()
+    {
         std::fs::create_dir_all(dir).map_err(|e| io_error(dir, "create the directory", e))?;
+        // Not silently: a typo in the path would otherwise go unnoticed until the results
+        // are looked for.
+        eprintln!(
+            "marrt: created the directory {} for {}",
+            dir.display(),
+            path.display()
+        );
     }
-    let mut done = FxHashSet::default();
-    let mut torn = false;
-    if resume {
-        let s = scan(path)?;
-        torn = s.torn;
-        if s.torn {
-            let f = OpenOptions::new()
-                .write(true)
-                .open(path)
-                .map_err(|e| io_error(path, "open", e))?;
-            f.set_len(s.valid_len)
-                .map_err(|e| io_error(path, "truncate the torn last line of", e))?;
+    let kind = match crate::limits::regular_file_kind(path) {
+        Ok(kind) => kind,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(io_error(path, "open", e)),
+    };
+    let writer = |sink: Box<dyn Sink>, len| ResultWriter {
+        path: path.to_path_buf(),
+        open: Mutex::new(Open { sink, len }),
+    };
+    let (mut done, mut errors) = (FxHashSet::default(), FxHashSet::default());
+    if let Some(kind) = kind {
+        if resume {
+            return Err(EngineError::Io {
+                path: path.to_path_buf(),
+                message: format!(
+                    "cannot resume from it: it is {kind}, not a regular file (--resume reads \
+                     the results back and cuts a torn last line off)"
+                ),
+            });
         }
-        done.extend(s.results.iter().filter_map(line_key).map(str::to_owned));
-    } else if std::fs::metadata(path).is_ok_and(|m| m.len() > 0) {
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| io_error(path, "open", e))?;
+        return Ok(Opened {
+            writer: writer(Box::new(file), 0),
+            done,
+            errors,
+            torn: false,
+        });
+    }
+    let file = open_locked(path, wait)?;
+    let mut len = file
+        .metadata()
+        .map_err(|e| io_error(path, "read", e))?
+        .len();
+    if !resume && len > 0 {
         return Err(EngineError::OutputExists(path.to_path_buf()));
     }
-    let file = OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)
-        .map_err(|e| io_error(path, "open", e))?;
-    Ok((
-        ResultWriter {
-            path: path.to_path_buf(),
-            file: Mutex::new(file),
-        },
+    let mut torn = false;
+    if resume {
+        let end = scan(BufReader::new(&file), path, |r, _| {
+            if let Some(k) = line_key(&r) {
+                if r.status == Status::Error {
+                    if !done.contains(k) {
+                        errors.insert(k.to_owned());
+                    }
+                } else {
+                    errors.remove(k);
+                    done.insert(k.to_owned());
+                }
+            }
+            Ok(())
+        })?;
+        if end.torn {
+            file.set_len(end.valid_len)
+                .map_err(|e| io_error(path, "truncate the torn last line of", e))?;
+        }
+        torn = end.torn;
+        len = end.valid_len;
+    }
+    Ok(Opened {
+        writer: writer(Box::new(file), len),
         done,
+        errors,
         torn,
-    ))
+    })
 }
 
 impl ResultWriter {
-    /// Appends one line with a single write (see the module docs).
+    /// A writer of `path` appending to `sink`, which holds `len` bytes of whole lines.
+    #[cfg(test)]
+    fn with_sink(path: &Path, sink: Box<dyn Sink>, len: u64) -> ResultWriter {
+        ResultWriter {
+            path: path.to_path_buf(),
+            open: Mutex::new(Open { sink, len }),
+        }
+    }
+
+    /// Appends one line with a single write (see the module docs); a write that fails
+    /// part-way is cut back, so the file still ends with a whole line.
     pub(crate) fn write(&self, r: &SolveResult) -> Result<(), EngineError> {
         let mut line = r.to_json_line();
         line.push('\n');
-        self.file
-            .lock()
-            .write_all(line.as_bytes())
-            .map_err(|e| io_error(&self.path, "write", e))
+        let mut open = self.open.lock();
+        match open.sink.write_all(line.as_bytes()) {
+            Ok(()) => {
+                open.len += line.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let len = open.len;
+                let _ = open.sink.cut(len);
+                Err(io_error(&self.path, "write a result line to it", e))
+            }
+        }
     }
+
+    /// Removes the error lines of `keys` (to be redone) from the file: the other lines are
+    /// copied, in order, to a file beside it, which is locked, synced and renamed into place,
+    /// so a crash leaves either file whole. Returns how many lines were removed.
+    pub(crate) fn drop_error_lines(&self, keys: &FxHashSet<String>) -> Result<usize, EngineError> {
+        let path = &self.path;
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+        let tmp = tempfile_in(dir.unwrap_or(Path::new(".")), path)?;
+        let mut removed = 0;
+        let mut open = self.open.lock();
+        {
+            let file = File::open(path).map_err(|e| io_error(path, "read", e))?;
+            let mut out = std::io::BufWriter::new(&tmp.1);
+            scan(BufReader::new(file), path, |r, bytes| {
+                if r.status == Status::Error && line_key(&r).is_some_and(|k| keys.contains(k)) {
+                    removed += 1;
+                    return Ok(());
+                }
+                out.write_all(bytes)
+                    .and_then(|()| out.write_all(b"\n"))
+                    .map_err(|e| io_error(&tmp.0, "write", e))
+            })?;
+            out.flush().map_err(|e| io_error(&tmp.0, "write", e))?;
+        }
+        let (tmp_path, file) = tmp;
+        file.sync_all()
+            .map_err(|e| io_error(&tmp_path, "sync", e))?;
+        let len = file
+            .metadata()
+            .map_err(|e| io_error(&tmp_path, "read", e))?
+            .len();
+        std::fs::rename(&tmp_path, path).map_err(|e| io_error(path, "replace", e))?;
+        // The lock moves with the new file; the old one's is released as it drops here.
+        *open = Open {
+            sink: Box::new(file),
+            len,
+        };
+        Ok(removed)
+    }
+}
+
+/// A new file beside `path` in `dir`, opened for appending and locked: the rewrite of
+/// [`ResultWriter::drop_error_lines`].
+fn tempfile_in(dir: &Path, path: &Path) -> Result<(PathBuf, File), EngineError> {
+    let name = path
+        .file_name()
+        .map_or_else(|| "results".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{name}.{}.rewrite", std::process::id()));
+    let file = OpenOptions::new()
+        .read(true)
+        .append(true)
+        .create(true)
+        .truncate(false)
+        .open(&tmp)
+        .map_err(|e| io_error(&tmp, "create", e))?;
+    file.set_len(0).map_err(|e| io_error(&tmp, "create", e))?;
+    file.lock().map_err(|e| io_error(&tmp, "lock", e))?;
+    Ok((tmp, file))
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_torn_last_line_is_cut_and_earlier_lines_kept() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("r.jsonl");
-        let mut a = SolveResult::new("a", "seq", 1);
-        a.key = Some("ka".into());
-        let whole = format!("{}\n", a.to_json_line());
-        let line = a.to_json_line();
-        std::fs::write(&path, format!("{whole}{}", &line[..line.len() / 2])).unwrap();
-        assert_eq!(read_results(&path).unwrap().len(), 1);
-        let (_w, done, torn) = open_output(&path, true).unwrap();
-        assert!(torn && done.contains("ka"));
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), whole);
-        // A whole line without its newline is torn too: the newline is written with it.
-        std::fs::write(&path, format!("{whole}{line}")).unwrap();
-        assert_eq!(read_results(&path).unwrap().len(), 1);
-        // A bad line in the middle is an error naming it.
-        std::fs::write(&path, format!("{{oops\n{whole}")).unwrap();
-        let e = read_results(&path).unwrap_err().to_string();
-        assert!(e.contains("line 1"), "{e}");
-        assert!(matches!(
-            open_output(&path, false),
-            Err(EngineError::OutputExists(_))
-        ));
-    }
-}
+#[path = "output_tests.rs"]
+mod tests;

@@ -198,6 +198,7 @@ fn prepare(
         threads: run.threads,
         parallel: Parallel::Instances,
         resume: run.resume,
+        wait: false,
         shard: run.shard,
         progress: run.progress,
     };
