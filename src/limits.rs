@@ -159,26 +159,26 @@ pub fn regular_file_kind(path: &Path) -> std::io::Result<Option<&'static str>> {
     }
 }
 
-/// One line of a bounded line reader: its bytes (without the newline), or how long it was
-/// when it went over [`MAX_LINE_BYTES`] (its bytes then read and dropped).
+/// One line of a bounded line reader: its bytes (without the newline), or the sign that it
+/// went over the cap.
 #[derive(Debug, PartialEq, Eq)]
 pub enum BoundedLine {
     /// A line within the cap, without its `\n`.
     Line(Vec<u8>),
-    /// A line over the cap, of this many bytes (so far, at end of input).
-    TooLong(u64),
+    /// A line over the cap: more than the cap was read and dropped, and the rest of the line
+    /// is still unread ([`skip_line`] drops it).
+    TooLong,
 }
 
 /// Reads the next line of `input`, holding at most `max` bytes of it: `Ok(None)` at end of
-/// input; a longer line is read to its newline (or the end) and dropped, in bounded memory.
-/// The second value says whether the line ended with a newline.
+/// input. The second value says whether the line ended with a newline. A longer line is
+/// [`BoundedLine::TooLong`] as soon as it passes `max`, so a line without end (`/dev/zero`)
+/// is reported without waiting for it.
 pub fn read_line_bounded<R: std::io::BufRead>(
     input: &mut R,
     max: usize,
 ) -> std::io::Result<Option<(BoundedLine, bool)>> {
     let mut line = Vec::new();
-    let mut total: u64 = 0;
-    let mut over = false;
     loop {
         let buf = match input.fill_buf() {
             Ok(b) => b,
@@ -186,37 +186,49 @@ pub fn read_line_bounded<R: std::io::BufRead>(
             Err(e) => return Err(e),
         };
         if buf.is_empty() {
-            if total == 0 {
-                return Ok(None);
-            }
-            let l = if over {
-                BoundedLine::TooLong(total)
-            } else {
-                BoundedLine::Line(line)
-            };
-            return Ok(Some((l, false)));
+            return Ok((!line.is_empty()).then_some((BoundedLine::Line(line), false)));
         }
         let (chunk, newline) = match buf.iter().position(|&b| b == b'\n') {
             Some(i) => (&buf[..i], true),
             None => (buf, false),
         };
+        if line.len() + chunk.len() > max {
+            let n = chunk.len();
+            input.consume(n);
+            return Ok(Some((BoundedLine::TooLong, false)));
+        }
+        line.extend_from_slice(chunk);
         let used = chunk.len() + usize::from(newline);
-        total += chunk.len() as u64;
-        if !over && line.len() + chunk.len() > max {
-            over = true;
-            line = Vec::new();
-        }
-        if !over {
-            line.extend_from_slice(chunk);
-        }
         input.consume(used);
         if newline {
-            let l = if over {
-                BoundedLine::TooLong(total)
-            } else {
-                BoundedLine::Line(line)
-            };
-            return Ok(Some((l, true)));
+            return Ok(Some((BoundedLine::Line(line), true)));
+        }
+    }
+}
+
+/// Drops the rest of the current line of `input`, its newline included, in bounded memory.
+/// Returns the bytes dropped and whether a newline ended them (`false`: end of input).
+pub fn skip_line<R: std::io::BufRead>(input: &mut R) -> std::io::Result<(u64, bool)> {
+    let mut dropped = 0u64;
+    loop {
+        let buf = match input.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if buf.is_empty() {
+            return Ok((dropped, false));
+        }
+        match buf.iter().position(|&b| b == b'\n') {
+            Some(i) => {
+                input.consume(i + 1);
+                return Ok((dropped + i as u64, true));
+            }
+            None => {
+                let n = buf.len();
+                input.consume(n);
+                dropped += n as u64;
+            }
         }
     }
 }

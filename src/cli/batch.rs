@@ -51,8 +51,11 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let mut skipped_scen = 0;
     for d in &args.dirs {
         if d.is_dir() {
-            let (found, skipped) = sources_in_dir(d, &dir_key(d), &args.agents, args.separation)
-                .map_err(anyhow::Error::msg)?;
+            let scanned = sources_in_dir(d, &dir_key(d), &args.agents, args.separation);
+            if let Some(code) = super::interrupted_exit("batch", "nothing was solved") {
+                return Ok(code);
+            }
+            let (found, skipped) = scanned.map_err(anyhow::Error::msg)?;
             sources.extend(found);
             skipped_scen += skipped;
         } else if d.extension().is_some_and(|x| x == "scen") {

@@ -280,6 +280,21 @@ pub enum EngineError {
     Settings(String),
 }
 
+/// A file's identity, device and inode (`None` where the platform has none): what tells a
+/// directory visited twice (a symlink loop) and a results file renamed over by another run.
+pub(crate) fn file_identity(m: &std::fs::Metadata) -> Option<(u64, u64)> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        Some((m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = m;
+        None
+    }
+}
+
 /// What to do about two tasks with one key, `<instance>|<label>|seed=<seed>`: the same
 /// instance under the same configuration and seed twice. Configurations' labels are checked
 /// distinct where a job is read, so it is most often an instance named twice.

@@ -67,7 +67,7 @@ fn scan<R: BufRead>(
         }
         line_no += 1;
         // A line without its newline was cut mid-write, even if it happens to parse.
-        if !newline {
+        if !newline && line != BoundedLine::TooLong {
             return Ok(ScanEnd {
                 valid_len: pos,
                 torn: true,
@@ -75,12 +75,19 @@ fn scan<R: BufRead>(
         }
         let bytes = match line {
             BoundedLine::Line(b) => b,
-            BoundedLine::TooLong(n) => {
+            BoundedLine::TooLong => {
+                let (_, newline) =
+                    crate::limits::skip_line(&mut input).map_err(|e| io_error(path, "read", e))?;
+                if !newline {
+                    return Ok(ScanEnd {
+                        valid_len: pos,
+                        torn: true,
+                    });
+                }
+                let limit = crate::limits::bytes(MAX_LINE_BYTES as u64);
                 pending = Some((
                     line_no,
-                    format!(
-                        "a line of {n} bytes is above the limit of {MAX_LINE_BYTES} (MAX_LINE_BYTES)"
-                    ),
+                    format!("the line is longer than the limit of {limit} (MAX_LINE_BYTES)"),
                 ));
                 continue;
             }
@@ -169,18 +176,6 @@ pub(crate) struct Opened {
     pub torn: bool,
 }
 
-/// The identity of a file: device and inode.
-#[cfg(unix)]
-fn identity(m: &std::fs::Metadata) -> (u64, u64) {
-    use std::os::unix::fs::MetadataExt;
-    (m.dev(), m.ino())
-}
-
-#[cfg(not(unix))]
-fn identity(_: &std::fs::Metadata) -> (u64, u64) {
-    (0, 0)
-}
-
 /// Opens the regular file at `path` for reading and appending (creating it), holding its
 /// lock: refused when another run holds it, unless `wait`. A run that rewrote the file while
 /// this one waited has renamed another file into place: then that one is opened.
@@ -206,7 +201,9 @@ fn open_locked(path: &Path, wait: bool) -> Result<File, EngineError> {
         }
         let held = file.metadata().map_err(|e| io_error(path, "read", e))?;
         match std::fs::metadata(path) {
-            Ok(now) if identity(&now) == identity(&held) => return Ok(file),
+            Ok(now) if super::file_identity(&now) == super::file_identity(&held) => {
+                return Ok(file);
+            }
             _ => continue,
         }
     }

@@ -250,7 +250,10 @@ fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
 ///
 /// A source's key is `key_prefix/<path relative to dir>` (with `/` separators, and
 /// `#k<agents>` for scenarios), so it does not depend on the working directory or on how
-/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys.
+/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys. Each
+/// directory is visited once (by device and inode): a symlink loop is reported on stderr and
+/// not followed. Only regular files are instance files. An [`interrupt`](super::interrupt)
+/// ends the walk with an error.
 pub fn sources_in_dir(
     dir: &Path,
     key_prefix: &str,
@@ -259,16 +262,44 @@ pub fn sources_in_dir(
 ) -> Result<(Vec<Source>, usize), String> {
     let mut files = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
+    // Directories by device and inode: one reached twice (a symlink to a parent, two links to
+    // one tree) is a loop or a repeat, reported and not followed, so every directory is
+    // visited once and the walk ends.
+    let mut visited = rustc_hash::FxHashSet::default();
+    let meta =
+        |p: &Path| std::fs::metadata(p).map_err(|e| format!("{}: cannot read: {e}", p.display()));
+    visited.insert(super::file_identity(&meta(dir)?));
     while let Some(d) = stack.pop() {
+        if let Some(sig) = super::interrupted() {
+            return Err(format!(
+                "{}: interrupted (signal {sig}) while looking for instance files",
+                dir.display()
+            ));
+        }
         let entries = std::fs::read_dir(&d)
             .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?;
         for e in entries {
             let p = e
                 .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?
                 .path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
+            // A dangling symlink is no instance file.
+            let Ok(m) = std::fs::metadata(&p) else {
+                continue;
+            };
+            if m.is_dir() {
+                // Without an identity (no inodes) a directory is always visited.
+                let id = super::file_identity(&m);
+                if id.is_none() || visited.insert(id) {
+                    stack.push(p);
+                } else {
+                    eprintln!(
+                        "marrt: {}: a directory already visited (a symlink loop or a second \
+                         link to it); not followed",
+                        p.display()
+                    );
+                }
+            } else if m.is_file() {
+                // Only regular files: a FIFO would block the walk, a device never ends.
                 files.push(p);
             }
         }

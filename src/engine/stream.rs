@@ -18,6 +18,7 @@ use serde_json::Value;
 use super::{Parallel, Source, Task, resolve_threads, solve_task};
 use crate::format::instance_json::{ReadOptions, instance_from_value};
 use crate::format::{SolveResult, Status};
+use crate::limits::{BoundedLine, MAX_LINE_BYTES, read_line_bounded};
 use crate::solver::{Settings, SettingsBuilder};
 
 /// The per-line fields a stream line may carry besides the instance's own.
@@ -172,27 +173,37 @@ where
 type Line = (usize, Result<String, String>);
 
 /// Sends every non-blank input line, numbered in output order, with its input line number.
-/// Blank lines (a trailing newline, a spacer) answer nothing and take no token.
+/// Blank lines (a trailing newline, a spacer) answer nothing and take no token. A line
+/// longer than [`MAX_LINE_BYTES`] is read to its end and dropped, in bounded memory, and
+/// answered with an error line: the stream goes on.
 fn read_lines<R: BufRead>(
     mut input: R,
     tokens: &crossbeam_channel::Receiver<()>,
     lines: &crossbeam_channel::Sender<(usize, Line)>,
 ) {
-    let mut buf = Vec::new();
     let mut seq = 0;
     for line_no in 1.. {
-        buf.clear();
-        let (line, last) = match input.read_until(b'\n', &mut buf) {
-            Ok(0) => return,
-            Ok(_) => {
+        let mut too_long = false;
+        let (line, last) = match read_line_bounded(&mut input, MAX_LINE_BYTES) {
+            Ok(None) => return,
+            Ok(Some((BoundedLine::TooLong, _))) => {
+                too_long = true;
+                let limit = crate::limits::bytes(MAX_LINE_BYTES as u64);
+                let msg = format!(
+                    "the line is longer than the limit of {limit} (MAX_LINE_BYTES); it is \
+                     skipped"
+                );
+                (Err(msg), false)
+            }
+            Ok(Some((BoundedLine::Line(mut buf), _))) => {
                 if buf.iter().all(u8::is_ascii_whitespace) {
                     continue;
                 }
                 while buf.last().is_some_and(|&b| b == b'\n' || b == b'\r') {
                     buf.pop();
                 }
-                let text = String::from_utf8(std::mem::take(&mut buf))
-                    .map_err(|_| "the line is not valid UTF-8".to_string());
+                let text =
+                    String::from_utf8(buf).map_err(|_| "the line is not valid UTF-8".to_string());
                 (text, false)
             }
             // An input that fails mid-way is answered for the line it broke on, then ends.
@@ -202,6 +213,14 @@ fn read_lines<R: BufRead>(
             return;
         }
         seq += 1;
+        // The over-long line is answered before its end is read: an input without end
+        // (`/dev/zero`) is reported at once, and then read on in bounded memory.
+        if too_long {
+            match crate::limits::skip_line(&mut input) {
+                Ok((_, true)) => {}
+                Ok((_, false)) | Err(_) => return,
+            }
+        }
     }
 }
 
