@@ -207,6 +207,14 @@ impl Source {
                     Some(m) => m.clone(),
                     None => scenario_map(scen)?,
                 };
+                // A map found by name (not one the user named) must be a regular file: a FIFO
+                // there would block the load, a device never end.
+                if let Ok(Some(kind)) = crate::limits::regular_file_kind(&map) {
+                    return Err(format!(
+                        "{}: the map file is {kind}, not a regular file",
+                        map.display()
+                    ));
+                }
                 crate::format::load_scenario(
                     &map,
                     scen,
