@@ -246,7 +246,9 @@ mod tests {
             next(&mut r),
             Some((BoundedLine::Line(b"ab".to_vec()), true))
         );
-        assert_eq!(next(&mut r), Some((BoundedLine::TooLong(100), true)));
+        assert_eq!(next(&mut r), Some((BoundedLine::TooLong, false)));
+        let (dropped, newline) = skip_line(&mut r).unwrap();
+        assert!(newline && dropped < 100, "{dropped}");
         assert_eq!(
             next(&mut r),
             Some((BoundedLine::Line(b"cd".to_vec()), false))
