@@ -275,7 +275,12 @@ fn lacam_retime_tries_the_rule_itself_first_and_keeps_the_cheaper_plan() {
         s.max_iterations = Some(20_000);
         s.params.insert("native_try".into(), native_try.into());
         let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
-        assert_eq!(r.status, Status::Solved, "native_try={native_try}: {:?}", r.error);
+        assert_eq!(
+            r.status,
+            Status::Solved,
+            "native_try={native_try}: {:?}",
+            r.error
+        );
         let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
             .expect("a valid plan at 0.8");
         assert_eq!(Some(metrics.cost), r.cost);

@@ -205,7 +205,8 @@ impl Algorithm for Lacam {
 
     fn solve(problem: &Problem, settings: &Settings, ctx: &SolveContext) -> Result<(), SolveError> {
         let anytime: bool = ANYTIME.read(settings)?;
-        let outcome = search(problem, settings, ctx, &SearchMode::under(problem.rule()), |plan| {
+        let mode = SearchMode::under(problem.rule());
+        let outcome = search(problem, settings, ctx, &mode, |plan| {
             ctx.offer(plan);
             anytime
         })?;
