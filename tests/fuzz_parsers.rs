@@ -138,9 +138,23 @@ proptest! {
     fn plan_files(e in edits(), t in text()) {
         for input in [mutate(PLAN, &e), t] {
             if let Ok(plan) = parse_plan_text(&input, "p.txt") {
-                prop_assert!(!plan.paths.is_empty());
+                prop_assert!(!plan.paths.is_empty() || plan.get("solved") == Some("0"));
                 if let Ok(claim) = Claim::from_plan_text(&plan) {
                     check_any_claim(&claim);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn peer_output_files(e in edits(), t in text()) {
+        let path_file = "Agent 0: (0,0)->(0,1)->(0,2)->(0,3)->(1,3)->(2,3)->\nAgent 1: (0,3)->\n";
+        let lacam = PLAN.replace("agents=2\n", "agents=2\nsolved=1\nstarts=(0,0),(3,0),\ngoals=(3,2),(0,2),\n");
+        for input in [mutate(&lacam, &e), mutate(path_file, &e), t] {
+            if let Ok(Some(run)) = marrt::format::parse_peer_run(&input, "r.txt") {
+                prop_assert_eq!(run.endpoints.len(), run.agents);
+                if let Some(paths) = &run.paths {
+                    prop_assert!(paths.iter().all(|p| !p.is_empty()));
                 }
             }
         }

@@ -193,11 +193,14 @@ fn run_scale(config: &ScaleConfig) -> anyhow::Result<ExitCode> {
     if let Some(table) = &outcome.table {
         super::print_stdout(&format!("{table}\n"))?;
         let out = &config.run.out;
+        let figures: Vec<String> = marrt::report::scale::FIGURES
+            .iter()
+            .map(|f| out.join(f).display().to_string())
+            .collect();
         eprintln!(
-            "marrt experiment: wrote {}, {} and {}",
+            "marrt experiment: wrote {} and {}",
             out.join("scale.md").display(),
-            out.join(marrt::report::scale::FIGURES[0]).display(),
-            out.join(marrt::report::scale::FIGURES[1]).display()
+            figures.join(", ")
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -89,8 +89,12 @@ pub enum Command {
         marrt report exp-*/results.jsonl --out paper-report/     (then, all shards together)"
     )]
     Experiment(experiment::ExperimentArgs),
-    /// Write the report (tables and figures) from result files.
-    #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
+    /// Write the report (tables and figures) from result files and other solvers' output:
+    /// per Moving AI map and agent count for Moving AI runs, the paper's tables for the rest.
+    #[command(
+        after_help = "Examples:\n  marrt report experiment/results.jsonl --out report/\n  \
+        marrt report marrt.jsonl lacam3-out/*.txt --instances data/movingai --csv summary.csv"
+    )]
     Report(report::ReportArgs),
     /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
     #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]

@@ -158,6 +158,15 @@ impl Claim {
                 })
                 .transpose()
         };
+        // lacam writes `solved=0` and an empty solution for a run that found no plan.
+        if plan.get("solved") == Some("0") {
+            return Ok(Claim {
+                algorithm: plan.get("solver").map(str::to_owned),
+                status: Some(Status::Timeout),
+                num_agents: count("agents")?,
+                ..Claim::default()
+            });
+        }
         Ok(Claim {
             algorithm: plan.get("solver").map(str::to_owned),
             num_agents: count("agents")?,

@@ -1,6 +1,6 @@
 //! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai),
-//! [result lines](result_line), the MAPF tools' [plan files](plan_text), and the
-//! [claims](claim) a line or plan file makes — each module opening with its format's
+//! [result lines](result_line), the MAPF tools' [plan files](plan_text), the output files of
+//! [other solvers](peer_run), and the [claims](claim) a line or plan file makes — each module opening with its format's
 //! definition.
 //!
 //! Every reader reports a [`FormatError`] that names the input, the line or field, and what
@@ -11,6 +11,7 @@ pub mod claim;
 pub mod error;
 pub mod instance_json;
 pub mod movingai;
+pub mod peer_run;
 pub mod plan_text;
 pub mod result_line;
 
@@ -20,5 +21,6 @@ pub use instance_json::{
     load_instance_with_id, parse_instance,
 };
 pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen};
+pub use peer_run::{PEER_SEPARATION, PeerKind, PeerRun, parse_peer_run};
 pub use plan_text::{PlanText, parse_plan_text, write_plan_text};
 pub use result_line::{SolveResult, Status};

@@ -257,6 +257,32 @@ pub fn load_map(path: &Path) -> Result<Grid, FormatError> {
     parse_map(&read_text(path)?, &path.display().to_string())
 }
 
+/// The parts of a scenario instance's name, `<scen stem>-k<agents>`, for a scenario named as
+/// the benchmark names its files, `<map>-random-<n>` or `<map>-even-<n>`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InstanceName<'a> {
+    /// The map's stem (`random-32-32-10`).
+    pub map: &'a str,
+    /// The scenario's stem (`random-32-32-10-random-1`).
+    pub scen: &'a str,
+    /// The number of agents.
+    pub agents: usize,
+}
+
+/// Reads a scenario instance's name (see [`InstanceName`]); `None` for any other name.
+pub fn parse_instance_name(name: &str) -> Option<InstanceName<'_>> {
+    let (scen, k) = name.rsplit_once("-k")?;
+    let agents = k
+        .parse()
+        .ok()
+        .filter(|_| k.bytes().all(|b| b.is_ascii_digit()))?;
+    let (map, n) = ["-random-", "-even-"]
+        .iter()
+        .find_map(|kind| scen.rsplit_once(kind))?;
+    (!map.is_empty() && !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        .then_some(InstanceName { map, scen, agents })
+}
+
 /// The instance made of the first `agents` agents of a scenario on a map, named
 /// `<scen stem>-k<agents>`.
 pub fn load_scenario(
@@ -345,6 +371,28 @@ mod tests {
             e.to_string().contains("height 3 but the map has 2 rows"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn instance_names_give_map_scenario_and_agents() {
+        let n = parse_instance_name("warehouse-10-20-10-2-1-even-3-k1000").unwrap();
+        assert_eq!(
+            (n.map, n.scen, n.agents),
+            (
+                "warehouse-10-20-10-2-1",
+                "warehouse-10-20-10-2-1-even-3",
+                1000
+            )
+        );
+        for other in [
+            "paper-30x30-n05-017",
+            "x-random-1",
+            "x-random-k5",
+            "-random-1-k5",
+            "x-random-1-k+5",
+        ] {
+            assert_eq!(parse_instance_name(other), None, "{other}");
+        }
     }
 
     #[test]

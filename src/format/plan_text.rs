@@ -59,7 +59,8 @@ pub fn write_plan_text(header: &[(&str, String)], paths: &[Vec<[i64; 2]>]) -> St
 }
 
 /// Reads a plan file; `source` names it in errors. Needs `solution=` and at least one time
-/// step, every step with the same number of agents, numbered `0, 1, 2, …`.
+/// step, every step with the same number of agents, numbered `0, 1, 2, …` — unless the header
+/// says `solved=0` (a run that found no plan), whose solution is empty.
 pub fn parse_plan_text(text: &str, source: &str) -> Result<PlanText, FormatError> {
     let mut header = Vec::new();
     let mut lines = text.lines().enumerate();
@@ -121,17 +122,18 @@ pub fn parse_plan_text(text: &str, source: &str) -> Result<PlanText, FormatError
         }
         steps += 1;
     }
-    if steps == 0 {
+    let plan = PlanText { header, paths };
+    if steps == 0 && plan.get("solved") != Some("0") {
         return Err(FormatError::whole(
             source,
-            "`solution=` is followed by no time step",
+            "`solution=` is followed by no time step (and the header does not say `solved=0`)",
         ));
     }
-    Ok(PlanText { header, paths })
+    Ok(plan)
 }
 
 /// `(x,y),(x,y,ORIENTATION),` → the cells.
-fn parse_row(text: &str) -> Result<Vec<[i64; 2]>, String> {
+pub(super) fn parse_row(text: &str) -> Result<Vec<[i64; 2]>, String> {
     let mut out = Vec::new();
     let mut rest = text.trim();
     while !rest.is_empty() {
@@ -200,6 +202,9 @@ mod tests {
         assert!(e("solution=\n0:(0,0),\n1:(1,0),(1,1),\n").starts_with("p.txt:3: 2 agents"));
         assert!(e("solution=\n0:(a,0),\n").contains("whole numbers"));
         assert!(e("solution=\n").contains("no time step"));
+        assert!(e("solved=1\nsolution=\n").contains("no time step"));
+        let unsolved = parse_plan_text("agents=3\nsolved=0\nsoc=0\nsolution=\n", "p").unwrap();
+        assert!(unsolved.paths.is_empty());
         assert!(e("junk\n").starts_with("p.txt:1:"));
     }
 }

@@ -6,8 +6,11 @@
 //! JSON and both figures are drawn from it, and [`write_report`] writes them into a directory.
 
 pub mod figures;
+pub mod inputs;
+pub mod peers;
 pub mod render;
 pub mod scale;
+pub mod scale_plot;
 pub mod stats;
 pub mod summary;
 pub mod table;
@@ -23,21 +26,7 @@ use crate::format::{FormatError, SolveResult};
 pub fn read_result_files(paths: &[PathBuf]) -> Result<Vec<SolveResult>, FormatError> {
     let mut out = Vec::new();
     for path in paths {
-        let name = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| FormatError::whole(name.clone(), format!("cannot read: {e}")))?;
-        for (i, line) in text.lines().enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let r = SolveResult::from_json_line(line).map_err(|e| {
-                FormatError::whole(
-                    name.clone(),
-                    format!("line {}: not a result line: {e}", i + 1),
-                )
-            })?;
-            out.push(r);
-        }
+        out.extend(inputs::read_result_lines(path)?);
     }
     Ok(out)
 }

@@ -1,60 +1,113 @@
-//! The scale report of `marrt experiment --suite movingai`: per map, the success rate within
-//! the limit and the cost over the lower bound against the number of agents — the standard
-//! figures of MAPF benchmarks — drawn as one SVG panel per map, and the same numbers as a
-//! Markdown table.
+//! The scale report: per Moving AI map, the success rate within the limit, the cost over the
+//! lower bound and the time to the first plan against the number of agents — the standard
+//! figures of MAPF benchmarks — drawn as one SVG panel per map ([`super::scale_plot`]), and
+//! the same numbers as a Markdown table and a CSV file, one row per (map, agents).
+//!
+//! A series is whatever the caller tags lines with: the label or algorithm
+//! (`marrt experiment --suite movingai`), or an input file, or a peer solver
+//! (`marrt report`, [`super::inputs`]).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
-use plotters::element::DashedPathElement;
-use plotters::prelude::*;
-
-use super::figures::{DASHES, DrawResult, colour, font};
+use super::scale_plot::{Figure, YAxis, draw};
 use super::stats::{mean, median};
+use super::summary::line_shape;
+use super::table::csv_field;
 use crate::format::{SolveResult, Status};
 
-/// One (map, algorithm, agents) cell.
+/// One (map, series, agents) cell.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ScaleCell {
     /// Instances attempted (one per scenario).
     pub attempted: usize,
     /// Solved within the limit.
     pub solved: usize,
+    /// Ended in an error (an invalid peer plan included).
+    pub errors: usize,
     /// Mean of cost / lower bound over the solved.
     pub cost_ratio: Option<f64>,
     /// Median time to the first plan over the solved, ms.
     pub first_ms: Option<f64>,
 }
 
-/// The cells of one map: `algorithm → agents → cell`.
+/// The cells of one map: `series → agents → cell`.
 pub type MapCells = BTreeMap<String, BTreeMap<usize, ScaleCell>>;
+
+/// The scale report's numbers.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ScaleReport {
+    /// `map → series → agents → cell`.
+    pub maps: BTreeMap<String, MapCells>,
+    /// The separation each series ran at (several when its lines differ).
+    pub separations: BTreeMap<String, BTreeSet<String>>,
+    /// Lines dropped because a later line of the same series solved the same instance.
+    pub duplicates: usize,
+    /// What a reader must not miss: error lines, series that solved other problems.
+    pub warnings: Vec<String>,
+}
 
 /// The map a scenario instance was made on: its name `<map>-random-<k>-k<agents>` (or
 /// `-even-`) without the scenario and agent suffixes.
 pub fn map_of(name: &str) -> &str {
-    let base = name.rsplit_once("-k").map_or(name, |(b, _)| b);
-    for kind in ["-random-", "-even-"] {
-        if let Some((m, _)) = base.rsplit_once(kind) {
-            return m;
-        }
-    }
-    base
+    crate::format::movingai::parse_instance_name(name).map_or_else(
+        || name.rsplit_once("-k").map_or(name, |(b, _)| b),
+        |n| n.map,
+    )
 }
 
-/// Groups result lines by map, algorithm (or label) and number of agents.
+/// The series of a line in `marrt experiment --suite movingai`: its label, else its
+/// algorithm.
+pub fn label_or_algorithm(r: &SolveResult) -> String {
+    r.label.clone().unwrap_or_else(|| r.algorithm.clone())
+}
+
+/// Groups result lines by map, label (else algorithm) and number of agents.
 pub fn analyse(results: &[SolveResult]) -> BTreeMap<String, MapCells> {
+    let tagged: Vec<(String, &SolveResult)> =
+        results.iter().map(|r| (label_or_algorithm(r), r)).collect();
+    analyse_series(&tagged).maps
+}
+
+/// Groups lines tagged with their series by map, series and number of agents. When one
+/// series has several lines for an instance and seed, the last counts (a resumed run
+/// appends); runs with other seeds are repetitions, each attempted.
+pub fn analyse_series(lines: &[(String, &SolveResult)]) -> ScaleReport {
+    let mut last: BTreeMap<(&str, &str, u64), usize> = BTreeMap::new();
+    for (i, (series, r)) in lines.iter().enumerate() {
+        last.insert((series, &r.name, r.seed), i);
+    }
+    let mut keep: Vec<usize> = last.into_values().collect();
+    keep.sort_unstable();
+    let mut report = ScaleReport {
+        duplicates: lines.len() - keep.len(),
+        ..ScaleReport::default()
+    };
     let mut raw: BTreeMap<(String, String, usize), Vec<&SolveResult>> = BTreeMap::new();
-    for r in results {
-        let alg = r.label.clone().unwrap_or_else(|| r.algorithm.clone());
-        let n = r.num_agents.unwrap_or(0);
-        raw.entry((map_of(&r.name).to_owned(), alg, n))
+    let mut errors: BTreeMap<&str, (usize, &str)> = BTreeMap::new();
+    for &i in &keep {
+        let (series, r) = &lines[i];
+        let n = line_shape(r).1.unwrap_or(0);
+        raw.entry((map_of(&r.name).to_owned(), series.clone(), n))
             .or_default()
             .push(r);
+        let sep = r.separation.map_or("unknown".to_owned(), |s| s.to_string());
+        report
+            .separations
+            .entry(series.clone())
+            .or_default()
+            .insert(sep);
+        if r.status == Status::Error {
+            let e = errors.entry(series).or_insert((0, ""));
+            e.0 += 1;
+            if e.1.is_empty() {
+                e.1 = r.error.as_deref().unwrap_or("no message");
+            }
+        }
     }
-    let mut out: BTreeMap<String, MapCells> = BTreeMap::new();
-    for ((map, alg, n), lines) in raw {
-        let solved: Vec<&&SolveResult> = lines
+    for ((map, series, n), group) in raw {
+        let solved: Vec<&&SolveResult> = group
             .iter()
             .filter(|r| r.status == Status::Solved)
             .collect();
@@ -64,42 +117,73 @@ pub fn analyse(results: &[SolveResult]) -> BTreeMap<String, MapCells> {
             .collect();
         let firsts: Vec<f64> = solved.iter().filter_map(|r| r.first_solution_ms).collect();
         let cell = ScaleCell {
-            attempted: lines.len(),
+            attempted: group.len(),
             solved: solved.len(),
+            errors: group.iter().filter(|r| r.status == Status::Error).count(),
             cost_ratio: mean(&ratios),
             first_ms: median(&firsts),
         };
-        out.entry(map)
+        report
+            .maps
+            .entry(map)
             .or_default()
-            .entry(alg)
+            .entry(series)
             .or_default()
             .insert(n, cell);
     }
-    out
+    for (series, (n, example)) in errors {
+        report.warnings.push(format!(
+            "{series}: {n} lines ended in an error (counted as attempted, not solved), e.g. {example}"
+        ));
+    }
+    let seps: BTreeSet<&String> = report.separations.values().flatten().collect();
+    if seps.len() > 1 {
+        let each: Vec<String> = report
+            .separations
+            .iter()
+            .map(|(s, v)| {
+                format!(
+                    "{s} at {}",
+                    v.iter().cloned().collect::<Vec<_>>().join(" and ")
+                )
+            })
+            .collect();
+        report.warnings.push(format!(
+            "the series ran at different separations ({}): they solved different problems",
+            each.join(", ")
+        ));
+    }
+    report
 }
 
-/// The table: one row per (map, agents), per algorithm solved / attempted, mean cost / lower
+/// Every series of the maps, sorted.
+fn series_of(maps: &BTreeMap<String, MapCells>) -> Vec<&String> {
+    let mut a: Vec<&String> = maps.values().flat_map(|m| m.keys()).collect();
+    a.sort();
+    a.dedup();
+    a
+}
+
+/// The rungs of a map: every number of agents any series ran.
+fn ladder(cells: &MapCells) -> BTreeSet<usize> {
+    cells.values().flat_map(|c| c.keys().copied()).collect()
+}
+
+/// The table: one row per (map, agents), per series solved / attempted, mean cost / lower
 /// bound and median first-plan time.
 pub fn markdown(maps: &BTreeMap<String, MapCells>) -> String {
-    let algs: Vec<&String> = {
-        let mut a: Vec<&String> = maps.values().flat_map(|m| m.keys()).collect();
-        a.sort();
-        a.dedup();
-        a
-    };
+    let all = series_of(maps);
     let mut s = String::from("| map | agents |");
-    for a in &algs {
+    for a in &all {
         let _ = write!(s, " {a} solved | {a} cost/LB | {a} first plan |");
     }
     s.push_str("\n|---|---:|");
-    s.push_str(&"---:|---:|---:|".repeat(algs.len()));
+    s.push_str(&"---:|---:|---:|".repeat(all.len()));
     s.push('\n');
     for (map, cells) in maps {
-        let ladder: std::collections::BTreeSet<usize> =
-            cells.values().flat_map(|c| c.keys().copied()).collect();
-        for n in ladder {
+        for n in ladder(cells) {
             let _ = write!(s, "| {map} | {n} |");
-            for a in &algs {
+            for a in &all {
                 match cells.get(*a).and_then(|c| c.get(&n)) {
                     Some(c) => {
                         let _ = write!(
@@ -108,7 +192,7 @@ pub fn markdown(maps: &BTreeMap<String, MapCells>) -> String {
                             c.solved,
                             c.attempted,
                             c.cost_ratio.map_or("–".into(), |r| format!("{r:.3}")),
-                            c.first_ms.map_or("–".into(), |t| format!("{t:.0} ms")),
+                            c.first_ms.map_or("–".into(), first_plan_text),
                         );
                     }
                     None => s.push_str(" – | – | – |"),
@@ -120,156 +204,128 @@ pub fn markdown(maps: &BTreeMap<String, MapCells>) -> String {
     s
 }
 
-/// What a figure plots of a cell.
-type CellValue<'a> = &'a dyn Fn(&ScaleCell) -> Option<f64>;
+/// A median first-plan time for the table: whole ms, or two decimals below 10 ms.
+fn first_plan_text(ms: f64) -> String {
+    if ms < 10.0 {
+        format!("{ms:.2} ms")
+    } else {
+        format!("{ms:.0} ms")
+    }
+}
 
-/// The two figures' file names.
-pub const FIGURES: [&str; 2] = ["scale-success.svg", "scale-cost.svg"];
+/// The summary as CSV: a header row, then one row per (map, agents, series).
+pub fn csv(maps: &BTreeMap<String, MapCells>) -> String {
+    let mut s = String::from(
+        "map,agents,series,attempted,solved,errors,success_rate,cost_over_lb_mean,\
+         first_plan_ms_median\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+    for (map, cells) in maps {
+        for n in ladder(cells) {
+            for (series, by_n) in cells {
+                if let Some(c) = by_n.get(&n) {
+                    let _ = writeln!(
+                        s,
+                        "{},{n},{},{},{},{},{},{},{}",
+                        csv_field(map),
+                        csv_field(series),
+                        c.attempted,
+                        c.solved,
+                        c.errors,
+                        c.solved as f64 / c.attempted.max(1) as f64,
+                        opt(c.cost_ratio),
+                        opt(c.first_ms)
+                    );
+                }
+            }
+        }
+    }
+    s
+}
 
-/// Writes `scale.md` and both figures into `dir`.
-pub fn write(results: &[SolveResult], dir: &Path) -> std::io::Result<String> {
-    let maps = analyse(results);
+/// The figures' file names: success rate, cost / lower bound, time to the first plan.
+pub const FIGURES: [&str; 3] = [
+    "scale-success.svg",
+    "scale-cost.svg",
+    "scale-first-plan.svg",
+];
+
+/// The Markdown document `scale.md`: the warnings, the table, the figures.
+pub fn document(report: &ScaleReport) -> String {
+    let mut s = String::from("# Moving AI scale report\n\n");
+    let rungs: usize = report.maps.values().map(|c| ladder(c).len()).sum();
+    let _ = writeln!(
+        s,
+        "{} maps, {rungs} (map, agents) rows, {} series{}. Per series: solved / attempted \
+         within the limit, the mean cost over the lower bound of the solved, and the median \
+         time to their first plan.\n",
+        report.maps.len(),
+        series_of(&report.maps).len(),
+        if report.duplicates > 0 {
+            format!(
+                " ({} repeated lines dropped: the last counts)",
+                report.duplicates
+            )
+        } else {
+            String::new()
+        }
+    );
+    if !report.warnings.is_empty() {
+        s.push_str("## Warnings\n\n");
+        for w in &report.warnings {
+            let _ = writeln!(s, "- **{w}**");
+        }
+        s.push('\n');
+    }
+    s.push_str(&markdown(&report.maps));
+    s.push('\n');
+    for f in FIGURES {
+        let _ = writeln!(s, "![{f}]({f})\n");
+    }
+    s
+}
+
+/// Writes `scale.md` and the three figures into `dir` for lines tagged with their series, and
+/// returns `scale.md`'s text.
+pub fn write_series(report: &ScaleReport, dir: &Path) -> std::io::Result<String> {
     std::fs::create_dir_all(dir)?;
-    let table = markdown(&maps);
-    std::fs::write(dir.join("scale.md"), &table)?;
+    let doc = document(report);
+    std::fs::write(dir.join("scale.md"), &doc)?;
     let success = |c: &ScaleCell| Some(c.solved as f64 / c.attempted.max(1) as f64 * 100.0);
     let cost = |c: &ScaleCell| c.cost_ratio;
-    // (title, y axis, file, value, whether the value is a percentage)
-    let figures: [(&str, &str, &str, CellValue, bool); 2] = [
-        (
-            "success rate within the limit (%)",
-            "solved (%)",
-            FIGURES[0],
-            &success,
-            true,
-        ),
-        (
-            "cost / lower bound (solved)",
-            "cost / LB",
-            FIGURES[1],
-            &cost,
-            false,
-        ),
+    let first = |c: &ScaleCell| c.first_ms;
+    let figures = [
+        Figure {
+            title: "success rate within the limit (%)",
+            y_desc: "solved (%)",
+            axis: YAxis::Percent,
+            value: &success,
+        },
+        Figure {
+            title: "cost / lower bound (solved)",
+            y_desc: "cost / LB",
+            axis: YAxis::Ratio,
+            value: &cost,
+        },
+        Figure {
+            title: "median time to the first plan (solved)",
+            y_desc: "first plan (ms, log)",
+            axis: YAxis::LogMs,
+            value: &first,
+        },
     ];
-    for (title, y_desc, file, value, percent) in figures {
-        let mut svg = String::new();
-        if let Err(e) = draw_panels(&mut svg, &maps, (title, y_desc, percent), value) {
-            // plotters' SVG backend writes into a String and cannot fail on I/O; a bug.
-            panic!("drawing {file} failed: {e}");
-        }
-        std::fs::write(dir.join(file), svg)?;
+    for (file, figure) in FIGURES.iter().zip(&figures) {
+        std::fs::write(dir.join(file), draw(&report.maps, figure))?;
     }
-    Ok(table)
+    Ok(doc)
 }
 
-/// A line sample of series `k` from `(x, y)`, 24 px long: the legend's key.
-fn legend_key<DB: DrawingBackend>(
-    k: usize,
-    (x, y): (i32, i32),
-) -> DynElement<'static, DB, (i32, i32)> {
-    let style = colour(k).stroke_width(2);
-    let (dash, gap) = DASHES[k % DASHES.len()];
-    let pts = vec![(x, y), (x + 24, y)];
-    if dash == 0 {
-        PathElement::new(pts, style).into_dyn()
-    } else {
-        DashedPathElement::new(pts, dash, gap, style).into_dyn()
-    }
-}
-
-fn draw_panels(
-    svg: &mut String,
-    maps: &BTreeMap<String, MapCells>,
-    (title_text, y_desc, percent): (&str, &str, bool),
-    value: CellValue,
-) -> DrawResult<()> {
-    let cols = maps.len().clamp(1, 4);
-    let rows = maps.len().div_ceil(cols).max(1);
-    let root = SVGBackend::with_string(svg, (330 * cols as u32, 280 * rows as u32 + 40))
-        .into_drawing_area();
-    root.fill(&WHITE)?;
-    let (title, body) = root.split_vertically(40);
-    title.draw_text(
-        &format!("{title_text} against the number of agents"),
-        &font(20),
-        (16, 10),
-    )?;
-    let algs: Vec<&String> = {
-        let mut a: Vec<&String> = maps.values().flat_map(|m| m.keys()).collect();
-        a.sort();
-        a.dedup();
-        a
-    };
-    // One legend for the whole figure, right-aligned in the title row: every panel has the
-    // same series, and a legend inside a panel hides the points of a map whose curve runs
-    // through that corner (a success rate of 0 at every rung, say).
-    let mut x = title.dim_in_pixel().0 as i32 - 16;
-    for (k, alg) in algs.iter().enumerate().rev() {
-        x -= 24 + 6 + 8 * alg.chars().count() as i32 + 18;
-        title.draw(&legend_key(k, (x, 20)))?;
-        title.draw_text(alg, &font(14), (x + 30, 12))?;
-    }
-    for (panel, (map, cells)) in body.split_evenly((rows, cols)).iter().zip(maps) {
-        let series: Vec<(usize, Vec<(f64, f64)>)> = cells
-            .iter()
-            .map(|(alg, by_n)| {
-                let k = algs.iter().position(|a| *a == alg).unwrap_or(0);
-                let pts = by_n
-                    .iter()
-                    .filter_map(|(&n, c)| Some((n as f64, value(c)?)))
-                    .collect();
-                (k, pts)
-            })
-            .collect();
-        let x_max = cells
-            .values()
-            .flat_map(|c| c.keys())
-            .max()
-            .copied()
-            .unwrap_or(1) as f64;
-        let y_max = series
-            .iter()
-            .flat_map(|(_, p)| p.iter().map(|q| q.1))
-            .fold(1.0f64, f64::max);
-        let y_top = if percent { 105.0 } else { y_max * 1.1 };
-        let y_bottom = if percent { 0.0 } else { 1.0 };
-        let mut chart = ChartBuilder::on(panel)
-            .caption(map, font(16))
-            .margin(10)
-            .x_label_area_size(34)
-            .y_label_area_size(46)
-            .build_cartesian_2d(0f64..x_max * 1.05, y_bottom..y_top.max(y_bottom + 0.1))?;
-        chart
-            .configure_mesh()
-            .x_desc("agents")
-            .y_desc(y_desc)
-            .x_labels(6)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| {
-                if percent {
-                    format!("{v:.0}")
-                } else {
-                    format!("{v:.2}")
-                }
-            })
-            .label_style(font(12))
-            .axis_desc_style(font(13))
-            .light_line_style(WHITE.mix(0.0))
-            .bold_line_style(BLACK.mix(0.12))
-            .draw()?;
-        for (k, pts) in series {
-            let style = colour(k).stroke_width(2);
-            let (dash, gap) = DASHES[k % DASHES.len()];
-            if dash == 0 {
-                chart.draw_series(LineSeries::new(pts.clone(), style))?;
-            } else {
-                chart.draw_series(DashedLineSeries::new(pts.clone(), dash, gap, style))?;
-            }
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour(k).filled())))?;
-        }
-    }
-    root.present()?;
-    Ok(())
+/// Writes the report of `marrt experiment --suite movingai` (series: label, else algorithm)
+/// into `dir` and returns `scale.md`'s text.
+pub fn write(results: &[SolveResult], dir: &Path) -> std::io::Result<String> {
+    let tagged: Vec<(String, &SolveResult)> =
+        results.iter().map(|r| (label_or_algorithm(r), r)).collect();
+    write_series(&analyse_series(&tagged), dir)
 }
 
 #[cfg(test)]
@@ -389,9 +445,16 @@ mod tests {
             ),
         ];
         let maps = analyse(&results);
-        let mut svg = String::new();
         let rate = |c: &ScaleCell| Some(c.solved as f64 / c.attempted as f64 * 100.0);
-        draw_panels(&mut svg, &maps, ("success", "solved (%)", true), &rate).unwrap();
+        let svg = super::super::scale_plot::draw(
+            &maps,
+            &super::super::scale_plot::Figure {
+                title: "success",
+                y_desc: "solved (%)",
+                axis: super::super::scale_plot::YAxis::Percent,
+                value: &rate,
+            },
+        );
         let texts: Vec<&str> = svg
             .split("</text>")
             .filter_map(|t| Some(t.rsplit_once('>')?.1.trim()))

@@ -194,3 +194,42 @@ pub fn terminal(s: &Summary) -> String {
     }
     t
 }
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180).
+pub fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}
+
+/// The main table as CSV (`marrt report --csv` on results that are not Moving AI runs): a
+/// header row, then one row per algorithm (or label).
+pub fn csv(s: &Summary) -> String {
+    let mut t = String::from(
+        "algorithm,attempted,solved,timeout,infeasible,errors,share_solved,\
+         first_solution_median_ms,first_solution_p90_ms,proved_optimal,\
+         suboptimality_measured_on,suboptimality_best_mean_pct\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+    for a in &s.algorithms {
+        let _ = writeln!(
+            t,
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            csv_field(&a.display),
+            a.attempted,
+            a.solved,
+            a.timeout,
+            a.infeasible,
+            a.errors,
+            a.share_solved,
+            opt(a.first_solution.median_ms),
+            opt(a.first_solution.p90_ms),
+            a.proved_optimal,
+            a.suboptimality.instances,
+            opt(a.suboptimality.best.mean),
+        );
+    }
+    t
+}
