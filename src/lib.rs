@@ -23,7 +23,7 @@
 //! - [`search`] — the search machinery algorithms share and no user selects: single-agent
 //!   space-time planning, joint-state A\*, retiming.
 //! - [`algorithms`] — the algorithms `--algorithm` names, one module each, and the registry.
-//! - [`generate`] — the paper's seeded instance generator.
+//! - [`generate`] — the seeded instance generators: the paper's set, random scenarios on a map.
 //! - [`engine`] — the batch engine behind `batch`, `ctx`, `stream` and `experiment`: tasks
 //!   across cores, sharding, resumable result files, progress.
 //! - [`report`] — the experiment report from result lines: summary statistics, the paper's two
@@ -93,6 +93,9 @@ pub mod rng;
 pub mod search;
 pub mod solver;
 pub mod units;
+
+/// The crate's version, as its `Cargo.toml` says (the Python package reports the same).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 pub use algorithms::solve_by_name;
 pub use format::{FormatError, SolveResult, Status, load_instance, load_scenario};

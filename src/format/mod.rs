@@ -20,7 +20,7 @@ pub use instance_json::{
     ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance,
     load_instance_with_id, parse_instance,
 };
-pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen};
+pub use movingai::{load_map, load_scenario, map_to_text, parse_map, parse_scen, scen_to_text};
 pub use peer_run::{PEER_SEPARATION, PeerKind, PeerRun, parse_peer_run};
 pub use plan_text::{PlanText, parse_plan_text, write_plan_text};
 pub use result_line::{SolveResult, Status};
