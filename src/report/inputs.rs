@@ -139,13 +139,12 @@ pub fn read_result_lines(path: &Path) -> Result<Vec<SolveResult>, FormatError> {
         let bytes = match line {
             None => return Ok(out),
             Some((BoundedLine::Line(b), _)) => b,
-            Some((BoundedLine::TooLong(n), _)) => {
+            Some((BoundedLine::TooLong, _)) => {
                 return Err(FormatError::line(
                     &name,
                     number,
                     format!(
-                        "a line of {} is longer than MAX_LINE_BYTES ({})",
-                        crate::limits::bytes(n),
+                        "the line is longer than MAX_LINE_BYTES ({})",
                         crate::limits::bytes(MAX_LINE_BYTES as u64)
                     ),
                 ));

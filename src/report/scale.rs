@@ -11,7 +11,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::scale_plot::{Figure, YAxis, draw};
+use super::scale_plot::{Figure, Panel, YAxis, draw};
 use super::stats::{mean, median};
 use super::summary::line_shape;
 use super::table::csv_field;
@@ -243,6 +243,29 @@ pub fn csv(maps: &BTreeMap<String, MapCells>) -> String {
     s
 }
 
+/// What a figure plots of a cell.
+pub type CellValue<'a> = &'a dyn Fn(&ScaleCell) -> Option<f64>;
+
+/// The panels of a figure that plots `value`: one per map, one curve per series.
+pub fn panels(maps: &BTreeMap<String, MapCells>, value: CellValue) -> Vec<Panel> {
+    maps.iter()
+        .map(|(map, cells)| Panel {
+            map: map.clone(),
+            x_max: ladder(cells).last().copied().unwrap_or(1),
+            curves: cells
+                .iter()
+                .map(|(series, by_n)| {
+                    let pts = by_n
+                        .iter()
+                        .filter_map(|(&n, c)| Some((n, value(c)?)))
+                        .collect();
+                    (series.clone(), pts)
+                })
+                .collect(),
+        })
+        .collect()
+}
+
 /// The figures' file names: success rate, cost / lower bound, time to the first plan.
 pub const FIGURES: [&str; 3] = [
     "scale-success.svg",
@@ -294,28 +317,34 @@ pub fn write_series(report: &ScaleReport, dir: &Path) -> std::io::Result<String>
     let success = |c: &ScaleCell| Some(c.solved as f64 / c.attempted.max(1) as f64 * 100.0);
     let cost = |c: &ScaleCell| c.cost_ratio;
     let first = |c: &ScaleCell| c.first_ms;
-    let figures = [
-        Figure {
-            title: "success rate within the limit (%)",
-            y_desc: "solved (%)",
-            axis: YAxis::Percent,
-            value: &success,
-        },
-        Figure {
-            title: "cost / lower bound (solved)",
-            y_desc: "cost / LB",
-            axis: YAxis::Ratio,
-            value: &cost,
-        },
-        Figure {
-            title: "median time to the first plan (solved)",
-            y_desc: "first plan (ms, log)",
-            axis: YAxis::LogMs,
-            value: &first,
-        },
+    let figures: [(Figure, CellValue); 3] = [
+        (
+            Figure {
+                title: "success rate within the limit (%)",
+                y_desc: "solved (%)",
+                axis: YAxis::Percent,
+            },
+            &success,
+        ),
+        (
+            Figure {
+                title: "cost / lower bound (solved)",
+                y_desc: "cost / LB",
+                axis: YAxis::Ratio,
+            },
+            &cost,
+        ),
+        (
+            Figure {
+                title: "median time to the first plan (solved)",
+                y_desc: "first plan (ms, log)",
+                axis: YAxis::LogMs,
+            },
+            &first,
+        ),
     ];
-    for (file, figure) in FIGURES.iter().zip(&figures) {
-        std::fs::write(dir.join(file), draw(&report.maps, figure))?;
+    for (file, (figure, value)) in FIGURES.iter().zip(&figures) {
+        std::fs::write(dir.join(file), draw(&panels(&report.maps, *value), figure))?;
     }
     Ok(doc)
 }
@@ -446,13 +475,12 @@ mod tests {
         ];
         let maps = analyse(&results);
         let rate = |c: &ScaleCell| Some(c.solved as f64 / c.attempted as f64 * 100.0);
-        let svg = super::super::scale_plot::draw(
-            &maps,
-            &super::super::scale_plot::Figure {
+        let svg = draw(
+            &panels(&maps, &rate),
+            &Figure {
                 title: "success",
                 y_desc: "solved (%)",
-                axis: super::super::scale_plot::YAxis::Percent,
-                value: &rate,
+                axis: YAxis::Percent,
             },
         );
         let texts: Vec<&str> = svg

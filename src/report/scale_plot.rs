@@ -1,13 +1,10 @@
 //! The scale figures' drawing: one panel per map, one curve per series against the number of
 //! agents, one legend for the whole figure.
 
-use std::collections::BTreeMap;
-
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::figures::{DASHES, DrawResult, colour, font};
-use super::scale::{MapCells, ScaleCell};
 
 /// How a figure's y axis reads its values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,10 +17,7 @@ pub enum YAxis {
     LogMs,
 }
 
-/// What a figure plots of a cell.
-pub type CellValue<'a> = &'a dyn Fn(&ScaleCell) -> Option<f64>;
-
-/// One scale figure: its title, its y axis' name and kind, and what it plots.
+/// One scale figure: its title and its y axis' name and kind.
 pub struct Figure<'a> {
     /// The title, completed by "against the number of agents".
     pub title: &'a str,
@@ -31,14 +25,23 @@ pub struct Figure<'a> {
     pub y_desc: &'a str,
     /// How the axis reads.
     pub axis: YAxis,
-    /// The value of a cell.
-    pub value: CellValue<'a>,
+}
+
+/// One map's panel: its name, its largest number of agents and, per series, its points
+/// `(agents, value)`.
+pub struct Panel {
+    /// The map.
+    pub map: String,
+    /// The largest number of agents any series ran (the x axis' end).
+    pub x_max: usize,
+    /// Per series, its points in order of agents.
+    pub curves: Vec<(String, Vec<(usize, f64)>)>,
 }
 
 /// The figure as an SVG document.
-pub fn draw(maps: &BTreeMap<String, MapCells>, figure: &Figure) -> String {
+pub fn draw(panels: &[Panel], figure: &Figure) -> String {
     let mut svg = String::new();
-    if let Err(e) = draw_panels(&mut svg, maps, figure) {
+    if let Err(e) = draw_panels(&mut svg, panels, figure) {
         // plotters' SVG backend writes into a String and cannot fail on I/O; a bug.
         panic!("drawing `{}` failed: {e}", figure.title);
     }
@@ -69,15 +72,14 @@ fn legend_key<DB: DrawingBackend>(
     }
 }
 
-fn draw_panels(
-    svg: &mut String,
-    maps: &BTreeMap<String, MapCells>,
-    figure: &Figure,
-) -> DrawResult<()> {
-    let cols = maps.len().clamp(1, 4);
-    let rows = maps.len().div_ceil(cols).max(1);
+fn draw_panels(svg: &mut String, panels: &[Panel], figure: &Figure) -> DrawResult<()> {
+    let cols = panels.len().clamp(1, 4);
+    let rows = panels.len().div_ceil(cols).max(1);
     let series: Vec<&String> = {
-        let mut a: Vec<&String> = maps.values().flat_map(|m| m.keys()).collect();
+        let mut a: Vec<&String> = panels
+            .iter()
+            .flat_map(|p| p.curves.iter().map(|c| &c.0))
+            .collect();
         a.sort();
         a.dedup();
         a
@@ -118,28 +120,21 @@ fn draw_panels(
         }
     }
     let log = figure.axis == YAxis::LogMs;
-    for (panel, (map, cells)) in body.split_evenly((rows, cols)).iter().zip(maps) {
-        let curves: Vec<(usize, Vec<(f64, f64)>)> = cells
+    for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
+        let curves: Vec<(usize, Vec<(f64, f64)>)> = panel
+            .curves
             .iter()
-            .map(|(name, by_n)| {
+            .map(|(name, pts)| {
                 let k = series.iter().position(|a| *a == name).unwrap_or(0);
-                let pts = by_n
+                let pts = pts
                     .iter()
-                    .filter_map(|(&n, c)| {
-                        let v = (figure.value)(c)?;
-                        // A rounded time of 0 ms is drawn at the axis' floor, 1 µs.
-                        Some((n as f64, if log { v.max(1e-3).log10() } else { v }))
-                    })
+                    // A rounded time of 0 ms is drawn at the axis' floor, 1 µs.
+                    .map(|&(n, v)| (n as f64, if log { v.max(1e-3).log10() } else { v }))
                     .collect();
                 (k, pts)
             })
             .collect();
-        let x_max = cells
-            .values()
-            .flat_map(|c| c.keys())
-            .max()
-            .copied()
-            .unwrap_or(1) as f64;
+        let x_max = panel.x_max.max(1) as f64;
         let ys = || curves.iter().flat_map(|(_, p)| p.iter().map(|q| q.1));
         let (y_bottom, y_top) = match figure.axis {
             YAxis::Percent => (0.0, 105.0),
@@ -155,8 +150,8 @@ fn draw_panels(
                 }
             }
         };
-        let mut chart = ChartBuilder::on(panel)
-            .caption(map, font(16))
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.map, font(16))
             .margin(10)
             .x_label_area_size(34)
             .y_label_area_size(52)
