@@ -231,3 +231,37 @@ fn a_directory_with_symlink_loops_is_walked_once_and_the_loops_reported() {
     );
     assert!(err.contains("not followed"), "{err}");
 }
+
+/// A solve whose deadline comes while its distance tables are grown to the agents' starts
+/// (here at once: a time limit of 0 on a large map) is a timeout, and its solver never runs:
+/// a solver's first read of an ungrown table would grow it on, past the deadline, as 5.5–9.4 s
+/// of a 2 s limit did on a 4096×4096 map.
+#[test]
+fn a_deadline_during_the_set_up_ends_the_solve_before_the_solver_runs() {
+    use std::sync::Arc;
+    let grid = Arc::new(marrt::Grid::new(1024, 1024, |_, _| true));
+    let agents: Vec<([i64; 2], [i64; 2])> = (0..50)
+        .map(|i| ([i * 7, 3], [1023 - i * 11, 1020]))
+        .collect();
+    let inst = marrt::Instance::from_coords("open1024", grid, &agents, 0.8).unwrap();
+    let problem = marrt::Problem::new(inst);
+    for algorithm in ["lacam", "pp", "marrt", "auto"] {
+        let settings = marrt::Settings {
+            time_limit: std::time::Duration::ZERO,
+            ..marrt::Settings::default()
+        };
+        let r = marrt::solve_by_name(&problem, algorithm, &settings).unwrap();
+        assert_eq!(
+            r.status,
+            marrt::Status::Timeout,
+            "{algorithm}: {:?}",
+            r.error
+        );
+        assert_eq!(r.lower_bound, None, "{algorithm}");
+        // Only the settings' own stats: no solver counted anything.
+        let settings_keys = settings.to_stats().len();
+        assert_eq!(r.stats.len(), settings_keys, "{algorithm}: {:?}", r.stats);
+    }
+    // Not one table was grown past its first chunk.
+    assert!((0..50).all(|i| !problem.has_distance(i) || !problem.distance(i).is_complete()));
+}

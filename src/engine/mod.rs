@@ -317,10 +317,12 @@ pub fn solve_task(task: &Task) -> SolveResult {
 /// [`solve_task`] with an external cancel flag.
 fn solve_task_with_cancel(task: &Task, cancel: Arc<AtomicBool>) -> SolveResult {
     let s = &task.settings;
+    // The clock starts before the instance is loaded: loading counts against the limit.
+    let start = Instant::now();
     let mut r = match task.source.problem() {
         Err(msg) => SolveResult::error(task.source.fallback_name(), &task.algorithm, s.seed, msg),
         Ok(problem) => match crate::algorithms::find(&task.algorithm) {
-            Ok(solver) => crate::solver::solve_with_cancel(&problem, solver, s, cancel),
+            Ok(solver) => crate::solver::solve_from(&problem, solver, s, cancel, start),
             Err(e) => SolveResult::error(
                 problem.instance().name(),
                 &task.algorithm,

@@ -112,19 +112,17 @@ impl Problem {
 
     /// [`Problem::lower_bound`], unless `stop` says so first: growing a thousand tables on a
     /// large map can outlast a short time limit, and a solve must end on time. `stop` is
-    /// polled once per 16 tables (a table's growth is the unit of work here); a solve passes
-    /// its termination check. `None` when it said stop (nothing is cached then; the tables
-    /// grown so far stay grown).
+    /// polled before each table and every [`crate::model::distance::GROW_CHUNK`] cells of a
+    /// table's growth ([`DistanceTable::get_unless`]), so one table across a 4096×4096 map
+    /// does not outlast it either; a solve passes its termination check. `None` when it said
+    /// stop (nothing is cached then; the tables grown so far stay grown).
     pub fn lower_bound_unless(&self, mut stop: impl FnMut() -> bool) -> Option<Option<u64>> {
         if let Some(&lb) = self.lower_bound.get() {
             return Some(lb);
         }
         if self.unreachable.is_none() {
             for i in 0..self.num_agents() {
-                if i % 16 == 0 && stop() {
-                    return None;
-                }
-                self.distance(i).get(self.start(i));
+                self.distance(i).get_unless(self.start(i), &mut stop)?;
             }
         }
         Some(self.lower_bound())
@@ -214,5 +212,40 @@ mod tests {
         assert_eq!(p.unreachable_agent(), Some(1));
         assert!(!p.has_distance(0) && !p.has_distance(1));
         assert_eq!(p.lower_bound(), None);
+    }
+
+    #[test]
+    fn the_lower_bound_polls_its_stop_inside_one_tables_growth() {
+        // One agent across a 512×512 map: its table's search to the start expands far more
+        // than one chunk, so `stop` is polled between chunks, not only between tables.
+        let grid = Grid::new(512, 512, |_, _| true);
+        let c = |x, y| grid.cell_at(x, y).unwrap();
+        let agents = vec![Agent {
+            start: c(0, 0),
+            goal: c(511, 511),
+        }];
+        let p = Problem::new(Instance::new("t", std::sync::Arc::new(grid), agents, 0.8).unwrap());
+        let mut polls = 0;
+        assert_eq!(
+            p.lower_bound_unless(|| {
+                polls += 1;
+                polls == 3
+            }),
+            None
+        );
+        assert_eq!(polls, 3, "stopped at the third poll, inside the table");
+        assert!(!p.distance(0).is_complete());
+        let mut polls = 0;
+        assert_eq!(
+            p.lower_bound_unless(|| {
+                polls += 1;
+                false
+            }),
+            Some(Some(1022))
+        );
+        assert!(
+            polls >= (512 * 512) / crate::model::distance::GROW_CHUNK - 3,
+            "{polls}"
+        );
     }
 }

@@ -6,6 +6,7 @@
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
+use std::time::Instant;
 
 use super::context::Outcome;
 use super::stats::{SolveStats, merge};
@@ -26,6 +27,18 @@ pub fn solve_with_cancel(
     solver: &dyn Solver,
     settings: &Settings,
     cancel: Arc<AtomicBool>,
+) -> SolveResult {
+    solve_from(problem, solver, settings, cancel, Instant::now())
+}
+
+/// [`solve_with_cancel`] with its clock started at `start`: a task started before its
+/// instance was loaded, and the load counts against its time limit.
+pub fn solve_from(
+    problem: &Problem,
+    solver: &dyn Solver,
+    settings: &Settings,
+    cancel: Arc<AtomicBool>,
+    start: Instant,
 ) -> SolveResult {
     let instance = problem.instance();
     let mut result = SolveResult::new(instance.name(), solver.name(), settings.seed);
@@ -49,7 +62,7 @@ pub fn solve_with_cancel(
     // The clock starts before the lower bound, which grows the distance tables: they count,
     // and the bound gives up at the deadline (then the line's `lower_bound` is null, unless the
     // solver's plan needed the tables anyway).
-    let run = SubRun::outermost(problem, settings.clone(), cancel);
+    let run = SubRun::outermost_from(problem, settings.clone(), cancel, start);
     let start = run.ctx().start();
     if let Some(agent) = problem.unreachable_agent() {
         result.status = Status::Infeasible;

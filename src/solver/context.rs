@@ -66,6 +66,8 @@ pub struct SolveContext {
     /// The incumbent's cost, `u64::MAX` before the first plan: read lock-free by every thread.
     best_cost: AtomicU64,
     lower_bound: u64,
+    /// See [`SolveContext::set_up_cut_short`].
+    set_up_cut_short: bool,
     goals: Vec<Cell>,
     objective: Objective,
     state: Mutex<Outcome>,
@@ -81,6 +83,13 @@ impl SolveContext {
         )
     }
 
+    /// Whether the run had to stop while it grew the distance tables to the agents' starts
+    /// (the set-up before any search): then no solver runs, since its first read of an
+    /// ungrown table would grow it past the deadline.
+    pub fn set_up_cut_short(&self) -> bool {
+        self.set_up_cut_short
+    }
+
     /// A run of `problem` ending by `termination` (a sub-run's, see [`super::subrun`]).
     pub(super) fn with_termination(
         problem: &Problem,
@@ -90,11 +99,11 @@ impl SolveContext {
         // Without the bound (the run had to stop while growing the tables) 0 is the trivial
         // bound: only a cost-0 plan is then called optimal, which it is. A table's growth is
         // a coarse step: the condition is polled directly.
-        let lower_bound = problem
-            .lower_bound_unless(|| termination.should_stop())
-            .flatten()
-            .unwrap_or(0);
+        let bound = problem.lower_bound_unless(|| termination.should_stop());
+        let set_up_cut_short = bound.is_none();
+        let lower_bound = bound.flatten().unwrap_or(0);
         SolveContext {
+            set_up_cut_short,
             termination,
             first_plan_ends: false,
             reserves_finish: false,

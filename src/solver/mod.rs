@@ -30,7 +30,7 @@ pub mod stop_check;
 pub mod subrun;
 pub mod termination;
 
-pub use checked::{solve, solve_with_cancel};
+pub use checked::{solve, solve_from, solve_with_cancel};
 pub use context::{Outcome, Proof, SolveContext, TracePoint};
 pub use declaration::{Capabilities, Declaration, Incumbent};
 pub use params::{Param, ParamKind};

@@ -15,7 +15,7 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use super::context::Outcome;
 use super::{Settings, SolveContext, SolveError, Solver, Termination};
@@ -36,7 +36,19 @@ impl<'p> SubRun<'p> {
         settings: Settings,
         cancel: Arc<AtomicBool>,
     ) -> SubRun<'p> {
-        let ctx = SolveContext::new(problem, &settings, cancel).finishing_a_result_line();
+        SubRun::outermost_from(problem, settings, cancel, Instant::now())
+    }
+
+    /// [`SubRun::outermost`], its clock started at `start` (before the instance was loaded).
+    pub fn outermost_from(
+        problem: &'p Problem,
+        settings: Settings,
+        cancel: Arc<AtomicBool>,
+        start: Instant,
+    ) -> SubRun<'p> {
+        let termination = Termination::started_at(start, settings.time_limit, cancel);
+        let ctx = SolveContext::with_termination(problem, &settings, termination)
+            .finishing_a_result_line();
         SubRun {
             problem,
             settings,
@@ -92,6 +104,11 @@ impl<'p> SubRun<'p> {
     /// Runs `solver` on this run; a panic becomes an internal error naming it. Callable from
     /// another thread than the one reading [`SubRun::ctx`].
     pub fn run(&self, solver: &dyn Solver) -> Result<(), SolveError> {
+        // The deadline came while the tables were grown to the starts: the answer is a
+        // timeout, and a solver started now would grow them on past it.
+        if self.ctx.set_up_cut_short() {
+            return Ok(());
+        }
         catch_unwind(AssertUnwindSafe(|| {
             solver.solve(self.problem, &self.settings, &self.ctx)
         }))

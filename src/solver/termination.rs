@@ -85,7 +85,13 @@ fn after(start: Instant, duration: Duration) -> Instant {
 impl Termination {
     /// A condition that begins now and ends at `start + limit` or when `cancel` is raised.
     pub fn new(limit: Duration, cancel: Arc<AtomicBool>) -> Termination {
-        let start = Instant::now();
+        Termination::started_at(Instant::now(), limit, cancel)
+    }
+
+    /// A condition that began at `start` (a task's start, before its instance was loaded:
+    /// loading counts against the limit) and ends at `start + limit` or when `cancel` is
+    /// raised.
+    pub fn started_at(start: Instant, limit: Duration, cancel: Arc<AtomicBool>) -> Termination {
         Termination {
             start,
             limit: Arc::new(Limit {

@@ -94,7 +94,7 @@ impl DistanceTable {
             store.store(target, 0);
             queue.push_back(target);
         }
-        expand(&store, grid, &mut queue, Cell::NONE);
+        expand(&store, grid, &mut queue, Cell::NONE, usize::MAX);
         DistanceTable {
             target,
             store,
@@ -140,17 +140,52 @@ impl DistanceTable {
     /// Resumes the search, under the table's lock, until `stop` has a distance (`true`) or
     /// the search is done (`false`).
     fn grow(&self, stop: Cell) -> bool {
+        loop {
+            match self.grow_some(stop, usize::MAX) {
+                Grown::Reached => return true,
+                Grown::Done => return false,
+                Grown::OutOfBudget => {}
+            }
+        }
+    }
+
+    /// [`DistanceTable::grow`], expanding at most `budget` cells.
+    fn grow_some(&self, stop: Cell, budget: usize) -> Grown {
         let mut guard = self.frontier.lock();
         // Another thread may have grown the table, or finished it, while this one waited.
         let Some(f) = guard.as_mut() else {
-            return stop != Cell::NONE && self.store.load(stop) != Self::UNREACHABLE;
+            return if stop != Cell::NONE && self.store.load(stop) != Self::UNREACHABLE {
+                Grown::Reached
+            } else {
+                Grown::Done
+            };
         };
-        if expand(&self.store, &f.grid, &mut f.queue, stop) {
-            return true;
+        let grown = expand(&self.store, &f.grid, &mut f.queue, stop, budget);
+        if grown == Grown::Done {
+            *guard = None;
+            self.complete.store(true, Release);
         }
-        *guard = None;
-        self.complete.store(true, Release);
-        false
+        grown
+    }
+
+    /// [`DistanceTable::get`], unless `stop` says so first: the search resumes
+    /// [`GROW_CHUNK`] cells at a time and polls `stop` before each chunk, so growing a table
+    /// across a large map (a few hundred milliseconds on 4096×4096) follows a deadline or a
+    /// signal within a fraction of a millisecond. `None` when it said stop (the table stays
+    /// as far as it grew).
+    pub fn get_unless(&self, c: Cell, stop: &mut dyn FnMut() -> bool) -> Option<u32> {
+        loop {
+            let d = self.store.load(c);
+            if d != Self::UNREACHABLE || self.complete.load(Acquire) {
+                return Some(self.store.load(c));
+            }
+            if stop() {
+                return None;
+            }
+            if self.grow_some(c, GROW_CHUNK) == Grown::Done {
+                return Some(self.store.load(c));
+            }
+        }
     }
 
     /// Runs the search to the end (a no-op on a complete table).
@@ -191,13 +226,34 @@ impl DistanceTable {
     }
 }
 
-/// Continues the BFS of `queue` on `grid` until `stop` has a distance (`true`) or the queue
-/// runs dry (`false`; with `stop == Cell::NONE` that is the whole search). The caller is the
-/// only writer (it holds the table's lock, or owns the table).
-fn expand(store: &Store, grid: &Grid, queue: &mut VecDeque<Cell>, stop: Cell) -> bool {
+/// Cells a table's search expands between two polls of [`DistanceTable::get_unless`]'s
+/// `stop`: tens of nanoseconds each, so a poll every few hundred microseconds.
+pub const GROW_CHUNK: usize = 1 << 14;
+
+/// How far a resumed search got.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Grown {
+    /// The cell asked for has its distance.
+    Reached,
+    /// The search is complete (the cell, if any, is unreachable).
+    Done,
+    /// The budget ran out first.
+    OutOfBudget,
+}
+
+/// Continues the BFS of `queue` on `grid` until `stop` has a distance, the queue runs dry
+/// (with `stop == Cell::NONE` that is the whole search) or `budget` cells are expanded. The
+/// caller is the only writer (it holds the table's lock, or owns the table).
+fn expand(
+    store: &Store,
+    grid: &Grid,
+    queue: &mut VecDeque<Cell>,
+    stop: Cell,
+    mut budget: usize,
+) -> Grown {
     let reached = |c: Cell| c != Cell::NONE && store.load(c) != DistanceTable::UNREACHABLE;
     if reached(stop) {
-        return true;
+        return Grown::Reached;
     }
     if let Store::Tiled {
         across,
@@ -206,9 +262,12 @@ fn expand(store: &Store, grid: &Grid, queue: &mut VecDeque<Cell>, stop: Cell) ->
         ..
     } = store
     {
-        return expand_tiled(tiles, *across, *free, grid, queue, stop);
+        return expand_tiled(tiles, *across, *free, grid, queue, stop, budget);
     }
-    while let Some(c) = queue.pop_front() {
+    while budget > 0
+        && let Some(c) = queue.pop_front()
+    {
+        budget -= 1;
         let d = store.load(c) + 1;
         for &n in &grid.steps(c)[1..] {
             if n != Cell::NONE && store.load(n) == DistanceTable::UNREACHABLE {
@@ -217,10 +276,14 @@ fn expand(store: &Store, grid: &Grid, queue: &mut VecDeque<Cell>, stop: Cell) ->
             }
         }
         if reached(stop) {
-            return true;
+            return Grown::Reached;
         }
     }
-    false
+    if queue.is_empty() {
+        Grown::Done
+    } else {
+        Grown::OutOfBudget
+    }
 }
 
 impl Clone for DistanceTable {

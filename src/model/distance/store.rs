@@ -227,7 +227,7 @@ impl Clone for Store {
 
 /// [`super::expand`] on tiles: a neighbour's tile and place come from the popped cell's coordinates
 /// and the move, and one tile lookup serves both the test and the store. This loop is most of
-/// the time of growing a thousand tables.
+/// the time of growing a thousand tables. It pops at most `budget` cells.
 pub(super) fn expand_tiled(
     tiles: &[OnceLock<Cells>],
     across: usize,
@@ -235,10 +235,14 @@ pub(super) fn expand_tiled(
     grid: &Grid,
     queue: &mut VecDeque<Cell>,
     stop: Cell,
-) -> bool {
+    mut budget: usize,
+) -> super::Grown {
     let area = (TILE * TILE) as usize;
     let deltas = Move::ALL.map(Move::delta);
-    while let Some(c) = queue.pop_front() {
+    while budget > 0
+        && let Some(c) = queue.pop_front()
+    {
+        budget -= 1;
         // A popped cell's neighbours are all discovered before the search may stop.
         let mut found = false;
         let (x, y) = grid.xy(c);
@@ -266,8 +270,12 @@ pub(super) fn expand_tiled(
             }
         }
         if found {
-            return true;
+            return super::Grown::Reached;
         }
     }
-    false
+    if queue.is_empty() {
+        super::Grown::Done
+    } else {
+        super::Grown::OutOfBudget
+    }
 }
