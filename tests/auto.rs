@@ -238,3 +238,42 @@ fn lns_takes_a_second_thread_only_when_no_member_waits_for_it() {
         assert_eq!(parallel(&r), None, "{threads} threads: {:?}", r.stats);
     }
 }
+
+/// On a large instance `auto`'s first plan is the cheap LaCAM\* configuration's (no guide
+/// paths, one draw, no anytime) — `at_scale=always` makes this instance "large" — and the
+/// defaults' plans follow; below the declared size the first plan is the guided one's.
+#[test]
+fn at_scale_the_first_plan_is_cheap_lacam_s() {
+    let problem = common::bundled::movingai_problem("warehouse-10-20-10-2-1", 200, 0.5);
+    let capped = |params: &[(&str, &str)]| {
+        let mut s = Settings {
+            max_iterations: Some(2_000),
+            ..settings(120_000, 1)
+        };
+        for &(k, v) in params {
+            s.params.insert(k.into(), v.into());
+        }
+        s
+    };
+    let cheap = [("guide", "false"), ("draws", "1"), ("anytime", "false")];
+    let fast = solve_by_name(&problem, "lacam", &capped(&cheap)).unwrap();
+    let guided = solve_by_name(&problem, "lacam", &capped(&[("anytime", "false")])).unwrap();
+    assert_eq!(
+        (fast.status, guided.status),
+        (Status::Solved, Status::Solved)
+    );
+    assert_ne!(fast.cost, guided.cost, "the test must tell the two apart");
+    let auto = solve_by_name(&problem, "auto", &capped(&[("at_scale", "always")])).unwrap();
+    assert_eq!(auto.status, Status::Solved, "{:?}", auto.error);
+    check_trace(&auto);
+    assert_eq!(auto.first_cost, fast.cost, "{:?}", auto.stats);
+    assert_eq!(auto.stats["first_plan_at_scale"], "lacam");
+    assert_eq!(auto.stats["trace_by"][0], "lacam");
+    assert!(auto.cost < fast.cost, "the defaults and LNS improved on it");
+    let declared = solve_by_name(&problem, "auto", &capped(&[])).unwrap();
+    assert_eq!(
+        declared.first_cost, guided.cost,
+        "200 agents: below the declared size"
+    );
+    assert!(!declared.stats.contains_key("first_plan_at_scale"));
+}

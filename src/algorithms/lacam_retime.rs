@@ -81,6 +81,8 @@ impl Algorithm for LacamRetimed {
             fast_first_plan: true,
             meant_for: (11, usize::MAX),
             separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
+            // Its classic search pays for guide paths and ten draws first, as `lacam`'s does.
+            first_plan_at_scale: Some(super::lacam::FIRST_PLAN_AT_SCALE),
             ..Capabilities::DEFAULT
         },
         params: &PARAMS,

@@ -119,6 +119,18 @@ pub struct Capabilities {
     /// A solver that does what this one does, better: a portfolio choosing by capabilities
     /// takes that one instead (the paper's baselines, kept for comparison).
     pub superseded_by: Option<&'static str>,
+    /// A configuration of it whose first plan comes much sooner than its defaults' on large
+    /// instances, at the price of the plan's cost: a portfolio asks it first from that size.
+    pub first_plan_at_scale: Option<FirstPlanAtScale>,
+}
+
+/// The cheap first-plan configuration of a solver ([`Capabilities::first_plan_at_scale`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FirstPlanAtScale {
+    /// From how many agents its defaults' first plan is slow enough for this one to go first.
+    pub from_agents: usize,
+    /// The parameters that make it (`name`, `value`), over the solver's defaults.
+    pub params: &'static [(&'static str, &'static str)],
 }
 
 impl Capabilities {
@@ -134,6 +146,7 @@ impl Capabilities {
         max_agents: None,
         separations: (0.0, f64::INFINITY),
         superseded_by: None,
+        first_plan_at_scale: None,
     };
 
     /// Whether `agents` is in the range it is meant for (and within its hard limit).
@@ -190,6 +203,17 @@ impl fmt::Display for Capabilities {
         }
         if self.parallel {
             kinds.push("parallel".to_owned());
+        }
+        if let Some(FirstPlanAtScale {
+            from_agents,
+            params,
+        }) = self.first_plan_at_scale
+        {
+            let p: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            kinds.push(format!(
+                "from {from_agents} agents a first plan with {}",
+                p.join(" ")
+            ));
         }
         if kinds.is_empty() {
             kinds.push("one-shot".to_owned());

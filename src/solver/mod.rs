@@ -32,7 +32,7 @@ pub mod termination;
 
 pub use checked::{solve, solve_with_cancel};
 pub use context::{Outcome, Proof, SolveContext, TracePoint};
-pub use declaration::{Capabilities, Declaration, Incumbent};
+pub use declaration::{Capabilities, Declaration, FirstPlanAtScale, Incumbent};
 pub use params::{Param, ParamKind};
 pub use settings::{Settings, SettingsBuilder};
 pub use stop_check::{CHECK_EVERY, StopCheck};

@@ -421,6 +421,11 @@ pub struct AutoStats {
     /// a first plan ended the solve.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mode: Option<&'static str>,
+    /// The member whose cheap configuration for large instances
+    /// ([`crate::solver::Capabilities::first_plan_at_scale`]) gave the first plan, when one
+    /// ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_plan_at_scale: Option<&'static str>,
     /// The first time slice, in milliseconds (`sliced` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_slice_ms: Option<f64>,

@@ -16,6 +16,14 @@
 //! `stats.skipped`.
 //!
 //! ## How it runs
+//! 0. On a large instance, a member declaring a cheap configuration for its first plan at
+//!    that size ([`Capabilities::first_plan_at_scale`]: LaCAM\* without guide paths, one
+//!    PIBT draw, no anytime, from 1500 agents) runs it first, alone, until its first plan:
+//!    the defaults' first plans below pay for guide paths and ten draws per expansion before
+//!    any plan exists, ten times as long at 2000 agents, and fail within 30 s from about
+//!    5000. Their runs then follow under the slice rule below (`at_scale`: `declared`, the
+//!    member's own threshold, `always` or `never`; `stats.first_plan_at_scale` names the
+//!    member whose cheap plan was the first).
 //! 1. Each member declaring a fast first plan runs first, alone, on the calling thread, until
 //!    its first plan
 //!    ([`SubRun::ending_at_first_plan`](crate::solver::SubRun::ending_at_first_plan)), which
@@ -122,6 +130,14 @@ const SLICE_MS: Param = Param {
     help: "first time slice when members take turns (0: time limit / 64, at least 5 ms)",
 };
 
+const AT_SCALE: Param = Param {
+    name: "at_scale",
+    default: "declared",
+    kind: ParamKind::Choice(&["declared", "always", "never"]),
+    help: "when a member's cheap first-plan configuration goes before every other first plan: \
+           `declared` (from the agent count it declares), `always` or `never`",
+};
+
 const BACKOFF: Param = Param {
     name: "backoff",
     default: "2",
@@ -142,7 +158,7 @@ impl Algorithm for Auto {
             incumbent: Incumbent::Prunes,
             ..Capabilities::DEFAULT
         },
-        params: &[MEMBERS, SLICE_MS, BACKOFF],
+        params: &[MEMBERS, SLICE_MS, BACKOFF, AT_SCALE],
         objectives: &[Objective::Cost, Objective::Soc],
     };
 
@@ -150,8 +166,9 @@ impl Algorithm for Auto {
         let spec: String = MEMBERS.read(settings)?;
         let slice_ms: u64 = SLICE_MS.read(settings)?;
         let backoff: f64 = BACKOFF.read(settings)?;
+        let at_scale: String = AT_SCALE.read(settings)?;
         let mut skipped = BTreeMap::new();
-        let members = choose_members(
+        let mut members = choose_members(
             &spec,
             crate::algorithms::REGISTRY,
             problem.num_agents(),
@@ -159,6 +176,9 @@ impl Algorithm for Auto {
             settings,
             &mut skipped,
         )?;
+        for m in &mut members {
+            m.at_scale = at_scale_settings(m, &at_scale, problem.num_agents());
+        }
         portfolio(problem, settings, ctx, &members, skipped, slice_ms, backoff)
     }
 }
@@ -193,6 +213,27 @@ struct Member {
     solver: &'static dyn Solver,
     caps: Capabilities,
     settings: Settings,
+    /// The settings of its cheap first plan, when it declares one that applies here.
+    at_scale: Option<Settings>,
+}
+
+/// The settings of `member`'s cheap first-plan configuration, when it has one and `when`
+/// (`declared`, `always`, `never`) says it applies to `agents` agents: its own settings with
+/// the configuration's parameters over them.
+fn at_scale_settings(member: &Member, when: &str, agents: usize) -> Option<Settings> {
+    let scale = member.caps.first_plan_at_scale?;
+    let applies = match when {
+        "always" => true,
+        "never" => false,
+        _ => agents >= scale.from_agents,
+    };
+    applies.then(|| {
+        let mut s = member.settings.clone();
+        for &(k, v) in scale.params {
+            s.params.insert(k.to_owned(), v.to_owned());
+        }
+        s
+    })
 }
 
 /// The members `spec` names, chosen from `registry` for an instance of `agents` agents at
@@ -263,6 +304,7 @@ fn choose_members(
                 solver,
                 caps,
                 settings: ms,
+                at_scale: None,
             }),
             Err(e) => {
                 skipped.insert(solver.name(), e.to_string());

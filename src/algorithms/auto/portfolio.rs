@@ -60,16 +60,35 @@ pub(super) fn portfolio(
     let mut shares = Shares::new(order.len(), first_slice, backoff);
     // The first plans' runs are the members' first turns when they take turns in slices.
     let mut first_turns: Vec<(usize, Duration, bool)> = Vec::new();
+    let position = |m: &Member| {
+        order
+            .iter()
+            .position(|o| std::ptr::eq(*o, m))
+            .expect("a member")
+    };
+    // On a large instance the cheap configurations' first plans go before every other: the
+    // defaults' first plans then refine it, or are cut at one slice.
+    for m in members.iter() {
+        let Some(cheap) = &m.at_scale else { continue };
+        if ctx.should_stop() {
+            break;
+        }
+        let start = Instant::now();
+        let found = p.first_plan(m, cheap.clone(), first_slice);
+        let used = start.elapsed();
+        p.account(m, used);
+        if found == FirstPlan::Cheaper && p.stats.first_plan_at_scale.is_none() {
+            p.stats.first_plan_at_scale = Some(m.solver.name());
+        }
+        first_turns.push((position(m), used, found == FirstPlan::Cheaper));
+    }
     for m in members.iter().filter(|m| m.caps.fast_first_plan) {
         if ctx.should_stop() {
             break;
         }
-        let k = order
-            .iter()
-            .position(|o| std::ptr::eq(*o, m))
-            .expect("a member");
+        let k = position(m);
         let start = Instant::now();
-        let found = p.first_plan(m, first_slice);
+        let found = p.first_plan(m, m.settings.clone(), first_slice);
         let used = start.elapsed();
         p.account(m, used);
         first_turns.push((k, used, found == FirstPlan::Cheaper));
@@ -139,12 +158,12 @@ impl<'a> Portfolio<'a> {
         }
     }
 
-    /// `member`'s first plan, found on the calling thread by its own search on a run that
-    /// ends at its first plan, is offered to the portfolio. Once there is an incumbent, the
-    /// search gets at most `slice` (without an iteration cap): a "fast" first plan that is
-    /// not fast on this instance (pp's on a crowded map) must not eat the improvers' time.
-    fn first_plan(&mut self, member: &Member, slice: Duration) -> FirstPlan {
-        let s = member.settings.clone();
+    /// `member`'s first plan, found on the calling thread by its own search with settings
+    /// `s` on a run that ends at its first plan, is offered to the portfolio. Once there is
+    /// an incumbent, the search gets at most `slice` (without an iteration cap): a "fast"
+    /// first plan that is not fast on this instance (pp's on a crowded map) must not eat the
+    /// improvers' time.
+    fn first_plan(&mut self, member: &Member, s: Settings, slice: Duration) -> FirstPlan {
         let capped = s.max_iterations.is_some();
         let slice = (self.ctx.best_cost().is_some() && !capped).then_some(slice);
         let sub = SubRun::inside(self.ctx, self.problem, s, slice).ending_at_first_plan();

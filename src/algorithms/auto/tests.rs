@@ -342,3 +342,37 @@ fn the_retimed_search_is_a_member_only_between_one_over_root_two_and_one() {
     );
     assert_eq!(m.unwrap().len(), 1);
 }
+
+#[test]
+fn large_instances_start_with_the_cheap_lacam_configurations() {
+    let s = settings(1);
+    let at = |agents: usize, sep: f64, when: &str| {
+        let mut m = choose_members(
+            "all",
+            crate::algorithms::REGISTRY,
+            agents,
+            sep,
+            &s,
+            &mut BTreeMap::new(),
+        )
+        .unwrap();
+        for m in &mut m {
+            m.at_scale = at_scale_settings(m, when, agents);
+        }
+        m.iter()
+            .filter_map(|m| Some((m.solver.name(), m.at_scale.clone()?.params)))
+            .collect::<Vec<_>>()
+    };
+    let cheap: BTreeMap<String, String> =
+        [("guide", "false"), ("draws", "1"), ("anytime", "false")]
+            .map(|(k, v)| (k.to_owned(), v.to_owned()))
+            .into();
+    assert_eq!(at(1499, 0.5, "declared"), []);
+    assert_eq!(at(1500, 0.5, "declared"), [("lacam", cheap.clone())]);
+    assert_eq!(
+        at(1500, 0.8, "declared"),
+        [("lacam-retime", cheap.clone()), ("lacam", cheap.clone())]
+    );
+    assert_eq!(at(100, 0.5, "always"), [("lacam", cheap)]);
+    assert_eq!(at(5000, 0.5, "never"), []);
+}

@@ -76,8 +76,8 @@ use crate::model::{Cell, Plan, Problem, SeparationRule};
 use crate::rng::{Rng, rng_for};
 use crate::solver::stats::{GuideStats, LacamStats, StoppedBy};
 use crate::solver::{
-    Algorithm, Capabilities, Declaration, Objective, Param, ParamKind, Settings, SolveContext,
-    SolveError, StopCheck,
+    Algorithm, Capabilities, Declaration, FirstPlanAtScale, Objective, Param, ParamKind, Settings,
+    SolveContext, SolveError, StopCheck,
 };
 use crate::units::millis;
 
@@ -180,6 +180,17 @@ pub(super) const fn with_anytime(anytime: Param) -> [Param; 7] {
 /// `lacam`'s parameters.
 const PARAMS: [Param; 7] = with_anytime(ANYTIME);
 
+/// The cheap first plan of LaCAM\* (and of `lacam-retime`'s classic search) on large
+/// instances: no guide paths, one PIBT draw per expansion, no anytime refinement. Guide paths
+/// (about 1 s at 1000 agents, more than linear beyond) and ten draws per expansion are paid
+/// before any plan exists: at 2000 agents on a 256×256 map the defaults' first plan takes ten
+/// times as long, and from about 5000 it does not come within 30 s
+/// (`docs/reports/2026-12-22-scale10k/`).
+pub(super) const FIRST_PLAN_AT_SCALE: FirstPlanAtScale = FirstPlanAtScale {
+    from_agents: 1500,
+    params: &[("guide", "false"), ("draws", "1"), ("anytime", "false")],
+};
+
 /// The random stream of LaCAM under the master seed.
 const STREAM: u64 = 0x1aca;
 
@@ -197,6 +208,7 @@ impl Algorithm for Lacam {
             // Beyond the paper's ten agents, where the joint-space and optimal searches stop
             // reaching; below, those prove optima that lacam's search only proves on tiny maps.
             meant_for: (11, usize::MAX),
+            first_plan_at_scale: Some(FIRST_PLAN_AT_SCALE),
             ..Capabilities::DEFAULT
         },
         params: &PARAMS,
