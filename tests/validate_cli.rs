@@ -420,3 +420,53 @@ fn the_verdict_counts_plans_lines_without_one_and_disagreements() {
     let (code, _, _) = validate_movingai(&[], &lines[2]);
     assert_eq!(code, 1);
 }
+
+/// Without `--agents`, each line is checked against the scenario's first `num_agents` agents:
+/// a whole ladder in one run (it was a usage error).
+#[test]
+fn a_ladder_validates_against_each_lines_own_rung() {
+    let mut lines = Vec::new();
+    for k in ["5", "10"] {
+        let (code, out, err) = marrt(
+            &[
+                "solve",
+                "--map",
+                MAP,
+                "--scen",
+                SCEN,
+                "--agents",
+                k,
+                "--separation",
+                "0.5",
+                "-a",
+                "lacam",
+                "--max-iterations",
+                "100",
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        lines.push(out.trim().to_owned());
+    }
+    let (code, out, err) = marrt(
+        &["validate", "--map", MAP, "--scen", SCEN, "-"],
+        &lines.join("\n"),
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("line 1: random-32-32-10-random-1-k5 (lacam): valid"),
+        "{out}"
+    );
+    assert!(
+        out.contains("line 2: random-32-32-10-random-1-k10 (lacam): valid"),
+        "{out}"
+    );
+    // A line's count that the scenario cannot give is a disagreement naming it.
+    let too_many = lines[0].replace(r#""num_agents":5"#, r#""num_agents":5000"#);
+    let (code, out, _) = marrt(&["validate", "--map", MAP, "--scen", SCEN, "-"], &too_many);
+    assert_eq!(code, 1);
+    assert!(
+        out.contains("INVALID: num_agents 5000:") && out.contains("has only"),
+        "{out}"
+    );
+}

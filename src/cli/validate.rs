@@ -21,12 +21,13 @@ pub struct ValidateArgs {
     #[arg(value_name = "INSTANCE RESULTS", num_args = 1..=2, required = true)]
     pub paths: Vec<PathBuf>,
     /// A Moving AI map (with --scen and --agents) instead of INSTANCE.
-    #[arg(long, requires_all = ["scen", "agents"])]
+    #[arg(long, requires = "scen")]
     pub map: Option<PathBuf>,
     /// A Moving AI scenario.
-    #[arg(long, requires_all = ["map", "agents"])]
+    #[arg(long, requires = "map")]
     pub scen: Option<PathBuf>,
-    /// How many agents of the scenario.
+    /// How many agents of the scenario. Without it each line is checked against the
+    /// scenario's first `num_agents` agents (the line's own count): a whole agent ladder.
     #[arg(long, requires_all = ["map", "scen"])]
     pub agents: Option<usize>,
     /// The separation the plans were solved at, for lines that do not record one (a line
@@ -44,11 +45,20 @@ pub struct ValidateArgs {
 struct Instances {
     by_name: HashMap<String, Instance>,
     single: Option<String>,
+    /// `--map` and `--scen` without `--agents`: a line's instance is the scenario's first
+    /// `num_agents` agents, loaded when a line asks for it.
+    ladder: Option<(PathBuf, PathBuf, f64)>,
 }
 
 fn load_instances(args: &ValidateArgs) -> anyhow::Result<(Instances, PathBuf)> {
     let mut by_name = HashMap::new();
+    let mut ladder = None;
     let (results, single) = match (&args.map, &args.scen, args.agents, args.paths.as_slice()) {
+        (Some(m), Some(s), None, [results]) => {
+            let sep = args.separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
+            ladder = Some((m.clone(), s.clone(), sep));
+            (results.clone(), None)
+        }
         (Some(m), Some(s), Some(k), [results]) => {
             let sep = args.separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
             let inst = marrt::load_scenario(m, s, k, sep)?;
@@ -69,9 +79,16 @@ fn load_instances(args: &ValidateArgs) -> anyhow::Result<(Instances, PathBuf)> {
             by_name.insert(name.clone(), i);
             (results.clone(), Some(name))
         }
-        _ => bail!("give INSTANCE RESULTS, or RESULTS with --map, --scen and --agents"),
+        _ => bail!("give INSTANCE RESULTS, or RESULTS with --map and --scen (and --agents)"),
     };
-    Ok((Instances { by_name, single }, results))
+    Ok((
+        Instances {
+            by_name,
+            single,
+            ladder,
+        },
+        results,
+    ))
 }
 
 fn instance_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
@@ -94,7 +111,29 @@ fn instance_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
 }
 
 /// Judges one claim against the instance it names.
-fn check(claim: &Claim, instances: &Instances, opts: &CheckOptions) -> Verdict {
+fn check(claim: &Claim, instances: &mut Instances, opts: &CheckOptions) -> Verdict {
+    if let Some((map, scen, sep)) = &instances.ladder {
+        let k = claim
+            .num_agents
+            .map(|k| k as usize)
+            .or_else(|| claim.paths.as_ref().map(Vec::len));
+        let Some(k) = k else {
+            return Verdict::Invalid(
+                "no `num_agents` and no plan: without --agents a line must say how many agents"
+                    .into(),
+            );
+        };
+        // The instance's name, as load_scenario makes it: each rung is read once.
+        let stem = scen.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let name = format!("{}-k{k}", stem.unwrap_or_default());
+        if !instances.by_name.contains_key(&name) {
+            match marrt::load_scenario(map, scen, k, *sep) {
+                Ok(i) => instances.by_name.insert(name.clone(), i),
+                Err(e) => return Verdict::Disagrees(format!("num_agents {k}: {e}")),
+            };
+        }
+        instances.single = Some(name);
+    }
     let inst = match (&claim.name, &instances.single) {
         (None, Some(s)) => &instances.by_name[s],
         (None, None) => {
@@ -207,7 +246,7 @@ impl Tally {
 /// Result lines are JSON; a file with a `solution=` line that does not start as JSON is a plan
 /// file (lacam's output, see [`marrt::format::plan_text`]).
 pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
-    let (instances, results) = load_instances(&args)?;
+    let (mut instances, results) = load_instances(&args)?;
     let opts = CheckOptions {
         separation: args.separation,
         objective: args.objective,
@@ -232,7 +271,7 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     if plan_file && first.is_some_and(|l| !l.starts_with('{')) {
         let plan = parse_plan_text(&text, &file)?;
         let v = match Claim::from_plan_text(&plan) {
-            Ok(c) => check(&c, &instances, &opts),
+            Ok(c) => check(&c, &mut instances, &opts),
             Err(e) => Verdict::Invalid(e),
         };
         tally.add(&file, v);
@@ -242,7 +281,7 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
                 continue;
             }
             let v = match Claim::from_json_line(line) {
-                Ok(c) => check(&c, &instances, &opts),
+                Ok(c) => check(&c, &mut instances, &opts),
                 Err(e) => Verdict::Invalid(format!("not a result line: {e}")),
             };
             tally.add(&format!("{file} line {}", i + 1), v);
