@@ -139,7 +139,9 @@ fn stream_of_200_lines_with_5_bad_answers_each_in_order() {
         input.push('\n');
     }
     let (code, out, err) = run(marrt(&["stream", "-a", "seq", "--threads", "2"]), &input);
-    assert_eq!(code, 0, "{err}");
+    // The stream went on past every bad line; its exit says there were some.
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("5 of them errors"), "{err}");
     let results = parse_lines(&out);
     assert_eq!(results.len(), 200);
     for (i, r) in results.iter().enumerate() {
@@ -283,7 +285,9 @@ fn batch_answers_an_unreadable_file_and_refuses_to_duplicate() {
         c
     };
     let (code, _, err) = run(batch(), "");
-    assert_eq!(code, 0, "{err}");
+    // Every task ran, but one ended in `error`: exit 1, said on stderr.
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("1 task ended in error"), "{err}");
     let r = marrt::engine::read_results(&out).unwrap();
     assert_eq!(r.len(), n + 1);
     let broken: Vec<&SolveResult> = r.iter().filter(|r| r.status == Status::Error).collect();

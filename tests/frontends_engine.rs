@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use marrt::engine::{
-    BatchOptions, EngineError, Parallel, Progress, Source, Task, read_results, run_batch,
-    sources_in_dir,
+    AgentLadder, BatchOptions, EngineError, Parallel, Progress, Source, SourceOptions, Task,
+    read_results, run_batch, sources_in_dir,
 };
 use marrt::generate::SetSpec;
 use marrt::{Settings, Status};
@@ -195,14 +195,14 @@ fn a_scenario_at_two_separations_is_two_tasks() {
     assert_ne!(t[0].key, t[1].key);
     // Sources found in a directory are keyed relative to it, and keep the separation too.
     let dir_key = |d| {
-        let (sources, _) = sources_in_dir(
-            std::path::Path::new(scen).parent().unwrap(),
-            "d",
-            &[4],
-            Some(d),
-        )
-        .unwrap();
-        sources[0].key().to_owned()
+        let opts = SourceOptions {
+            agents: AgentLadder::from_counts(&[4]).unwrap(),
+            separation: Some(d),
+            maps: None,
+        };
+        let found =
+            sources_in_dir(std::path::Path::new(scen).parent().unwrap(), "d", &opts).unwrap();
+        found.sources[0].key().to_owned()
     };
     assert_ne!(dir_key(0.5), dir_key(0.8));
     let s = run_batch(t, &opts).unwrap();

@@ -7,8 +7,11 @@ use anyhow::bail;
 use clap::Args;
 
 use super::args::{OutputArgs, ParallelArgs, SolverArgs, parse_separation};
-use super::print_summary;
-use marrt::engine::{BatchOptions, Task, run_batch, sources_in_dir};
+use super::{UsageError, print_summary};
+use marrt::engine::{
+    AgentLadder, BatchOptions, Found, SourceOptions, Task, run_batch, scenario_sources,
+    sources_in_dir,
+};
 
 /// Arguments of `marrt batch`.
 #[derive(Args, Debug)]
@@ -19,9 +22,16 @@ pub struct BatchArgs {
     /// The results file (JSON lines), appended line by line.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// Agent counts for the `.scen` files found (comma-separated); without it they are skipped.
-    #[arg(long, value_name = "K", value_delimiter = ',')]
-    pub agents: Vec<usize>,
+    /// Agent counts for the `.scen` files found: `K`, a ladder `A..B:STEP` (B included) or a
+    /// list (`5,10..30:10`); one task per scenario and count. Counts above a scenario's size
+    /// are left out for it. Without it `.scen` files are skipped.
+    #[arg(long, value_name = "LADDER")]
+    pub agents: Option<AgentLadder>,
+    /// A folder of `.map` files, looked in first for each scenario's map (the file its second
+    /// column names); then beside the `.scen`, then in a `mapf-map/` folder beside the
+    /// scenario's folder (the Moving AI download's layout).
+    #[arg(long, value_name = "DIR")]
+    pub maps: Option<PathBuf>,
     /// Override every instance's separation (`.scen` files default to 0.8).
     #[arg(long, value_name = "D", value_parser = parse_separation)]
     pub separation: Option<f64>,
@@ -43,41 +53,40 @@ pub struct BatchArgs {
 /// Finds the instances, then runs them as one batch. An unreadable file is an error line
 /// naming it, not the end of the batch.
 pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
-    if args.agents.contains(&0) {
-        bail!("--agents: counts must be at least 1");
-    }
     let settings = args.solver.settings()?;
-    let mut sources = Vec::new();
-    let mut skipped_scen = 0;
+    let opts = SourceOptions {
+        agents: args.agents.clone().unwrap_or_default(),
+        separation: args.separation,
+        maps: args.maps.clone(),
+    };
+    if let Some(m) = args.maps.as_ref().filter(|m| !m.is_dir()) {
+        return Err(UsageError(format!("--maps {}: not a directory", m.display())).into());
+    }
+    let mut found = Found::default();
     for d in &args.dirs {
         if d.is_dir() {
-            let (found, skipped) = sources_in_dir(d, &dir_key(d), &args.agents, args.separation)
-                .map_err(anyhow::Error::msg)?;
-            sources.extend(found);
-            skipped_scen += skipped;
+            found.extend(sources_in_dir(d, &dir_key(d), &opts).map_err(anyhow::Error::msg)?);
         } else if d.extension().is_some_and(|x| x == "scen") {
-            if args.agents.is_empty() {
+            if opts.agents.is_empty() {
                 bail!("{}: a .scen file needs --agents", d.display());
             }
-            for &k in &args.agents {
-                sources.push(marrt::engine::Source::scenario(
-                    None,
-                    d.clone(),
-                    k,
-                    args.separation,
-                ));
-            }
+            found.extend(scenario_sources(d, None, &d.display().to_string(), &opts));
         } else if d.exists() {
-            sources.push(marrt::engine::Source::file(d.clone(), args.separation));
+            found
+                .sources
+                .push(marrt::engine::Source::file(d.clone(), args.separation));
         } else {
             bail!("{}: no such file or directory", d.display());
         }
     }
-    if skipped_scen > 0 {
+    if found.scen_without_agents > 0 {
         eprintln!(
-            "marrt batch: skipped {skipped_scen} .scen files (give --agents K to solve them)"
+            "marrt batch: skipped {} .scen files (give --agents K to solve them)",
+            found.scen_without_agents
         );
     }
+    super::note_rungs_above_size("batch", found.rungs_above_size);
+    let sources = found.sources;
     if sources.is_empty() {
         let named: Vec<String> = args.dirs.iter().map(|d| d.display().to_string()).collect();
         bail!(
@@ -112,7 +121,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     ) {
         return Ok(code);
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::batch_exit("batch", &summary))
 }
 
 /// A directory's key prefix: its own name, however it was reached (`inst`, `./inst/`,

@@ -174,7 +174,7 @@ fn run_paper(config: &PaperConfig) -> anyhow::Result<ExitCode> {
             e.svg.display()
         );
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::batch_exit("experiment", &outcome.batch))
 }
 
 fn run_scale(config: &ScaleConfig) -> anyhow::Result<ExitCode> {
@@ -200,7 +200,7 @@ fn run_scale(config: &ScaleConfig) -> anyhow::Result<ExitCode> {
             out.join(marrt::report::scale::FIGURES[1]).display()
         );
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::batch_exit("experiment", &outcome.batch))
 }
 
 /// What a run costs: `1 s each, 2 threads (at most about 100 s)`.

@@ -21,6 +21,20 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// The exit codes of the commands that solve (`solve`, `stream`, `batch`, `run`,
+/// `experiment`), as their `--help` states them: a string literal, for `concat!`.
+macro_rules! exit_status {
+    () => {
+        "Exit status:\n  \
+        0  every task ran: `solved`, `timeout` and `infeasible` are answers\n  \
+        1  a task ended in `error` (its line says why: an unreadable instance, a missing map, \
+        a solver failure), or a file could not be read or written\n  \
+        2  a usage or settings error: a bad flag, an unknown algorithm, a parameter or setting \
+        the solver refuses (in a job file too); nothing was solved or written\n  \
+        130, 143  interrupted by SIGINT or SIGTERM: the lines written are whole"
+    };
+}
+
 /// marrt — cooperative pathfinding with Multi-agent RRT* and its baselines.
 ///
 /// Finds collision-free, separated paths for a team of agents on a grid at the lowest total
@@ -32,10 +46,11 @@ use clap::{Parser, Subcommand};
     about,
     long_about = None,
     propagate_version = true,
-    after_help = "Exit status:\n  0  done (a solve that ends in `timeout`, `infeasible` or `error` is a result line, \
-    not a failure)\n  1  an error: an unreadable file, an output that cannot be written, an instance \
-    `solve` could not read\n  2  a usage or settings error: a bad flag, an unknown algorithm, a parameter \
-    or setting the solver refuses (in a job file too); nothing was solved or written"
+    after_help = concat!(
+        exit_status!(),
+        "\n\nThe other commands exit 0 when done, 1 on an error (an unreadable file, an output \
+        that cannot be written, an invalid plan for `validate`), 2 on a usage error."
+    )
 )]
 pub struct Cli {
     /// The subcommand.
@@ -47,23 +62,33 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Solve instance files (or a Moving AI scenario) and print one result line each.
-    #[command(
-        after_help = "Examples:\n  marrt solve data/examples/swap.json --algorithm ja\n  \
+    #[command(after_help = concat!(
+        "Examples:\n  marrt solve data/examples/swap.json --algorithm ja\n  \
         marrt solve --map data/movingai/random-32-32-20/random-32-32-20.map \\\n    \
         --scen data/movingai/random-32-32-20/random-32-32-20-even-1.scen --agents 5 \\\n    \
-        --separation 0.5 --algorithm ismarrt --time-limit 1s"
-    )]
+        --separation 0.5 --algorithm ismarrt --time-limit 1s\n\n",
+        exit_status!()
+    ))]
     Solve(solve::SolveArgs),
     /// Solve instances read as JSON lines on stdin; results in input order on stdout.
-    #[command(
-        after_help = "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt"
-    )]
+    #[command(after_help = concat!(
+        "Example:\n  marrt gen --paper --per-cell 1 --jsonl | marrt stream --algorithm ismarrt\n\n",
+        exit_status!()
+    ))]
     Stream(stream::StreamArgs),
     /// Solve every instance file under directories into a JSON-lines file, resumably.
-    #[command(after_help = "Example:\n  marrt batch instances/ --out results.jsonl --resume")]
+    #[command(after_help = concat!(
+        "Examples:\n  marrt batch instances/ --out results.jsonl --resume\n  \
+        marrt batch mapf-benchmark/ --agents 10..100:10 --out results.jsonl\n    \
+        (the Moving AI download as it unzips: mapf-map/ beside scen-random/)\n\n",
+        exit_status!()
+    ))]
     Batch(batch::BatchArgs),
     /// Run an experiment job file: instance sources × solver configurations.
-    #[command(after_help = "Example:\n  marrt run data/jobs/example.json")]
+    #[command(after_help = concat!(
+        "Example:\n  marrt run data/jobs/example.json\n\n",
+        exit_status!()
+    ))]
     Run(run::RunArgs),
     /// Generate the paper's instance set (docs/guide.md, "Re-running the paper's experiment")
     /// or a variant of it.
@@ -79,11 +104,12 @@ pub enum Command {
     )]
     Validate(validate::ValidateArgs),
     /// Re-run the paper's experiment and write its report.
-    #[command(
-        after_help = "Examples:\n  marrt experiment                 (quick: 50 instances, 1 s each, into experiment/)\n  \
+    #[command(after_help = concat!(
+        "Examples:\n  marrt experiment                 (quick: 50 instances, 1 s each, into experiment/)\n  \
         marrt experiment --scale paper --shard 0/4 --out exp-0   (machine 1 of 4)\n  \
-        marrt report exp-*/results.jsonl --out paper-report/     (then, all shards together)"
-    )]
+        marrt report exp-*/results.jsonl --out paper-report/     (then, all shards together)\n\n",
+        exit_status!()
+    ))]
     Experiment(experiment::ExperimentArgs),
     /// Write the report (tables and figures) from result files.
     #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
@@ -194,6 +220,31 @@ pub fn interrupted_exit(what: &str, then: &str) -> Option<ExitCode> {
     let sig = marrt::engine::interrupted()?;
     eprintln!("marrt {what}: interrupted; {then}");
     Some(ExitCode::from((128 + sig).clamp(0, 255) as u8))
+}
+
+/// The exit code of a batch that ran to its end: 1 when any of this run's tasks ended in
+/// `error` (an unreadable instance, a missing map, a solver failure), said on stderr; else
+/// 0 — `timeout` and `infeasible` are answers.
+pub fn batch_exit(what: &str, s: &marrt::engine::BatchSummary) -> ExitCode {
+    if s.error == 0 {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!(
+        "marrt {what}: {} ended in error (their lines say why): exit 1",
+        stream::plural(s.error, "task")
+    );
+    ExitCode::FAILURE
+}
+
+/// Says on stderr how many ladder rungs were left out for asking more agents than their
+/// scenario has.
+pub fn note_rungs_above_size(what: &str, n: usize) {
+    if n > 0 {
+        eprintln!(
+            "marrt {what}: left out {} above their scenario's number of agents",
+            stream::plural(n, "agent count")
+        );
+    }
 }
 
 /// Prints a batch's summary line on stderr: the one summary of `batch`, `run` and `experiment`.

@@ -34,6 +34,7 @@ pub struct RunArgs {
 /// Reads the job (any error in it stops here, before solving), then runs it.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let job = load_job(&args.job)?;
+    super::note_rungs_above_size("run", job.rungs_above_size);
     let out = args
         .out
         .or(job.out)
@@ -54,5 +55,5 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     ) {
         return Ok(code);
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::batch_exit("run", &summary))
 }

@@ -26,7 +26,7 @@ pub struct SolveArgs {
 
 /// Loads every instance first (a bad one is an error on stderr naming its file and reason),
 /// then solves the good ones in parallel, printing each line as soon as it and all before it
-/// are done. Exits non-zero when any instance could not be read.
+/// are done. Exits 1 when any instance could not be read or any solve ended in `error`.
 pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     if args.instances.is_empty() {
         anyhow::bail!("no instances: name instance files, or --map M --scen S --agents K");
@@ -56,10 +56,12 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
     struct Order {
         next: usize,
         pending: BTreeMap<usize, marrt::SolveResult>,
+        errors: usize,
     }
     let order = Mutex::new(Order {
         next: 0,
         pending: BTreeMap::new(),
+        errors: 0,
     });
     // Keys are positions among the good instances (unique even when a file is named twice),
     // so that no line waits for a missing one.
@@ -74,6 +76,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         |task, mut r| {
             r.key = None;
             let mut o = order.lock();
+            o.errors += usize::from(r.status == marrt::Status::Error);
             o.pending
                 .insert(task.key.parse().expect("keys are positions"), r);
             let mut out = std::io::stdout().lock();
@@ -103,6 +106,14 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         eprintln!(
             "marrt solve: {bad} of {} instances could not be read (see above)",
             bad + good
+        );
+        return Ok(ExitCode::FAILURE);
+    }
+    let errors = order.into_inner().errors;
+    if errors > 0 {
+        eprintln!(
+            "marrt solve: {} ended in error (their lines say why): exit 1",
+            super::stream::plural(errors, "solve")
         );
         return Ok(ExitCode::FAILURE);
     }

@@ -51,6 +51,8 @@ pub fn run(args: StreamArgs) -> anyhow::Result<ExitCode> {
                 "errors"
             }
         );
+        // Each bad line had its error line and the stream went on; the exit says it happened.
+        return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -43,7 +43,10 @@ use std::time::Duration;
 use serde::Deserialize;
 use serde_json::Value;
 
-use super::{EngineError, Parallel, Source, Task, sources_in_dir};
+use super::{
+    AgentLadder, EngineError, Found, Parallel, Source, SourceOptions, Task, scenario_sources,
+    sources_in_dir,
+};
 use crate::generate::SetSpec;
 use crate::solver::{Objective, Settings, SettingsBuilder};
 
@@ -62,6 +65,8 @@ pub struct Job {
     pub threads: Option<usize>,
     /// The parallel mode it asks for.
     pub parallel: Option<Parallel>,
+    /// Rungs of its ladders left out for asking more agents than their scenario has.
+    pub rungs_above_size: usize,
 }
 
 #[derive(Deserialize)]
@@ -105,9 +110,29 @@ struct SourceSpec {
     #[serde(default)]
     map: Option<PathBuf>,
     #[serde(default)]
-    agents: Option<Vec<usize>>,
+    agents: Option<AgentsSpec>,
+    #[serde(default)]
+    maps: Option<PathBuf>,
     #[serde(default)]
     separation: Option<f64>,
+}
+
+/// A source's agent counts: a list of numbers, or a ladder as the command line writes it.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum AgentsSpec {
+    Counts(Vec<usize>),
+    Ladder(String),
+}
+
+impl AgentsSpec {
+    fn ladder(&self) -> Result<AgentLadder, String> {
+        match self {
+            AgentsSpec::Counts(c) => AgentLadder::from_counts(c),
+            AgentsSpec::Ladder(t) => t.parse(),
+        }
+        .map_err(|e| format!("agents: {e}"))
+    }
 }
 
 #[derive(Deserialize)]
@@ -267,9 +292,12 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
         }
     }
     let mut tasks = Vec::new();
+    let mut rungs_above_size = 0;
     for (i, s) in job.sources.iter().enumerate() {
         let found =
             sources(s, base).map_err(|e| EngineError::Invalid(format!("sources[{i}]: {e}")))?;
+        rungs_above_size += found.rungs_above_size;
+        let found = found.sources;
         let total = (tasks.len() + found.len() * configs.len() * seeds.len()) as u64;
         if total > MAX_TASKS {
             return Err(EngineError::Invalid(format!(
@@ -298,6 +326,7 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
         out: job.out.map(|o| base.join(o)),
         threads: job.threads,
         parallel,
+        rungs_above_size,
     })
 }
 
@@ -333,7 +362,7 @@ fn config(
 }
 
 /// The instances of one source entry.
-fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
+fn sources(s: &SourceSpec, base: &Path) -> Result<Found, String> {
     let kinds = [
         s.paper.is_some(),
         s.dir.is_some(),
@@ -346,15 +375,19 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
     if s.map.is_some() && s.scen.is_none() {
         return Err("`map` goes with `scen`".into());
     }
+    if s.maps.is_some() && s.scen.is_none() && s.dir.is_none() {
+        return Err("`maps` goes with `scen` or `dir`".into());
+    }
     if let Some(d) = s.separation
         && !(d.is_finite() && d > 0.0)
     {
         return Err(format!("separation: {d} is not a positive finite number"));
     }
-    let agents = s.agents.clone().unwrap_or_default();
-    if agents.contains(&0) {
-        return Err("agents: counts must be at least 1".into());
-    }
+    let opts = SourceOptions {
+        agents: s.agents.as_ref().map(AgentsSpec::ladder).transpose()?.unwrap_or_default(),
+        separation: s.separation,
+        maps: s.maps.as_ref().map(|m| base.join(m)),
+    };
     if let Some(p) = &s.paper {
         if s.agents.is_some() {
             return Err("`agents` of a `paper` source goes inside `paper`".into());
@@ -386,19 +419,23 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
         // Generated names are unique only within one seed; the seed keeps keys distinct
         // when a job holds two paper sets.
         let seed = spec.seed;
-        return Ok(Source::generated_set(spec)
+        let sources = Source::generated_set(spec)
             .into_iter()
             .map(|src| {
                 let key = format!("paper-seed{seed}/{}", src.key());
                 src.with_key(key)
             })
-            .collect());
+            .collect();
+        return Ok(Found {
+            sources,
+            ..Found::default()
+        });
     }
     if let Some(d) = &s.dir {
         let prefix = d.display().to_string();
         let prefix = prefix.trim_end_matches('/');
-        let (found, _) = sources_in_dir(&base.join(d), prefix, &agents, s.separation)?;
-        if found.is_empty() {
+        let found = sources_in_dir(&base.join(d), prefix, &opts)?;
+        if found.sources.is_empty() && found.rungs_above_size == 0 {
             return Err(format!(
                 "dir: no instance files under {}",
                 base.join(d).display()
@@ -410,25 +447,24 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Vec<Source>, String> {
         if s.agents.is_some() {
             return Err("`agents` goes with `scen` or `dir`".into());
         }
-        return Ok(files
+        let sources = files
             .iter()
             .map(|f| Source::file(base.join(f), s.separation).with_key(f.display().to_string()))
-            .collect());
+            .collect();
+        return Ok(Found {
+            sources,
+            ..Found::default()
+        });
     }
     let scen = s.scen.as_ref().expect("one kind is given");
-    if agents.is_empty() {
-        return Err("`scen` needs `agents`: a list of agent counts".into());
+    if opts.agents.is_empty() {
+        return Err("`scen` needs `agents`: agent counts, [5, 10] or \"10..100:10\"".into());
     }
-    Ok(agents
-        .iter()
-        .map(|&k| {
-            Source::scenario(
-                s.map.as_ref().map(|m| base.join(m)),
-                base.join(scen),
-                k,
-                s.separation,
-            )
-            .with_key(scen.display().to_string())
-        })
-        .collect())
+    let map = s.map.as_ref().map(|m| base.join(m));
+    Ok(scenario_sources(
+        &base.join(scen),
+        map.as_deref(),
+        &scen.display().to_string(),
+        &opts,
+    ))
 }

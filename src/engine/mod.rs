@@ -30,6 +30,7 @@
 
 mod interrupt;
 pub mod job;
+mod ladder;
 mod output;
 mod progress;
 mod shard;
@@ -50,7 +51,11 @@ pub use interrupt::{interrupt, interrupted};
 pub use output::read_results;
 pub use progress::Progress;
 pub use shard::{Shard, fnv1a64};
-pub use source::{Source, sources_in_dir};
+pub use ladder::{AgentLadder, MAX_RUNGS};
+pub use source::{
+    DOWNLOAD_MAP_DIR, Found, Source, SourceOptions, find_scenario_map, scenario_sources,
+    sources_in_dir,
+};
 
 use crate::format::{SolveResult, Status};
 use crate::solver::Settings;

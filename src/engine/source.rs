@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
+use super::ladder::AgentLadder;
 use crate::generate::{SetSpec, paper_instance};
 use crate::model::{DEFAULT_SEPARATION, Instance, Problem};
 
@@ -34,6 +35,8 @@ enum Loader {
     },
     Scenario {
         map: Option<PathBuf>,
+        /// A folder to look for the map in first (`--maps DIR`), when `map` is not given.
+        maps: Option<PathBuf>,
         scen: PathBuf,
         agents: usize,
         separation: Option<f64>,
@@ -109,8 +112,10 @@ impl Source {
     }
 
     /// The first `agents` agents of a Moving AI scenario. Without `map`, the map is the file
-    /// the scenario's first line names, looked up next to the scenario. The separation
-    /// defaults to 0.8. Its key is `<scen path>#k<agents>`, plus `@d<separation>` when given.
+    /// the scenario's first line names, found by [`find_scenario_map`] (beside the scenario,
+    /// or in the download's `mapf-map/` folder; see [`Source::with_maps`] for a folder of
+    /// one's own). The separation defaults to 0.8. Its key is `<scen path>#k<agents>`, plus
+    /// `@d<separation>` when given.
     pub fn scenario(
         map: Option<PathBuf>,
         scen: impl Into<PathBuf>,
@@ -123,11 +128,29 @@ impl Source {
             format!("{}-k{agents}", stem(&scen)),
             Loader::Scenario {
                 map,
+                maps: None,
                 scen,
                 agents,
                 separation,
             },
         )
+    }
+
+    /// The same source looking for its scenario's map in `dir` first (`--maps DIR`), before
+    /// the places [`find_scenario_map`] looks; no change to a source that is not a scenario
+    /// or names its map. A builder step like [`Source::with_key`]; the key is unchanged.
+    pub fn with_maps(self, dir: Option<PathBuf>) -> Source {
+        let mut loader = self.0.loader.clone();
+        if let Loader::Scenario { maps, .. } = &mut loader {
+            *maps = dir;
+        }
+        Source(Arc::new(Inner {
+            key: self.0.key.clone(),
+            name: self.0.name.clone(),
+            loader,
+            problem: OnceLock::new(),
+            file_id: OnceLock::new(),
+        }))
     }
 
     /// The instance at `(size, agents, index)` of a generated set, made when first needed.
@@ -199,13 +222,14 @@ impl Source {
             }
             Loader::Scenario {
                 map,
+                maps,
                 scen,
                 agents,
                 separation,
             } => {
                 let map = match map {
                     Some(m) => m.clone(),
-                    None => scenario_map(scen)?,
+                    None => find_scenario_map(scen, maps.as_deref())?,
                 };
                 crate::format::load_scenario(
                     &map,
@@ -225,8 +249,16 @@ impl Source {
     }
 }
 
-/// The map a scenario names on its first agent line, next to the scenario file.
-fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
+/// The folder of `.map` files in the Moving AI benchmark download, beside its `scen-random/`
+/// and `scen-even/` folders of `.scen` files.
+pub const DOWNLOAD_MAP_DIR: &str = "mapf-map";
+
+/// The map a scenario names on its first agent line (only the file name counts: the column
+/// may hold a path from the benchmark's own machines), looked for in `maps` when given, then
+/// beside the scenario, then in a [`DOWNLOAD_MAP_DIR`] folder beside the scenario's folder
+/// (the download's layout, `mapf-map/` next to `scen-random/`). The first that exists is
+/// the map; an error names the scenario's line, the map and every place looked.
+pub fn find_scenario_map(scen: &Path, maps: Option<&Path>) -> Result<PathBuf, String> {
     let text = std::fs::read_to_string(scen)
         .map_err(|e| format!("{}: cannot read: {e}", scen.display()))?;
     let agents =
@@ -234,7 +266,6 @@ fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
     let first = agents
         .first()
         .ok_or_else(|| format!("{}: the scenario has no agents", scen.display()))?;
-    // The column may hold a path from the benchmark's own layout: only its file name counts.
     let file = Path::new(&first.map).file_name().ok_or_else(|| {
         format!(
             "{}: no map file named on line {}",
@@ -242,22 +273,107 @@ fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
             first.line
         )
     })?;
-    Ok(scen.parent().unwrap_or(Path::new("")).join(file))
+    let beside = scen.parent().unwrap_or(Path::new(""));
+    let above = match beside.parent() {
+        Some(p) => p.to_path_buf(),
+        // `x.scen` or `/x.scen`: the folder above the working directory (or the root).
+        None if beside.as_os_str().is_empty() => PathBuf::from(".."),
+        None => beside.to_path_buf(),
+    };
+    let places: Vec<PathBuf> = maps
+        .into_iter()
+        .map(Path::to_path_buf)
+        .chain([beside.to_path_buf(), above.join(DOWNLOAD_MAP_DIR)])
+        .collect();
+    if let Some(found) = places.iter().map(|d| d.join(file)).find(|p| p.is_file()) {
+        return Ok(found);
+    }
+    let looked: Vec<String> = places
+        .iter()
+        .map(|d| match d.as_os_str().is_empty() {
+            true => "./".to_owned(),
+            false => format!("{}/", d.display()),
+        })
+        .collect();
+    Err(format!(
+        "{}: line {} names the map `{}`, which is in none of {} (give its folder with --maps DIR)",
+        scen.display(),
+        first.line,
+        file.to_string_lossy(),
+        looked.join(", ")
+    ))
+}
+
+/// How the files a batch names become sources: the agent counts of each `.scen` file, the
+/// separation of every instance, and a folder of maps.
+#[derive(Clone, Debug, Default)]
+pub struct SourceOptions {
+    /// The agent counts each `.scen` file is solved at, one source per rung; an empty ladder
+    /// passes `.scen` files over.
+    pub agents: AgentLadder,
+    /// Overrides every instance's separation (`.scen` files default to 0.8).
+    pub separation: Option<f64>,
+    /// A folder to look for scenarios' maps in first (`--maps DIR`).
+    pub maps: Option<PathBuf>,
+}
+
+/// The sources a batch found, and what it passed over.
+#[derive(Debug, Default)]
+pub struct Found {
+    /// One per instance file, and one per `.scen` file and rung.
+    pub sources: Vec<Source>,
+    /// `.scen` files passed over for want of agent counts.
+    pub scen_without_agents: usize,
+    /// Rungs left out because they ask for more agents than their scenario has.
+    pub rungs_above_size: usize,
+}
+
+impl Found {
+    /// Adds what `other` found.
+    pub fn extend(&mut self, other: Found) {
+        self.sources.extend(other.sources);
+        self.scen_without_agents += other.scen_without_agents;
+        self.rungs_above_size += other.rungs_above_size;
+    }
+}
+
+/// One source per rung of `opts.agents` that `scen` has agents for, each keyed `key`
+/// (`#k<agents>` follows) and taking its map from `map` when given. A scenario that cannot
+/// be read keeps every rung: each becomes an error line naming the file.
+pub fn scenario_sources(
+    scen: &Path,
+    map: Option<&Path>,
+    key: &str,
+    opts: &SourceOptions,
+) -> Found {
+    let size = std::fs::read_to_string(scen)
+        .ok()
+        .and_then(|t| crate::format::parse_scen(&t, "").ok())
+        .map(|a| a.len());
+    let mut found = Found::default();
+    for &k in opts.agents.rungs() {
+        if size.is_some_and(|n| k > n) {
+            found.rungs_above_size += 1;
+            continue;
+        }
+        let s = Source::scenario(map.map(Path::to_path_buf), scen, k, opts.separation)
+            .with_maps(opts.maps.clone())
+            .with_key(key);
+        found.sources.push(s);
+    }
+    found
 }
 
 /// Every instance file under `dir` (recursively, in sorted path order): each `.json` file,
-/// and each `.scen` file once per count in `scen_agents` (none when it is empty). Returns the
-/// sources and how many `.scen` files were passed over for want of `scen_agents`.
+/// and each `.scen` file once per rung of `opts.agents` it has agents for (none when the
+/// ladder is empty).
 ///
 /// A source's key is `key_prefix/<path relative to dir>` (with `/` separators, and
 /// `#k<agents>` for scenarios), so it does not depend on the working directory or on how
-/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys.
-pub fn sources_in_dir(
-    dir: &Path,
-    key_prefix: &str,
-    scen_agents: &[usize],
-    separation: Option<f64>,
-) -> Result<(Vec<Source>, usize), String> {
+/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys. The
+/// download's layout (`mapf-map/` beside `scen-*/`) needs nothing more: its `.map` files are
+/// not instances, and each scenario finds its map there ([`find_scenario_map`]).
+pub fn sources_in_dir(dir: &Path, key_prefix: &str, opts: &SourceOptions) -> Result<Found, String> {
     let mut files = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -275,8 +391,7 @@ pub fn sources_in_dir(
         }
     }
     files.sort();
-    let mut out = Vec::new();
-    let mut skipped = 0;
+    let mut found = Found::default();
     for p in files {
         let rel: Vec<String> = p
             .strip_prefix(dir)
@@ -286,17 +401,13 @@ pub fn sources_in_dir(
             .collect();
         let key = format!("{key_prefix}/{}", rel.join("/"));
         match p.extension().and_then(|x| x.to_str()) {
-            Some("json") => out.push(Source::file(p, separation).with_key(key)),
-            Some("scen") if scen_agents.is_empty() => skipped += 1,
-            Some("scen") => {
-                for &k in scen_agents {
-                    out.push(
-                        Source::scenario(None, p.clone(), k, separation).with_key(key.clone()),
-                    );
-                }
-            }
+            Some("json") => found
+                .sources
+                .push(Source::file(p, opts.separation).with_key(key)),
+            Some("scen") if opts.agents.is_empty() => found.scen_without_agents += 1,
+            Some("scen") => found.extend(scenario_sources(&p, None, &key, opts)),
             _ => {}
         }
     }
-    Ok((out, skipped))
+    Ok(found)
 }
