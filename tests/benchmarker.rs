@@ -95,7 +95,10 @@ fn a_ladder_over_the_download_layout_is_one_task_per_scenario_and_rung() {
     );
     for r in &lines {
         assert_ne!(r.status, Status::Error, "{:?}", r.error);
-        assert_eq!(Some(r.num_agents.unwrap()), r.name.rsplit_once("-k").unwrap().1.parse().ok());
+        assert_eq!(
+            Some(r.num_agents.unwrap()),
+            r.name.rsplit_once("-k").unwrap().1.parse().ok()
+        );
     }
     check_plans(&lines);
 }
@@ -132,7 +135,10 @@ fn a_scenario_naming_a_missing_map_is_an_error_line_and_exit_1() {
         msg.contains("lost-8-8-random-1.scen: line 2 names the map `lost-8-8.map`"),
         "{msg}"
     );
-    assert!(msg.contains("mapf-map/") && msg.contains("--maps DIR"), "{msg}");
+    assert!(
+        msg.contains("mapf-map/") && msg.contains("--maps DIR"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -174,7 +180,10 @@ fn maps_dir_finds_maps_kept_elsewhere() {
         path(&dir.path().join("x.jsonl")),
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("--maps /no/such/dir: not a directory"), "{err}");
+    assert!(
+        err.contains("--maps /no/such/dir: not a directory"),
+        "{err}"
+    );
 }
 
 #[test]

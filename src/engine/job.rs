@@ -18,6 +18,7 @@
 //!     {"paper": {"per_cell": 1, "sizes": [10], "agents": [1, 2], "seed": 1,
 //!                "obstacles": 0.1, "separation": 0.8}},
 //!     {"dir": "instances/", "agents": [5, 10], "separation": 0.5},
+//!     {"dir": "mapf-benchmark/", "agents": "10..100:10", "maps": "my-maps/"},
 //!     {"files": ["a.json", "b.json"]},
 //!     {"scen": "x.scen", "map": "x.map", "agents": [5]}
 //!   ],
@@ -34,7 +35,9 @@
 //!
 //! `seeds` lists the seeds outright; otherwise `repetitions` runs seeds `seed`,
 //! `seed + 1`, … (defaults 1 and 1). A source's `agents` (directories: for their `.scen`
-//! files; `scen`: required) lists agent counts; its `separation` overrides its instances'.
+//! files; `scen`: required) lists agent counts or writes a ladder ([`AgentLadder`]); `maps`
+//! is a folder its scenarios' maps are looked for in first; its `separation` overrides its
+//! instances'.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -384,7 +387,12 @@ fn sources(s: &SourceSpec, base: &Path) -> Result<Found, String> {
         return Err(format!("separation: {d} is not a positive finite number"));
     }
     let opts = SourceOptions {
-        agents: s.agents.as_ref().map(AgentsSpec::ladder).transpose()?.unwrap_or_default(),
+        agents: s
+            .agents
+            .as_ref()
+            .map(AgentsSpec::ladder)
+            .transpose()?
+            .unwrap_or_default(),
         separation: s.separation,
         maps: s.maps.as_ref().map(|m| base.join(m)),
     };

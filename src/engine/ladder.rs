@@ -56,7 +56,10 @@ impl FromStr for AgentLadder {
             match t.trim().parse::<usize>() {
                 Ok(0) => Err(bad(item, &format!("the {what} must be at least 1"))),
                 Ok(k) => Ok(k),
-                Err(_) => Err(bad(item, &format!("the {what} `{t}` is not a whole number"))),
+                Err(_) => Err(bad(
+                    item,
+                    &format!("the {what} `{t}` is not a whole number"),
+                )),
             }
         };
         let mut counts = Vec::new();
@@ -100,7 +103,10 @@ mod tests {
     #[test]
     fn reads_counts_ranges_and_lists() {
         let rungs = |t: &str| t.parse::<AgentLadder>().unwrap().rungs().to_vec();
-        assert_eq!(rungs("10..100:10"), (1..=10).map(|k| k * 10).collect::<Vec<_>>());
+        assert_eq!(
+            rungs("10..100:10"),
+            (1..=10).map(|k| k * 10).collect::<Vec<_>>()
+        );
         assert_eq!(rungs("7"), [7]);
         assert_eq!(rungs("10..50:20, 100"), [10, 30, 50, 100]);
         assert_eq!(rungs("3..5"), [3, 4, 5]);

@@ -48,10 +48,10 @@ use rustc_hash::FxHashSet;
 use serde_json::Value;
 
 pub use interrupt::{interrupt, interrupted};
+pub use ladder::{AgentLadder, MAX_RUNGS};
 pub use output::read_results;
 pub use progress::Progress;
 pub use shard::{Shard, fnv1a64};
-pub use ladder::{AgentLadder, MAX_RUNGS};
 pub use source::{
     DOWNLOAD_MAP_DIR, Found, Source, SourceOptions, find_scenario_map, scenario_sources,
     sources_in_dir,

@@ -340,12 +340,7 @@ impl Found {
 /// One source per rung of `opts.agents` that `scen` has agents for, each keyed `key`
 /// (`#k<agents>` follows) and taking its map from `map` when given. A scenario that cannot
 /// be read keeps every rung: each becomes an error line naming the file.
-pub fn scenario_sources(
-    scen: &Path,
-    map: Option<&Path>,
-    key: &str,
-    opts: &SourceOptions,
-) -> Found {
+pub fn scenario_sources(scen: &Path, map: Option<&Path>, key: &str, opts: &SourceOptions) -> Found {
     let size = std::fs::read_to_string(scen)
         .ok()
         .and_then(|t| crate::format::parse_scen(&t, "").ok())
