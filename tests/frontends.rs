@@ -185,7 +185,8 @@ fn stream_echoes_ids_and_applies_line_overrides() {
     ]
     .join("\n");
     let (code, out, err) = run(marrt(&["stream", "-a", "seq", "--seed", "2"]), &input);
-    assert_eq!(code, 0, "{err}");
+    // The unknown algorithm's line is an error line: the stream goes on, and exits 1.
+    assert_eq!(code, 1, "{err}");
     let r = parse_lines(&out);
     assert_eq!(r.len(), 4);
     assert_eq!(r[0].id, Some(Value::from("a-1")));
