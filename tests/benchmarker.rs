@@ -317,3 +317,416 @@ fn help_states_the_exit_codes() {
         }
     }
 }
+
+/// Reads CSV text as RFC 4180 writes it (quoted fields may hold commas, quotes, newlines).
+fn read_csv(text: &str) -> Vec<Vec<String>> {
+    let (mut rows, mut row, mut field) = (Vec::new(), Vec::new(), String::new());
+    let (mut quoted, mut chars) = (false, text.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            (true, '"') => quoted = false,
+            (true, c) => field.push(c),
+            (false, '"') => quoted = true,
+            (false, ',') => row.push(std::mem::take(&mut field)),
+            (false, '\n') => {
+                row.push(std::mem::take(&mut field));
+                rows.push(std::mem::take(&mut row));
+            }
+            (false, c) => field.push(c),
+        }
+    }
+    assert!(
+        field.is_empty() && row.is_empty(),
+        "a row without its newline"
+    );
+    rows
+}
+
+/// The rows of a CSV as maps from column to field.
+fn csv_records(text: &str) -> Vec<std::collections::BTreeMap<String, String>> {
+    let rows = read_csv(text);
+    let header = &rows[0];
+    rows[1..]
+        .iter()
+        .map(|r| {
+            assert_eq!(r.len(), header.len(), "{r:?}");
+            header.iter().cloned().zip(r.iter().cloned()).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn the_download_ladder_as_csv_is_a_header_and_six_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.csv");
+    let (code, _, err) = marrt(&[
+        "batch",
+        path(&download()),
+        "--agents",
+        "10..30:10",
+        "--format",
+        "csv",
+        "-a",
+        "lacam",
+        "--time-limit",
+        "10s",
+        "--out",
+        path(&out),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header = &read_csv(&text)[0];
+    for c in "map,scen,agents,algorithm,status,cost,soc,makespan,lower_bound,first_solution_ms,time_ms,seed".split(',') {
+        assert!(header.iter().any(|h| h == c), "no column {c}: {header:?}");
+    }
+    assert!(!header.iter().any(|h| h == "paths"));
+    let rows = csv_records(&text);
+    assert_eq!(rows.len(), 6);
+    let mut seen: Vec<(String, String, String)> = rows
+        .iter()
+        .map(|r| (r["map"].clone(), r["scen"].clone(), r["agents"].clone()))
+        .collect();
+    seen.sort();
+    let mut want = Vec::new();
+    for m in ["empty-8-8", "random-32-32-10"] {
+        for k in ["10", "20", "30"] {
+            want.push((m.to_owned(), format!("{m}-random-1"), k.to_owned()));
+        }
+    }
+    want.sort_by(|a, b| (&a.0, a.2.parse::<u32>().unwrap()).cmp(&(&b.0, b.2.parse().unwrap())));
+    seen.sort_by(|a, b| (&a.0, a.2.parse::<u32>().unwrap()).cmp(&(&b.0, b.2.parse().unwrap())));
+    assert_eq!(seen, want);
+    for r in &rows {
+        assert_eq!(r["algorithm"], "lacam");
+        assert_ne!(r["status"], "error", "{r:?}");
+        if r["status"] == "solved" {
+            let (cost, lb): (u64, u64) = (
+                r["cost"].parse().unwrap(),
+                r["lower_bound"].parse().unwrap(),
+            );
+            assert!(cost >= lb, "{r:?}");
+        }
+    }
+    // CSV rows carry no keys: resuming one is a usage error, before anything is touched.
+    let before = std::fs::read_to_string(&out).unwrap();
+    let (code, _, err) = marrt(&[
+        "batch",
+        path(&download()),
+        "--agents",
+        "10",
+        "--format",
+        "csv",
+        "--resume",
+        "--out",
+        path(&out),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--resume needs JSON-lines output"), "{err}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), before);
+}
+
+#[test]
+fn a_csv_field_with_a_comma_is_quoted() {
+    // The missing map's message lists the places looked, comma-separated.
+    let dir = tempfile::tempdir().unwrap();
+    let scen = dir.path().join("lost.scen");
+    std::fs::write(&scen, "version 1\n0\tnowhere.map\t8\t8\t1\t4\t4\t7\t4.2\n").unwrap();
+    let out = dir.path().join("r.csv");
+    let (code, _, err) = marrt(&[
+        "batch",
+        path(&scen),
+        "--agents",
+        "1",
+        "--format",
+        "csv",
+        "--out",
+        path(&out),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    let rows = csv_records(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(rows.len(), 1);
+    assert_eq!(rows[0]["status"], "error");
+    assert_eq!(rows[0]["map"], "nowhere");
+    assert_eq!(rows[0]["scen"], "lost");
+    assert!(
+        rows[0]["error"].contains("`nowhere.map`, which is in none of"),
+        "{:?}",
+        rows[0]
+    );
+}
+
+#[test]
+fn solve_and_stream_print_csv_too() {
+    let swap = Path::new(ROOT).join("data/examples/swap.json");
+    let (code, out, err) = marrt(&["solve", path(&swap), "-a", "pp", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    let rows = csv_records(&out);
+    assert_eq!(rows.len(), 1);
+    assert_eq!(
+        (rows[0]["name"].as_str(), rows[0]["status"].as_str()),
+        ("swap", "solved")
+    );
+    let line = std::fs::read_to_string(&swap).unwrap().replace('\n', " ");
+    let mut child = Command::new(BIN)
+        .args(["stream", "-a", "pp", "--format", "csv"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    writeln!(child.stdin.take().unwrap(), "{line}\n{line}").unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let rows = csv_records(&String::from_utf8(out.stdout).unwrap());
+    assert_eq!(rows.len(), 2);
+    assert!(rows.iter().all(|r| r["status"] == "solved"));
+}
+
+/// A map of two rooms with no way between them, and a scenario whose third agent's goal is
+/// in the other room: rungs 1 and 2 are solved, 3 and up are infeasible.
+fn two_rooms(dir: &Path) -> PathBuf {
+    let root = dir.join("rooms");
+    std::fs::create_dir_all(root.join("mapf-map")).unwrap();
+    std::fs::create_dir_all(root.join("scen-random")).unwrap();
+    std::fs::write(
+        root.join("mapf-map/rooms.map"),
+        "type octile\nheight 3\nwidth 5\nmap\n..@..\n..@..\n..@..\n",
+    )
+    .unwrap();
+    let mut scen = String::from("version 1\n");
+    for (sx, sy, gx, gy) in [
+        (0, 0, 0, 2),
+        (1, 0, 1, 2),
+        (0, 1, 4, 1),
+        (3, 0, 3, 2),
+        (4, 0, 4, 2),
+    ] {
+        scen += &format!("0\trooms.map\t5\t3\t{sx}\t{sy}\t{gx}\t{gy}\t1\n");
+    }
+    std::fs::write(root.join("scen-random/rooms-random-1.scen"), &scen).unwrap();
+    std::fs::write(root.join("scen-random/rooms-random-2.scen"), &scen).unwrap();
+    root
+}
+
+#[test]
+fn stop_at_failure_skips_a_scenario_s_larger_rungs_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = two_rooms(dir.path());
+    let out = dir.path().join("r.jsonl");
+    let batch = |extra: &[&str]| {
+        let mut args = vec![
+            "batch",
+            path(&root),
+            "--agents",
+            "1..5",
+            "-a",
+            "pp",
+            "--threads",
+            "2",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", path(&out)]);
+        marrt(&args)
+    };
+    let (code, _, err) = batch(&["--stop-at-failure"]);
+    // Infeasible is an answer: exit 0.
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("10 tasks")
+            && err.contains("4 skipped after their scenario's first unsolved rung"),
+        "{err}"
+    );
+    let lines = marrt::engine::read_results(&out).unwrap();
+    let mut got: Vec<(String, usize, Status)> = lines
+        .iter()
+        .map(|r| (r.scen.clone().unwrap(), r.num_agents.unwrap(), r.status))
+        .collect();
+    got.sort_by(|a, b| (&a.0, a.1).cmp(&(&b.0, b.1)));
+    let mut want = Vec::new();
+    for s in ["rooms-random-1", "rooms-random-2"] {
+        want.push((s.to_owned(), 1, Status::Solved));
+        want.push((s.to_owned(), 2, Status::Solved));
+        want.push((s.to_owned(), 3, Status::Infeasible));
+    }
+    assert_eq!(got, want);
+    check_rooms(&root, &lines);
+    // Resumed, the stopped ladders stay stopped: nothing runs, nothing is added.
+    let (code, _, err) = batch(&["--stop-at-failure", "--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("6 already done") && err.contains("4 skipped"),
+        "{err}"
+    );
+    assert_eq!(marrt::engine::read_results(&out).unwrap().len(), 6);
+    // Without the flag the resumed run does the rest.
+    let (code, _, err) = batch(&["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(marrt::engine::read_results(&out).unwrap().len(), 10);
+    // Sharded, a scenario's rungs stay together: the two shares are the whole stopped run.
+    let mut union = Vec::new();
+    for share in ["0/2", "1/2"] {
+        let out = dir.path().join(format!("s{}.jsonl", &share[..1]));
+        let mut args = vec!["batch", path(&root), "--agents", "1..5", "-a", "pp"];
+        args.extend_from_slice(&["--stop-at-failure", "--shard", share, "--out", path(&out)]);
+        let (code, _, err) = marrt(&args);
+        assert_eq!(code, 0, "{err}");
+        union.extend(marrt::engine::read_results(&out).unwrap());
+    }
+    let mut keys: Vec<String> = union.iter().map(|r| r.key.clone().unwrap()).collect();
+    keys.sort();
+    let mut whole: Vec<String> = lines.iter().map(|r| r.key.clone().unwrap()).collect();
+    whole.sort();
+    assert_eq!(keys, whole);
+}
+
+/// Validates the rooms' solved plans against the instance read straight from the files.
+fn check_rooms(root: &Path, lines: &[SolveResult]) {
+    for r in lines.iter().filter(|r| r.status == Status::Solved) {
+        let inst = marrt::load_scenario(
+            &root.join("mapf-map/rooms.map"),
+            &root.join(format!("scen-random/{}.scen", r.scen.as_ref().unwrap())),
+            r.num_agents.unwrap(),
+            r.separation.unwrap(),
+        )
+        .unwrap();
+        marrt::validate_coords(&inst, r.paths.as_ref().unwrap()).unwrap();
+    }
+}
+
+#[test]
+fn classic_is_separation_half_and_sum_of_costs() {
+    let d = download();
+    let (map, scen) = (
+        d.join("mapf-map/empty-8-8.map"),
+        d.join("scen-random/empty-8-8-random-1.scen"),
+    );
+    let solve = |extra: &[&str]| {
+        let mut args = vec!["solve", "--map", path(&map), "--scen", path(&scen)];
+        args.extend_from_slice(&["--agents", "8", "-a", "lacam", "--max-iterations", "1000"]);
+        args.extend_from_slice(extra);
+        marrt(&args)
+    };
+    let (code, out, err) = solve(&["--classic"]);
+    assert_eq!(code, 0, "{err}");
+    let r = SolveResult::from_json_line(out.trim()).unwrap();
+    assert_eq!(r.separation, Some(0.5));
+    assert_eq!(r.stats["objective"], "soc");
+    assert_eq!(
+        (r.map.as_deref(), r.scen.as_deref()),
+        (Some("empty-8-8"), Some("empty-8-8-random-1"))
+    );
+    let inst = marrt::load_scenario(&map, &scen, 8, 0.5).unwrap();
+    let m = marrt::validate_coords(&inst, r.paths.as_ref().unwrap()).unwrap();
+    assert_eq!(Some(m.soc), r.soc);
+    // The default is the paper's problem.
+    let r = SolveResult::from_json_line(solve(&[]).1.trim()).unwrap();
+    assert_eq!(
+        (r.separation, &r.stats["objective"]),
+        (Some(0.8), &serde_json::json!("cost"))
+    );
+    for clash in [["--separation", "0.8"], ["--objective", "cost"]] {
+        let (code, _, err) = solve(&["--classic", clash[0], clash[1]]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("cannot be used with"), "{err}");
+    }
+}
+
+#[test]
+fn solve_reads_an_instance_from_standard_input() {
+    let swap = Path::new(ROOT).join("data/examples/swap.json");
+    let out = Command::new(BIN)
+        .args(["solve", "-", "-a", "cbs"])
+        .stdin(std::fs::File::open(&swap).unwrap())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = SolveResult::from_json_line(String::from_utf8(out.stdout).unwrap().trim()).unwrap();
+    assert_eq!((r.name.as_str(), r.status), ("swap", Status::Solved));
+    let inst = marrt::load_instance(&swap, None).unwrap();
+    marrt::validate_coords(&inst, r.paths.as_ref().unwrap()).unwrap();
+    // Bad input on stdin is named as such.
+    let out = Command::new(BIN)
+        .args(["solve", "-"])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("<stdin>"));
+}
+
+#[test]
+fn render_and_export_take_a_scenario_and_the_line_s_separation() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = download();
+    let (map, scen) = (
+        d.join("mapf-map/random-32-32-10.map"),
+        d.join("scen-random/random-32-32-10-random-1.scen"),
+    );
+    let results = dir.path().join("r.jsonl");
+    let named = ["--map", path(&map), "--scen", path(&scen), "--agents", "20"];
+    let mut args = vec!["solve"];
+    args.extend_from_slice(&named);
+    args.extend_from_slice(&["--classic", "-a", "lacam", "--max-iterations", "1000"]);
+    let (code, out, err) = marrt(&args);
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(&results, &out).unwrap();
+    // Drawn without being told 0.5: the line's separation is the instance's.
+    let svg = dir.path().join("x.svg");
+    let mut args = vec!["render"];
+    args.extend_from_slice(&named);
+    args.extend_from_slice(&[path(&results), "--out", path(&svg)]);
+    let (code, _, err) = marrt(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("INVALID"), "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.starts_with("<svg") || text.starts_with("<?xml"),
+        "{}",
+        &text[..80]
+    );
+    assert_eq!(text.matches("<animateTransform").count(), 20);
+    assert!(!text.contains("INVALID"));
+    // Export takes the same names.
+    let mut args = vec!["export"];
+    args.extend_from_slice(&named);
+    args.push(path(&results));
+    let (code, out, err) = marrt(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("agents=20") && out.contains("solution="),
+        "{out}"
+    );
+    // A results file and an instance file with --map is one name too many.
+    let mut args = vec!["render"];
+    args.extend_from_slice(&named);
+    args.extend_from_slice(&["a.json", path(&results)]);
+    let (code, _, err) = marrt(&args);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn completions_are_generated_for_three_shells() {
+    for (shell, says) in [
+        ("bash", "complete -F"),
+        ("zsh", "#compdef marrt"),
+        ("fish", "complete -c marrt"),
+    ] {
+        let (code, out, err) = marrt(&["completions", shell]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(says), "{shell}: {out}");
+        assert!(
+            out.contains("stop-at-failure"),
+            "{shell}: batch's flags are in it"
+        );
+    }
+    let (code, _, _) = marrt(&["completions", "tcsh"]);
+    assert_eq!(code, 2);
+}

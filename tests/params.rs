@@ -236,7 +236,8 @@ fn a_stream_line_with_a_bad_parameter_is_an_error_line_and_the_stream_goes_on() 
         dir.path(),
         &input,
     );
-    assert_eq!(code, 0, "{err}");
+    // The stream goes on past the refused lines, and its exit says there were some.
+    assert_eq!(code, 1, "{err}");
     let r: Vec<SolveResult> = out
         .lines()
         .map(|l| SolveResult::from_json_line(l).unwrap())

@@ -1,21 +1,60 @@
 //! Arguments shared by the subcommands: which instances, and the solver settings.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::Context;
 use clap::Args;
 
-use marrt::format::FormatError;
+use super::UsageError;
+use marrt::format::{FormatError, ResultFormat};
 use marrt::solver::SettingsBuilder;
 use marrt::{Instance, Objective, Settings};
 
-/// Where instances come from: files, or one Moving AI scenario.
+/// Where instances come from: files (`-`: standard input), or one Moving AI scenario
+/// (`solve`).
 #[derive(Args, Debug, Clone)]
 pub struct InstanceArgs {
-    /// Instance files (`.json`: the instance format of docs/guide.md, "Formats").
+    /// Instance files (`.json`: the instance format of docs/guide.md, "Formats"); `-` reads
+    /// one from standard input.
     #[arg(value_name = "FILE")]
     pub files: Vec<PathBuf>,
+    /// The Moving AI scenario, and the separation.
+    #[command(flatten)]
+    pub named: NamedInstance,
+}
+
+impl InstanceArgs {
+    /// Loads every named instance, in order, with its file's `id` (echoed in results); an
+    /// unreadable one is an error naming its file. `separation` overrides every instance's.
+    pub fn load(
+        &self,
+        separation: Option<f64>,
+    ) -> Vec<Result<(Instance, Option<serde_json::Value>), FormatError>> {
+        let mut out: Vec<_> = self
+            .files
+            .iter()
+            .map(|f| load_instance_file(f, separation))
+            .collect();
+        out.extend(
+            self.named
+                .scenario(separation)
+                .map(|r| r.map(|i| (i, None))),
+        );
+        out
+    }
+
+    /// Whether any instance was named.
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty() && self.named.map.is_none()
+    }
+}
+
+/// The one way the commands that read an instance (`solve`, `render`, `export`) name it: an
+/// instance file (`-`: standard input), or `--map M --scen S --agents K`, the first K agents
+/// of a Moving AI scenario.
+#[derive(Args, Debug, Clone)]
+pub struct NamedInstance {
     /// A Moving AI `.map` file (with --scen and --agents).
     #[arg(long, value_name = "M.map", requires_all = ["scen", "agents"])]
     pub map: Option<PathBuf>,
@@ -31,26 +70,60 @@ pub struct InstanceArgs {
     pub separation: Option<f64>,
 }
 
-impl InstanceArgs {
-    /// Loads every named instance, in order, with its file's `id` (echoed in results); an
-    /// unreadable one is an error naming its file.
-    pub fn load(&self) -> Vec<Result<(Instance, Option<serde_json::Value>), FormatError>> {
-        let mut out: Vec<Result<(Instance, Option<serde_json::Value>), FormatError>> = self
-            .files
-            .iter()
-            .map(|f| marrt::format::load_instance_with_id(f, self.separation))
-            .collect();
-        if let (Some(map), Some(scen), Some(k)) = (&self.map, &self.scen, self.agents) {
-            let sep = self.separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
-            out.push(marrt::load_scenario(map, scen, k, sep).map(|i| (i, None)));
-        }
-        out
+impl NamedInstance {
+    /// The scenario instance at `separation` (default 0.8), when `--map` names one.
+    pub fn scenario(&self, separation: Option<f64>) -> Option<Result<Instance, FormatError>> {
+        let (map, scen, k) = (self.map.as_ref()?, self.scen.as_ref()?, self.agents?);
+        let sep = separation.unwrap_or(marrt::model::DEFAULT_SEPARATION);
+        Some(marrt::load_scenario(map, scen, k, sep))
     }
 
-    /// Whether any instance was named.
-    pub fn is_empty(&self) -> bool {
-        self.files.is_empty() && self.map.is_none()
+    /// The instance and the results file of `[INSTANCE] RESULTS` (`render`, `export`): with
+    /// `--map`, `paths` is only the results file. A line's recorded separation is the
+    /// caller's to apply: `--separation` is in [`NamedInstance::separation`].
+    pub fn with_results(&self, paths: &[PathBuf]) -> anyhow::Result<(Instance, PathBuf)> {
+        match (self.scenario(self.separation), paths) {
+            (Some(inst), [results]) => Ok((inst?, results.clone())),
+            (None, [inst, results]) => Ok((
+                load_instance_file(inst, self.separation)?.0,
+                results.clone(),
+            )),
+            (Some(_), _) => Err(UsageError(
+                "with --map, --scen and --agents give only the RESULTS file".into(),
+            )
+            .into()),
+            (None, _) => Err(UsageError(
+                "give INSTANCE RESULTS, or RESULTS with --map, --scen and --agents".into(),
+            )
+            .into()),
+        }
     }
+}
+
+/// Loads an instance file, or one instance object from standard input for `-` (its
+/// `map_file` relative to the working directory; its name, when it has none, `stdin`).
+pub fn load_instance_file(
+    path: &Path,
+    separation: Option<f64>,
+) -> Result<(Instance, Option<serde_json::Value>), FormatError> {
+    if path.as_os_str() != "-" {
+        return marrt::format::load_instance_with_id(path, separation);
+    }
+    let source = "<stdin>".to_owned();
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut std::io::stdin().lock(), &mut text)
+        .map_err(|e| FormatError::whole(&source, format!("cannot read: {e}")))?;
+    let opts = marrt::format::ReadOptions {
+        source: source.clone(),
+        base_dir: Some(PathBuf::new()),
+        default_name: "stdin".into(),
+        separation_override: separation,
+        extra_fields: vec!["id"],
+    };
+    let value: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| marrt::format::instance_json::json_syntax_error(&source, &e))?;
+    let instance = marrt::format::instance_json::instance_from_value(&value, &opts)?;
+    Ok((instance, value.get("id").cloned()))
 }
 
 /// Parses a separation: a positive finite number.
@@ -91,6 +164,11 @@ pub struct SolverArgs {
     /// What to minimise: `cost` (the paper's) or `soc` (classic sum of costs).
     #[arg(long, default_value_t = Settings::default().objective)]
     pub objective: Objective,
+    /// The MAPF benchmark's conventions, as lacam3, CBSH2-RTC and the Moving AI results
+    /// use them: vertex and swap conflicts only (`--separation 0.5`) and the sum of costs
+    /// (`--objective soc`). The paper's defaults are 0.8 and `cost`.
+    #[arg(long, conflicts_with_all = ["separation", "objective"])]
+    pub classic: bool,
     /// MA-RRT*/isMA-RRT*: the tree's first branch — `pp` (a prioritized-planning plan),
     /// `incumbent` or `none` (the paper's algorithm). Same as `-P warm_start=…`.
     #[arg(long, value_name = "none|pp|incumbent")]
@@ -112,7 +190,10 @@ impl SolverArgs {
             max_nodes: self.max_nodes,
             restarts: Some(self.restarts),
             threads: Some(self.threads),
-            objective: Some(self.objective),
+            objective: Some(match self.classic {
+                true => Objective::Soc,
+                false => self.objective,
+            }),
             params: Vec::new(),
         };
         for p in &self.params {
@@ -123,6 +204,14 @@ impl SolverArgs {
         }
         let solver = marrt::algorithms::find(&self.algorithm).context("--algorithm")?;
         Ok(b.build(solver)?)
+    }
+}
+
+impl SolverArgs {
+    /// The separation to solve at: `explicit` (the command's `--separation`), else the
+    /// classic rule's with `--classic`, else the instances' own.
+    pub fn separation(&self, explicit: Option<f64>) -> Option<f64> {
+        explicit.or(self.classic.then_some(marrt::model::CLASSIC_SEPARATION))
     }
 }
 
@@ -172,6 +261,39 @@ pub struct OutputArgs {
     /// `plain` (a line every 5 s), `off`.
     #[arg(long, default_value_t)]
     pub progress: marrt::engine::Progress,
+    /// Run each scenario's agent ladder smallest first and skip its larger rungs after its
+    /// first that is not solved (the MAPF tracker's protocol); the skipped are counted in the
+    /// summary, and have no line.
+    #[arg(long)]
+    pub stop_at_failure: bool,
+    /// How the results are written.
+    #[command(flatten)]
+    pub format: FormatArgs,
+}
+
+impl OutputArgs {
+    /// Refuses `--resume` with CSV output, which has no keys to resume by.
+    pub fn check(&self) -> anyhow::Result<()> {
+        if self.resume && self.format.format == ResultFormat::Csv {
+            return Err(UsageError(
+                "--resume needs JSON-lines output (CSV rows carry no keys): resume without \
+                 --format csv, or write the CSV in one run"
+                    .into(),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+/// The format results are written in.
+#[derive(Args, Debug, Clone)]
+pub struct FormatArgs {
+    /// `jsonl` (result lines, docs/guide.md "Result line"; what `--resume`, `validate` and
+    /// `report` read) or `csv` (a header row, then one row per task: map, scen, agents,
+    /// algorithm, status, costs, lower bound, times, seed; docs/guide.md "CSV").
+    #[arg(long, default_value_t)]
+    pub format: ResultFormat,
 }
 
 fn parse_shard(text: &str) -> Result<marrt::engine::Shard, String> {

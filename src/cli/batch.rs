@@ -19,7 +19,7 @@ pub struct BatchArgs {
     /// Directories (searched recursively) or instance files.
     #[arg(value_name = "DIR", required = true)]
     pub dirs: Vec<PathBuf>,
-    /// The results file (JSON lines), appended line by line.
+    /// The results file (JSON lines, or CSV with `--format csv`), appended line by line.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
     /// Agent counts for the `.scen` files found: `K`, a ladder `A..B:STEP` (B included) or a
@@ -54,9 +54,11 @@ pub struct BatchArgs {
 /// naming it, not the end of the batch.
 pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let settings = args.solver.settings()?;
+    args.output.check()?;
+    let separation = args.solver.separation(args.separation);
     let opts = SourceOptions {
         agents: args.agents.clone().unwrap_or_default(),
-        separation: args.separation,
+        separation,
         maps: args.maps.clone(),
     };
     if let Some(m) = args.maps.as_ref().filter(|m| !m.is_dir()) {
@@ -74,7 +76,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         } else if d.exists() {
             found
                 .sources
-                .push(marrt::engine::Source::file(d.clone(), args.separation));
+                .push(marrt::engine::Source::file(d.clone(), separation));
         } else {
             bail!("{}: no such file or directory", d.display());
         }
@@ -112,6 +114,8 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         resume: args.output.resume,
         shard: args.output.shard,
         progress: args.output.progress,
+        stop_at_failure: args.output.stop_at_failure,
+        format: args.output.format.format,
     };
     let summary = run_batch(tasks, &opts)?;
     print_summary("batch", &args.out, &summary);

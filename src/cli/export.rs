@@ -7,18 +7,21 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 
+use super::args::NamedInstance;
 use marrt::format::{map_to_text, write_plan_text};
 use marrt::report::read_result_files;
 
 /// Arguments of `marrt export`.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
-    /// The instance file (`.json`).
-    #[arg(value_name = "INSTANCE")]
-    pub instance: PathBuf,
-    /// A result file (JSON lines); the solved line for INSTANCE is written.
-    #[arg(value_name = "RESULT")]
-    pub result: PathBuf,
+    /// `INSTANCE RESULTS` (INSTANCE: a `.json` file, or `-` for standard input), or just
+    /// `RESULTS` with --map/--scen/--agents. RESULTS holds JSON lines; the solved line for
+    /// the instance is written.
+    #[arg(value_name = "INSTANCE RESULTS", num_args = 1..=2, required = true)]
+    pub paths: Vec<PathBuf>,
+    /// The instance as a Moving AI scenario, and the separation.
+    #[command(flatten)]
+    pub instance: NamedInstance,
     /// The plan file to write (`-` for stdout).
     #[arg(long, value_name = "plan.txt", default_value = "-")]
     pub out: PathBuf,
@@ -32,26 +35,24 @@ pub struct ExportArgs {
     /// argument); `map_file=` then names it.
     #[arg(long, value_name = "NAME.map")]
     pub map_out: Option<PathBuf>,
-    /// Override the instance's separation (as the solve did).
-    #[arg(long, value_parser = super::args::parse_separation)]
-    pub separation: Option<f64>,
 }
 
 /// Runs `marrt export`.
 pub fn run(args: ExportArgs) -> anyhow::Result<ExitCode> {
-    let instance = marrt::load_instance(&args.instance, args.separation)?;
-    let lines = read_result_files(std::slice::from_ref(&args.result))?;
+    let (instance, results) = args.instance.with_results(&args.paths)?;
+    let lines = read_result_files(std::slice::from_ref(&results))?;
     let line = super::render::solved_line(
         &instance,
         &lines,
-        &args.result,
+        &results,
         args.algorithm.as_deref(),
         "export",
     )?;
+    let instance = super::render::at_line_separation(instance, line, args.instance.separation)?;
     let paths = line.paths.as_ref().expect("a solved line has paths");
     // The figures are recomputed from the plan, so the file says what its plan gives.
     let m = marrt::validate_coords(&instance, paths)
-        .with_context(|| format!("{}: the plan is invalid", args.result.display()))?;
+        .with_context(|| format!("{}: the plan is invalid", results.display()))?;
     if let Some(p) = &args.map_out {
         std::fs::write(p, map_to_text(instance.grid()))
             .with_context(|| format!("cannot write {}", p.display()))?;

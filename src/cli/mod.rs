@@ -7,6 +7,7 @@
 pub mod algorithms;
 pub mod args;
 pub mod batch;
+pub mod completions;
 pub mod experiment;
 pub mod export;
 pub mod generate;
@@ -79,8 +80,8 @@ pub enum Command {
     /// Solve every instance file under directories into a JSON-lines file, resumably.
     #[command(after_help = concat!(
         "Examples:\n  marrt batch instances/ --out results.jsonl --resume\n  \
-        marrt batch mapf-benchmark/ --agents 10..100:10 --out results.jsonl\n    \
-        (the Moving AI download as it unzips: mapf-map/ beside scen-random/)\n\n",
+        marrt batch mapf-benchmark/ --agents 10..100:10 --stop-at-failure --classic \\\n    \
+        --format csv --out results.csv   (the Moving AI download: mapf-map/, scen-random/)\n\n",
         exit_status!()
     ))]
     Batch(batch::BatchArgs),
@@ -115,7 +116,10 @@ pub enum Command {
     #[command(after_help = "Example:\n  marrt report experiment/results.jsonl --out report/")]
     Report(report::ReportArgs),
     /// Draw one solution as an animated SVG: map, starts, goals and every agent's path.
-    #[command(after_help = "Example:\n  marrt render instance.json result.jsonl --out plan.svg")]
+    #[command(
+        after_help = "Examples:\n  marrt render instance.json result.jsonl --out plan.svg\n  \
+        marrt render --map M.map --scen S.scen --agents 20 results.jsonl --out plan.svg"
+    )]
     Render(render::RenderArgs),
     /// Write one solution as a plan file for the MAPF tools (lacam's output format, which
     /// mapf-visualizer draws); `marrt validate` reads such files back.
@@ -127,6 +131,11 @@ pub enum Command {
     /// List the algorithms: what each does, its objectives and its `-P` parameters.
     #[command(after_help = "Examples:\n  marrt algorithms\n  marrt algorithms ismarrt")]
     Algorithms(algorithms::AlgorithmsArgs),
+    /// Print a shell's completion script (bash, zsh or fish) for every subcommand and flag.
+    #[command(after_help = "Examples:\n  source <(marrt completions bash)\n  \
+        marrt completions zsh > ~/.zfunc/_marrt\n  \
+        marrt completions fish > ~/.config/fish/completions/marrt.fish")]
+    Completions(completions::CompletionsArgs),
 }
 
 /// Runs the command line and returns the process's exit code.
@@ -150,6 +159,7 @@ pub fn main() -> ExitCode {
         Command::Render(a) => render::run(a),
         Command::Export(a) => export::run(a),
         Command::Algorithms(a) => algorithms::run(a),
+        Command::Completions(a) => completions::run(a),
     };
     match outcome {
         Ok(code) => code,

@@ -6,27 +6,27 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use clap::Args;
 
+use super::args::NamedInstance;
 use marrt::report::{RenderOptions, read_result_files, render_svg};
 use marrt::{Status, validate_coords};
 
 /// Arguments of `marrt render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// The instance file (`.json`, docs/guide.md "Formats").
-    #[arg(value_name = "INSTANCE")]
-    pub instance: PathBuf,
-    /// A result file (JSON lines); the solved line for INSTANCE is drawn.
-    #[arg(value_name = "RESULT")]
-    pub result: PathBuf,
+    /// `INSTANCE RESULTS` (INSTANCE: a `.json` file, docs/guide.md "Formats", or `-` for
+    /// standard input), or just `RESULTS` with --map/--scen/--agents. RESULTS holds JSON
+    /// lines; the solved line for the instance is drawn.
+    #[arg(value_name = "INSTANCE RESULTS", num_args = 1..=2, required = true)]
+    pub paths: Vec<PathBuf>,
+    /// The instance as a Moving AI scenario, and the separation.
+    #[command(flatten)]
+    pub instance: NamedInstance,
     /// The SVG file to write.
     #[arg(long, value_name = "plan.svg", default_value = "plan.svg")]
     pub out: PathBuf,
     /// Draw the line of this algorithm (or label) when several solved the instance.
     #[arg(short, long)]
     pub algorithm: Option<String>,
-    /// Override the instance's separation (as the solve did).
-    #[arg(long, value_parser = super::args::parse_separation)]
-    pub separation: Option<f64>,
     /// Seconds of animation per second of plan time (default 0.5, less for long plans).
     #[arg(long)]
     pub seconds_per_step: Option<f64>,
@@ -34,15 +34,16 @@ pub struct RenderArgs {
 
 /// Runs `marrt render`.
 pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
-    let instance = marrt::load_instance(&args.instance, args.separation)?;
-    let lines = read_result_files(std::slice::from_ref(&args.result))?;
+    let (instance, results) = args.instance.with_results(&args.paths)?;
+    let lines = read_result_files(std::slice::from_ref(&results))?;
     let line = solved_line(
         &instance,
         &lines,
-        &args.result,
+        &results,
         args.algorithm.as_deref(),
         "draw",
     )?;
+    let instance = at_line_separation(instance, line, args.instance.separation)?;
     let paths = line
         .paths
         .as_ref()
@@ -77,6 +78,21 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         paths.len()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The instance at the separation its line was solved at (a plan solved at 0.5 drawn or
+/// exported without `--separation 0.5`), unless `--separation` (`explicit`) says otherwise.
+pub fn at_line_separation(
+    instance: marrt::Instance,
+    line: &marrt::SolveResult,
+    explicit: Option<f64>,
+) -> anyhow::Result<marrt::Instance> {
+    match line.separation {
+        Some(d) if explicit.is_none() && d != instance.separation() => instance
+            .with_separation(d)
+            .with_context(|| format!("the line's separation {d}")),
+        _ => Ok(instance),
+    }
 }
 
 /// The solved line of `instance` in `lines` (read from `file`), by `algorithm` (or label)

@@ -33,6 +33,7 @@ pub struct RunArgs {
 
 /// Reads the job (any error in it stops here, before solving), then runs it.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    args.output.check()?;
     let job = load_job(&args.job)?;
     super::note_rungs_above_size("run", job.rungs_above_size);
     let out = args
@@ -46,6 +47,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         resume: args.output.resume,
         shard: args.output.shard,
         progress: args.output.progress,
+        stop_at_failure: args.output.stop_at_failure || job.stop_at_failure,
+        format: args.output.format.format,
     };
     let summary = run_batch(job.tasks, &opts)?;
     print_summary("run", &out, &summary);

@@ -7,7 +7,8 @@ use std::process::ExitCode;
 use clap::Args;
 use parking_lot::Mutex;
 
-use super::args::{InstanceArgs, ParallelArgs, SolverArgs};
+use super::UsageError;
+use super::args::{FormatArgs, InstanceArgs, ParallelArgs, SolverArgs};
 use marrt::engine::{Source, Task, execute};
 
 /// Arguments of `marrt solve`.
@@ -22,6 +23,9 @@ pub struct SolveArgs {
     /// How to spend the threads.
     #[command(flatten)]
     pub parallel: ParallelArgs,
+    /// How the results are printed.
+    #[command(flatten)]
+    pub format: FormatArgs,
 }
 
 /// Loads every instance first (a bad one is an error on stderr naming its file and reason),
@@ -32,11 +36,27 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("no instances: name instance files, or --map M --scen S --agents K");
     }
     let settings = args.solver.settings()?;
+    if args
+        .instances
+        .files
+        .iter()
+        .filter(|f| f.as_os_str() == "-")
+        .count()
+        > 1
+    {
+        return Err(UsageError("`-` (standard input) can be named once".into()).into());
+    }
+    let separation = args.solver.separation(args.instances.named.separation);
+    let named = &args.instances.named;
     let mut tasks = Vec::new();
     let mut bad = 0;
-    for r in args.instances.load() {
+    let mut scenario_task = None;
+    for (i, r) in args.instances.load(separation).into_iter().enumerate() {
         match r {
             Ok((inst, id)) => {
+                if i == args.instances.files.len() {
+                    scenario_task = Some(tasks.len());
+                }
                 let mut t = Task::new(
                     Source::instance(inst),
                     &args.solver.algorithm,
@@ -51,6 +71,20 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
                 bad += 1;
             }
         }
+    }
+    // A scenario's lines name its map and scenario, as a batch's do.
+    let stems = named
+        .map
+        .as_deref()
+        .zip(named.scen.as_deref())
+        .map(|(m, s)| {
+            let stem =
+                |p: &std::path::Path| p.file_stem().map(|s| s.to_string_lossy().into_owned());
+            (stem(m), stem(s))
+        });
+    let format = args.format.format;
+    if let Some(header) = format.header() {
+        super::print_stdout(&header)?;
     }
     // Results arrive in completion order; they leave in command-line order.
     struct Order {
@@ -74,6 +108,12 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
         args.solver.threads,
         args.parallel.parallel,
         |task, mut r| {
+            if scenario_task.is_some_and(|k| task.key == k.to_string())
+                && let Some((map, scen)) = &stems
+            {
+                r.map = map.clone();
+                r.scen = scen.clone();
+            }
             r.key = None;
             let mut o = order.lock();
             o.errors += usize::from(r.status == marrt::Status::Error);
@@ -85,7 +125,8 @@ pub fn run(args: SolveArgs) -> anyhow::Result<ExitCode> {
                 o.pending.remove(&n)
             } {
                 o.next += 1;
-                if writeln!(out, "{}", r.to_json_line())
+                if out
+                    .write_all(format.line(&r).as_bytes())
                     .and_then(|_| out.flush())
                     .is_err()
                 {

@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use super::args::{ParallelArgs, SolverArgs, parse_separation};
+use super::args::{FormatArgs, ParallelArgs, SolverArgs, parse_separation};
 use marrt::engine::stream::{StreamOptions, run_stream};
 
 /// Arguments of `marrt stream`.
@@ -23,13 +23,17 @@ pub struct StreamArgs {
     /// Lines read ahead of the output, at most (0: four per thread).
     #[arg(long, default_value_t = 0)]
     pub in_flight: usize,
+    /// How the results are printed.
+    #[command(flatten)]
+    pub format: FormatArgs,
 }
 
 /// Streams stdin to stdout; a bad line is an error line, never the end of the stream.
 pub fn run(args: StreamArgs) -> anyhow::Result<ExitCode> {
     let settings = args.solver.settings()?;
     let mut opts = StreamOptions::new(&args.solver.algorithm, settings);
-    opts.separation = args.separation;
+    opts.separation = args.solver.separation(args.separation);
+    opts.format = args.format.format;
     opts.threads = args.solver.threads;
     opts.parallel = args.parallel.parallel;
     opts.in_flight = args.in_flight;

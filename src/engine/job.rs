@@ -29,7 +29,8 @@
 //!   "time_limit": "5s",
 //!   "seeds": [1, 2, 3],
 //!   "seed": 1, "repetitions": 3,
-//!   "threads": 0, "parallel": "auto"
+//!   "threads": 0, "parallel": "auto",
+//!   "stop_at_failure": false
 //! }
 //! ```
 //!
@@ -70,6 +71,9 @@ pub struct Job {
     pub parallel: Option<Parallel>,
     /// Rungs of its ladders left out for asking more agents than their scenario has.
     pub rungs_above_size: usize,
+    /// Whether a scenario's larger rungs are skipped after its first unsolved one
+    /// ([`super::BatchOptions::stop_at_failure`]).
+    pub stop_at_failure: bool,
 }
 
 #[derive(Deserialize)]
@@ -94,6 +98,8 @@ struct JobFile {
     threads: Option<usize>,
     #[serde(default)]
     parallel: Option<String>,
+    #[serde(default)]
+    stop_at_failure: bool,
 }
 
 #[derive(Deserialize)]
@@ -330,6 +336,7 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
         threads: job.threads,
         parallel,
         rungs_above_size,
+        stop_at_failure: job.stop_at_failure,
     })
 }
 

@@ -10,6 +10,10 @@
 use std::fmt;
 use std::str::FromStr;
 
+use rustc_hash::{FxHashMap, FxHashSet};
+
+use super::Task;
+
 /// The most rungs one ladder may have: far beyond any scenario (the Moving AI ones have at
 /// most 1000 agents), and a typo (`1..1000000000`) is refused before it is expanded.
 pub const MAX_RUNGS: usize = 100_000;
@@ -94,6 +98,70 @@ impl fmt::Display for AgentLadder {
         let items: Vec<String> = self.0.iter().map(usize::to_string).collect();
         f.write_str(&items.join(","))
     }
+}
+
+/// A batch's tasks as chains for [`super::execute_chains`]: a ladder's rungs in one chain,
+/// smallest first, every other task a chain of its own.
+#[derive(Default)]
+pub(crate) struct Chains {
+    /// The chains to run, in order of their first task.
+    pub(crate) chains: Vec<Vec<Task>>,
+    /// Tasks in them.
+    pub(crate) todo: usize,
+    /// Tasks already done (their key is in the output).
+    pub(crate) done: usize,
+    /// Tasks not to run: above a rung an earlier run found unsolved.
+    pub(crate) stopped: usize,
+}
+
+/// Groups `tasks` by [`Task::ladder`] (in order of first appearance; each ladder's rungs by
+/// agent count) and leaves out what is `done`; a ladder whose done rung is in `failed` (its
+/// line is not `solved`) stops there: its larger rungs not yet done are `stopped`.
+pub(crate) fn chains(
+    tasks: Vec<Task>,
+    done: &FxHashSet<String>,
+    failed: &FxHashSet<String>,
+) -> Chains {
+    let mut index: FxHashMap<String, usize> = FxHashMap::default();
+    let mut groups: Vec<Vec<Task>> = Vec::new();
+    for t in tasks {
+        match t.ladder.as_ref().and_then(|l| index.get(l)) {
+            Some(&i) => groups[i].push(t),
+            None => {
+                if let Some(l) = &t.ladder {
+                    index.insert(l.clone(), groups.len());
+                }
+                groups.push(vec![t]);
+            }
+        }
+    }
+    drop(index);
+    let mut out = Chains::default();
+    for mut group in groups {
+        group.sort_by_key(|t| t.source.agents());
+        let mut chain = Vec::new();
+        let mut rungs = group.into_iter();
+        while let Some(t) = rungs.next() {
+            if !done.contains(&t.key) {
+                chain.push(t);
+                continue;
+            }
+            out.done += 1;
+            if failed.contains(&t.key) {
+                for rest in rungs.by_ref() {
+                    match done.contains(&rest.key) {
+                        true => out.done += 1,
+                        false => out.stopped += 1,
+                    }
+                }
+            }
+        }
+        if !chain.is_empty() {
+            out.todo += chain.len();
+            out.chains.push(chain);
+        }
+    }
+    out
 }
 
 #[cfg(test)]

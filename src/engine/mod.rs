@@ -57,7 +57,7 @@ pub use source::{
     sources_in_dir,
 };
 
-use crate::format::{SolveResult, Status};
+use crate::format::{ResultFormat, SolveResult, Status};
 use crate::solver::Settings;
 
 /// One solve to do: an instance, a solver configuration, and the identity of the pair.
@@ -76,6 +76,11 @@ pub struct Task {
     pub settings: Settings,
     /// An `id` echoed into the result line.
     pub id: Option<Value>,
+    /// For a rung of a scenario's agent ladder: `<ladder key>|<label, or algorithm>|seed=<seed>`,
+    /// shared by the scenario's other rungs under the same configuration and seed. Under
+    /// [`BatchOptions::stop_at_failure`] the tasks sharing it run in order of their agent
+    /// counts, and stop at the first that is not solved.
+    pub ladder: Option<String>,
 }
 
 impl Task {
@@ -87,12 +92,11 @@ impl Task {
         settings: Settings,
     ) -> Task {
         let algorithm = algorithm.into();
-        let key = format!(
-            "{}|{}|seed={}",
-            source.key(),
-            label.as_deref().unwrap_or(&algorithm),
-            settings.seed
-        );
+        let config = label.as_deref().unwrap_or(&algorithm);
+        let key = format!("{}|{config}|seed={}", source.key(), settings.seed);
+        let ladder = source
+            .agents()
+            .map(|_| format!("{}|{config}|seed={}", source.ladder_key(), settings.seed));
         Task {
             key,
             source,
@@ -100,6 +104,7 @@ impl Task {
             label,
             settings,
             id: None,
+            ladder,
         }
     }
 }
@@ -158,6 +163,11 @@ pub struct BatchOptions {
     pub shard: Option<Shard>,
     /// Progress on stderr.
     pub progress: Progress,
+    /// Run each scenario's ladder in order of its agent counts, and skip its larger rungs
+    /// after its first that is not solved (`--stop-at-failure`); see [`Task::ladder`].
+    pub stop_at_failure: bool,
+    /// How result lines are written: JSON lines, or CSV (no `resume` then).
+    pub format: ResultFormat,
 }
 
 impl BatchOptions {
@@ -170,6 +180,8 @@ impl BatchOptions {
             resume: false,
             shard: None,
             progress: Progress::Auto,
+            stop_at_failure: false,
+            format: ResultFormat::Jsonl,
         }
     }
 }
@@ -181,6 +193,9 @@ pub struct BatchSummary {
     pub total: usize,
     /// Of those, already in the output (skipped by `--resume`).
     pub skipped: usize,
+    /// Of those, not run: rungs above their scenario's first unsolved one
+    /// ([`BatchOptions::stop_at_failure`]).
+    pub stopped: usize,
     /// Solved in this run.
     pub solved: usize,
     /// Ended without a plan.
@@ -206,13 +221,21 @@ impl BatchSummary {
         } else {
             String::new()
         };
+        let stopped = if self.stopped > 0 {
+            format!(
+                ", {} skipped after their scenario's first unsolved rung",
+                self.stopped
+            )
+        } else {
+            String::new()
+        };
         let torn = if self.repaired_torn_line {
             " (cut a torn last line left by an interrupted run)"
         } else {
             ""
         };
         format!(
-            "{} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error in {:.1}s -> {}{torn}",
+            "{} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error{stopped} in {:.1}s -> {}{torn}",
             self.total,
             self.solved,
             self.timeout,
@@ -287,6 +310,10 @@ fn solve_task_with_cancel(task: &Task, cancel: Arc<AtomicBool>) -> SolveResult {
     };
     r.key = Some(task.key.clone());
     r.label = task.label.clone();
+    if let Some((map, scen)) = task.source.scenario_names() {
+        r.map = map;
+        r.scen = Some(scen);
+    }
     r.id = task.id.clone().or_else(|| task.source.file_id());
     r
 }
@@ -304,35 +331,118 @@ pub fn execute<F>(
 where
     F: Fn(&Task, SolveResult) -> bool + Sync,
 {
-    let threads = resolve_threads(threads);
-    let mode = parallel.resolve(tasks.len(), threads);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| EngineError::Invalid(format!("cannot start {threads} threads: {e}")))?;
-    let stop = AtomicBool::new(false);
-    let one = |mut task: Task, solve_threads: usize| {
-        if stop.load(Ordering::Relaxed) || interrupted().is_some() {
-            return;
+    let count = tasks.len();
+    let run = Runner::new(on_result);
+    on_pool(tasks.into_iter(), count, threads, parallel, |t, n| {
+        run.one(t, n);
+    })
+}
+
+/// [`execute`] for chains of tasks: each chain's tasks run one after another, in order, on
+/// one worker (chains run in parallel, started in list order); with `stop_at_failure` a chain
+/// ends at its first result that is not `solved`. Returns how many tasks were so left out
+/// (`on_stopped` hears of each chain's count as it happens).
+pub fn execute_chains<F, G>(
+    chains: Vec<Vec<Task>>,
+    threads: usize,
+    parallel: Parallel,
+    stop_at_failure: bool,
+    on_result: F,
+    on_stopped: G,
+) -> Result<usize, EngineError>
+where
+    F: Fn(&Task, SolveResult) -> bool + Sync,
+    G: Fn(usize) + Sync,
+{
+    let count = chains.len();
+    let run = Runner::new(on_result);
+    let stopped = std::sync::atomic::AtomicUsize::new(0);
+    on_pool(chains.into_iter(), count, threads, parallel, |chain, n| {
+        let len = chain.len();
+        for (i, t) in chain.into_iter().enumerate() {
+            match run.one(t, n) {
+                Some(Status::Solved) => {}
+                Some(_) if stop_at_failure => {
+                    let rest = len - i - 1;
+                    if rest > 0 {
+                        stopped.fetch_add(rest, Ordering::Relaxed);
+                        on_stopped(rest);
+                    }
+                    return;
+                }
+                Some(_) => {}
+                None => return,
+            }
         }
-        task.settings.threads = solve_threads;
+    })?;
+    Ok(stopped.into_inner())
+}
+
+/// Solves single tasks for [`execute`] and [`execute_chains`], and stops starting them when
+/// the consumer says so or on an interrupt.
+struct Runner<F> {
+    on_result: F,
+    stop: AtomicBool,
+}
+
+impl<F: Fn(&Task, SolveResult) -> bool + Sync> Runner<F> {
+    fn new(on_result: F) -> Runner<F> {
+        Runner {
+            on_result,
+            stop: AtomicBool::new(false),
+        }
+    }
+
+    /// Solves `task` on `threads` threads and hands its result on; the result's status, or
+    /// `None` when it was not run or its result was dropped (stopped, interrupted).
+    fn one(&self, mut task: Task, threads: usize) -> Option<Status> {
+        if self.stop.load(Ordering::Relaxed) || interrupted().is_some() {
+            return None;
+        }
+        task.settings.threads = threads;
         let flight = interrupt::InFlight::register();
         let r = solve_task_with_cancel(&task, flight.0.clone());
         drop(flight);
         if interrupted().is_some() {
-            return;
+            return None;
         }
-        if !on_result(&task, r) {
-            stop.store(true, Ordering::Relaxed);
+        let status = r.status;
+        if !(self.on_result)(&task, r) {
+            self.stop.store(true, Ordering::Relaxed);
+            return None;
         }
         // `task` drops here: its source's problem is freed once no later task shares it.
-    };
+        Some(status)
+    }
+}
+
+/// Runs `work(item, solve_threads)` for every item on a pool of `threads` threads: in
+/// parallel (one thread each) or one at a time with all threads, as `parallel` resolves for
+/// `count` items.
+fn on_pool<I, W>(
+    items: I,
+    count: usize,
+    threads: usize,
+    parallel: Parallel,
+    work: W,
+) -> Result<(), EngineError>
+where
+    I: Iterator + Send,
+    I::Item: Send,
+    W: Fn(I::Item, usize) + Sync,
+{
+    let threads = resolve_threads(threads);
+    let mode = parallel.resolve(count, threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| EngineError::Invalid(format!("cannot start {threads} threads: {e}")))?;
     pool.install(|| match mode {
-        // `par_bridge` hands tasks out in list order, one at a time, to whichever worker is
+        // `par_bridge` hands items out in list order, one at a time, to whichever worker is
         // free: a killed run has done a prefix (plus the in-flight ones), and tasks sharing a
         // source run close together while its problem is cached.
-        Parallel::Instances => tasks.into_iter().par_bridge().for_each(|t| one(t, 1)),
-        _ => tasks.into_iter().for_each(|t| one(t, threads)),
+        Parallel::Instances => items.par_bridge().for_each(|t| work(t, 1)),
+        _ => items.for_each(|t| work(t, threads)),
     });
     Ok(())
 }
@@ -342,6 +452,13 @@ where
 /// tasks in flight; rerunning with `resume` finishes it with no duplicates.
 pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, EngineError> {
     let start = Instant::now();
+    if opts.format == ResultFormat::Csv && opts.resume {
+        return Err(EngineError::Invalid(
+            "--resume reads the keys of JSON lines, which a CSV has not: write JSON lines to \
+             resume, and CSV in one go"
+                .into(),
+        ));
+    }
     let mut keys = FxHashSet::default();
     for t in &tasks {
         if !keys.insert(t.key.as_str()) {
@@ -352,45 +469,70 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
     let tasks: Vec<Task> = match opts.shard {
         Some(s) => tasks
             .into_iter()
-            .filter(|t| s.contains(t.source.key()))
+            .filter(|t| s.contains(t.source.ladder_key()))
             .collect(),
         None => tasks,
     };
     let total = tasks.len();
     let (writer, done, repaired) = output::open_output(&opts.out, opts.resume)?;
-    let todo: Vec<Task> = tasks
-        .into_iter()
-        .filter(|t| !done.contains(&t.key))
-        .collect();
+    let writer = writer.with_format(opts.format)?;
+    let plan = if opts.stop_at_failure {
+        let failed = if done.is_empty() {
+            FxHashSet::default()
+        } else {
+            unsolved_keys(&opts.out)?
+        };
+        Todo::Chains(ladder::chains(tasks, &done, &failed))
+    } else {
+        Todo::Tasks(
+            tasks
+                .into_iter()
+                .filter(|t| !done.contains(&t.key))
+                .collect(),
+        )
+    };
     drop(done);
-    let skipped = total - todo.len();
-    let mode = if todo.is_empty() {
+    let (todo, already, stopped_before) = match &plan {
+        Todo::Chains(c) => (c.todo, c.done, c.stopped),
+        Todo::Tasks(t) => (t.len(), total - t.len(), 0),
+    };
+    let mode = if todo == 0 {
         Progress::Off
     } else {
         opts.progress
     };
-    let reporter = progress::Reporter::start(mode, todo.len(), skipped);
+    let reporter = progress::Reporter::start(mode, todo, already);
     let counts = reporter.counts.clone();
     let failure: Mutex<Option<EngineError>> = Mutex::new(None);
-    execute(todo, opts.threads, opts.parallel, |_, r| {
-        match writer.write(&r) {
-            Ok(()) => {
-                counts.record(r.status);
-                true
-            }
-            Err(e) => {
-                failure.lock().get_or_insert(e);
-                false
-            }
+    let on_result = |_: &Task, r: SolveResult| match writer.write(&r) {
+        Ok(()) => {
+            counts.record(r.status);
+            true
         }
-    })?;
+        Err(e) => {
+            failure.lock().get_or_insert(e);
+            false
+        }
+    };
+    let stopped = match plan {
+        Todo::Chains(c) => execute_chains(
+            c.chains,
+            opts.threads,
+            opts.parallel,
+            true,
+            on_result,
+            |n| counts.record_stopped(n),
+        )?,
+        Todo::Tasks(t) => execute(t, opts.threads, opts.parallel, on_result).map(|()| 0)?,
+    };
     reporter.finish();
     if let Some(e) = failure.into_inner() {
         return Err(e);
     }
     Ok(BatchSummary {
         total,
-        skipped,
+        skipped: already,
+        stopped: stopped_before + stopped,
         solved: counts.get(Status::Solved),
         timeout: counts.get(Status::Timeout),
         infeasible: counts.get(Status::Infeasible),
@@ -399,4 +541,20 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         interrupted: interrupted(),
         elapsed: start.elapsed(),
     })
+}
+
+/// What a batch has to run: its tasks, or its ladders' chains.
+enum Todo {
+    Tasks(Vec<Task>),
+    Chains(ladder::Chains),
+}
+
+/// The keys of the lines of `out` that are not `solved`: where an earlier run's ladders
+/// stopped.
+fn unsolved_keys(out: &std::path::Path) -> Result<FxHashSet<String>, EngineError> {
+    Ok(read_results(out)?
+        .into_iter()
+        .filter(|r| r.status != Status::Solved)
+        .filter_map(|r| r.key)
+        .collect())
 }

@@ -13,7 +13,7 @@ use parking_lot::Mutex;
 use rustc_hash::FxHashSet;
 
 use super::EngineError;
-use crate::format::SolveResult;
+use crate::format::{ResultFormat, SolveResult};
 
 /// The valid lines of a results file and the byte length of the prefix they fill.
 struct Scan {
@@ -109,6 +109,7 @@ pub(crate) fn line_key(r: &SolveResult) -> Option<&str> {
 pub(crate) struct ResultWriter {
     path: PathBuf,
     file: Mutex<File>,
+    format: ResultFormat,
 }
 
 /// Opens `path` for a batch. Without `resume` an existing non-empty file is an error (a rerun
@@ -147,6 +148,7 @@ pub(crate) fn open_output(
         ResultWriter {
             path: path.to_path_buf(),
             file: Mutex::new(file),
+            format: ResultFormat::Jsonl,
         },
         done,
         torn,
@@ -154,10 +156,22 @@ pub(crate) fn open_output(
 }
 
 impl ResultWriter {
+    /// The writer writing `format`; a CSV's header row is written now (its file is new: a
+    /// CSV is not resumed).
+    pub(crate) fn with_format(mut self, format: ResultFormat) -> Result<Self, EngineError> {
+        self.format = format;
+        if let Some(header) = format.header() {
+            self.file
+                .lock()
+                .write_all(header.as_bytes())
+                .map_err(|e| io_error(&self.path, "write", e))?;
+        }
+        Ok(self)
+    }
+
     /// Appends one line with a single write (see the module docs).
     pub(crate) fn write(&self, r: &SolveResult) -> Result<(), EngineError> {
-        let mut line = r.to_json_line();
-        line.push('\n');
+        let line = self.format.line(r);
         self.file
             .lock()
             .write_all(line.as_bytes())

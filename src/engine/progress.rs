@@ -42,6 +42,11 @@ impl Counts {
         self.done.fetch_add(1, Ordering::Relaxed);
     }
 
+    /// Counts `n` tasks as done without a result (skipped by `--stop-at-failure`).
+    pub(crate) fn record_stopped(&self, n: usize) {
+        self.done.fetch_add(n, Ordering::Relaxed);
+    }
+
     pub(crate) fn get(&self, status: Status) -> usize {
         self.by_status[status_index(status)].load(Ordering::Relaxed)
     }

@@ -19,11 +19,15 @@ pub struct Source(Arc<Inner>);
 
 struct Inner {
     key: String,
+    /// The key without the agent count: shared by every rung of a scenario's ladder.
+    ladder_key: String,
     name: String,
     loader: Loader,
     problem: OnceLock<Result<Arc<Problem>, String>>,
     /// An instance file's `id` field, known once the file is loaded; results echo it.
     file_id: OnceLock<Option<serde_json::Value>>,
+    /// A scenario's map stem, known once the scenario is read (even if the map is missing).
+    map_name: OnceLock<String>,
 }
 
 #[derive(Clone)]
@@ -62,18 +66,26 @@ fn stem(path: &Path) -> String {
 }
 
 impl Loader {
-    /// What a key adds to the instance's base identity: `#k<agents>` for a scenario, and
-    /// `@d<separation>` when the separation is overridden, so one file or scenario at two
-    /// separations is two tasks.
-    fn key_suffix(&self) -> String {
-        let (agents, separation) = match self {
-            Loader::File { separation, .. } => (None, *separation),
-            Loader::Scenario {
-                agents, separation, ..
-            } => (Some(*agents), *separation),
-            Loader::Ready(_) | Loader::Generated { .. } => (None, None),
+    /// The agent count of a scenario.
+    fn agents(&self) -> Option<usize> {
+        match self {
+            Loader::Scenario { agents, .. } => Some(*agents),
+            _ => None,
+        }
+    }
+
+    /// What a key adds to the instance's base identity: `#k<agents>` for a scenario (when
+    /// `with_agents`), and `@d<separation>` when the separation is overridden, so one file or
+    /// scenario at two separations is two tasks.
+    fn key_suffix(&self, with_agents: bool) -> String {
+        let separation = match self {
+            Loader::File { separation, .. } | Loader::Scenario { separation, .. } => *separation,
+            Loader::Ready(_) | Loader::Generated { .. } => None,
         };
-        let mut suffix = agents.map_or_else(String::new, |k| format!("#k{k}"));
+        let mut suffix = match self.agents() {
+            Some(k) if with_agents => format!("#k{k}"),
+            _ => String::new(),
+        };
         if let Some(d) = separation {
             suffix.push_str(&format!("@d{d}"));
         }
@@ -85,11 +97,13 @@ impl Source {
     /// A source keyed `base` plus the loader's [`Loader::key_suffix`].
     fn new(base: String, name: String, loader: Loader) -> Source {
         Source(Arc::new(Inner {
-            key: base + &loader.key_suffix(),
+            key: base.clone() + &loader.key_suffix(true),
+            ladder_key: base + &loader.key_suffix(false),
             name,
             loader,
             problem: OnceLock::new(),
             file_id: OnceLock::new(),
+            map_name: OnceLock::new(),
         }))
     }
 
@@ -146,10 +160,12 @@ impl Source {
         }
         Source(Arc::new(Inner {
             key: self.0.key.clone(),
+            ladder_key: self.0.ladder_key.clone(),
             name: self.0.name.clone(),
             loader,
             problem: OnceLock::new(),
             file_id: OnceLock::new(),
+            map_name: OnceLock::new(),
         }))
     }
 
@@ -186,15 +202,42 @@ impl Source {
         Source::new(base.into(), self.0.name.clone(), self.0.loader.clone())
     }
 
-    /// The stable identity of the instance: shards split by it.
+    /// The stable identity of the instance.
     pub fn key(&self) -> &str {
         &self.0.key
+    }
+
+    /// The key without a scenario's agent count (the key itself for any other source): what
+    /// the rungs of one scenario's ladder share. Shards split by it, so a scenario's rungs
+    /// land in one share and `--stop-at-failure` sees them all.
+    pub fn ladder_key(&self) -> &str {
+        &self.0.ladder_key
+    }
+
+    /// The agent count of a scenario source (a rung of its ladder); `None` for other sources.
+    pub fn agents(&self) -> Option<usize> {
+        self.0.loader.agents()
     }
 
     /// The name results carry when the instance cannot be loaded (a file's stem); once
     /// loaded, results carry the instance's own name.
     pub fn fallback_name(&self) -> &str {
         &self.0.name
+    }
+
+    /// A Moving AI source's map and scenario stems (`random-32-32-10`,
+    /// `random-32-32-10-random-1`), which result lines carry; the map once
+    /// [`Source::problem`] has read the scenario. `None` for other sources.
+    pub fn scenario_names(&self) -> Option<(Option<String>, String)> {
+        match &self.0.loader {
+            Loader::Scenario { map, scen, .. } => Some((
+                map.as_deref()
+                    .map(stem)
+                    .or_else(|| self.0.map_name.get().cloned()),
+                stem(scen),
+            )),
+            _ => None,
+        }
     }
 
     /// The `id` field of an instance file, once [`Source::problem`] has loaded it.
@@ -229,8 +272,13 @@ impl Source {
             } => {
                 let map = match map {
                     Some(m) => m.clone(),
-                    None => find_scenario_map(scen, maps.as_deref())?,
+                    None => {
+                        let (file, line) = named_map(scen)?;
+                        let _ = self.0.map_name.set(stem(&file));
+                        locate_map(scen, &file, line, maps.as_deref())?
+                    }
                 };
+                let _ = self.0.map_name.set(stem(&map));
                 crate::format::load_scenario(
                     &map,
                     scen,
@@ -259,6 +307,12 @@ pub const DOWNLOAD_MAP_DIR: &str = "mapf-map";
 /// (the download's layout, `mapf-map/` next to `scen-random/`). The first that exists is
 /// the map; an error names the scenario's line, the map and every place looked.
 pub fn find_scenario_map(scen: &Path, maps: Option<&Path>) -> Result<PathBuf, String> {
+    let (file, line) = named_map(scen)?;
+    locate_map(scen, &file, line, maps)
+}
+
+/// The map file name a scenario's first agent line names, and that line.
+fn named_map(scen: &Path) -> Result<(PathBuf, usize), String> {
     let text = std::fs::read_to_string(scen)
         .map_err(|e| format!("{}: cannot read: {e}", scen.display()))?;
     let agents =
@@ -273,6 +327,16 @@ pub fn find_scenario_map(scen: &Path, maps: Option<&Path>) -> Result<PathBuf, St
             first.line
         )
     })?;
+    Ok((PathBuf::from(file), first.line))
+}
+
+/// Where the map `file` that `scen` names on `line` is (see [`find_scenario_map`]).
+fn locate_map(
+    scen: &Path,
+    file: &Path,
+    line: usize,
+    maps: Option<&Path>,
+) -> Result<PathBuf, String> {
     let beside = scen.parent().unwrap_or(Path::new(""));
     let above = match beside.parent() {
         Some(p) => p.to_path_buf(),
@@ -296,10 +360,9 @@ pub fn find_scenario_map(scen: &Path, maps: Option<&Path>) -> Result<PathBuf, St
         })
         .collect();
     Err(format!(
-        "{}: line {} names the map `{}`, which is in none of {} (give its folder with --maps DIR)",
+        "{}: line {line} names the map `{}`, which is in none of {} (give its folder with --maps DIR)",
         scen.display(),
-        first.line,
-        file.to_string_lossy(),
+        file.display(),
         looked.join(", ")
     ))
 }

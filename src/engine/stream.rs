@@ -17,7 +17,7 @@ use serde_json::Value;
 
 use super::{Parallel, Source, Task, resolve_threads, solve_task};
 use crate::format::instance_json::{ReadOptions, instance_from_value};
-use crate::format::{SolveResult, Status};
+use crate::format::{ResultFormat, SolveResult, Status};
 use crate::solver::{Settings, SettingsBuilder};
 
 /// The per-line fields a stream line may carry besides the instance's own.
@@ -40,6 +40,8 @@ pub struct StreamOptions {
     pub parallel: Parallel,
     /// Lines read but not yet written, at most (0: four per worker).
     pub in_flight: usize,
+    /// JSON lines, or CSV rows after a header row.
+    pub format: ResultFormat,
 }
 
 impl StreamOptions {
@@ -52,6 +54,7 @@ impl StreamOptions {
             threads: 0,
             parallel: Parallel::Auto,
             in_flight: 0,
+            format: ResultFormat::Jsonl,
         }
     }
 }
@@ -134,13 +137,23 @@ where
     drop((line_rx, result_tx));
 
     let mut summary = StreamSummary::default();
+    let format = opts.format;
+    if let Some(header) = format.header()
+        && output
+            .write_all(header.as_bytes())
+            .and_then(|_| output.flush())
+            .is_err()
+    {
+        closed.store(true, Ordering::Relaxed);
+        summary.output_closed = true;
+        return summary;
+    }
     let mut pending: BTreeMap<usize, SolveResult> = BTreeMap::new();
     let mut next = 0usize;
     for (seq, r) in result_rx {
         pending.insert(seq, r);
         while let Some(r) = pending.remove(&next) {
-            let mut line = r.to_json_line();
-            line.push('\n');
+            let line = format.line(&r);
             if output
                 .write_all(line.as_bytes())
                 .and_then(|_| output.flush())

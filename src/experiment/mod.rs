@@ -194,12 +194,12 @@ fn prepare(
     std::fs::create_dir_all(&run.out)
         .map_err(|e| ExperimentError::io(&run.out, "cannot create the directory", e))?;
     let batch = BatchOptions {
-        out: run.results_path(),
         threads: run.threads,
         parallel: Parallel::Instances,
         resume: run.resume,
         shard: run.shard,
         progress: run.progress,
+        ..BatchOptions::new(run.results_path())
     };
     Ok(Prepared {
         dir: run.out.clone(),

@@ -1,6 +1,6 @@
 //! File formats: [instance JSON](instance_json), [Moving AI maps and scenarios](movingai),
 //! [result lines](result_line), the MAPF tools' [plan files](plan_text), and the
-//! [claims](claim) a line or plan file makes — each module opening with its format's
+//! [claims](claim) a line or plan file makes, [result lines as CSV](csv) — each module opening with its format's
 //! definition.
 //!
 //! Every reader reports a [`FormatError`] that names the input, the line or field, and what
@@ -8,12 +8,14 @@
 //! formats carry (cells, separation, costs) are defined in [`crate::model`].
 
 pub mod claim;
+pub mod csv;
 pub mod error;
 pub mod instance_json;
 pub mod movingai;
 pub mod plan_text;
 pub mod result_line;
 
+pub use csv::{CSV_COLUMNS, ResultFormat, csv_field, csv_header, csv_row};
 pub use error::{FormatError, Location};
 pub use instance_json::{
     ReadOptions, instance_to_json_line, instance_to_json_pretty, load_instance,

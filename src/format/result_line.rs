@@ -21,8 +21,9 @@
 //!   `trace` lists every improvement `[ms, cost]`, cost strictly falling.
 //! - `paths`: per agent, its cell `[x, y]` at each second, ending at its goal.
 //! - `stats`: the solver's settings and counters.
-//! - `id` (an input's `id`), `label` (a job configuration's) and `key` (a batch task's
-//!   identity, for `--resume`) appear when given. Absent values are `null`, never a made-up
+//! - `id` (an input's `id`), `label` (a job configuration's), `key` (a batch task's
+//!   identity, for `--resume`) and `map` and `scen` (a Moving AI instance's file stems)
+//!   appear when given. Absent values are `null`, never a made-up
 //!   number.
 //!
 //! Every plan has passed the validator before its line is written; a plan that fails is an
@@ -66,6 +67,14 @@ pub struct SolveResult {
     pub id: Option<Value>,
     /// The instance's name.
     pub name: String,
+    /// A Moving AI instance's map: the `.map` file's stem (`random-32-32-10`), known even
+    /// when the file is missing. Absent for other instances.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<String>,
+    /// A Moving AI instance's scenario: the `.scen` file's stem
+    /// (`random-32-32-10-random-1`). Absent for other instances.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scen: Option<String>,
     /// The task's identity in a batch (`marrt batch`, `marrt run`): what `--resume` matches
     /// to skip work already done. Absent for `solve` and `stream`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -127,6 +136,8 @@ impl SolveResult {
         SolveResult {
             id: None,
             name: name.to_owned(),
+            map: None,
+            scen: None,
             key: None,
             label: None,
             algorithm: algorithm.to_owned(),

@@ -18,6 +18,10 @@ use super::separation::{MAX_SEPARATION, conflicts_exact};
 /// [the separation rule](crate::model#the-separation-rule-the-only-conflict-rule)).
 pub const DEFAULT_SEPARATION: f64 = 0.8;
 
+/// The classic MAPF rule's separation (vertex and swap conflicts only; any value below √½
+/// gives it): what `--classic` sets, the Moving AI benchmark's convention.
+pub const CLASSIC_SEPARATION: f64 = 0.5;
+
 /// One agent's task: go from `start` to `goal`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Agent {

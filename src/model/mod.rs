@@ -100,7 +100,7 @@ pub mod validate;
 
 pub use distance::DistanceTable;
 pub use grid::{Cell, Grid, Move};
-pub use instance::{Agent, DEFAULT_SEPARATION, Instance, InstanceError};
+pub use instance::{Agent, CLASSIC_SEPARATION, DEFAULT_SEPARATION, Instance, InstanceError};
 pub use objective::Objective;
 pub use plan::{Metrics, Plan, cell_at, trim_final_waits};
 pub use problem::Problem;
