@@ -313,8 +313,7 @@ pub fn find_scenario_map(scen: &Path, maps: Option<&Path>) -> Result<PathBuf, St
 
 /// The map file name a scenario's first agent line names, and that line.
 fn named_map(scen: &Path) -> Result<(PathBuf, usize), String> {
-    let text = std::fs::read_to_string(scen)
-        .map_err(|e| format!("{}: cannot read: {e}", scen.display()))?;
+    let text = crate::limits::read_text(scen).map_err(|e| format!("{}: {e}", scen.display()))?;
     let agents =
         crate::format::parse_scen(&text, &scen.display().to_string()).map_err(|e| e.to_string())?;
     let first = agents
@@ -404,7 +403,7 @@ impl Found {
 /// (`#k<agents>` follows) and taking its map from `map` when given. A scenario that cannot
 /// be read keeps every rung: each becomes an error line naming the file.
 pub fn scenario_sources(scen: &Path, map: Option<&Path>, key: &str, opts: &SourceOptions) -> Found {
-    let size = std::fs::read_to_string(scen)
+    let size = crate::limits::read_text(scen)
         .ok()
         .and_then(|t| crate::format::parse_scen(&t, "").ok())
         .map(|a| a.len());
