@@ -730,3 +730,25 @@ fn completions_are_generated_for_three_shells() {
     let (code, _, _) = marrt(&["completions", "tcsh"]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn the_scale_experiment_reads_the_download_layout() {
+    use marrt::experiment::RunOptions;
+    use marrt::experiment::scale::ScaleConfig;
+    let tmp = tempfile::tempdir().unwrap();
+    let run = RunOptions {
+        threads: 2,
+        progress: marrt::engine::Progress::Off,
+        ..RunOptions::new(tmp.path().join("scale"))
+    };
+    let mut config = ScaleConfig::new(download(), 1, run);
+    config.scenarios = vec![1];
+    config.ladder = Some(vec![4]);
+    config.algorithms = Some(vec!["pp".into()]);
+    let plan = marrt::experiment::scale::plan(&config).unwrap();
+    assert_eq!(plan.maps, ["empty-8-8", "random-32-32-10"]);
+    let outcome = plan.execute().unwrap();
+    assert_eq!((outcome.batch.total, outcome.batch.solved), (2, 2));
+    let lines = marrt::engine::read_results(&outcome.results).unwrap();
+    check_plans(&lines);
+}

@@ -70,7 +70,8 @@ pub struct ExperimentArgs {
     /// experiment on Moving AI maps; default algorithm lacam, 10 s per solve).
     #[arg(long, value_enum, default_value = "paper")]
     pub suite: Suite,
-    /// movingai: the directory holding `<map>/<map>.map` and `<map>/<map>-random-<k>.scen`.
+    /// movingai: the directory holding `<map>/<map>.map` and `<map>/<map>-random-<k>.scen`,
+    /// or the Moving AI download as it unzips (`mapf-map/` beside `scen-random/`).
     #[arg(long, value_name = "DIR", default_value = "data/movingai")]
     pub movingai_dir: PathBuf,
     /// movingai: maps, comma-separated (default: every map of the directory that has the

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use super::{ExperimentError, Prepared, RunOptions};
-use crate::engine::{BatchSummary, Source};
+use crate::engine::{BatchSummary, DOWNLOAD_MAP_DIR, Source};
 
 /// The algorithm of the scale experiment, the default of [`ScaleConfig::algorithms`].
 pub const SCALE_ALGORITHM: &str = "lacam";
@@ -32,7 +32,9 @@ pub const SCALE_SCENARIOS: [u32; 5] = [1, 2, 3, 4, 5];
 /// What the scale experiment runs.
 #[derive(Clone, Debug)]
 pub struct ScaleConfig {
-    /// The directory holding `<map>/<map>.map` and `<map>/<map>-random-<k>.scen`.
+    /// The directory holding `<map>/<map>.map` and `<map>/<map>-random-<k>.scen` (this
+    /// repository's `data/movingai/`), or the Moving AI download as it unzips:
+    /// `mapf-map/<map>.map` beside `scen-random/<map>-random-<k>.scen`.
     pub movingai_dir: PathBuf,
     /// Maps (`None`: every map of the directory that has all the scenarios asked for).
     pub maps: Option<Vec<String>>,
@@ -114,21 +116,60 @@ pub fn default_ladder(size: usize) -> Vec<usize> {
     v
 }
 
+/// Where a map's files are in `dir`: a folder per map, or the download's layout.
+struct Layout<'a> {
+    dir: &'a Path,
+    download: bool,
+}
+
+impl Layout<'_> {
+    fn of(dir: &Path) -> Layout<'_> {
+        Layout {
+            dir,
+            download: dir.join(DOWNLOAD_MAP_DIR).is_dir(),
+        }
+    }
+
+    /// The folder listing the maps (by map folder, or by `.map` file).
+    fn listing(&self) -> PathBuf {
+        match self.download {
+            true => self.dir.join(DOWNLOAD_MAP_DIR),
+            false => self.dir.to_path_buf(),
+        }
+    }
+
+    fn map(&self, m: &str) -> PathBuf {
+        match self.download {
+            true => self.dir.join(DOWNLOAD_MAP_DIR).join(format!("{m}.map")),
+            false => self.dir.join(m).join(format!("{m}.map")),
+        }
+    }
+
+    fn scen(&self, m: &str, k: u32) -> PathBuf {
+        match self.download {
+            true => self.dir.join("scen-random"),
+            false => self.dir.join(m),
+        }
+        .join(format!("{m}-random-{k}.scen"))
+    }
+}
+
 /// The maps of `config`: its own, or every map of the directory that has all its scenarios.
 fn maps(config: &ScaleConfig) -> Result<Vec<String>, ExperimentError> {
     let dir = &config.movingai_dir;
+    let layout = Layout::of(dir);
     let maps = match &config.maps {
         Some(m) => m.clone(),
         None => {
-            let mut m: Vec<String> = std::fs::read_dir(dir)
-                .map_err(|e| ExperimentError::io(dir, "cannot read", e))?
+            let listing = layout.listing();
+            let mut m: Vec<String> = std::fs::read_dir(&listing)
+                .map_err(|e| ExperimentError::io(&listing, "cannot read", e))?
                 .filter_map(|e| e.ok()?.file_name().into_string().ok())
-                .filter(|m| {
-                    config
-                        .scenarios
-                        .iter()
-                        .all(|k| dir.join(m).join(format!("{m}-random-{k}.scen")).is_file())
+                .map(|m| match layout.download {
+                    true => m.strip_suffix(".map").unwrap_or(&m).to_owned(),
+                    false => m,
                 })
+                .filter(|m| config.scenarios.iter().all(|&k| layout.scen(m, k).is_file()))
                 .collect();
             m.sort();
             m
@@ -151,13 +192,13 @@ pub fn plan(config: &ScaleConfig) -> Result<ScalePlan, ExperimentError> {
         .clone()
         .unwrap_or_else(|| vec![SCALE_ALGORITHM.to_owned()]);
     let limit = config.time_limit.unwrap_or(SCALE_TIME_LIMIT);
-    let dir = &config.movingai_dir;
+    let layout = Layout::of(&config.movingai_dir);
     let maps = maps(config)?;
     let mut sources = Vec::new();
     for m in &maps {
-        let map = dir.join(m).join(format!("{m}.map"));
-        for k in &config.scenarios {
-            let scen = dir.join(m).join(format!("{m}-random-{k}.scen"));
+        let map = layout.map(m);
+        for &k in &config.scenarios {
+            let scen = layout.scen(m, k);
             let size = scenario_size(&scen)?;
             let ladder = config
                 .ladder
