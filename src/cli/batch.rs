@@ -67,7 +67,11 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let mut found = Found::default();
     for d in &args.dirs {
         if d.is_dir() {
-            found.extend(sources_in_dir(d, &dir_key(d), &opts).map_err(anyhow::Error::msg)?);
+            let scanned = sources_in_dir(d, &dir_key(d), &opts);
+            if let Some(code) = super::interrupted_exit("batch", "nothing was solved") {
+                return Ok(code);
+            }
+            found.extend(scanned.map_err(anyhow::Error::msg)?);
         } else if d.extension().is_some_and(|x| x == "scen") {
             if opts.agents.is_empty() {
                 bail!("{}: a .scen file needs --agents", d.display());
@@ -112,6 +116,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         threads: args.solver.threads,
         parallel: args.parallel.parallel,
         resume: args.output.resume,
+        wait: args.output.wait,
         shard: args.output.shard,
         progress: args.output.progress,
         stop_at_failure: args.output.stop_at_failure,

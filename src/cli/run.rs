@@ -45,6 +45,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         threads: args.threads.or(job.threads).unwrap_or(0),
         parallel: args.parallel.or(job.parallel).unwrap_or_default(),
         resume: args.output.resume,
+        wait: args.output.wait,
         shard: args.output.shard,
         progress: args.output.progress,
         stop_at_failure: args.output.stop_at_failure || job.stop_at_failure,

@@ -47,7 +47,7 @@ use rayon::prelude::*;
 use rustc_hash::FxHashSet;
 use serde_json::Value;
 
-pub use interrupt::{interrupt, interrupted};
+pub use interrupt::{Interrupt, interrupt, interrupted};
 pub use ladder::{AgentLadder, MAX_RUNGS};
 pub use output::read_results;
 pub use progress::Progress;
@@ -156,9 +156,11 @@ pub struct BatchOptions {
     pub threads: usize,
     /// How to spend them.
     pub parallel: Parallel,
-    /// Skip the tasks whose key `out` already holds. Without it an existing non-empty `out`
-    /// is an error.
+    /// Skip the tasks whose key `out` already holds an answer for (and redo those it holds
+    /// only error lines for). Without it an existing non-empty `out` is an error.
     pub resume: bool,
+    /// When another run holds `out`'s lock, wait for it instead of refusing.
+    pub wait: bool,
     /// Run only this share of the tasks.
     pub shard: Option<Shard>,
     /// Progress on stderr.
@@ -178,6 +180,7 @@ impl BatchOptions {
             threads: 0,
             parallel: Parallel::Auto,
             resume: false,
+            wait: false,
             shard: None,
             progress: Progress::Auto,
             stop_at_failure: false,
@@ -204,8 +207,12 @@ pub struct BatchSummary {
     pub infeasible: usize,
     /// Error lines (unreadable instance, bad settings, solver failure).
     pub error: usize,
+    /// Of those, tasks `--resume` redid because the output held only error lines for them
+    /// (those lines were removed first: a key keeps one line).
+    pub redone_errors: usize,
     /// Whether `--resume` cut a torn last line off the output.
     pub repaired_torn_line: bool,
+
     /// The signal that interrupted the run (its unfinished tasks are not in the output).
     pub interrupted: Option<i32>,
     /// Wall-clock time of the run.
@@ -218,6 +225,14 @@ impl BatchSummary {
     pub fn describe(&self, out: &std::path::Path) -> String {
         let skipped = if self.skipped > 0 {
             format!(", {} already done", self.skipped)
+        } else {
+            String::new()
+        };
+        let redone = if self.redone_errors > 0 {
+            format!(
+                ", {} redone whose old lines were errors (those lines removed)",
+                self.redone_errors
+            )
         } else {
             String::new()
         };
@@ -235,7 +250,7 @@ impl BatchSummary {
             ""
         };
         format!(
-            "{} tasks{skipped}; this run: {} solved, {} timeout, {} infeasible, {} error{stopped} in {:.1}s -> {}{torn}",
+            "{} tasks{skipped}{redone}; this run: {} solved, {} timeout, {} infeasible, {} error{stopped} in {:.1}s -> {}{torn}",
             self.total,
             self.solved,
             self.timeout,
@@ -275,8 +290,15 @@ pub enum EngineError {
         message: String,
     },
     /// Two tasks share a key.
-    #[error("two tasks have the key `{0}` (give the configurations distinct labels)")]
+    #[error("two tasks have the key `{0}` ({hint})", hint = duplicate_hint(.0))]
     DuplicateKey(String),
+    /// Another run holds the output's lock.
+    #[error(
+        "{}: another marrt run is writing it (it holds the file's lock); wait for that run, \
+         pass --wait to wait for it, or write to another file",
+        .0.display()
+    )]
+    Locked(PathBuf),
     /// Invalid input to the engine (a bad job file, bad options).
     #[error("{0}")]
     Invalid(String),
@@ -284,6 +306,33 @@ pub enum EngineError {
     /// solver does not accept, say): a usage error, found before anything runs.
     #[error("{0}")]
     Settings(String),
+}
+
+/// A file's identity, device and inode (`None` where the platform has none): what tells a
+/// directory visited twice (a symlink loop) and a results file renamed over by another run.
+pub(crate) fn file_identity(m: &std::fs::Metadata) -> Option<(u64, u64)> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        Some((m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = m;
+        None
+    }
+}
+
+/// What to do about two tasks with one key, `<instance>|<label>|seed=<seed>`: the same
+/// instance under the same configuration and seed twice. Configurations' labels are checked
+/// distinct where a job is read, so it is most often an instance named twice.
+fn duplicate_hint(key: &str) -> String {
+    let instance = key.split('|').next().unwrap_or(key);
+    format!(
+        "the instance `{instance}` is named twice with the same configuration and seed: name \
+         each instance file once (not a file and a directory holding it), and give each \
+         configuration a distinct label"
+    )
 }
 
 /// Solves one task: loads its instance (once per source), looks up its solver, solves, and
@@ -331,8 +380,24 @@ pub fn execute<F>(
 where
     F: Fn(&Task, SolveResult) -> bool + Sync,
 {
+    execute_with(tasks, threads, parallel, Interrupt::process(), on_result)
+}
+
+/// [`execute`] under `interrupt` instead of the process's: once it is raised, in-flight solves
+/// are cancelled, their results dropped, and no task starts. A caller that goes on after an
+/// interrupt (a Python session after Ctrl-C) passes a fresh one per run.
+pub fn execute_with<F>(
+    tasks: Vec<Task>,
+    threads: usize,
+    parallel: Parallel,
+    interrupt: &Interrupt,
+    on_result: F,
+) -> Result<(), EngineError>
+where
+    F: Fn(&Task, SolveResult) -> bool + Sync,
+{
     let count = tasks.len();
-    let run = Runner::new(on_result);
+    let run = Runner::new(interrupt, on_result);
     on_pool(tasks.into_iter(), count, threads, parallel, |t, n| {
         run.one(t, n);
     })
@@ -355,7 +420,7 @@ where
     G: Fn(usize) + Sync,
 {
     let count = chains.len();
-    let run = Runner::new(on_result);
+    let run = Runner::new(Interrupt::process(), on_result);
     let stopped = std::sync::atomic::AtomicUsize::new(0);
     on_pool(chains.into_iter(), count, threads, parallel, |chain, n| {
         let len = chain.len();
@@ -378,16 +443,18 @@ where
     Ok(stopped.into_inner())
 }
 
-/// Solves single tasks for [`execute`] and [`execute_chains`], and stops starting them when
-/// the consumer says so or on an interrupt.
-struct Runner<F> {
+/// Solves single tasks for [`execute_with`] and [`execute_chains`], and stops starting them
+/// when the consumer says so or on an interrupt.
+struct Runner<'a, F> {
+    interrupt: &'a Interrupt,
     on_result: F,
     stop: AtomicBool,
 }
 
-impl<F: Fn(&Task, SolveResult) -> bool + Sync> Runner<F> {
-    fn new(on_result: F) -> Runner<F> {
+impl<'a, F: Fn(&Task, SolveResult) -> bool + Sync> Runner<'a, F> {
+    fn new(interrupt: &'a Interrupt, on_result: F) -> Runner<'a, F> {
         Runner {
+            interrupt,
             on_result,
             stop: AtomicBool::new(false),
         }
@@ -396,14 +463,14 @@ impl<F: Fn(&Task, SolveResult) -> bool + Sync> Runner<F> {
     /// Solves `task` on `threads` threads and hands its result on; the result's status, or
     /// `None` when it was not run or its result was dropped (stopped, interrupted).
     fn one(&self, mut task: Task, threads: usize) -> Option<Status> {
-        if self.stop.load(Ordering::Relaxed) || interrupted().is_some() {
+        if self.stop.load(Ordering::Relaxed) || self.interrupt.signal().is_some() {
             return None;
         }
         task.settings.threads = threads;
-        let flight = interrupt::InFlight::register();
-        let r = solve_task_with_cancel(&task, flight.0.clone());
+        let flight = self.interrupt.register();
+        let r = solve_task_with_cancel(&task, flight.flag.clone());
         drop(flight);
-        if interrupted().is_some() {
+        if self.interrupt.signal().is_some() {
             return None;
         }
         let status = r.status;
@@ -474,24 +541,35 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         None => tasks,
     };
     let total = tasks.len();
-    let (writer, done, repaired) = output::open_output(&opts.out, opts.resume)?;
-    let writer = writer.with_format(opts.format)?;
+    let opened = output::open_output(&opts.out, opts.resume, opts.wait)?;
+    let writer = opened.writer.with_format(opts.format)?;
+    // A stopped ladder stays stopped: the rungs whose lines are answers but not plans. (Error
+    // lines are not answers: they are redone.)
+    let failed = if opts.stop_at_failure && !opened.done.is_empty() {
+        unsolved_keys(&opts.out)?
+    } else {
+        FxHashSet::default()
+    };
     let plan = if opts.stop_at_failure {
-        let failed = if done.is_empty() {
-            FxHashSet::default()
-        } else {
-            unsolved_keys(&opts.out)?
-        };
-        Todo::Chains(ladder::chains(tasks, &done, &failed))
+        Todo::Chains(ladder::chains(tasks, &opened.done, &failed))
     } else {
         Todo::Tasks(
             tasks
                 .into_iter()
-                .filter(|t| !done.contains(&t.key))
+                .filter(|t| !opened.done.contains(&t.key))
                 .collect(),
         )
     };
-    drop(done);
+    drop((opened.done, failed));
+    let redo: FxHashSet<String> = plan
+        .tasks()
+        .filter(|t| opened.errors.contains(&t.key))
+        .map(|t| t.key.clone())
+        .collect();
+    drop(opened.errors);
+    if !redo.is_empty() {
+        writer.drop_error_lines(&redo)?;
+    }
     let (todo, already, stopped_before) = match &plan {
         Todo::Chains(c) => (c.todo, c.done, c.stopped),
         Todo::Tasks(t) => (t.len(), total - t.len(), 0),
@@ -537,7 +615,8 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         timeout: counts.get(Status::Timeout),
         infeasible: counts.get(Status::Infeasible),
         error: counts.get(Status::Error),
-        repaired_torn_line: repaired,
+        redone_errors: redo.len(),
+        repaired_torn_line: opened.torn,
         interrupted: interrupted(),
         elapsed: start.elapsed(),
     })
@@ -549,12 +628,21 @@ enum Todo {
     Chains(ladder::Chains),
 }
 
-/// The keys of the lines of `out` that are not `solved`: where an earlier run's ladders
-/// stopped.
+impl Todo {
+    fn tasks(&self) -> Box<dyn Iterator<Item = &Task> + '_> {
+        match self {
+            Todo::Tasks(t) => Box::new(t.iter()),
+            Todo::Chains(c) => Box::new(c.chains.iter().flatten()),
+        }
+    }
+}
+
+/// The keys of the lines of `out` that are answers but not plans (`timeout`, `infeasible`):
+/// where an earlier run's ladders stopped.
 fn unsolved_keys(out: &std::path::Path) -> Result<FxHashSet<String>, EngineError> {
     Ok(read_results(out)?
         .into_iter()
-        .filter(|r| r.status != Status::Solved)
+        .filter(|r| !matches!(r.status, Status::Solved | Status::Error))
         .filter_map(|r| r.key)
         .collect())
 }

@@ -33,6 +33,7 @@ struct Inner {
 #[derive(Clone)]
 enum Loader {
     Ready(Instance),
+    Prepared(Arc<Problem>),
     File {
         path: PathBuf,
         separation: Option<f64>,
@@ -80,7 +81,7 @@ impl Loader {
     fn key_suffix(&self, with_agents: bool) -> String {
         let separation = match self {
             Loader::File { separation, .. } | Loader::Scenario { separation, .. } => *separation,
-            Loader::Ready(_) | Loader::Generated { .. } => None,
+            Loader::Ready(_) | Loader::Prepared(_) | Loader::Generated { .. } => None,
         };
         let mut suffix = match self.agents() {
             Some(k) if with_agents => format!("#k{k}"),
@@ -111,6 +112,13 @@ impl Source {
     pub fn instance(instance: Instance) -> Source {
         let name = instance.name().to_owned();
         Source::new(name.clone(), name, Loader::Ready(instance))
+    }
+
+    /// A problem already built (a library caller's, solved again and again): its tables,
+    /// grown by earlier solves, are shared, not derived anew. Its key is its instance's name.
+    pub fn prepared(problem: Arc<Problem>) -> Source {
+        let name = problem.instance().name().to_owned();
+        Source::new(name.clone(), name, Loader::Prepared(problem))
     }
 
     /// An instance file (`.json`, see [`crate::format::instance_json`]), read when first
@@ -250,13 +258,17 @@ impl Source {
     pub fn problem(&self) -> Result<Arc<Problem>, String> {
         self.0
             .problem
-            .get_or_init(|| self.load().map(|i| Arc::new(Problem::new(i))))
+            .get_or_init(|| match &self.0.loader {
+                Loader::Prepared(p) => Ok(p.clone()),
+                _ => self.load().map(|i| Arc::new(Problem::new(i))),
+            })
             .clone()
     }
 
     fn load(&self) -> Result<Instance, String> {
         match &self.0.loader {
             Loader::Ready(i) => Ok(i.clone()),
+            Loader::Prepared(p) => Ok(p.instance().clone()),
             Loader::File { path, separation } => {
                 let (instance, id) = crate::format::load_instance_with_id(path, *separation)
                     .map_err(|e| e.to_string())?;
@@ -278,6 +290,14 @@ impl Source {
                         locate_map(scen, &file, line, maps.as_deref())?
                     }
                 };
+                // A map found by name (not one the user named) must be a regular file: a FIFO
+                // there would block the load, a device never end.
+                if let Ok(Some(kind)) = crate::limits::regular_file_kind(&map) {
+                    return Err(format!(
+                        "{}: the map file is {kind}, not a regular file",
+                        map.display()
+                    ));
+                }
                 let _ = self.0.map_name.set(stem(&map));
                 crate::format::load_scenario(
                     &map,
@@ -427,22 +447,53 @@ pub fn scenario_sources(scen: &Path, map: Option<&Path>, key: &str, opts: &Sourc
 ///
 /// A source's key is `key_prefix/<path relative to dir>` (with `/` separators, and
 /// `#k<agents>` for scenarios), so it does not depend on the working directory or on how
-/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys. The
-/// download's layout (`mapf-map/` beside `scen-*/`) needs nothing more: its `.map` files are
-/// not instances, and each scenario finds its map there ([`find_scenario_map`]).
+/// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys. Each
+/// directory is visited once (by device and inode): a symlink loop is reported on stderr and
+/// not followed. Only regular files are instance files. An [`interrupt`](super::interrupt)
+/// ends the walk with an error. The download's layout (`mapf-map/` beside `scen-*/`) needs
+/// nothing more: its `.map` files are not instances, and each scenario finds its map there
+/// ([`find_scenario_map`]).
 pub fn sources_in_dir(dir: &Path, key_prefix: &str, opts: &SourceOptions) -> Result<Found, String> {
     let mut files = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
+    // Directories by device and inode: one reached twice (a symlink to a parent, two links to
+    // one tree) is a loop or a repeat, reported and not followed, so every directory is
+    // visited once and the walk ends.
+    let mut visited = rustc_hash::FxHashSet::default();
+    let meta =
+        |p: &Path| std::fs::metadata(p).map_err(|e| format!("{}: cannot read: {e}", p.display()));
+    visited.insert(super::file_identity(&meta(dir)?));
     while let Some(d) = stack.pop() {
+        if let Some(sig) = super::interrupted() {
+            return Err(format!(
+                "{}: interrupted (signal {sig}) while looking for instance files",
+                dir.display()
+            ));
+        }
         let entries = std::fs::read_dir(&d)
             .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?;
         for e in entries {
             let p = e
                 .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?
                 .path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
+            // A dangling symlink is no instance file.
+            let Ok(m) = std::fs::metadata(&p) else {
+                continue;
+            };
+            if m.is_dir() {
+                // Without an identity (no inodes) a directory is always visited.
+                let id = super::file_identity(&m);
+                if id.is_none() || visited.insert(id) {
+                    stack.push(p);
+                } else {
+                    eprintln!(
+                        "marrt: {}: a directory already visited (a symlink loop or a second \
+                         link to it); not followed",
+                        p.display()
+                    );
+                }
+            } else if m.is_file() {
+                // Only regular files: a FIFO would block the walk, a device never ends.
                 files.push(p);
             }
         }

@@ -197,6 +197,7 @@ fn prepare(
         threads: run.threads,
         parallel: Parallel::Instances,
         resume: run.resume,
+        wait: false,
         shard: run.shard,
         progress: run.progress,
         ..BatchOptions::new(run.results_path())

@@ -169,7 +169,12 @@ fn maps(config: &ScaleConfig) -> Result<Vec<String>, ExperimentError> {
                     true => m.strip_suffix(".map").unwrap_or(&m).to_owned(),
                     false => m,
                 })
-                .filter(|m| config.scenarios.iter().all(|&k| layout.scen(m, k).is_file()))
+                .filter(|m| {
+                    config
+                        .scenarios
+                        .iter()
+                        .all(|&k| layout.scen(m, k).is_file())
+                })
                 .collect();
             m.sort();
             m
