@@ -160,13 +160,16 @@ proptest! {
             prop_assert!(lines.iter().all(|l| l["status"] == "error"), "{text}");
         }
         match code {
-            // Every instance file found is one line; the good ones are solved.
-            Some(0) => {
+            // Every instance file found is one line; the good ones are solved; the exit is 1
+            // exactly when a line is an error line.
+            Some(0) | Some(1) if !lines.is_empty() => {
                 let solved = lines.iter().filter(|l| l["status"] == "solved").count();
                 prop_assert_eq!(solved, good, "{}", text);
                 let keys: std::collections::BTreeSet<&str> =
                     lines.iter().map(|l| l["key"].as_str().unwrap()).collect();
                 prop_assert_eq!(keys.len(), lines.len(), "a key twice: {}", text);
+                let errors = lines.iter().any(|l| l["status"] == "error");
+                prop_assert_eq!(code == Some(1), errors, "{}", err);
             }
             // Nothing to solve is a message, exit 1.
             Some(1) => prop_assert!(good == 0 && err.contains("marrt: error"), "{err}"),

@@ -145,7 +145,8 @@ fn an_over_long_stream_line_is_skipped_and_the_next_line_is_solved() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert_eq!(out.status.code(), Some(0));
+    // The over-long line's error line: the stream went on, and exits 1.
+    assert_eq!(out.status.code(), Some(1));
     assert_eq!(lines.len(), 2, "{lines:?}");
     assert_eq!(lines[0]["status"], "error");
     assert!(

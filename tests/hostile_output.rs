@@ -171,7 +171,8 @@ fn resume_redoes_error_lines_replacing_them_and_says_so() {
     )
     .unwrap();
     let (code, _, err) = batch(p, &[]);
-    assert_eq!(code, 0, "{err}");
+    // The broken file's error line: exit 1.
+    assert_eq!(code, 1, "{err}");
     let first = keys_and_status(&p.join("r.jsonl"));
     assert_eq!(first.len(), 2);
     assert!(first.contains(&("inst/broken.json|seq|seed=1".into(), "error".into())));
