@@ -33,7 +33,9 @@ pub struct RunArgs {
 
 /// Reads the job (any error in it stops here, before solving), then runs it.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    args.output.check()?;
     let job = load_job(&args.job)?;
+    super::note_rungs_above_size("run", job.rungs_above_size);
     let out = args
         .out
         .or(job.out)
@@ -46,6 +48,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         wait: args.output.wait,
         shard: args.output.shard,
         progress: args.output.progress,
+        stop_at_failure: args.output.stop_at_failure || job.stop_at_failure,
+        format: args.output.format.format,
     };
     let summary = run_batch(job.tasks, &opts)?;
     print_summary("run", &out, &summary);
@@ -55,5 +59,5 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     ) {
         return Ok(code);
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(super::batch_exit("run", &summary))
 }

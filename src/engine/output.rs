@@ -20,7 +20,7 @@ use parking_lot::Mutex;
 use rustc_hash::FxHashSet;
 
 use super::EngineError;
-use crate::format::{SolveResult, Status};
+use crate::format::{ResultFormat, SolveResult, Status};
 use crate::limits::{BoundedLine, MAX_LINE_BYTES, read_line_bounded};
 
 fn io_error(path: &Path, what: &str, e: std::io::Error) -> EngineError {
@@ -162,6 +162,7 @@ struct Open {
 pub(crate) struct ResultWriter {
     path: PathBuf,
     open: Mutex<Open>,
+    format: ResultFormat,
 }
 
 /// A results file opened for a batch: its writer and what the file already held.
@@ -235,6 +236,7 @@ pub(crate) fn open_output(path: &Path, resume: bool, wait: bool) -> Result<Opene
     let writer = |sink: Box<dyn Sink>, len| ResultWriter {
         path: path.to_path_buf(),
         open: Mutex::new(Open { sink, len }),
+        format: ResultFormat::Jsonl,
     };
     let (mut done, mut errors) = (FxHashSet::default(), FxHashSet::default());
     if let Some(kind) = kind {
@@ -303,14 +305,28 @@ impl ResultWriter {
         ResultWriter {
             path: path.to_path_buf(),
             open: Mutex::new(Open { sink, len }),
+            format: ResultFormat::Jsonl,
         }
+    }
+
+    /// The writer writing `format`; a CSV's header row is written now (its file is new: a
+    /// CSV is not resumed).
+    pub(crate) fn with_format(mut self, format: ResultFormat) -> Result<Self, EngineError> {
+        self.format = format;
+        if let Some(header) = format.header() {
+            self.append(&header, "write the CSV header to it")?;
+        }
+        Ok(self)
     }
 
     /// Appends one line with a single write (see the module docs); a write that fails
     /// part-way is cut back, so the file still ends with a whole line.
     pub(crate) fn write(&self, r: &SolveResult) -> Result<(), EngineError> {
-        let mut line = r.to_json_line();
-        line.push('\n');
+        self.append(&self.format.line(r), "write a result line to it")
+    }
+
+    /// Appends `line` (ending in a newline) with a single write, cut back if it fails.
+    fn append(&self, line: &str, what: &str) -> Result<(), EngineError> {
         let mut open = self.open.lock();
         match open.sink.write_all(line.as_bytes()) {
             Ok(()) => {
@@ -320,7 +336,7 @@ impl ResultWriter {
             Err(e) => {
                 let len = open.len;
                 let _ = open.sink.cut(len);
-                Err(io_error(&self.path, "write a result line to it", e))
+                Err(io_error(&self.path, what, e))
             }
         }
     }

@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
+use super::ladder::AgentLadder;
 use crate::generate::{SetSpec, paper_instance};
 use crate::model::{DEFAULT_SEPARATION, Instance, Problem};
 
@@ -18,11 +19,15 @@ pub struct Source(Arc<Inner>);
 
 struct Inner {
     key: String,
+    /// The key without the agent count: shared by every rung of a scenario's ladder.
+    ladder_key: String,
     name: String,
     loader: Loader,
     problem: OnceLock<Result<Arc<Problem>, String>>,
     /// An instance file's `id` field, known once the file is loaded; results echo it.
     file_id: OnceLock<Option<serde_json::Value>>,
+    /// A scenario's map stem, known once the scenario is read (even if the map is missing).
+    map_name: OnceLock<String>,
 }
 
 #[derive(Clone)]
@@ -35,6 +40,8 @@ enum Loader {
     },
     Scenario {
         map: Option<PathBuf>,
+        /// A folder to look for the map in first (`--maps DIR`), when `map` is not given.
+        maps: Option<PathBuf>,
         scen: PathBuf,
         agents: usize,
         separation: Option<f64>,
@@ -60,18 +67,26 @@ fn stem(path: &Path) -> String {
 }
 
 impl Loader {
-    /// What a key adds to the instance's base identity: `#k<agents>` for a scenario, and
-    /// `@d<separation>` when the separation is overridden, so one file or scenario at two
-    /// separations is two tasks.
-    fn key_suffix(&self) -> String {
-        let (agents, separation) = match self {
-            Loader::File { separation, .. } => (None, *separation),
-            Loader::Scenario {
-                agents, separation, ..
-            } => (Some(*agents), *separation),
-            Loader::Ready(_) | Loader::Prepared(_) | Loader::Generated { .. } => (None, None),
+    /// The agent count of a scenario.
+    fn agents(&self) -> Option<usize> {
+        match self {
+            Loader::Scenario { agents, .. } => Some(*agents),
+            _ => None,
+        }
+    }
+
+    /// What a key adds to the instance's base identity: `#k<agents>` for a scenario (when
+    /// `with_agents`), and `@d<separation>` when the separation is overridden, so one file or
+    /// scenario at two separations is two tasks.
+    fn key_suffix(&self, with_agents: bool) -> String {
+        let separation = match self {
+            Loader::File { separation, .. } | Loader::Scenario { separation, .. } => *separation,
+            Loader::Ready(_) | Loader::Prepared(_) | Loader::Generated { .. } => None,
         };
-        let mut suffix = agents.map_or_else(String::new, |k| format!("#k{k}"));
+        let mut suffix = match self.agents() {
+            Some(k) if with_agents => format!("#k{k}"),
+            _ => String::new(),
+        };
         if let Some(d) = separation {
             suffix.push_str(&format!("@d{d}"));
         }
@@ -83,11 +98,13 @@ impl Source {
     /// A source keyed `base` plus the loader's [`Loader::key_suffix`].
     fn new(base: String, name: String, loader: Loader) -> Source {
         Source(Arc::new(Inner {
-            key: base + &loader.key_suffix(),
+            key: base.clone() + &loader.key_suffix(true),
+            ladder_key: base + &loader.key_suffix(false),
             name,
             loader,
             problem: OnceLock::new(),
             file_id: OnceLock::new(),
+            map_name: OnceLock::new(),
         }))
     }
 
@@ -117,8 +134,10 @@ impl Source {
     }
 
     /// The first `agents` agents of a Moving AI scenario. Without `map`, the map is the file
-    /// the scenario's first line names, looked up next to the scenario. The separation
-    /// defaults to 0.8. Its key is `<scen path>#k<agents>`, plus `@d<separation>` when given.
+    /// the scenario's first line names, found by [`find_scenario_map`] (beside the scenario,
+    /// or in the download's `mapf-map/` folder; see [`Source::with_maps`] for a folder of
+    /// one's own). The separation defaults to 0.8. Its key is `<scen path>#k<agents>`, plus
+    /// `@d<separation>` when given.
     pub fn scenario(
         map: Option<PathBuf>,
         scen: impl Into<PathBuf>,
@@ -131,11 +150,31 @@ impl Source {
             format!("{}-k{agents}", stem(&scen)),
             Loader::Scenario {
                 map,
+                maps: None,
                 scen,
                 agents,
                 separation,
             },
         )
+    }
+
+    /// The same source looking for its scenario's map in `dir` first (`--maps DIR`), before
+    /// the places [`find_scenario_map`] looks; no change to a source that is not a scenario
+    /// or names its map. A builder step like [`Source::with_key`]; the key is unchanged.
+    pub fn with_maps(self, dir: Option<PathBuf>) -> Source {
+        let mut loader = self.0.loader.clone();
+        if let Loader::Scenario { maps, .. } = &mut loader {
+            *maps = dir;
+        }
+        Source(Arc::new(Inner {
+            key: self.0.key.clone(),
+            ladder_key: self.0.ladder_key.clone(),
+            name: self.0.name.clone(),
+            loader,
+            problem: OnceLock::new(),
+            file_id: OnceLock::new(),
+            map_name: OnceLock::new(),
+        }))
     }
 
     /// The instance at `(size, agents, index)` of a generated set, made when first needed.
@@ -171,15 +210,42 @@ impl Source {
         Source::new(base.into(), self.0.name.clone(), self.0.loader.clone())
     }
 
-    /// The stable identity of the instance: shards split by it.
+    /// The stable identity of the instance.
     pub fn key(&self) -> &str {
         &self.0.key
+    }
+
+    /// The key without a scenario's agent count (the key itself for any other source): what
+    /// the rungs of one scenario's ladder share. Shards split by it, so a scenario's rungs
+    /// land in one share and `--stop-at-failure` sees them all.
+    pub fn ladder_key(&self) -> &str {
+        &self.0.ladder_key
+    }
+
+    /// The agent count of a scenario source (a rung of its ladder); `None` for other sources.
+    pub fn agents(&self) -> Option<usize> {
+        self.0.loader.agents()
     }
 
     /// The name results carry when the instance cannot be loaded (a file's stem); once
     /// loaded, results carry the instance's own name.
     pub fn fallback_name(&self) -> &str {
         &self.0.name
+    }
+
+    /// A Moving AI source's map and scenario stems (`random-32-32-10`,
+    /// `random-32-32-10-random-1`), which result lines carry; the map once
+    /// [`Source::problem`] has read the scenario. `None` for other sources.
+    pub fn scenario_names(&self) -> Option<(Option<String>, String)> {
+        match &self.0.loader {
+            Loader::Scenario { map, scen, .. } => Some((
+                map.as_deref()
+                    .map(stem)
+                    .or_else(|| self.0.map_name.get().cloned()),
+                stem(scen),
+            )),
+            _ => None,
+        }
     }
 
     /// The `id` field of an instance file, once [`Source::problem`] has loaded it.
@@ -211,13 +277,18 @@ impl Source {
             }
             Loader::Scenario {
                 map,
+                maps,
                 scen,
                 agents,
                 separation,
             } => {
                 let map = match map {
                     Some(m) => m.clone(),
-                    None => scenario_map(scen)?,
+                    None => {
+                        let (file, line) = named_map(scen)?;
+                        let _ = self.0.map_name.set(stem(&file));
+                        locate_map(scen, &file, line, maps.as_deref())?
+                    }
                 };
                 // A map found by name (not one the user named) must be a regular file: a FIFO
                 // there would block the load, a device never end.
@@ -227,6 +298,7 @@ impl Source {
                         map.display()
                     ));
                 }
+                let _ = self.0.map_name.set(stem(&map));
                 crate::format::load_scenario(
                     &map,
                     scen,
@@ -245,15 +317,28 @@ impl Source {
     }
 }
 
-/// The map a scenario names on its first agent line, next to the scenario file.
-fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
+/// The folder of `.map` files in the Moving AI benchmark download, beside its `scen-random/`
+/// and `scen-even/` folders of `.scen` files.
+pub const DOWNLOAD_MAP_DIR: &str = "mapf-map";
+
+/// The map a scenario names on its first agent line (only the file name counts: the column
+/// may hold a path from the benchmark's own machines), looked for in `maps` when given, then
+/// beside the scenario, then in a [`DOWNLOAD_MAP_DIR`] folder beside the scenario's folder
+/// (the download's layout, `mapf-map/` next to `scen-random/`). The first that exists is
+/// the map; an error names the scenario's line, the map and every place looked.
+pub fn find_scenario_map(scen: &Path, maps: Option<&Path>) -> Result<PathBuf, String> {
+    let (file, line) = named_map(scen)?;
+    locate_map(scen, &file, line, maps)
+}
+
+/// The map file name a scenario's first agent line names, and that line.
+fn named_map(scen: &Path) -> Result<(PathBuf, usize), String> {
     let text = crate::limits::read_text(scen).map_err(|e| format!("{}: {e}", scen.display()))?;
     let agents =
         crate::format::parse_scen(&text, &scen.display().to_string()).map_err(|e| e.to_string())?;
     let first = agents
         .first()
         .ok_or_else(|| format!("{}: the scenario has no agents", scen.display()))?;
-    // The column may hold a path from the benchmark's own layout: only its file name counts.
     let file = Path::new(&first.map).file_name().ok_or_else(|| {
         format!(
             "{}: no map file named on line {}",
@@ -261,25 +346,114 @@ fn scenario_map(scen: &Path) -> Result<PathBuf, String> {
             first.line
         )
     })?;
-    Ok(scen.parent().unwrap_or(Path::new("")).join(file))
+    Ok((PathBuf::from(file), first.line))
+}
+
+/// Where the map `file` that `scen` names on `line` is (see [`find_scenario_map`]).
+fn locate_map(
+    scen: &Path,
+    file: &Path,
+    line: usize,
+    maps: Option<&Path>,
+) -> Result<PathBuf, String> {
+    let beside = scen.parent().unwrap_or(Path::new(""));
+    let above = match beside.parent() {
+        Some(p) => p.to_path_buf(),
+        // `x.scen` or `/x.scen`: the folder above the working directory (or the root).
+        None if beside.as_os_str().is_empty() => PathBuf::from(".."),
+        None => beside.to_path_buf(),
+    };
+    let places: Vec<PathBuf> = maps
+        .into_iter()
+        .map(Path::to_path_buf)
+        .chain([beside.to_path_buf(), above.join(DOWNLOAD_MAP_DIR)])
+        .collect();
+    if let Some(found) = places.iter().map(|d| d.join(file)).find(|p| p.is_file()) {
+        return Ok(found);
+    }
+    let looked: Vec<String> = places
+        .iter()
+        .map(|d| match d.as_os_str().is_empty() {
+            true => "./".to_owned(),
+            false => format!("{}/", d.display()),
+        })
+        .collect();
+    Err(format!(
+        "{}: line {line} names the map `{}`, which is in none of {} (give its folder with --maps DIR)",
+        scen.display(),
+        file.display(),
+        looked.join(", ")
+    ))
+}
+
+/// How the files a batch names become sources: the agent counts of each `.scen` file, the
+/// separation of every instance, and a folder of maps.
+#[derive(Clone, Debug, Default)]
+pub struct SourceOptions {
+    /// The agent counts each `.scen` file is solved at, one source per rung; an empty ladder
+    /// passes `.scen` files over.
+    pub agents: AgentLadder,
+    /// Overrides every instance's separation (`.scen` files default to 0.8).
+    pub separation: Option<f64>,
+    /// A folder to look for scenarios' maps in first (`--maps DIR`).
+    pub maps: Option<PathBuf>,
+}
+
+/// The sources a batch found, and what it passed over.
+#[derive(Debug, Default)]
+pub struct Found {
+    /// One per instance file, and one per `.scen` file and rung.
+    pub sources: Vec<Source>,
+    /// `.scen` files passed over for want of agent counts.
+    pub scen_without_agents: usize,
+    /// Rungs left out because they ask for more agents than their scenario has.
+    pub rungs_above_size: usize,
+}
+
+impl Found {
+    /// Adds what `other` found.
+    pub fn extend(&mut self, other: Found) {
+        self.sources.extend(other.sources);
+        self.scen_without_agents += other.scen_without_agents;
+        self.rungs_above_size += other.rungs_above_size;
+    }
+}
+
+/// One source per rung of `opts.agents` that `scen` has agents for, each keyed `key`
+/// (`#k<agents>` follows) and taking its map from `map` when given. A scenario that cannot
+/// be read keeps every rung: each becomes an error line naming the file.
+pub fn scenario_sources(scen: &Path, map: Option<&Path>, key: &str, opts: &SourceOptions) -> Found {
+    let size = crate::limits::read_text(scen)
+        .ok()
+        .and_then(|t| crate::format::parse_scen(&t, "").ok())
+        .map(|a| a.len());
+    let mut found = Found::default();
+    for &k in opts.agents.rungs() {
+        if size.is_some_and(|n| k > n) {
+            found.rungs_above_size += 1;
+            continue;
+        }
+        let s = Source::scenario(map.map(Path::to_path_buf), scen, k, opts.separation)
+            .with_maps(opts.maps.clone())
+            .with_key(key);
+        found.sources.push(s);
+    }
+    found
 }
 
 /// Every instance file under `dir` (recursively, in sorted path order): each `.json` file,
-/// and each `.scen` file once per count in `scen_agents` (none when it is empty). Returns the
-/// sources and how many `.scen` files were passed over for want of `scen_agents`.
+/// and each `.scen` file once per rung of `opts.agents` it has agents for (none when the
+/// ladder is empty).
 ///
 /// A source's key is `key_prefix/<path relative to dir>` (with `/` separators, and
 /// `#k<agents>` for scenarios), so it does not depend on the working directory or on how
 /// `dir` was spelled: a resumed or sharded run elsewhere computes the same keys. Each
 /// directory is visited once (by device and inode): a symlink loop is reported on stderr and
 /// not followed. Only regular files are instance files. An [`interrupt`](super::interrupt)
-/// ends the walk with an error.
-pub fn sources_in_dir(
-    dir: &Path,
-    key_prefix: &str,
-    scen_agents: &[usize],
-    separation: Option<f64>,
-) -> Result<(Vec<Source>, usize), String> {
+/// ends the walk with an error. The download's layout (`mapf-map/` beside `scen-*/`) needs
+/// nothing more: its `.map` files are not instances, and each scenario finds its map there
+/// ([`find_scenario_map`]).
+pub fn sources_in_dir(dir: &Path, key_prefix: &str, opts: &SourceOptions) -> Result<Found, String> {
     let mut files = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     // Directories by device and inode: one reached twice (a symlink to a parent, two links to
@@ -325,8 +499,7 @@ pub fn sources_in_dir(
         }
     }
     files.sort();
-    let mut out = Vec::new();
-    let mut skipped = 0;
+    let mut found = Found::default();
     for p in files {
         let rel: Vec<String> = p
             .strip_prefix(dir)
@@ -336,17 +509,13 @@ pub fn sources_in_dir(
             .collect();
         let key = format!("{key_prefix}/{}", rel.join("/"));
         match p.extension().and_then(|x| x.to_str()) {
-            Some("json") => out.push(Source::file(p, separation).with_key(key)),
-            Some("scen") if scen_agents.is_empty() => skipped += 1,
-            Some("scen") => {
-                for &k in scen_agents {
-                    out.push(
-                        Source::scenario(None, p.clone(), k, separation).with_key(key.clone()),
-                    );
-                }
-            }
+            Some("json") => found
+                .sources
+                .push(Source::file(p, opts.separation).with_key(key)),
+            Some("scen") if opts.agents.is_empty() => found.scen_without_agents += 1,
+            Some("scen") => found.extend(scenario_sources(&p, None, &key, opts)),
             _ => {}
         }
     }
-    Ok((out, skipped))
+    Ok(found)
 }
