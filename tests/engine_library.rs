@@ -15,11 +15,20 @@ fn swap() -> Arc<Problem> {
     Arc::new(Problem::new(load_instance(&path, None).unwrap()))
 }
 
-fn settings(time_limit: Duration) -> Settings {
-    Settings {
+/// `n` tasks solving `problem` with `algorithm` within `time_limit`, keyed by position.
+fn tasks(problem: &Arc<Problem>, algorithm: &str, n: usize, time_limit: Duration) -> Vec<Task> {
+    let settings = Settings {
         time_limit,
         ..Settings::default()
-    }
+    };
+    (0..n)
+        .map(|i| {
+            let source = Source::prepared(problem.clone());
+            let mut t = Task::new(source, algorithm, None, settings.clone());
+            t.key = i.to_string();
+            t
+        })
+        .collect()
 }
 
 #[test]
@@ -39,18 +48,7 @@ fn raising_a_runs_own_interrupt_cancels_that_run_only() {
     let problem = swap();
     // MA-RRT* cannot prove its answer on the swap (its cost is above the lower bound), so
     // each of these solves would run its full 60 s.
-    let long: Vec<Task> = (0..3)
-        .map(|i| {
-            let mut t = Task::new(
-                Source::prepared(problem.clone()),
-                "marrt",
-                None,
-                settings(Duration::from_secs(60)),
-            );
-            t.key = i.to_string();
-            t
-        })
-        .collect();
+    let long = tasks(&problem, "marrt", 3, Duration::from_secs(60));
     let interrupt = Interrupt::new();
     let results = AtomicUsize::new(0);
     let start = Instant::now();
@@ -79,18 +77,7 @@ fn raising_a_runs_own_interrupt_cancels_that_run_only() {
     assert_eq!(interrupted(), None, "the process's interrupt was raised");
 
     // A fresh interrupt: the next run solves every task.
-    let quick: Vec<Task> = (0..2)
-        .map(|i| {
-            let mut t = Task::new(
-                Source::prepared(problem.clone()),
-                "cbs",
-                None,
-                settings(Duration::from_secs(5)),
-            );
-            t.key = i.to_string();
-            t
-        })
-        .collect();
+    let quick = tasks(&problem, "cbs", 2, Duration::from_secs(5));
     let solved = AtomicUsize::new(0);
     execute_with(quick, 2, Parallel::Auto, &Interrupt::new(), |_, r| {
         assert_eq!(r.status, Status::Solved, "{:?}", r.error);
@@ -103,14 +90,8 @@ fn raising_a_runs_own_interrupt_cancels_that_run_only() {
     // An interrupt raised before the run starts no task at all.
     let raised = Interrupt::new();
     raised.raise(15);
-    let mut t = Task::new(
-        Source::prepared(problem),
-        "cbs",
-        None,
-        settings(Duration::from_secs(5)),
-    );
-    t.key = "0".into();
-    execute_with(vec![t], 1, Parallel::Auto, &raised, |_, _| {
+    let one = tasks(&problem, "cbs", 1, Duration::from_secs(5));
+    execute_with(one, 1, Parallel::Auto, &raised, |_, _| {
         panic!("a task ran under a raised interrupt")
     })
     .unwrap();
