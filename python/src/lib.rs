@@ -17,6 +17,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{paths_of, value_error};
+
+// Rust's allocations only (Python's own are its allocator's): the command line's allocator.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use crate::problem::Problem;
 
 /// Every registered solver, in the registry's order, as the command line's `marrt algorithms`
