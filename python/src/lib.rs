@@ -11,6 +11,8 @@
 mod convert;
 mod problem;
 mod result;
+#[cfg(target_os = "linux")]
+mod sigint;
 mod solve;
 
 use pyo3::prelude::*;

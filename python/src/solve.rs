@@ -1,6 +1,8 @@
 //! `marrt.solve` and `marrt.solve_many`: keyword arguments to the library's `SettingsBuilder`
 //! (its defaults, its checks, its messages), one checked solve or the batch engine's run,
-//! with the GIL released and Ctrl-C turned into the engine's cancel flag ([`wait`]).
+//! with the GIL released and Ctrl-C turned into the engine's cancel flag: on the main thread
+//! by a signal handler of the solve's own ([`crate::sigint`]), otherwise by a waiting thread
+//! that looks for Python's signals ([`wait`]).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -147,15 +149,18 @@ fn wait<T: Send>(
         if let Some(e) = raised {
             return Err(e);
         }
-        out.map_err(|panic| {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            PyRuntimeError::new_err(format!("internal error: {what}"))
-        })
+        out.map_err(panicked)
     })
+}
+
+/// A panic that escaped the library (which contains a solver's own) as a `RuntimeError`.
+fn panicked(panic: Box<dyn std::any::Any + Send>) -> PyErr {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_default();
+    PyRuntimeError::new_err(format!("internal error: {what}"))
 }
 
 /// Solves `problem` with the registered solver `algorithm` and returns its checked result
@@ -189,11 +194,16 @@ pub fn solve<'py>(
         params,
     };
     let (solver, settings) = options.settings(algorithm, threads)?;
-    let problem = problem.problem().clone();
+    let problem = problem.problem();
+    let run = |cancel| marrt::solver::solve_with_cancel(problem, solver, &settings, cancel);
+    #[cfg(target_os = "linux")]
+    if let Some(out) = crate::sigint::solve_here(py, run) {
+        return Ok(SolveResult(out?.map_err(panicked)?));
+    }
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = cancel.clone();
     let r = wait(py, &|| cancel.store(true, Ordering::SeqCst), move || {
-        marrt::solver::solve_with_cancel(&problem, solver, &settings, flag)
+        run(flag)
     })?;
     Ok(SolveResult(r))
 }
