@@ -17,7 +17,7 @@ use serde_json::Value;
 
 use super::{Parallel, Source, Task, resolve_threads, solve_task};
 use crate::format::instance_json::{ReadOptions, instance_from_value};
-use crate::format::{SolveResult, Status};
+use crate::format::{ResultFormat, SolveResult, Status};
 use crate::limits::{BoundedLine, MAX_LINE_BYTES, read_line_bounded};
 use crate::solver::{Settings, SettingsBuilder};
 
@@ -41,6 +41,8 @@ pub struct StreamOptions {
     pub parallel: Parallel,
     /// Lines read but not yet written, at most (0: four per worker).
     pub in_flight: usize,
+    /// JSON lines, or CSV rows after a header row.
+    pub format: ResultFormat,
 }
 
 impl StreamOptions {
@@ -53,6 +55,7 @@ impl StreamOptions {
             threads: 0,
             parallel: Parallel::Auto,
             in_flight: 0,
+            format: ResultFormat::Jsonl,
         }
     }
 }
@@ -140,13 +143,26 @@ where
     drop((line_rx, result_tx));
 
     let mut summary = StreamSummary::default();
+    let format = opts.format;
+    if let Some(header) = format.header()
+        && let Err(e) = output
+            .write_all(header.as_bytes())
+            .and_then(|_| output.flush())
+    {
+        closed.store(true, Ordering::Relaxed);
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            summary.output_closed = true;
+        } else {
+            summary.write_error = Some(e.to_string());
+        }
+        return summary;
+    }
     let mut pending: BTreeMap<usize, SolveResult> = BTreeMap::new();
     let mut next = 0usize;
     for (seq, r) in result_rx {
         pending.insert(seq, r);
         while let Some(r) = pending.remove(&next) {
-            let mut line = r.to_json_line();
-            line.push('\n');
+            let line = format.line(&r);
             if let Err(e) = output
                 .write_all(line.as_bytes())
                 .and_then(|_| output.flush())
