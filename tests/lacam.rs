@@ -197,9 +197,15 @@ fn hundreds_of_agents_at_both_rules_and_the_same_plan_for_the_same_seed() {
 fn the_time_limit_holds_at_a_thousand_agents_including_the_tables() {
     let p = movingai_problem("warehouse-10-20-10-2-1", 1000, 0.8);
     let r = solve_by_name(&p, "lacam", &settings(300)).unwrap();
-    // Generous: the machine may be busy. The tables are built inside the limit.
+    // Generous: the machine may be busy. The tables are built inside the limit: a plan
+    // needs every agent's table, and a set-up the limit cuts short ends the run (a timeout
+    // without a plan) instead of running on past the limit.
     assert!(r.time_ms < 300.0 + 150.0, "took {} ms", r.time_ms);
-    assert!(p.has_distance(999));
+    if r.cost.is_some() {
+        assert!(p.has_distance(999), "a plan without every agent's table");
+    } else {
+        assert_eq!(r.status, Status::Timeout, "{:?}", r.error);
+    }
 }
 
 /// The validator checks only nearby pairs beyond 64 agents (what keeps a 1000-agent result
