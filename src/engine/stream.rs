@@ -75,6 +75,24 @@ pub struct StreamSummary {
     pub write_error: Option<String>,
 }
 
+impl StreamSummary {
+    /// Records the write error that ended the stream: a closed pipe is the reader leaving,
+    /// anything else the stream's failure.
+    fn stopped_by(&mut self, e: std::io::Error) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            self.output_closed = true;
+        } else {
+            self.write_error = Some(e.to_string());
+        }
+    }
+}
+
+/// Writes `text` and flushes it, so a line is out before the next one is waited for.
+fn write_flushed(output: &mut impl Write, text: &str) -> std::io::Result<()> {
+    output.write_all(text.as_bytes())?;
+    output.flush()
+}
+
 /// Solves every line of `input`, writing one result line per input line to `output` in
 /// input order, each flushed when it and all before it are done. Returns at end of input
 /// once every line is written, or as soon as `output` refuses a write (a closed pipe, or
@@ -145,16 +163,10 @@ where
     let mut summary = StreamSummary::default();
     let format = opts.format;
     if let Some(header) = format.header()
-        && let Err(e) = output
-            .write_all(header.as_bytes())
-            .and_then(|_| output.flush())
+        && let Err(e) = write_flushed(&mut output, &header)
     {
         closed.store(true, Ordering::Relaxed);
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            summary.output_closed = true;
-        } else {
-            summary.write_error = Some(e.to_string());
-        }
+        summary.stopped_by(e);
         return summary;
     }
     let mut pending: BTreeMap<usize, SolveResult> = BTreeMap::new();
@@ -162,17 +174,9 @@ where
     for (seq, r) in result_rx {
         pending.insert(seq, r);
         while let Some(r) = pending.remove(&next) {
-            let line = format.line(&r);
-            if let Err(e) = output
-                .write_all(line.as_bytes())
-                .and_then(|_| output.flush())
-            {
+            if let Err(e) = write_flushed(&mut output, &format.line(&r)) {
                 closed.store(true, Ordering::Relaxed);
-                if e.kind() == std::io::ErrorKind::BrokenPipe {
-                    summary.output_closed = true;
-                } else {
-                    summary.write_error = Some(e.to_string());
-                }
+                summary.stopped_by(e);
                 return summary;
             }
             summary.lines += 1;
