@@ -60,9 +60,13 @@ def grid_check():
 @pytest.fixture
 def cli():
     """Runs the command line built by `cargo test --release` (or $MARRT_CLI); skips the
-    comparison when it is not built."""
-    exe = Path(os.environ.get("MARRT_CLI", REPO / "target" / "release" / "marrt"))
+    comparison when it is not built, unless $MARRT_CLI names it (as CI does), when a missing
+    binary is a failure: a comparison CI relies on must not be skipped silently."""
+    named = os.environ.get("MARRT_CLI")
+    exe = Path(named or REPO / "target" / "release" / "marrt")
     if not exe.exists():
+        if named:
+            pytest.fail(f"$MARRT_CLI names {exe}, which does not exist")
         pytest.skip(f"{exe} is not built")
 
     def run(*args, cwd=None):
