@@ -1,6 +1,6 @@
 //! Job files (`marrt run JOB.json`): instance sources × solver configurations × seeds.
 //!
-//! A job file is only a compact way to write a list of [`Task`]s, so it is read
+//! A job file is only a compact way to write a list of [`Task`](super::Task)s, so it is read
 //! strictly — every unknown field is an error naming it, every configuration is built by
 //! the command line's [`SettingsBuilder`] and checked against its solver (every parameter's
 //! value included) before anything runs — and then handed to [`super::run_batch`] like
@@ -48,8 +48,8 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use super::{
-    AgentLadder, EngineError, Found, Parallel, Source, SourceOptions, Task, scenario_sources,
-    sources_in_dir,
+    AgentLadder, Config, EngineError, Found, Parallel, Seeds, Source, SourceOptions, Tasks,
+    scenario_sources, sources_in_dir,
 };
 use crate::generate::SetSpec;
 use crate::solver::{Objective, Settings, SettingsBuilder};
@@ -59,8 +59,9 @@ pub use crate::limits::MAX_TASKS;
 /// A job file read and expanded.
 #[derive(Clone, Debug)]
 pub struct Job {
-    /// Every task: for each source's instance, each configuration, each seed.
-    pub tasks: Vec<Task>,
+    /// Every task: for each source's instance, each configuration, each seed, made as the
+    /// batch takes it ([`Tasks::product`]).
+    pub tasks: Tasks,
     /// The results file the job names, resolved against the job's directory.
     pub out: Option<PathBuf>,
     /// The threads it asks for.
@@ -251,7 +252,7 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
         (Some(s), _, _) if s.is_empty() => {
             return Err(EngineError::Invalid("`seeds` is empty".into()));
         }
-        (Some(s), _, _) => s.clone(),
+        (Some(s), _, _) => Seeds::List(s.clone()),
         (None, seed, reps) => {
             let seed = seed.unwrap_or(Settings::default().seed);
             let reps = reps.unwrap_or(1);
@@ -265,7 +266,10 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
                     "`repetitions` {reps} is above the most tasks a job may have, {MAX_TASKS}"
                 )));
             }
-            (seed..seed.saturating_add(reps)).collect()
+            Seeds::Range {
+                first: seed,
+                count: seed.saturating_add(reps) - seed,
+            }
         }
     };
     let time_limit = match &job.time_limit {
@@ -298,36 +302,29 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
             )));
         }
     }
-    let mut tasks = Vec::new();
+    let per_source = configs.len() as u64 * seeds.len() as u64;
+    let mut all = Vec::new();
     let mut rungs_above_size = 0;
     for (i, s) in job.sources.iter().enumerate() {
         let found =
             sources(s, base).map_err(|e| EngineError::Invalid(format!("sources[{i}]: {e}")))?;
         rungs_above_size += found.rungs_above_size;
-        let found = found.sources;
-        let total = (tasks.len() + found.len() * configs.len() * seeds.len()) as u64;
-        if total > MAX_TASKS {
+        all.extend(found.sources);
+        if all.len() as u64 * per_source > MAX_TASKS {
             return Err(EngineError::Invalid(format!(
                 "sources[{i}]: the job expands to more than {MAX_TASKS} tasks"
             )));
         }
-        for source in found {
-            for (label, algorithm, settings) in &configs {
-                for &seed in &seeds {
-                    let settings = Settings {
-                        seed,
-                        ..settings.clone()
-                    };
-                    tasks.push(Task::new(
-                        source.clone(),
-                        algorithm.clone(),
-                        Some(label.clone()),
-                        settings,
-                    ));
-                }
-            }
-        }
     }
+    let configs = configs
+        .into_iter()
+        .map(|(label, algorithm, settings)| Config {
+            label,
+            algorithm,
+            settings,
+        })
+        .collect();
+    let tasks = Tasks::product(all, configs, seeds);
     Ok(Job {
         tasks,
         out: job.out.map(|o| base.join(o)),

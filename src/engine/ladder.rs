@@ -10,9 +10,10 @@
 use std::fmt;
 use std::str::FromStr;
 
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashMap;
 
 use super::Task;
+use super::output::KeySet;
 
 /// The most rungs one ladder may have: far beyond any scenario (the Moving AI ones have at
 /// most 1000 agents), and a typo (`1..1000000000`) is refused before it is expanded.
@@ -117,11 +118,7 @@ pub(crate) struct Chains {
 /// Groups `tasks` by [`Task::ladder`] (in order of first appearance; each ladder's rungs by
 /// agent count) and leaves out what is `done`; a ladder whose done rung is in `failed` (its
 /// line is not `solved`) stops there: its larger rungs not yet done are `stopped`.
-pub(crate) fn chains(
-    tasks: Vec<Task>,
-    done: &FxHashSet<String>,
-    failed: &FxHashSet<String>,
-) -> Chains {
+pub(crate) fn chains(tasks: Vec<Task>, done: &KeySet, failed: &KeySet) -> Chains {
     let mut index: FxHashMap<String, usize> = FxHashMap::default();
     let mut groups: Vec<Vec<Task>> = Vec::new();
     for t in tasks {

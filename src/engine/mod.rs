@@ -36,6 +36,7 @@ mod progress;
 mod shard;
 mod source;
 pub mod stream;
+mod tasks;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -44,11 +45,11 @@ use std::time::{Duration, Instant};
 
 use parking_lot::Mutex;
 use rayon::prelude::*;
-use rustc_hash::FxHashSet;
 use serde_json::Value;
 
 pub use interrupt::{Interrupt, interrupt, interrupted};
 pub use ladder::{AgentLadder, MAX_RUNGS};
+use output::KeySet;
 pub use output::read_results;
 pub use progress::Progress;
 pub use shard::{Shard, fnv1a64};
@@ -56,6 +57,7 @@ pub use source::{
     DOWNLOAD_MAP_DIR, Found, Source, SourceOptions, find_scenario_map, scenario_sources,
     sources_in_dir,
 };
+pub use tasks::{Config, Seeds, Tasks};
 
 use crate::format::{ResultFormat, SolveResult, Status};
 use crate::solver::Settings;
@@ -93,7 +95,7 @@ impl Task {
     ) -> Task {
         let algorithm = algorithm.into();
         let config = label.as_deref().unwrap_or(&algorithm);
-        let key = format!("{}|{config}|seed={}", source.key(), settings.seed);
+        let key = task_key(source.key(), config, settings.seed);
         let ladder = source
             .agents()
             .map(|_| format!("{}|{config}|seed={}", source.ladder_key(), settings.seed));
@@ -107,6 +109,11 @@ impl Task {
             ladder,
         }
     }
+}
+
+/// A task's default key, `<source key>|<label, or algorithm>|seed=<seed>` ([`Task::new`]).
+pub(crate) fn task_key(source: &str, config: &str, seed: u64) -> String {
+    format!("{source}|{config}|seed={seed}")
 }
 
 /// How to spend the threads.
@@ -399,8 +406,34 @@ where
     F: Fn(&Task, SolveResult) -> bool + Sync,
 {
     let count = tasks.len();
+    execute_iter(
+        tasks.into_iter(),
+        count,
+        threads,
+        parallel,
+        interrupt,
+        on_result,
+    )
+}
+
+/// [`execute_with`] for `count` tasks taken from `tasks` as workers are free, so a generated
+/// list is never held whole ([`Tasks::product`]).
+fn execute_iter<I, F>(
+    tasks: I,
+    count: usize,
+    threads: usize,
+    parallel: Parallel,
+    interrupt: &Interrupt,
+    on_result: F,
+) -> Result<(), EngineError>
+where
+    I: Iterator<Item = Task> + Send,
+    F: Fn(&Task, SolveResult) -> bool + Sync,
+{
     let run = Runner::new(interrupt, on_result);
-    on_pool(tasks.into_iter(), count, threads, parallel, |t, n| {
+    // Once nothing more is to start, no more tasks are made either.
+    let tasks = tasks.take_while(|_| !run.stopped());
+    on_pool(tasks, count, threads, parallel, |t, n| {
         run.one(t, n);
     })
 }
@@ -462,10 +495,15 @@ impl<'a, F: Fn(&Task, SolveResult) -> bool + Sync> Runner<'a, F> {
         }
     }
 
+    /// Whether no further task is to start: the consumer said so, or an interrupt came.
+    fn stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed) || self.interrupt.signal().is_some()
+    }
+
     /// Solves `task` on `threads` threads and hands its result on; the result's status, or
     /// `None` when it was not run or its result was dropped (stopped, interrupted).
     fn one(&self, mut task: Task, threads: usize) -> Option<Status> {
-        if self.stop.load(Ordering::Relaxed) || self.interrupt.signal().is_some() {
+        if self.stopped() {
             return None;
         }
         task.settings.threads = threads;
@@ -518,8 +556,13 @@ where
 
 /// Runs a batch: the shard's tasks not yet in `opts.out`, in parallel, each result appended
 /// to `opts.out` as one flushed line (see the module docs). A killed run loses at most the
-/// tasks in flight; rerunning with `resume` finishes it with no duplicates.
-pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, EngineError> {
+/// tasks in flight; rerunning with `resume` finishes it with no duplicates. The tasks are
+/// taken one at a time as workers are free: a [`Tasks::product`] is never held whole (a
+/// `stop_at_failure` run groups its ladders first, and so holds them).
+pub fn run_batch(
+    tasks: impl Into<Tasks>,
+    opts: &BatchOptions,
+) -> Result<BatchSummary, EngineError> {
     let start = Instant::now();
     if opts.format == ResultFormat::Csv && opts.resume {
         return Err(EngineError::Invalid(
@@ -528,54 +571,53 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
                 .into(),
         ));
     }
-    let mut keys = FxHashSet::default();
-    for t in &tasks {
-        if !keys.insert(t.key.as_str()) {
-            return Err(EngineError::DuplicateKey(t.key.clone()));
-        }
-    }
-    drop(keys);
-    let tasks: Vec<Task> = match opts.shard {
-        Some(s) => tasks
-            .into_iter()
-            .filter(|t| s.contains(t.source.ladder_key()))
-            .collect(),
+    let tasks: Tasks = tasks.into();
+    tasks.check_distinct_keys()?;
+    let tasks = match opts.shard {
+        Some(s) => tasks.shard(s),
         None => tasks,
     };
     let total = tasks.len();
     let opened = output::open_output(&opts.out, opts.resume, opts.wait)?;
     let writer = opened.writer.with_format(opts.format)?;
-    // A stopped ladder stays stopped: the rungs whose lines are answers but not plans. (Error
-    // lines are not answers: they are redone.)
-    let failed = if opts.stop_at_failure && !opened.done.is_empty() {
-        unsolved_keys(&opts.out)?
+    let (done, errors) = (opened.done, opened.errors);
+    let (plan, already, stopped_before, redo) = if opts.stop_at_failure {
+        // A stopped ladder stays stopped: the rungs whose lines are answers but not plans.
+        // (Error lines are not answers: they are redone.)
+        let failed = if done.is_empty() {
+            KeySet::default()
+        } else {
+            unsolved_keys(&opts.out)?
+        };
+        let c = ladder::chains(tasks.into_iter().collect(), &done, &failed);
+        let mut redo = KeySet::default();
+        for t in c.chains.iter().flatten() {
+            if errors.contains(&t.key) {
+                redo.insert(&t.key);
+            }
+        }
+        let (already, stopped) = (c.done, c.stopped);
+        (Todo::Chains(c.chains), already, stopped, redo)
     } else {
-        FxHashSet::default()
+        // One pass over the keys (none for a new output) counts what is done and finds the
+        // error lines to redo; the tasks themselves are made only as they run.
+        let (mut already, mut redo) = (0, KeySet::default());
+        if !(done.is_empty() && errors.is_empty()) {
+            for k in tasks.keys() {
+                if done.contains(&k) {
+                    already += 1;
+                } else if errors.contains(&k) {
+                    redo.insert(&k);
+                }
+            }
+        }
+        (Todo::Tasks(tasks, done), already, 0, redo)
     };
-    let plan = if opts.stop_at_failure {
-        Todo::Chains(ladder::chains(tasks, &opened.done, &failed))
-    } else {
-        Todo::Tasks(
-            tasks
-                .into_iter()
-                .filter(|t| !opened.done.contains(&t.key))
-                .collect(),
-        )
-    };
-    drop((opened.done, failed));
-    let redo: FxHashSet<String> = plan
-        .tasks()
-        .filter(|t| opened.errors.contains(&t.key))
-        .map(|t| t.key.clone())
-        .collect();
-    drop(opened.errors);
+    drop(errors);
     if !redo.is_empty() {
         writer.drop_error_lines(&redo)?;
     }
-    let (todo, already, stopped_before) = match &plan {
-        Todo::Chains(c) => (c.todo, c.done, c.stopped),
-        Todo::Tasks(t) => (t.len(), total - t.len(), 0),
-    };
+    let todo = total - already - stopped_before;
     let mode = if todo == 0 {
         Progress::Off
     } else {
@@ -595,15 +637,23 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
         }
     };
     let stopped = match plan {
-        Todo::Chains(c) => execute_chains(
-            c.chains,
-            opts.threads,
-            opts.parallel,
-            true,
-            on_result,
-            |n| counts.record_stopped(n),
-        )?,
-        Todo::Tasks(t) => execute(t, opts.threads, opts.parallel, on_result).map(|()| 0)?,
+        Todo::Chains(chains) => {
+            execute_chains(chains, opts.threads, opts.parallel, true, on_result, |n| {
+                counts.record_stopped(n)
+            })?
+        }
+        Todo::Tasks(tasks, done) => {
+            let todo_tasks = tasks.into_iter().filter(|t| !done.contains(&t.key));
+            execute_iter(
+                todo_tasks,
+                todo,
+                opts.threads,
+                opts.parallel,
+                Interrupt::process(),
+                on_result,
+            )
+            .map(|()| 0)?
+        }
     };
     reporter.finish();
     if let Some(e) = failure.into_inner() {
@@ -624,27 +674,23 @@ pub fn run_batch(tasks: Vec<Task>, opts: &BatchOptions) -> Result<BatchSummary, 
     })
 }
 
-/// What a batch has to run: its tasks, or its ladders' chains.
+/// What a batch has to run: its tasks less those `done`, or its ladders' chains.
 enum Todo {
-    Tasks(Vec<Task>),
-    Chains(ladder::Chains),
-}
-
-impl Todo {
-    fn tasks(&self) -> Box<dyn Iterator<Item = &Task> + '_> {
-        match self {
-            Todo::Tasks(t) => Box::new(t.iter()),
-            Todo::Chains(c) => Box::new(c.chains.iter().flatten()),
-        }
-    }
+    Tasks(Tasks, KeySet),
+    Chains(Vec<Vec<Task>>),
 }
 
 /// The keys of the lines of `out` that are answers but not plans (`timeout`, `infeasible`):
 /// where an earlier run's ladders stopped.
-fn unsolved_keys(out: &std::path::Path) -> Result<FxHashSet<String>, EngineError> {
-    Ok(read_results(out)?
-        .into_iter()
-        .filter(|r| !matches!(r.status, Status::Solved | Status::Error))
-        .filter_map(|r| r.key)
-        .collect())
+fn unsolved_keys(out: &std::path::Path) -> Result<KeySet, EngineError> {
+    let mut keys = KeySet::default();
+    for r in read_results(out)? {
+        if let Some(k) = r
+            .key
+            .filter(|_| !matches!(r.status, Status::Solved | Status::Error))
+        {
+            keys.insert(&k);
+        }
+    }
+    Ok(keys)
 }

@@ -133,6 +133,49 @@ pub fn read_results(path: impl AsRef<Path>) -> Result<Vec<SolveResult>, EngineEr
     Ok(results)
 }
 
+/// A set of result keys, each held as its 128-bit digest (FNV-1a): 16 bytes a key however
+/// long the key, so the keys `--resume` reads from a results file of millions of lines stay
+/// a small fraction of what the lines held. Two keys share a digest with odds of about
+/// n²/2¹²⁹ for n keys: nil for any file that fits a disk.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct KeySet(FxHashSet<u128>);
+
+impl KeySet {
+    fn digest(key: &str) -> u128 {
+        let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+        for &b in key.as_bytes() {
+            h ^= b as u128;
+            h = h.wrapping_mul(0x0000_0000_0100_0000_0000_0000_0000_013b);
+        }
+        h
+    }
+
+    /// Adds `key`; whether it was new.
+    pub(crate) fn insert(&mut self, key: &str) -> bool {
+        self.0.insert(Self::digest(key))
+    }
+
+    /// Removes `key`; whether it was there.
+    pub(crate) fn remove(&mut self, key: &str) -> bool {
+        self.0.remove(&Self::digest(key))
+    }
+
+    /// Whether `key` is in the set.
+    pub(crate) fn contains(&self, key: &str) -> bool {
+        self.0.contains(&Self::digest(key))
+    }
+
+    /// How many keys.
+    pub(crate) fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether there is none.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
 /// The key `--resume` matches a line by.
 pub(crate) fn line_key(r: &SolveResult) -> Option<&str> {
     r.key.as_deref()
@@ -170,9 +213,9 @@ pub(crate) struct Opened {
     /// The writer.
     pub writer: ResultWriter,
     /// Keys with an answer (any line but an error line).
-    pub done: FxHashSet<String>,
+    pub done: KeySet,
     /// Keys whose only lines are error lines: `--resume` redoes them.
-    pub errors: FxHashSet<String>,
+    pub errors: KeySet,
     /// Whether a torn last line was cut off.
     pub torn: bool,
 }
@@ -238,7 +281,7 @@ pub(crate) fn open_output(path: &Path, resume: bool, wait: bool) -> Result<Opene
         open: Mutex::new(Open { sink, len }),
         format: ResultFormat::Jsonl,
     };
-    let (mut done, mut errors) = (FxHashSet::default(), FxHashSet::default());
+    let (mut done, mut errors) = (KeySet::default(), KeySet::default());
     if let Some(kind) = kind {
         if resume {
             return Err(EngineError::Io {
@@ -274,11 +317,11 @@ pub(crate) fn open_output(path: &Path, resume: bool, wait: bool) -> Result<Opene
             if let Some(k) = line_key(&r) {
                 if r.status == Status::Error {
                     if !done.contains(k) {
-                        errors.insert(k.to_owned());
+                        errors.insert(k);
                     }
                 } else {
                     errors.remove(k);
-                    done.insert(k.to_owned());
+                    done.insert(k);
                 }
             }
             Ok(())
@@ -344,7 +387,7 @@ impl ResultWriter {
     /// Removes the error lines of `keys` (to be redone) from the file: the other lines are
     /// copied, in order, to a file beside it, which is locked, synced and renamed into place,
     /// so a crash leaves either file whole. Returns how many lines were removed.
-    pub(crate) fn drop_error_lines(&self, keys: &FxHashSet<String>) -> Result<usize, EngineError> {
+    pub(crate) fn drop_error_lines(&self, keys: &KeySet) -> Result<usize, EngineError> {
         let path = &self.path;
         let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
         let tmp = tempfile_in(dir.unwrap_or(Path::new(".")), path)?;

@@ -68,14 +68,12 @@ fn error_lines_are_not_done_and_are_removed_when_redone() {
     .concat();
     std::fs::write(&path, &text).unwrap();
     let o = open_output(&path, true, false).unwrap();
-    let mut done: Vec<&String> = o.done.iter().collect();
-    done.sort();
-    assert_eq!(done, ["a", "c"]);
-    let mut errors: Vec<&String> = o.errors.iter().collect();
-    errors.sort();
-    assert_eq!(errors, ["b", "d"]);
+    assert_eq!((o.done.len(), o.errors.len()), (2, 2));
+    assert!(o.done.contains("a") && o.done.contains("c"));
+    assert!(o.errors.contains("b") && o.errors.contains("d") && !o.errors.contains("a"));
     // Redo `b` only (`d` belongs to no task of this run): its line goes, the rest stay.
-    let redo: FxHashSet<String> = ["b".to_string()].into_iter().collect();
+    let mut redo = KeySet::default();
+    redo.insert("b");
     assert_eq!(o.writer.drop_error_lines(&redo).unwrap(), 1);
     let mut redone = SolveResult::new("b", "seq", 1);
     redone.key = Some("b".into());
