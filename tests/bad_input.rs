@@ -1,20 +1,8 @@
 //! Bad input, as a table: every case gets one clear message naming the file and the line or
 //! field, and a non-zero exit — never a panic.
 
-use std::path::Path;
-use std::process::Command;
-
-fn marrt(args: &[&str], dir: &Path) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli::{Marrt, marrt_in, result_lines};
 
 const MAP_4X3: &str = r#"["....", ".@..", "...."]"#;
 
@@ -168,7 +156,7 @@ fn every_bad_instance_file_is_named_and_explained() {
     let dir = tempfile::tempdir().unwrap();
     for (case, content, want) in cases {
         std::fs::write(dir.path().join("bad.json"), &content).unwrap();
-        let (code, err) = marrt(
+        let (code, _, err) = marrt_in(
             &[
                 "solve",
                 "bad.json",
@@ -179,7 +167,7 @@ fn every_bad_instance_file_is_named_and_explained() {
         );
         // Loading happens before solving: an unknown algorithm would be reported first, so
         // check the instance through `validate`, which needs no solver.
-        let (vcode, verr) = marrt(&["validate", "bad.json", "bad.json"], dir.path());
+        let (vcode, _, verr) = marrt_in(&["validate", "bad.json", "bad.json"], dir.path());
         for (c, e) in [(code, &err), (vcode, &verr)] {
             assert!(c != 0 && c != 101, "{case}: exit {c}, stderr {e}");
             assert!(!e.contains("panicked"), "{case}: {e}");
@@ -228,11 +216,11 @@ fn bad_moving_ai_inputs_are_named() {
     for (extra, want) in cases {
         let mut args = vec!["validate", "r.jsonl", "--map", "m.map"];
         args.extend(extra);
-        let (code, err) = marrt(&args, p);
+        let (code, _, err) = marrt_in(&args, p);
         assert!(code != 0 && code != 101, "{want}: exit {code}");
         assert!(err.contains(want), "expected {want:?} in {err:?}");
     }
-    let (code, err) = marrt(
+    let (code, _, err) = marrt_in(
         &[
             "validate", "r.jsonl", "--map", "nope.map", "--scen", "s.scen", "--agents", "1",
         ],
@@ -300,7 +288,7 @@ fn bad_flags_are_usage_errors() {
             "no instance files (.json, or .scen with --agents) found in empty",
         ),
     ] {
-        let (code, err) = marrt(&args, p);
+        let (code, _, err) = marrt_in(&args, p);
         assert!(code != 0 && code != 101, "{args:?}: exit {code}");
         assert!(err.contains(want), "{args:?}: expected {want:?} in {err:?}");
     }
@@ -312,28 +300,20 @@ fn solve_prints_the_good_instances_and_names_the_missing_one() {
     let p = dir.path();
     let good = instance(MAP_4X3, r#"[{"start": [0, 0], "goal": [3, 2]}]"#, "");
     std::fs::write(p.join("good.json"), good).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args([
+    let (code, stdout, stderr) = marrt_in(
+        &[
             "solve",
             "good.json",
             "missing.json",
             "good.json",
             "-a",
             "pp",
-        ])
-        .current_dir(p)
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
+        ],
+        p,
     );
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("missing.json: cannot read"), "{stderr}");
-    let lines: Vec<marrt::SolveResult> = stdout
-        .lines()
-        .map(|l| marrt::SolveResult::from_json_line(l).unwrap())
-        .collect();
+    let lines = result_lines(&stdout);
     assert_eq!(lines.len(), 2, "{stdout}");
     for r in lines {
         assert_eq!((r.name.as_str(), r.status), ("good", marrt::Status::Solved));
@@ -349,27 +329,8 @@ fn stream_skips_blank_lines_and_explains_garbage() {
         r#", "separation": 1e9"#,
     );
     let input = format!("\n{good}\n   \n\r\nnonsense\n{huge}\n{good}\n\n");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(["stream", "-a", "pp"])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let lines: Vec<marrt::SolveResult> = stdout
-        .lines()
-        .map(|l| marrt::SolveResult::from_json_line(l).unwrap())
-        .collect();
+    let (_, stdout, stderr) = Marrt::new(&["stream", "-a", "pp"]).stdin(input).run();
+    let lines = result_lines(&stdout);
     let status: Vec<marrt::Status> = lines.iter().map(|r| r.status).collect();
     use marrt::Status::{Error, Solved};
     assert_eq!(status, [Solved, Error, Error, Solved], "{stdout}");

@@ -4,26 +4,16 @@
 //! `data/movingai-download/` is a copy of the download's layout with two maps: `mapf-map/`
 //! holding the `.map` files beside `scen-random/` holding one scenario per map.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use marrt::{SolveResult, Status};
+use std::path::{Path, PathBuf};
 
-const BIN: &str = env!("CARGO_BIN_EXE_marrt");
+mod common;
+use common::cli::{Marrt, marrt};
+
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn download() -> PathBuf {
     Path::new(ROOT).join("data/movingai-download")
-}
-
-/// Runs the binary; returns (exit code, stdout, stderr).
-fn marrt(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(BIN).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
 }
 
 fn path(p: &Path) -> &str {
@@ -471,17 +461,11 @@ fn solve_and_stream_print_csv_too() {
         ("swap", "solved")
     );
     let line = std::fs::read_to_string(&swap).unwrap().replace('\n', " ");
-    let mut child = Command::new(BIN)
-        .args(["stream", "-a", "pp", "--format", "csv"])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    writeln!(child.stdin.take().unwrap(), "{line}\n{line}").unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success());
-    let rows = csv_records(&String::from_utf8(out.stdout).unwrap());
+    let (code, out, err) = Marrt::new(&["stream", "-a", "pp", "--format", "csv"])
+        .stdin(format!("{line}\n{line}\n"))
+        .run();
+    assert_eq!(code, 0, "{err}");
+    let rows = csv_records(&out);
     assert_eq!(rows.len(), 2);
     assert!(rows.iter().all(|r| r["status"] == "solved"));
 }
@@ -638,28 +622,18 @@ fn classic_is_separation_half_and_sum_of_costs() {
 #[test]
 fn solve_reads_an_instance_from_standard_input() {
     let swap = Path::new(ROOT).join("data/examples/swap.json");
-    let out = Command::new(BIN)
-        .args(["solve", "-", "-a", "cbs"])
-        .stdin(std::fs::File::open(&swap).unwrap())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let r = SolveResult::from_json_line(String::from_utf8(out.stdout).unwrap().trim()).unwrap();
+    let (code, out, err) = Marrt::new(&["solve", "-", "-a", "cbs"])
+        .stdin(std::fs::read(&swap).unwrap())
+        .run();
+    assert_eq!(code, 0, "{err}");
+    let r = SolveResult::from_json_line(out.trim()).unwrap();
     assert_eq!((r.name.as_str(), r.status), ("swap", Status::Solved));
     let inst = marrt::load_instance(&swap, None).unwrap();
     marrt::validate_coords(&inst, r.paths.as_ref().unwrap()).unwrap();
     // Bad input on stdin is named as such.
-    let out = Command::new(BIN)
-        .args(["solve", "-"])
-        .stdin(std::process::Stdio::null())
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("<stdin>"));
+    let (code, _, err) = marrt(&["solve", "-"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("<stdin>"), "{err}");
 }
 
 #[test]

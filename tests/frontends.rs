@@ -12,7 +12,9 @@ use marrt::generate::SetSpec;
 use marrt::{SolveResult, Status};
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_marrt");
+mod common;
+use common::cli::{BIN, Marrt, result_lines};
+
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn marrt(args: &[&str]) -> Command {
@@ -22,31 +24,8 @@ fn marrt(args: &[&str]) -> Command {
 }
 
 /// Runs to completion, feeding `stdin`; returns (exit code, stdout, stderr).
-fn run(mut cmd: Command, stdin: &str) -> (i32, String, String) {
-    let mut child = cmd
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let text = stdin.to_owned();
-    let feeder = std::thread::spawn(move || {
-        let _ = input.write_all(text.as_bytes());
-    });
-    let out = child.wait_with_output().unwrap();
-    feeder.join().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn parse_lines(text: &str) -> Vec<SolveResult> {
-    text.lines()
-        .map(|l| SolveResult::from_json_line(l).unwrap_or_else(|e| panic!("{e}: {l}")))
-        .collect()
+fn run(cmd: Command, stdin: &str) -> (i32, String, String) {
+    Marrt::from_command(cmd).stdin(stdin).run()
 }
 
 /// The paper generator's small instances as JSON lines.
@@ -142,7 +121,7 @@ fn stream_of_200_lines_with_5_bad_answers_each_in_order() {
     // The stream went on past every bad line; its exit says there were some.
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("5 of them errors"), "{err}");
-    let results = parse_lines(&out);
+    let results = result_lines(&out);
     assert_eq!(results.len(), 200);
     for (i, r) in results.iter().enumerate() {
         match bad.get(&i) {
@@ -187,7 +166,7 @@ fn stream_echoes_ids_and_applies_line_overrides() {
     let (code, out, err) = run(marrt(&["stream", "-a", "seq", "--seed", "2"]), &input);
     // The unknown algorithm's line is an error line: the stream goes on, and exits 1.
     assert_eq!(code, 1, "{err}");
-    let r = parse_lines(&out);
+    let r = result_lines(&out);
     assert_eq!(r.len(), 4);
     assert_eq!(r[0].id, Some(Value::from("a-1")));
     assert_eq!((r[0].status, r[0].seed), (Status::Solved, 2));
@@ -260,7 +239,7 @@ fn solve_prints_in_argument_order_with_any_threads() {
         cmd.args(&files);
         let (code, out, err) = run(cmd, "");
         assert_eq!(code, 0, "{err}");
-        let r = parse_lines(&out);
+        let r = result_lines(&out);
         let names: Vec<String> = r.iter().map(|r| r.name.clone()).collect();
         let want: Vec<String> = files
             .iter()
@@ -383,7 +362,7 @@ fn a_batch_killed_half_way_and_resumed_has_each_result_once() {
     assert!(err.contains("already done"), "{err}");
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.ends_with('\n'));
-    let after = parse_lines(&text); // Every line parses: the torn one is gone.
+    let after = result_lines(&text); // Every line parses: the torn one is gone.
     let keys = by_key(&after); // Panics on a duplicate.
     assert_eq!(keys.len(), total);
     for r in &after {

@@ -5,21 +5,10 @@
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-const SWAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");
+mod common;
+use common::cli::marrt_in;
 
-fn marrt(args: &[&str], dir: &Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+const SWAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");
 
 #[test]
 fn a_bare_time_limit_above_an_hour_is_warned_about_naming_seconds() {
@@ -36,7 +25,7 @@ fn a_bare_time_limit_above_an_hour_is_warned_about_naming_seconds() {
             limit,
         ]
     };
-    let (code, out, err) = marrt(&args("5000"), dir.path());
+    let (code, out, err) = marrt_in(&args("5000"), dir.path());
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("\"time_limit_ms\":5000000.0"), "{out}");
     assert!(
@@ -44,7 +33,7 @@ fn a_bare_time_limit_above_an_hour_is_warned_about_naming_seconds() {
         "{err}"
     );
     for quiet in ["3600", "5000s", "5000ms"] {
-        let (code, _, err) = marrt(&args(quiet), dir.path());
+        let (code, _, err) = marrt_in(&args(quiet), dir.path());
         assert_eq!(code, 0, "{err}");
         assert!(!err.contains("warning"), "{quiet}: {err}");
     }
@@ -53,7 +42,7 @@ fn a_bare_time_limit_above_an_hour_is_warned_about_naming_seconds() {
 #[test]
 fn a_restart_count_beyond_memory_is_refused_before_anything_is_allocated() {
     let dir = tempfile::tempdir().unwrap();
-    let (code, out, err) = marrt(
+    let (code, out, err) = marrt_in(
         &["solve", SWAP, "-a", "marrt", "--restarts", "1000000000"],
         dir.path(),
     );
@@ -172,7 +161,7 @@ fn input_files_above_the_size_cap_or_not_regular_are_refused_naming_them() {
         p.join("ok.json"),
     )
     .unwrap();
-    let (code, out, err) = marrt(&["solve", "big.json", "ok.json", "-a", "seq"], p);
+    let (code, out, err) = marrt_in(&["solve", "big.json", "ok.json", "-a", "seq"], p);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("big.json") && err.contains("MAX_FILE_BYTES"),
@@ -188,13 +177,13 @@ fn input_files_above_the_size_cap_or_not_regular_are_refused_naming_them() {
     let args = [
         "solve", "--map", "big.map", "--scen", "s.scen", "--agents", "1",
     ];
-    let (code, _, err) = marrt(&args, p);
+    let (code, _, err) = marrt_in(&args, p);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("big.map") && err.contains("MAX_FILE_BYTES"),
         "{err}"
     );
-    let (code, _, err) = marrt(&["solve", ".", "-a", "seq"], p);
+    let (code, _, err) = marrt_in(&["solve", ".", "-a", "seq"], p);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("not a regular file (it is a directory)"),

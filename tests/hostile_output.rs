@@ -7,22 +7,13 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
+mod common;
+use common::cli::Marrt;
+
 const SWAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");
 
 fn marrt(args: &[&str], dir: &Path, stdout: Stdio) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(stdout)
-        .stderr(Stdio::piped())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    Marrt::new(args).dir(dir).stdout(stdout).run()
 }
 
 /// A directory holding `inst/swap.json`.

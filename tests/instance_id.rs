@@ -2,20 +2,8 @@
 //! carry — is echoed in its result line by `solve` and `batch`; any other unknown field is
 //! still an error.
 
-use std::process::Command;
-
-fn marrt(args: &[&str], dir: &std::path::Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli::marrt_in;
 
 const INSTANCE: &str = r#"{"id": {"job": 7, "tag": "a"}, "map": ["...", "..."],
   "agents": [{"start": [0, 0], "goal": [2, 1]}]}"#;
@@ -28,13 +16,13 @@ fn solve_and_batch_echo_a_files_id() {
     std::fs::write(p.join("set/a.json"), INSTANCE).unwrap();
     let want = serde_json::json!({"job": 7, "tag": "a"});
 
-    let (code, out, err) = marrt(&["solve", "set/a.json", "-a", "pp"], p);
+    let (code, out, err) = marrt_in(&["solve", "set/a.json", "-a", "pp"], p);
     assert_eq!(code, 0, "{err}");
     let r: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert_eq!(r["id"], want);
     assert_eq!(r["status"], "solved");
 
-    let (code, _, err) = marrt(
+    let (code, _, err) = marrt_in(
         &[
             "batch",
             "set",
@@ -58,10 +46,10 @@ fn solve_and_batch_echo_a_files_id() {
         INSTANCE.replace(r#""id": {"job": 7, "tag": "a"}, "#, ""),
     )
     .unwrap();
-    let (_, out, _) = marrt(&["solve", "b.json", "-a", "pp"], p);
+    let (_, out, _) = marrt_in(&["solve", "b.json", "-a", "pp"], p);
     assert!(!out.contains("\"id\""), "{out}");
     std::fs::write(p.join("c.json"), INSTANCE.replace("\"id\"", "\"ident\"")).unwrap();
-    let (code, _, err) = marrt(&["solve", "c.json", "-a", "pp"], p);
+    let (code, _, err) = marrt_in(&["solve", "c.json", "-a", "pp"], p);
     assert_eq!(code, 1);
     assert!(err.contains("c.json: ident: unknown field"), "{err}");
 }

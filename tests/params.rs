@@ -4,12 +4,13 @@
 //! is one message and exit 2, with no result line and no output file; on a stream line it is
 //! that line's error line, and the stream goes on.
 
-use std::io::Write;
 use std::path::Path;
-use std::process::{Command, Stdio};
 
 use marrt::solver::{ParamKind, SettingsBuilder};
 use marrt::{SolveResult, Status};
+
+mod common;
+use common::cli::Marrt;
 
 const SWAP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");
 
@@ -102,22 +103,7 @@ fn a_refused_value_names_the_parameter_the_value_and_what_it_accepts() {
 }
 
 fn marrt(args: &[&str], dir: &Path, stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // A command that refuses its arguments exits without reading: a closed pipe is fine.
-    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    Marrt::new(args).dir(dir).stdin(stdin).run()
 }
 
 /// A directory holding `inst/swap.json`.

@@ -3,24 +3,13 @@
 //! the same scenarios) validated and placed beside marrt's rows.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+mod common;
+use common::cli::marrt_in;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data");
 const MAPS: [&str; 2] = ["empty-8-8", "random-32-32-10"];
 const RUNGS: [usize; 3] = [10, 20, 30];
-
-fn marrt(args: &[&str], dir: &Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 /// marrt's ladder on both maps' first random scenario: lacam at the classic rule, under an
 /// iteration cap so every machine writes the same plans.
@@ -31,7 +20,7 @@ fn ladder(dir: &Path, separation: &str) -> PathBuf {
             let m = format!("{DATA}/movingai/{map}/{map}.map");
             let s = format!("{DATA}/movingai/{map}/{map}-random-1.scen");
             let k = k.to_string();
-            let (code, out, err) = marrt(
+            let (code, out, err) = marrt_in(
                 &[
                     "solve",
                     "--map",
@@ -78,7 +67,7 @@ fn report(dir: &Path, inputs: &[String], extra: &[&str]) -> (i32, String, String
     }
     args.extend_from_slice(extra);
     args.extend(inputs.iter().map(String::as_str));
-    marrt(&args, dir)
+    marrt_in(&args, dir)
 }
 
 /// The row of `map` at `agents` in a Markdown table.
@@ -283,7 +272,7 @@ fn files_side_by_side_are_series_and_paper_results_keep_the_paper_tables() {
     );
     // A paper-style instance file's results: the paper's report, and its CSV per algorithm.
     let swap = format!("{DATA}/examples/swap.json");
-    let (code, line, err) = marrt(&["solve", &swap, "-a", "cbs"], dir);
+    let (code, line, err) = marrt_in(&["solve", &swap, "-a", "cbs"], dir);
     assert_eq!(code, 0, "{err}");
     std::fs::write(dir.join("swap.jsonl"), line).unwrap();
     let (code, out, err) = report(

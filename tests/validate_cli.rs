@@ -3,6 +3,9 @@
 use std::path::Path;
 use std::process::Command;
 
+mod common;
+use common::cli::Marrt;
+
 const INSTANCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/examples/swap.json");
 
 fn validate(lines: &[String]) -> (i32, String) {
@@ -222,26 +225,7 @@ const SCEN: &str = concat!(
 
 /// Runs the binary with `stdin`; exit code, stdout and stderr.
 fn marrt(args: &[&str], stdin: &str) -> (i32, String, String) {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
-        .args(args)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    Marrt::new(args).stdin(stdin).run()
 }
 
 /// A plan lacam finds at separation 0.5 on 40 agents of a Moving AI scenario (an iteration

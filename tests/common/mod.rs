@@ -3,6 +3,8 @@
 #![allow(dead_code)]
 
 pub mod bundled;
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod oracle;
 
 use std::sync::Arc;
