@@ -17,11 +17,13 @@ fn cbs_proves_the_optimum_that_ja_proves() {
             max_nodes: Some(2_000_000),
             ..Settings::default()
         };
-        let ja = solve_by_name(&p, "ja", &s(2000)).unwrap();
+        // The node cap bounds the work; the wall-clock limit is only a backstop, so a loaded
+        // machine makes these solves slower, never their answers different.
+        let ja = solve_by_name(&p, "ja", &s(60_000)).unwrap();
         match ja.status {
             Status::Solved => {
                 assert!(ja.optimal, "{}", ja.name);
-                let cbs = solve_by_name(&p, "cbs", &s(2000)).unwrap();
+                let cbs = solve_by_name(&p, "cbs", &s(60_000)).unwrap();
                 assert_eq!(cbs.status, Status::Solved, "{}: {:?}", cbs.name, cbs.error);
                 assert!(cbs.optimal, "{}: cbs did not prove optimality", cbs.name);
                 assert_eq!(cbs.cost, ja.cost, "{}: cbs and ja disagree", cbs.name);

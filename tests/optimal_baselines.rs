@@ -9,6 +9,11 @@ use marrt::{Instance, Problem, Settings, SolveResult, Status, solve_by_name};
 
 const OPTIMAL: [&str; 4] = ["ja", "od", "odid", "oa"];
 
+/// The wall-clock limit of every solve here: only a backstop. The node cap bounds the work,
+/// so a loaded machine makes a solve slower, never its answer different (at a 2 s limit a
+/// busy box turned proofs into timeouts).
+const BACKSTOP_MS: u64 = 60_000;
+
 fn settings(ms: u64) -> Settings {
     Settings {
         time_limit: Duration::from_millis(ms),
@@ -97,7 +102,7 @@ fn all_four_prove_the_same_optimum_on_small_instances() {
     for inst in &instances {
         let oracle = oracle_sized(inst);
         checked += oracle as usize;
-        let (v, results) = verdict_and_results(inst, oracle, 2000);
+        let (v, results) = verdict_and_results(inst, oracle, BACKSTOP_MS);
         match v {
             Verdict::Optimal(_) => optimal += 1,
             Verdict::Infeasible => infeasible += 1,
@@ -163,7 +168,7 @@ fn cramped_instances_are_proved_infeasible_by_exhaustion() {
             continue;
         };
         let trivial = Problem::new(inst.clone()).is_trivially_infeasible();
-        match verdict(&inst, true, 2000) {
+        match verdict(&inst, true, BACKSTOP_MS) {
             Verdict::Infeasible if !trivial => hard_infeasible += 1,
             Verdict::Optimal(_) => optimal += 1,
             Verdict::Infeasible => {}
