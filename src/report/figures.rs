@@ -39,6 +39,25 @@ pub(super) fn font(size: u32) -> TextStyle<'static> {
     ("sans-serif", size).into_font().color(&BLACK)
 }
 
+/// Draws the series' legend in the figures' one style at `position`; `area` widens the
+/// space a legend entry's sample takes (plotters' default otherwise).
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    area: Option<u32>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut labels = chart.configure_series_labels();
+    labels
+        .position(position)
+        .label_font(font(15))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK.mix(0.4));
+    if let Some(area) = area {
+        labels.legend_area_size(area);
+    }
+    labels.draw()
+}
+
 pub(super) fn colour(i: usize) -> RGBColor {
     OKABE_ITO[i % OKABE_ITO.len()]
 }
@@ -157,14 +176,7 @@ fn draw_curve(svg: &mut String, curves: &[Curve], limit: Option<f64>) -> DrawRes
             font(18),
         )))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .legend_area_size(46)
-        .label_font(font(15))
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK.mix(0.4))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight, Some(46))?;
     root.present()?;
     Ok(())
 }
@@ -309,13 +321,7 @@ fn draw_subopt(svg: &mut String, series: &[SuboptSeries], proved: usize) -> Draw
             font(18),
         )))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(font(15))
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK.mix(0.4))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight, None)?;
     root.present()?;
     Ok(())
 }
