@@ -123,16 +123,26 @@ pub fn read_file(path: &Path) -> Result<Vec<u8>, ReadError> {
     if let Some(kind) = refused_kind(&meta) {
         return Err(ReadError::NotAFile(kind));
     }
-    let too_large = |what: String| LimitError {
-        name: "MAX_FILE_BYTES",
-        limit: bytes(MAX_FILE_BYTES),
-        what,
-    };
     if meta.len() > MAX_FILE_BYTES {
         return Err(too_large(format!("the file's {}", bytes(meta.len()))).into());
     }
-    let mut out = Vec::with_capacity(meta.len() as usize);
-    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut out)?;
+    read_bounded(file, meta.len())
+}
+
+fn too_large(what: String) -> LimitError {
+    LimitError {
+        name: "MAX_FILE_BYTES",
+        limit: bytes(MAX_FILE_BYTES),
+        what,
+    }
+}
+
+/// Reads `input` to its end, at most [`MAX_FILE_BYTES`] (standard input, a pipe): refused as
+/// soon as it passes the cap, so an input without end (`< /dev/zero`) is not held. `expected`
+/// is the size to reserve, when known.
+pub fn read_bounded(input: impl Read, expected: u64) -> Result<Vec<u8>, ReadError> {
+    let mut out = Vec::with_capacity(expected.min(MAX_FILE_BYTES) as usize);
+    input.take(MAX_FILE_BYTES + 1).read_to_end(&mut out)?;
     if out.len() as u64 > MAX_FILE_BYTES {
         return Err(too_large("the input".into()).into());
     }
@@ -141,12 +151,35 @@ pub fn read_file(path: &Path) -> Result<Vec<u8>, ReadError> {
 
 /// [`read_file`] as UTF-8 text.
 pub fn read_text(path: &Path) -> Result<String, ReadError> {
-    String::from_utf8(read_file(path)?).map_err(|e| {
+    utf8(read_file(path)?)
+}
+
+/// [`read_bounded`] as UTF-8 text.
+pub fn read_text_from(input: impl Read) -> Result<String, ReadError> {
+    utf8(read_bounded(input, 0)?)
+}
+
+fn utf8(bytes: Vec<u8>) -> Result<String, ReadError> {
+    String::from_utf8(bytes).map_err(|e| {
         ReadError::Io(std::io::Error::new(
             std::io::ErrorKind::InvalidData,
             format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         ))
     })
+}
+
+/// The buffered bytes of `input` (filling the buffer when it is empty; empty at end of
+/// input), retrying a read a signal interrupted: the one place the line readers fill.
+fn fill<R: std::io::BufRead>(input: &mut R) -> std::io::Result<&[u8]> {
+    loop {
+        match input.fill_buf() {
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+            Ok(_) => break,
+        }
+    }
+    // Filled: this call returns the buffer without reading.
+    input.fill_buf()
 }
 
 /// Whether `path` is a regular file (symlinks followed): what a reader that must see the end
@@ -180,11 +213,7 @@ pub fn read_line_bounded<R: std::io::BufRead>(
 ) -> std::io::Result<Option<(BoundedLine, bool)>> {
     let mut line = Vec::new();
     loop {
-        let buf = match input.fill_buf() {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
+        let buf = fill(input)?;
         if buf.is_empty() {
             return Ok((!line.is_empty()).then_some((BoundedLine::Line(line), false)));
         }
@@ -211,11 +240,7 @@ pub fn read_line_bounded<R: std::io::BufRead>(
 pub fn skip_line<R: std::io::BufRead>(input: &mut R) -> std::io::Result<(u64, bool)> {
     let mut dropped = 0u64;
     loop {
-        let buf = match input.fill_buf() {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
+        let buf = fill(input)?;
         if buf.is_empty() {
             return Ok((dropped, false));
         }

@@ -255,3 +255,163 @@ fn a_deadline_during_the_set_up_ends_the_solve_before_the_solver_runs() {
     // Not one table was grown past its first chunk.
     assert!((0..50).all(|i| !problem.has_distance(i) || !problem.distance(i).is_complete()));
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn standard_input_without_end_is_refused_at_the_file_cap() {
+    // `solve -` (an instance on stdin) and `validate INSTANCE -` (results on stdin) read
+    // standard input whole: at most MAX_FILE_BYTES of it, refused beyond (they read
+    // /dev/zero until memory ran out).
+    for args in [vec!["solve", "-", "-a", "seq"], vec!["validate", SWAP, "-"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_marrt"))
+            .args(&args)
+            .stdin(Stdio::from(std::fs::File::open("/dev/zero").unwrap()))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(
+            err.contains("MAX_FILE_BYTES")
+                && (err.contains("standard input") || err.contains("<stdin>")),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+/// An open `side`×`side` Moving AI map and a one-agent scenario on it, in `dir`.
+fn open_map(dir: &Path, side: usize) -> std::path::PathBuf {
+    let row = ".".repeat(side) + "\n";
+    let map = format!(
+        "type octile\nheight {side}\nwidth {side}\nmap\n{}",
+        row.repeat(side)
+    );
+    std::fs::write(dir.join("open.map"), map).unwrap();
+    let far = side - 1;
+    let scen = format!(
+        "version 1\n0\topen.map\t{side}\t{side}\t0\t0\t{far}\t{far}\t{}\n",
+        2 * far
+    );
+    let path = dir.join("open.scen");
+    std::fs::write(&path, scen).unwrap();
+    path
+}
+
+/// Starts `cmd`, sends SIGTERM after `after`, and returns the exit code and the time from the
+/// signal to the exit.
+#[cfg(target_os = "linux")]
+fn terminate_after(mut cmd: Command, after: std::time::Duration) -> (i32, std::time::Duration) {
+    let mut child = cmd
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    let sent = std::time::Instant::now();
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    (status.code().unwrap_or(-1), sent.elapsed())
+}
+
+/// Loading a scenario's map polls its halt while the map is read and its tables built, and a
+/// load so stopped is not kept: the next task sharing the source loads it under its own.
+#[test]
+fn a_halted_load_stops_within_a_chunk_of_rows_and_is_not_kept() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let dir = tempfile::tempdir().unwrap();
+    let scen = open_map(dir.path(), 1024);
+    let source = marrt::engine::Source::scenario(None, &scen, 1, None);
+    let polls = AtomicUsize::new(0);
+    // Stops at the fifth poll: 1024 rows polled every 64 rows is 16 polls a pass over the map.
+    let stop = || polls.fetch_add(1, Ordering::Relaxed) + 1 >= 5;
+    let halted = source
+        .problem_until(marrt::model::Halt::new(&stop))
+        .unwrap();
+    assert!(halted.is_none());
+    assert_eq!(polls.load(Ordering::Relaxed), 5);
+    let problem = source.problem().unwrap();
+    assert_eq!(problem.grid().len(), 1024 * 1024);
+    assert_eq!(problem.num_agents(), 1);
+}
+
+/// A time limit that ends while a 4096×4096 map is still loading is a `timeout` line on time
+/// (the load took the whole limit and more: 2.9 s of a 2 s limit), and SIGTERM during the load
+/// ends the run within a tick, not after the load.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_deadline_or_a_signal_during_the_load_of_a_huge_map_ends_it_on_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let scen = open_map(dir.path(), 4096);
+    let scen = scen.to_str().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let out = out.to_str().unwrap();
+    let run = |limit: &str| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_marrt"));
+        cmd.args([
+            "batch",
+            scen,
+            "--agents",
+            "1",
+            "-a",
+            "lacam",
+            "--threads",
+            "1",
+            "--progress",
+            "off",
+            "--time-limit",
+            limit,
+            "--out",
+            out,
+        ]);
+        cmd
+    };
+    let done = run("5ms").output().unwrap();
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    let lines = common::cli::result_file(Path::new(out));
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines[0].status, marrt::Status::Timeout);
+    // Stopped in the load: the instance was never built, so the line cannot name its size.
+    assert_eq!(lines[0].num_agents, None);
+    assert!(lines[0].time_ms < 500.0, "{}", lines[0].time_ms);
+    std::fs::remove_file(out).unwrap();
+    let (code, waited) = terminate_after(run("60s"), std::time::Duration::from_millis(150));
+    assert_eq!(code, 143, "the exit code of a run SIGTERM ended");
+    assert!(
+        waited < std::time::Duration::from_secs(1),
+        "{waited:?} from SIGTERM to exit"
+    );
+    assert!(common::cli::result_file(Path::new(out)).is_empty());
+}
+
+/// SIGTERM while `batch` is still looking for instance files ends it within a tick: here a
+/// scan of 400 directories named three hundred times (each name walked anew), seconds
+/// of walking, ends with the signal's exit code and a message saying nothing was solved.
+#[cfg(target_os = "linux")]
+#[test]
+fn sigterm_during_a_long_directory_scan_ends_it_promptly() {
+    let dir = tempfile::tempdir().unwrap();
+    let tree = dir.path().join("tree");
+    for i in 0..400 {
+        std::fs::create_dir_all(tree.join(format!("d{}/e{i}", i % 10))).unwrap();
+    }
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_marrt"));
+    cmd.current_dir(dir.path())
+        .args(["batch", "-a", "seq", "--out", "r.jsonl"]);
+    cmd.args(std::iter::repeat_n("tree", 300));
+    let started = std::time::Instant::now();
+    let (code, waited) = terminate_after(cmd, std::time::Duration::from_millis(300));
+    assert_eq!(code, 143, "the exit code of a run SIGTERM ended");
+    assert!(
+        waited < std::time::Duration::from_millis(900),
+        "{waited:?} from SIGTERM to exit"
+    );
+    assert!(started.elapsed() > std::time::Duration::from_millis(300));
+    assert!(!dir.path().join("r.jsonl").exists(), "nothing was solved");
+}

@@ -110,9 +110,8 @@ pub fn load_instance_file(
         return marrt::format::load_instance_with_id(path, separation);
     }
     let source = "<stdin>".to_owned();
-    let mut text = String::new();
-    std::io::Read::read_to_string(&mut std::io::stdin().lock(), &mut text)
-        .map_err(|e| FormatError::whole(&source, format!("cannot read: {e}")))?;
+    let text = marrt::limits::read_text_from(std::io::stdin().lock())
+        .map_err(|e| FormatError::whole(&source, e.to_string()))?;
     let opts = marrt::format::ReadOptions {
         source: source.clone(),
         base_dir: Some(PathBuf::new()),

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use anyhow::bail;
 use clap::Args;
 
+use super::args::load_instance_file;
 use marrt::format::claim::{CheckOptions, Claim, Verdict, judge};
 use marrt::format::{FormatError, Status, parse_plan_text};
 use marrt::{Instance, Objective};
@@ -68,13 +69,13 @@ fn load_instances(args: &ValidateArgs) -> anyhow::Result<(Instances, PathBuf)> {
         }
         (None, None, None, [inst, results]) if inst.is_dir() => {
             for path in instance_files(inst)? {
-                let i = marrt::load_instance(&path, args.separation)?;
+                let i = load_instance_file(&path, args.separation)?.0;
                 by_name.insert(i.name().to_owned(), i);
             }
             (results.clone(), None)
         }
         (None, None, None, [inst, results]) => {
-            let i = marrt::load_instance(inst, args.separation)?;
+            let i = load_instance_file(inst, args.separation)?.0;
             let name = i.name().to_owned();
             by_name.insert(name.clone(), i);
             (results.clone(), Some(name))
@@ -91,10 +92,16 @@ fn load_instances(args: &ValidateArgs) -> anyhow::Result<(Instances, PathBuf)> {
     ))
 }
 
+/// The `.json` files under `dir`, each directory visited once however many links lead to
+/// it (a link to a parent would otherwise be followed without end).
 fn instance_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
+    let mut seen = std::collections::HashSet::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
+        if !seen.insert(std::fs::canonicalize(&d)?) {
+            continue;
+        }
         for e in std::fs::read_dir(&d)
             .map_err(|e| FormatError::whole(d.display().to_string(), e.to_string()))?
         {
@@ -253,14 +260,13 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         proves_optimality,
     };
     let (file, text) = if results.as_os_str() == "-" {
-        let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin().lock(), &mut text)
-            .map_err(|e| FormatError::whole("standard input", format!("cannot read: {e}")))?;
+        let text = marrt::limits::read_text_from(std::io::stdin().lock())
+            .map_err(|e| FormatError::whole("standard input", e.to_string()))?;
         ("standard input".to_owned(), text)
     } else {
         let file = results.display().to_string();
-        let text = std::fs::read_to_string(&results)
-            .map_err(|e| FormatError::whole(&file, format!("cannot read: {e}")))?;
+        let text = marrt::limits::read_text(&results)
+            .map_err(|e| FormatError::whole(&file, e.to_string()))?;
         (file, text)
     };
     let mut tally = Tally::default();

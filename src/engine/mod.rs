@@ -354,9 +354,18 @@ fn solve_task_with_cancel(task: &Task, cancel: Arc<AtomicBool>) -> SolveResult {
     let s = &task.settings;
     // The clock starts before the instance is loaded: loading counts against the limit.
     let start = Instant::now();
-    let mut r = match task.source.problem() {
+    // Loading polls the deadline and the cancel flag: a map that takes longer to read than
+    // the limit is a timeout on time, and a signal does not wait for it.
+    let stop = || cancel.load(Ordering::Relaxed) || start.elapsed() >= s.time_limit;
+    let mut r = match task.source.problem_until(crate::model::Halt::new(&stop)) {
         Err(msg) => SolveResult::error(task.source.fallback_name(), &task.algorithm, s.seed, msg),
-        Ok(problem) => match crate::algorithms::find(&task.algorithm) {
+        Ok(None) => {
+            let mut r = SolveResult::new(task.source.fallback_name(), &task.algorithm, s.seed);
+            r.stats = s.to_stats();
+            r.time_ms = crate::units::millis(start.elapsed());
+            r
+        }
+        Ok(Some(problem)) => match crate::algorithms::find(&task.algorithm) {
             Ok(solver) => crate::solver::solve_from(&problem, solver, s, cancel, start),
             Err(e) => SolveResult::error(
                 problem.instance().name(),

@@ -11,7 +11,7 @@ use std::sync::{Arc, OnceLock};
 
 use super::ladder::AgentLadder;
 use crate::generate::{SetSpec, paper_instance};
-use crate::model::{DEFAULT_SEPARATION, Instance, Problem};
+use crate::model::{DEFAULT_SEPARATION, Halt, Halted, Instance, Problem};
 
 /// A shareable, lazily loaded instance (see the module docs).
 #[derive(Clone)]
@@ -24,6 +24,8 @@ struct Inner {
     name: String,
     loader: Loader,
     problem: OnceLock<Result<Arc<Problem>, String>>,
+    /// Held while the problem is loaded, so that concurrent tasks load it once.
+    loading: parking_lot::Mutex<()>,
     /// An instance file's `id` field, known once the file is loaded; results echo it.
     file_id: OnceLock<Option<serde_json::Value>>,
     /// A scenario's map stem, known once the scenario is read (even if the map is missing).
@@ -103,6 +105,7 @@ impl Source {
             name,
             loader,
             problem: OnceLock::new(),
+            loading: parking_lot::Mutex::new(()),
             file_id: OnceLock::new(),
             map_name: OnceLock::new(),
         }))
@@ -172,6 +175,7 @@ impl Source {
             name: self.0.name.clone(),
             loader,
             problem: OnceLock::new(),
+            loading: parking_lot::Mutex::new(()),
             file_id: OnceLock::new(),
             map_name: OnceLock::new(),
         }))
@@ -256,24 +260,46 @@ impl Source {
     /// The problem, loaded and derived on first call (concurrent callers wait for the one
     /// load); the error is the reader's message, naming the file and what is wrong.
     pub fn problem(&self) -> Result<Arc<Problem>, String> {
-        self.0
-            .problem
-            .get_or_init(|| match &self.0.loader {
-                Loader::Prepared(p) => Ok(p.clone()),
-                _ => self.load().map(|i| Arc::new(Problem::new(i))),
-            })
-            .clone()
+        Ok(self.problem_until(Halt::NEVER)?.expect("never halted"))
     }
 
-    fn load(&self) -> Result<Instance, String> {
+    /// [`Source::problem`], polling `halt` while a map is read and its tables built (seconds
+    /// for a 4096×4096 map): `Ok(None)` when it said stop. A load stopped by one task's
+    /// deadline is not kept: the next task sharing the source loads it under its own.
+    pub fn problem_until(&self, halt: Halt<'_>) -> Result<Option<Arc<Problem>>, String> {
+        if let Some(p) = self.0.problem.get() {
+            return p.clone().map(Some);
+        }
+        // One load at a time: the others wait for it, then find it done (or, when it was
+        // stopped, load under their own halt).
+        let _one = self.0.loading.lock();
+        if let Some(p) = self.0.problem.get() {
+            return p.clone().map(Some);
+        }
+        let loaded = match &self.0.loader {
+            Loader::Prepared(p) => Ok(p.clone()),
+            _ => match self.load(halt) {
+                Ok(Some(i)) => match Problem::new_until(i, halt) {
+                    Ok(p) => Ok(Arc::new(p)),
+                    Err(Halted) => return Ok(None),
+                },
+                Ok(None) => return Ok(None),
+                Err(e) => Err(e),
+            },
+        };
+        self.0.problem.get_or_init(|| loaded).clone().map(Some)
+    }
+
+    /// The instance (`Ok(None)`: `halt` stopped the reading of a scenario's map).
+    fn load(&self, halt: Halt<'_>) -> Result<Option<Instance>, String> {
         match &self.0.loader {
-            Loader::Ready(i) => Ok(i.clone()),
-            Loader::Prepared(p) => Ok(p.instance().clone()),
+            Loader::Ready(i) => Ok(Some(i.clone())),
+            Loader::Prepared(p) => Ok(Some(p.instance().clone())),
             Loader::File { path, separation } => {
                 let (instance, id) = crate::format::load_instance_with_id(path, *separation)
                     .map_err(|e| e.to_string())?;
                 let _ = self.0.file_id.set(id);
-                Ok(instance)
+                Ok(Some(instance))
             }
             Loader::Scenario {
                 map,
@@ -299,11 +325,12 @@ impl Source {
                     ));
                 }
                 let _ = self.0.map_name.set(stem(&map));
-                crate::format::load_scenario(
+                crate::format::movingai::load_scenario_until(
                     &map,
                     scen,
                     *agents,
                     separation.unwrap_or(DEFAULT_SEPARATION),
+                    halt,
                 )
                 .map_err(|e| e.to_string())
             }
@@ -312,7 +339,9 @@ impl Source {
                 size,
                 agents,
                 index,
-            } => paper_instance(*size, *agents, *index, spec).map_err(|e| e.to_string()),
+            } => paper_instance(*size, *agents, *index, spec)
+                .map(Some)
+                .map_err(|e| e.to_string()),
         }
     }
 }
@@ -463,16 +492,20 @@ pub fn sources_in_dir(dir: &Path, key_prefix: &str, opts: &SourceOptions) -> Res
     let meta =
         |p: &Path| std::fs::metadata(p).map_err(|e| format!("{}: cannot read: {e}", p.display()));
     visited.insert(super::file_identity(&meta(dir)?));
+    // Polled at every entry: one directory may hold millions.
+    let interrupted = || match super::interrupted() {
+        Some(sig) => Err(format!(
+            "{}: interrupted (signal {sig}) while looking for instance files",
+            dir.display()
+        )),
+        None => Ok(()),
+    };
     while let Some(d) = stack.pop() {
-        if let Some(sig) = super::interrupted() {
-            return Err(format!(
-                "{}: interrupted (signal {sig}) while looking for instance files",
-                dir.display()
-            ));
-        }
+        interrupted()?;
         let entries = std::fs::read_dir(&d)
             .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?;
         for e in entries {
+            interrupted()?;
             let p = e
                 .map_err(|e| format!("{}: cannot read the directory: {e}", d.display()))?
                 .path();

@@ -96,8 +96,10 @@ pub struct ScaleOutcome {
 
 /// Agents in a scenario file: its lines after the version line.
 fn scenario_size(scen: &Path) -> Result<usize, ExperimentError> {
-    let text =
-        std::fs::read_to_string(scen).map_err(|e| ExperimentError::io(scen, "cannot read", e))?;
+    let text = crate::limits::read_text(scen).map_err(|e| ExperimentError::Io {
+        path: scen.to_path_buf(),
+        message: e.to_string(),
+    })?;
     Ok(text
         .lines()
         .skip(1)

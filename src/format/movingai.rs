@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 use super::error::FormatError;
 use crate::model::grid::MAX_SIDE;
-use crate::model::{Cell, Grid, Instance};
+use crate::model::{Cell, Grid, Halt, Instance};
 
 /// Whether a Moving AI map character is free (`.` `G` `S`), blocked (`@` `O` `T` `W`), or
 /// unknown (`None`).
@@ -34,8 +34,18 @@ pub fn map_char_is_free(c: char) -> Option<bool> {
 /// for error messages. Shared by `.map` files and the instance JSON's `map` array.
 pub(crate) fn grid_from_rows(
     rows: &[&str],
-    mut err: impl FnMut(usize, Option<usize>, String) -> FormatError,
+    err: impl FnMut(usize, Option<usize>, String) -> FormatError,
 ) -> Result<Grid, FormatError> {
+    Ok(grid_from_rows_until(rows, err, Halt::NEVER)?.expect("never halted"))
+}
+
+/// [`grid_from_rows`], polling `halt` as it reads the rows and builds the grid: `Ok(None)`
+/// when it said stop.
+fn grid_from_rows_until(
+    rows: &[&str],
+    mut err: impl FnMut(usize, Option<usize>, String) -> FormatError,
+    halt: Halt<'_>,
+) -> Result<Option<Grid>, FormatError> {
     let Some(first) = rows.first() else {
         return Err(err(0, None, "the map has no rows".into()));
     };
@@ -52,6 +62,9 @@ pub(crate) fn grid_from_rows(
     }
     let mut free = Vec::with_capacity(width * rows.len());
     for (i, row) in rows.iter().enumerate() {
+        if halt.poll_row(i as u32).is_err() {
+            return Ok(None);
+        }
         let n = row.chars().count();
         if n != width {
             return Err(err(
@@ -74,13 +87,26 @@ pub(crate) fn grid_from_rows(
         }
     }
     let w = width as u32;
-    Ok(Grid::new(w, rows.len() as u32, |x, y| {
-        free[(y * w + x) as usize]
-    }))
+    Ok(Grid::build(
+        w,
+        rows.len() as u32,
+        |x, y| free[(y * w + x) as usize],
+        halt,
+    )
+    .ok())
 }
 
 /// Reads a Moving AI `.map` file's text: `type`, `height H`, `width W`, `map`, then H rows.
 pub fn parse_map(text: &str, source: &str) -> Result<Grid, FormatError> {
+    Ok(parse_map_until(text, source, Halt::NEVER)?.expect("never halted"))
+}
+
+/// [`parse_map`], polling `halt` as it goes: `Ok(None)` when it said stop.
+pub fn parse_map_until(
+    text: &str,
+    source: &str,
+    halt: Halt<'_>,
+) -> Result<Option<Grid>, FormatError> {
     let lines: Vec<&str> = text.lines().map(|l| l.trim_end_matches('\r')).collect();
     let mut height = None;
     let mut width = None;
@@ -145,11 +171,18 @@ pub fn parse_map(text: &str, source: &str) -> Result<Grid, FormatError> {
             ),
         ));
     }
-    let grid = grid_from_rows(&rows, |r, c, m| FormatError {
-        input: source.to_owned(),
-        location: crate::format::error::Location::Line(first_row + r + 1, c.map(|c| c + 1)),
-        message: m,
-    })?;
+    let grid = grid_from_rows_until(
+        &rows,
+        |r, c, m| FormatError {
+            input: source.to_owned(),
+            location: crate::format::error::Location::Line(first_row + r + 1, c.map(|c| c + 1)),
+            message: m,
+        },
+        halt,
+    )?;
+    let Some(grid) = grid else {
+        return Ok(None);
+    };
     if grid.width() != w {
         return Err(FormatError::whole(
             source,
@@ -159,7 +192,7 @@ pub fn parse_map(text: &str, source: &str) -> Result<Grid, FormatError> {
             ),
         ));
     }
-    Ok(grid)
+    Ok(Some(grid))
 }
 
 /// One agent of a `.scen` file.
@@ -315,7 +348,27 @@ pub fn load_scenario(
     agents: usize,
     separation: f64,
 ) -> Result<Instance, FormatError> {
-    let grid = Arc::new(load_map(map_path)?);
+    Ok(
+        load_scenario_until(map_path, scen_path, agents, separation, Halt::NEVER)?
+            .expect("never halted"),
+    )
+}
+
+/// [`load_scenario`], polling `halt` while it reads and builds the map (a 4096×4096 map takes
+/// seconds on a loaded machine): `Ok(None)` when it said stop.
+pub fn load_scenario_until(
+    map_path: &Path,
+    scen_path: &Path,
+    agents: usize,
+    separation: f64,
+    halt: Halt<'_>,
+) -> Result<Option<Instance>, FormatError> {
+    let text = read_text(map_path)?;
+    let Some(grid) = parse_map_until(&text, &map_path.display().to_string(), halt)? else {
+        return Ok(None);
+    };
+    drop(text);
+    let grid = Arc::new(grid);
     let scen_name = scen_path.display().to_string();
     let all = parse_scen(&read_text(scen_path)?, &scen_name)?;
     if agents == 0 {
@@ -355,18 +408,20 @@ pub fn load_scenario(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    Instance::from_coords(format!("{stem}-k{agents}"), grid, &coords, separation).map_err(|e| {
-        let line = match &e {
-            crate::model::InstanceError::OutsideMap { agent, .. }
-            | crate::model::InstanceError::Blocked { agent, .. } => Some(chosen[*agent].line),
-            crate::model::InstanceError::TooClose { second, .. } => Some(chosen[*second].line),
-            _ => None,
-        };
-        match line {
-            Some(l) => FormatError::line(&scen_name, l, e.to_string()),
-            None => FormatError::whole(&scen_name, e.to_string()),
-        }
-    })
+    Instance::from_coords(format!("{stem}-k{agents}"), grid, &coords, separation)
+        .map(Some)
+        .map_err(|e| {
+            let line = match &e {
+                crate::model::InstanceError::OutsideMap { agent, .. }
+                | crate::model::InstanceError::Blocked { agent, .. } => Some(chosen[*agent].line),
+                crate::model::InstanceError::TooClose { second, .. } => Some(chosen[*second].line),
+                _ => None,
+            };
+            match line {
+                Some(l) => FormatError::line(&scen_name, l, e.to_string()),
+                None => FormatError::whole(&scen_name, e.to_string()),
+            }
+        })
 }
 
 #[cfg(test)]

@@ -98,6 +98,47 @@ pub struct Grid {
     coords: Vec<(u16, u16)>,
 }
 
+/// How often work over a whole map polls its [`Halt`]: every this many rows (64 rows of a
+/// 4096-wide map, a quarter-million cells, are a few milliseconds).
+pub const HALT_ROWS: u32 = 64;
+
+/// What work over a whole map (reading it, building its tables, labelling its components)
+/// polls to learn that it should stop: a run's deadline or a signal. A plain function, so the
+/// model knows nothing of solvers' stop checks; [`Halt::NEVER`] never stops.
+#[derive(Clone, Copy)]
+pub struct Halt<'a>(Option<&'a (dyn Fn() -> bool + Sync)>);
+
+/// The work was stopped by its [`Halt`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("stopped before it was done (a deadline or a signal)")]
+pub struct Halted;
+
+impl<'a> Halt<'a> {
+    /// A halt that never stops.
+    pub const NEVER: Halt<'static> = Halt(None);
+
+    /// A halt that stops once `stop` returns `true`.
+    pub fn new(stop: &'a (dyn Fn() -> bool + Sync)) -> Halt<'a> {
+        Halt(Some(stop))
+    }
+
+    /// `Err(Halted)` when it says stop.
+    pub fn check(&self) -> Result<(), Halted> {
+        match self.0 {
+            Some(stop) if stop() => Err(Halted),
+            _ => Ok(()),
+        }
+    }
+
+    /// [`Halt::check`] at every [`HALT_ROWS`]-th row `y`.
+    pub fn poll_row(&self, y: u32) -> Result<(), Halted> {
+        if y.is_multiple_of(HALT_ROWS) {
+            self.check()?;
+        }
+        Ok(())
+    }
+}
+
 /// The largest side a grid may have: coordinates are stored as `u16`.
 pub const MAX_SIDE: u32 = 65_535;
 
@@ -106,7 +147,19 @@ impl Grid {
     ///
     /// Panics if a side is zero or larger than [`MAX_SIDE`]; the map readers check this
     /// first and report it as an error.
-    pub fn new(width: u32, height: u32, mut is_free: impl FnMut(u32, u32) -> bool) -> Grid {
+    pub fn new(width: u32, height: u32, is_free: impl FnMut(u32, u32) -> bool) -> Grid {
+        Grid::build(width, height, is_free, Halt::NEVER).expect("never halted")
+    }
+
+    /// [`Grid::new`], polling `halt` every [`HALT_ROWS`] rows: a map of millions of cells
+    /// takes seconds to build on a loaded machine, and a deadline or a signal that comes
+    /// meanwhile must not wait for it. `Err(Halted)` when `halt` said stop.
+    pub fn build(
+        width: u32,
+        height: u32,
+        mut is_free: impl FnMut(u32, u32) -> bool,
+        halt: Halt<'_>,
+    ) -> Result<Grid, Halted> {
         assert!(
             (1..=MAX_SIDE).contains(&width) && (1..=MAX_SIDE).contains(&height),
             "grid sides must be in 1..={MAX_SIDE}, got {width}×{height}"
@@ -116,6 +169,7 @@ impl Grid {
         let mut free_cells = Vec::new();
         let mut coords = Vec::with_capacity(len);
         for y in 0..height {
+            halt.poll_row(y)?;
             for x in 0..width {
                 let c = (y * width + x) as usize;
                 coords.push((x as u16, y as u16));
@@ -130,15 +184,16 @@ impl Grid {
             height,
             free,
             free_cells,
-            step: Vec::new(),
+            step: Vec::with_capacity(len),
             coords,
         };
-        grid.step = (0..len as u32)
-            .map(|c| {
+        for y in 0..height {
+            halt.poll_row(y)?;
+            for x in 0..width {
+                let c = Cell(y * width + x);
                 let mut out = [Cell::NONE; 5];
-                if grid.is_free(Cell(c)) {
+                if grid.is_free(c) {
                     for m in Move::ALL {
-                        let (x, y) = grid.xy(Cell(c));
                         let (dx, dy) = m.delta();
                         if let Some(t) = grid.cell_at(x as i64 + dx as i64, y as i64 + dy as i64)
                             && grid.is_free(t)
@@ -147,10 +202,10 @@ impl Grid {
                         }
                     }
                 }
-                out
-            })
-            .collect();
-        grid
+                grid.step.push(out);
+            }
+        }
+        Ok(grid)
     }
 
     /// Number of columns.
@@ -237,9 +292,16 @@ impl Grid {
     /// the order of their lowest free cell: one flood fill, linear in the map. Two cells are
     /// connected exactly when their labels are equal and not `u32::MAX`.
     pub fn components(&self) -> Vec<u32> {
+        self.components_until(Halt::NEVER).expect("never halted")
+    }
+
+    /// [`Grid::components`], polling `halt` every [`HALT_ROWS`] rows' worth of cells labelled.
+    pub fn components_until(&self, halt: Halt<'_>) -> Result<Vec<u32>, Halted> {
         let mut label = vec![u32::MAX; self.len()];
         let mut stack = Vec::new();
         let mut next = 0;
+        let chunk = (HALT_ROWS * self.width) as usize;
+        let mut labelled = 0usize;
         for &c in self.free_cells() {
             if label[c.index()] != u32::MAX {
                 continue;
@@ -247,6 +309,10 @@ impl Grid {
             label[c.index()] = next;
             stack.push(c);
             while let Some(v) = stack.pop() {
+                labelled += 1;
+                if labelled.is_multiple_of(chunk) {
+                    halt.check()?;
+                }
                 for n in self.neighbors(v) {
                     if label[n.index()] == u32::MAX {
                         label[n.index()] = next;
@@ -256,7 +322,7 @@ impl Grid {
             }
             next += 1;
         }
-        label
+        Ok(label)
     }
 
     /// The primitive that takes an agent from `a` to `b`, if `b` is `a` or 4-adjacent to it.

@@ -99,7 +99,7 @@ pub mod separation;
 pub mod validate;
 
 pub use distance::DistanceTable;
-pub use grid::{Cell, Grid, Move};
+pub use grid::{Cell, Grid, Halt, Halted, Move};
 pub use instance::{Agent, CLASSIC_SEPARATION, DEFAULT_SEPARATION, Instance, InstanceError};
 pub use objective::Objective;
 pub use plan::{Metrics, Plan, cell_at, trim_final_waits};

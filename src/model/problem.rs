@@ -11,7 +11,7 @@
 use std::sync::OnceLock;
 
 use super::distance::DistanceTable;
-use super::grid::{Cell, Grid};
+use super::grid::{Cell, Grid, Halt, Halted};
 use super::instance::Instance;
 use super::separation::SeparationRule;
 
@@ -30,12 +30,17 @@ impl Problem {
     /// Derives what every solver needs of `instance`; the distance tables come later, on
     /// first read.
     pub fn new(instance: Instance) -> Problem {
-        let comp = instance.grid().components();
+        Problem::new_until(instance, Halt::NEVER).expect("never halted")
+    }
+
+    /// [`Problem::new`], polling `halt` while it labels the map's components.
+    pub fn new_until(instance: Instance, halt: Halt<'_>) -> Result<Problem, Halted> {
+        let comp = instance.grid().components_until(halt)?;
         let unreachable = instance
             .agents()
             .iter()
             .position(|a| comp[a.start.index()] != comp[a.goal.index()]);
-        Problem {
+        Ok(Problem {
             rule: SeparationRule::new(instance.separation()),
             distances: (0..instance.num_agents())
                 .map(|_| OnceLock::new())
@@ -43,7 +48,7 @@ impl Problem {
             lower_bound: OnceLock::new(),
             instance,
             unreachable,
-        }
+        })
     }
 
     /// The instance.
