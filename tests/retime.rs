@@ -1,7 +1,8 @@
 //! Retiming classic plans to a finer separation rule: the result keeps the routes and every
 //! cell's visiting order and passes the validator at 0.75, 0.8 and 0.95; a rotation is
 //! refused; a straight train keeps its classic timing; `lacam-retime` and `auto` at 0.8
-//! solve crowded instances that PIBT under the rule itself jams on.
+//! solve crowded instances that PIBT under the rule itself jams on, and its quick searches
+//! (under the rule, and classic with straight following) lower the first plan's cost.
 
 mod common;
 
@@ -290,5 +291,36 @@ fn lacam_retime_tries_the_rule_itself_first_and_keeps_the_cheaper_plan() {
     assert!(
         tried < retimed,
         "trying the rule first: {tried}, the retimed classic plan: {retimed}"
+    );
+}
+
+#[test]
+fn lacam_retime_tries_a_classic_search_that_follows_straight_and_keeps_the_cheapest_plan() {
+    // 200 agents in maze-32-32-2 at 0.8, where the quick search under the rule itself
+    // stalls: the retimed classic plan turns trains round the maze's corners, a step lost
+    // at every right-angle following; the classic search whose PIBT refuses right-angle
+    // following leaves retiming little to repair. Iteration caps make both runs functions
+    // of their settings.
+    let p: Problem = movingai_problem("maze-32-32-2", 200, 0.8);
+    let run = |straight_try: &str| {
+        let mut s = settings(120_000);
+        s.max_iterations = Some(20_000);
+        s.params.insert("straight_try".into(), straight_try.into());
+        let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
+        assert_eq!(
+            r.status,
+            Status::Solved,
+            "straight_try={straight_try}: {:?}",
+            r.error
+        );
+        let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
+            .expect("a valid plan at 0.8");
+        assert_eq!(Some(metrics.cost), r.cost);
+        r.cost.unwrap()
+    };
+    let (tried, retimed) = (run("true"), run("false"));
+    assert!(
+        tried < retimed,
+        "with the straight-following search: {tried}, without: {retimed}"
     );
 }

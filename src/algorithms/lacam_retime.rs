@@ -28,6 +28,21 @@
 //! against 65 502). `docs/reports/2026-12-22-rule08/` has the figures and what was tried and
 //! dropped.
 //!
+//! **Then, classic with straight following.** Unless `straight_try=false`, a quick classic
+//! search (rotations forbidden, one draw, no guide paths) whose PIBT also refuses
+//! right-angle following (`pibt`, `following_straight`) runs next, given up after 1000
+//! expansions in a row without a configuration nearer the goal or after a third of the time
+//! left; its plan is retimed (PIBT fixes agents one at a time, so a follower fixed before
+//! its leader may still enter at a right angle; retiming makes it wait) and offered with
+//! the others. Its plans keep the crowd from turning in trains, so retiming has little to
+//! add, and its PIBT lacks the clearing that PIBT under the rule does from √½ on: where
+//! that search jams it often finishes. On den312d with 500 agents (random-1) it costs
+//! 147 450 against the retimed classic plan's 477 113; with 750, 442 243 against 2 375 900;
+//! on maze-32-32-2 with 200, 73 154 against 114 570. Where it is dearer (empty-32-32 with
+//! 400: 29 847 against 24 249) the cheapest of the plans is offered first; where it stalls
+//! (maze-32-32-2 with 300, room-32-32-4 with 300, random-32-32-20 with 400) it costs a few
+//! hundred milliseconds. `docs/reports/2026-12-22-rule08/` ("Round 2") has the figures.
+//!
 //! It is a solver of its own rather than a `lacam` parameter because a portfolio chooses by
 //! what solvers declare: it applies only in [√½, 1) (below √½ the classic plan needs no
 //! retiming and `lacam` is the same search; from 1 on classic configurations break the rule
@@ -44,7 +59,8 @@
 //! it has nothing more to give), and the members that plan under the rule — LNS from 32
 //! agents on, pp, LaCAM\* — improve the plan. At 0.5 it is no member.
 //!
-//! **What falls short.** The retimed first plans are costly where the classic plan is dense:
+//! **What falls short.** Where both quick searches stall, the retimed first plans are
+//! costly where the classic plan is dense:
 //! an agent that PIBT pushes round a corner behind another costs the follower a step, and in
 //! a crowd those steps chain (den312d with 1000 agents: `lacam`'s plan under the classic rule
 //! has makespan 443 and cost 205 382; `lacam-retime`'s, retimed, makespan 9 972 and cost
@@ -55,7 +71,8 @@
 //! preferring, among cells equally near its goal, the one straight ahead of its pusher —
 //! makes the classic search much slower (no plan in 10 s on den312d with 1000 agents, the
 //! warehouse with 1000 and empty-32-32 with 500; room-32-32-4 with 300 retimed to 154 561
-//! instead of 120 198; same report), so PIBT has no such rule.
+//! instead of 120 198; same report), so PIBT has no such preference; refusing right-angle
+//! following outright, in the quick search above, is what pays.
 
 use std::time::Instant;
 
@@ -92,10 +109,32 @@ const NATIVE_TRY: Param = Param {
            left); its plan, if any, is offered with the first retimed one, the cheaper first",
 };
 
-/// `lacam-retime`'s parameters: the search's, with its own `anytime`, and `native_try`.
-const PARAMS: [Param; 8] = {
+/// Whether to try the classic search with right-angle following refused.
+const STRAIGHT_TRY: Param = Param {
+    name: "straight_try",
+    default: "true",
+    kind: ParamKind::Bool,
+    help: "then a quick classic search in which PIBT refuses right-angle following (one draw \
+           per expansion, no guide paths, given up after 1000 expansions without progress or \
+           a third of the time left), its plan retimed and offered with the others, the \
+           cheapest first",
+};
+
+/// `lacam-retime`'s parameters: the search's, with its own `anytime`, `native_try` and
+/// `straight_try`.
+const PARAMS: [Param; 9] = {
     let s = with_anytime(ANYTIME);
-    [s[0], s[1], s[2], s[3], s[4], s[5], s[6], NATIVE_TRY]
+    [
+        s[0],
+        s[1],
+        s[2],
+        s[3],
+        s[4],
+        s[5],
+        s[6],
+        NATIVE_TRY,
+        STRAIGHT_TRY,
+    ]
 };
 
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
@@ -132,9 +171,10 @@ impl Algorithm for LacamRetimed {
         }
         let anytime: bool = ANYTIME.read(settings)?;
         let native_first: bool = NATIVE_TRY.read(settings)?;
-        // The quick attempt under the rule: its plan, if any, is offered with the first
-        // retimed one, the cheaper first (a run ending at its first plan takes that one).
-        let mut native = None;
+        let straight_first: bool = STRAIGHT_TRY.read(settings)?;
+        // The quick attempts' plans, offered with the first retimed one, the cheapest first
+        // (a run ending at its first plan takes that one).
+        let mut tried = Vec::new();
         if native_first {
             // A quarter of the time left at most, unless an iteration cap makes the run a
             // function of its settings.
@@ -148,7 +188,7 @@ impl Algorithm for LacamRetimed {
                 ..SearchMode::under(rule)
             };
             let ended = search(problem, settings, ctx, &mode, |plan| {
-                native = Some(plan);
+                tried.push(plan);
                 false
             })?;
             if let Ended::Exhausted { goal_cost: None } = ended {
@@ -157,6 +197,26 @@ impl Algorithm for LacamRetimed {
             }
         }
         let classic = SeparationRule::new(CLASSIC);
+        if straight_first && !ctx.should_stop() {
+            // A third of the time left at most, as for the attempt under the rule.
+            let until = settings.max_iterations.is_none().then(|| {
+                let now = Instant::now();
+                now + ctx.deadline().saturating_duration_since(now) / 3
+            });
+            let mode = SearchMode {
+                no_rotations: true,
+                follow_straight: true,
+                stall_after: Some(STRAIGHT_STALL_AFTER),
+                until,
+                ..SearchMode::under(&classic)
+            };
+            // PIBT fixes moves one agent at a time, so an agent may still enter a cell at a
+            // right angle behind one decided after it; retiming makes that follower wait.
+            search(problem, settings, ctx, &mode, |plan| {
+                tried.extend(retime(&plan, problem.grid(), rule).ok());
+                false
+            })?;
+        }
         let mode = SearchMode {
             no_rotations: true,
             ..SearchMode::under(&classic)
@@ -171,27 +231,16 @@ impl Algorithm for LacamRetimed {
                 retime_failures: None,
             });
             match retime(&plan, problem.grid(), rule) {
-                Ok(p) => match native.take() {
-                    Some(n) if ctx.objective_of(&n) < ctx.objective_of(&p) => {
-                        ctx.offer(n);
-                        ctx.offer(p);
-                    }
-                    Some(n) => {
-                        ctx.offer(p);
-                        ctx.offer(n);
-                    }
-                    None => {
-                        ctx.offer(p);
-                    }
-                },
+                Ok(p) => {
+                    tried.push(p);
+                    offer_cheapest_first(ctx, &mut tried);
+                }
                 // Rotations are forbidden, so only a broken classic plan lands here.
                 Err(_) => failures += 1,
             }
             anytime
         })?;
-        if let Some(n) = native {
-            ctx.offer(n);
-        }
+        offer_cheapest_first(ctx, &mut tried);
         ctx.record(&RetimeStats {
             retime_failures: (failures > 0).then_some(failures),
             ..RetimeStats::default()
@@ -211,3 +260,16 @@ impl Algorithm for LacamRetimed {
 /// Expansions without a configuration nearer the goal after which the quick search under
 /// the rule gives up.
 const STALL_AFTER: u64 = 100;
+
+/// Expansions without a configuration nearer the goal after which the quick classic search
+/// refusing right-angle following gives up: on den312d with 500 agents it needs 532–688
+/// expansions in all, and gives up at 100.
+const STRAIGHT_STALL_AFTER: u64 = 1000;
+
+/// Offers `plans` (emptying it), the cheapest first.
+fn offer_cheapest_first(ctx: &SolveContext, plans: &mut Vec<crate::model::Plan>) {
+    plans.sort_by_cached_key(|p| ctx.objective_of(p));
+    for p in plans.drain(..) {
+        ctx.offer(p);
+    }
+}

@@ -259,6 +259,8 @@ pub(super) struct SearchMode<'r> {
     pub stall_after: Option<u64>,
     /// When the search must end if the run's deadline does not come first.
     pub until: Option<Instant>,
+    /// PIBT refuses right-angle following even where `rule` allows it (see `pibt`).
+    pub follow_straight: bool,
 }
 
 impl<'r> SearchMode<'r> {
@@ -269,6 +271,7 @@ impl<'r> SearchMode<'r> {
             no_rotations: false,
             stall_after: None,
             until: None,
+            follow_straight: false,
         }
     }
 }
@@ -327,7 +330,8 @@ pub(super) fn search(
     } else {
         None
     };
-    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, mode.no_rotations);
+    let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, mode.no_rotations)
+        .following_straight(mode.follow_straight);
     let mut search = ConfigSearch::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
     if let Some(expansions) = mode.stall_after {
         search = search.stalling_after(expansions);

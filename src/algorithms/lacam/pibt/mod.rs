@@ -31,6 +31,14 @@
 //! returned; a step that fails is no successor (LaCAM's constraints then try others), so
 //! every successor returned is a legal joint move.
 //!
+//! With [`Pibt::following_straight`], PIBT refuses right-angle following below √½ too: a
+//! move into a cell whose occupant has fixed a move out at a right angle to it is illegal,
+//! so a pushed agent leaves straight ahead of its pusher or the push fails, as from √½ on,
+//! but the clearing and the head-on case above stay off (they apply from √½ on). A classic
+//! search made so leaves retiming little to repair (only right-angle followings fixed
+//! before their leader's move); `lacam-retime` tries it
+//! ([`crate::algorithms::lacam_retime`]).
+//!
 //! A plan meant to be retimed to a finer rule ([`crate::search::retime`]) must not rotate
 //! agents round a cycle of cells within one step; with `no_rotations` PIBT refuses such steps
 //! at any separation (from √½ on the rule refuses them anyway: a cycle on the grid always has
@@ -42,6 +50,8 @@
 //! a check is three cell lookups. From 1 on, every agent within the rule's radius is asked.
 
 mod swap;
+#[cfg(test)]
+mod tests;
 
 use super::guide::Guide;
 use crate::model::{Cell, DistanceTable, Grid, SeparationRule};
@@ -85,6 +95,9 @@ pub(super) struct Pibt<'a> {
     tie: Vec<u32>,
     /// How many more clearings (see [`Pibt::wait_and_clear`]) this step may make.
     clears: usize,
+    /// An agent may enter a cell whose occupant has already fixed its move out only
+    /// straight behind it, whatever the rule (see [`Pibt::following_straight`]).
+    straight_following: bool,
     /// Failed steps by cause: a constraint breaks the separation, an agent has no legal
     /// move, the finished step breaks it.
     pub fails: [u64; 3],
@@ -119,8 +132,16 @@ impl<'a> Pibt<'a> {
             near: Vec::new(),
             tie: vec![0; grid.len()],
             clears: 0,
+            straight_following: false,
             fails: [0; 3],
         }
+    }
+
+    /// This PIBT, refusing moves into a cell whose occupant leaves it at a right angle to
+    /// the move even where the rule allows them (below √½).
+    pub fn following_straight(mut self, on: bool) -> Self {
+        self.straight_following = on;
+        self
     }
 
     /// One step from `from`: agents in `order` (highest priority first), the moves in
@@ -246,12 +267,27 @@ impl<'a> Pibt<'a> {
                 return false;
             }
         }
+        if self.straight_following && to != a && self.turns_behind(from, i, to) {
+            return false;
+        }
         if self.local {
             !(clash(self.entering[to.index()])
                 || clash(self.occupied[to.index()])
                 || (to != a && clash(self.entering[a.index()])))
         } else {
             !self.near[base..].iter().any(|&j| clash(j))
+        }
+    }
+
+    /// Whether agent `i` moving from its cell to `to` would follow, at a right angle, the
+    /// occupant of `to`, whose move out is fixed.
+    fn turns_behind(&self, from: &[Cell], i: usize, to: Cell) -> bool {
+        let j = self.occupied[to.index()];
+        j != NO_AGENT && j as usize != i && {
+            let t = self.next[j as usize];
+            t != Cell::NONE
+                && t != to
+                && self.grid.move_between(to, t) != self.grid.move_between(from[i], to)
         }
     }
 

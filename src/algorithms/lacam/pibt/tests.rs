@@ -1,0 +1,36 @@
+//! PIBT's steps on hand-made configurations: refusing right-angle following below √½.
+
+use std::sync::Arc;
+
+use super::Pibt;
+use crate::model::{Cell, Grid, Instance, Problem, SeparationRule};
+use crate::rng::rng_for;
+
+/// On an empty 3 × 3 grid, agent 0 on the centre heads down and agent 1, left of it, heads
+/// right through the centre. Agent 0 decides first and leaves downwards; under the classic
+/// rule agent 1 follows it into the centre at a right angle, which from √½ on is refused;
+/// with `following_straight` it is refused under the classic rule too.
+#[test]
+fn following_straight_refuses_to_enter_behind_an_agent_turning_away() {
+    let grid = Arc::new(Grid::new(3, 3, |_, _| true));
+    let agents = [([1, 1], [1, 2]), ([0, 1], [2, 1])];
+    let p = Problem::new(Instance::from_coords("turn", grid.clone(), &agents, 0.5).unwrap());
+    let classic = SeparationRule::new(0.5);
+    let cell = |x, y| grid.cell_at(x, y).unwrap();
+    let centre = cell(1, 1);
+    let from = [centre, cell(0, 1)];
+    let step = |straight: bool| {
+        let dist = (0..2).map(|i| p.distance(i)).collect();
+        let mut pibt =
+            Pibt::new(&grid, &classic, dist, None, true).following_straight(straight);
+        let mut out = Vec::new();
+        let mut rng = rng_for(1, &[0]);
+        assert!(pibt.step(&from, &[0, 1], &[], &mut rng, &mut out));
+        assert_eq!(out[0], cell(1, 2), "agent 0 takes its goal");
+        out[1]
+    };
+    assert_eq!(step(false), centre, "the classic rule lets agent 1 follow round the turn");
+    let next = step(true);
+    assert_ne!(next, centre, "agent 1 may not follow at a right angle");
+    assert_ne!(next, Cell::NONE);
+}
