@@ -275,6 +275,8 @@ fn lacam_retime_tries_the_rule_itself_first_and_keeps_the_cheaper_plan() {
         let mut s = settings(120_000);
         s.max_iterations = Some(20_000);
         s.params.insert("native_try".into(), native_try.into());
+        // The classic search that follows straight is another attempt: left out here.
+        s.params.insert("straight_try".into(), "false".into());
         let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
         assert_eq!(
             r.status,
