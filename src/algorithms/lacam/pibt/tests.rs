@@ -21,15 +21,18 @@ fn following_straight_refuses_to_enter_behind_an_agent_turning_away() {
     let from = [centre, cell(0, 1)];
     let step = |straight: bool| {
         let dist = (0..2).map(|i| p.distance(i)).collect();
-        let mut pibt =
-            Pibt::new(&grid, &classic, dist, None, true).following_straight(straight);
+        let mut pibt = Pibt::new(&grid, &classic, dist, None, true).following_straight(straight);
         let mut out = Vec::new();
         let mut rng = rng_for(1, &[0]);
         assert!(pibt.step(&from, &[0, 1], &[], &mut rng, &mut out));
         assert_eq!(out[0], cell(1, 2), "agent 0 takes its goal");
         out[1]
     };
-    assert_eq!(step(false), centre, "the classic rule lets agent 1 follow round the turn");
+    assert_eq!(
+        step(false),
+        centre,
+        "the classic rule lets agent 1 follow round the turn"
+    );
     let next = step(true);
     assert_ne!(next, centre, "agent 1 may not follow at a right angle");
     assert_ne!(next, Cell::NONE);
