@@ -145,7 +145,8 @@ def solve(
     """Solves ``problem`` with the registered solver ``algorithm``. ``None`` is the library's
     default (5 s, seed 1, 1 thread, 1 restart, no caps, objective ``cost``). Releases the GIL;
     Ctrl-C cancels the solve and raises KeyboardInterrupt. Bad settings raise ValueError with
-    the command line's message."""
+    the command line's message; a bare ``time_limit`` above 3600 (seconds) warns, as the
+    command line does, with a UserWarning."""
 
 def solve_many(
     problems: Iterable[Problem],

@@ -4,12 +4,13 @@
 //! by a signal handler of the solve's own ([`crate::sigint`]), otherwise by a waiting thread
 //! that looks for Python's signals ([`wait`]).
 
+use std::ffi::CString;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::time::Duration;
 
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use serde_json::Value;
@@ -74,7 +75,9 @@ impl Options<'_, '_> {
 }
 
 /// A time limit in seconds (a number) or as the command line writes it (`"250ms"`), read
-/// by the command line's parser.
+/// by the command line's parser. A bare number above an hour gets the command line's
+/// warning (milliseconds meant?) as a Python `UserWarning` at the caller's line; a filter
+/// that turns warnings into errors makes it one.
 fn time_limit(obj: &Bound<'_, PyAny>) -> PyResult<Duration> {
     let text = if obj.is_instance_of::<PyString>() {
         obj.extract::<String>()?
@@ -85,8 +88,16 @@ fn time_limit(obj: &Bound<'_, PyAny>) -> PyResult<Duration> {
             "time_limit: must be seconds (a number) or a duration such as \"250ms\"",
         ));
     };
-    marrt::units::parse_duration(&text)
-        .map_err(|e| PyValueError::new_err(format!("time_limit: {e}")))
+    let limit = marrt::units::parse_duration(&text)
+        .map_err(|e| PyValueError::new_err(format!("time_limit: {e}")))?;
+    if let Some(warning) = marrt::units::bare_seconds_warning(&text) {
+        let py = obj.py();
+        let message = CString::new(format!("time_limit: {warning}"))
+            .map_err(|_| PyValueError::new_err("time_limit: contains a NUL character"))?;
+        // Stack level 1 from a native function: the Python line that called it.
+        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+    }
+    Ok(limit)
 }
 
 /// A parameter's value as a job file would give it: a string, number or boolean. Anything

@@ -3,6 +3,7 @@ goal on an obstacle, an unknown algorithm or parameter, a bad value; and plans t
 validator refuses."""
 
 import json
+import warnings
 
 import pytest
 
@@ -96,6 +97,29 @@ def test_bad_keyword_values_name_the_keyword(kwargs, says):
     with pytest.raises(ValueError) as e:
         marrt.solve(q, **kwargs)
     assert says in str(e.value), str(e.value)
+
+
+def test_a_bare_time_limit_above_an_hour_warns_as_the_cli_does(tmp_path, cli):
+    q = grid([(0, 0), (6, 4)], [(6, 4), (0, 0)])
+    with pytest.warns(UserWarning) as caught:
+        r = marrt.solve(q, "cbs", time_limit=5000)
+    # Still read as seconds, and solved.
+    assert json.loads(r.to_json())["stats"]["time_limit_ms"] == 5_000_000 and r.status == "solved"
+    [w] = caught
+    message = str(w.message)
+    assert message.startswith("time_limit: `5000` is a bare number, read as seconds"), message
+    assert w.filename == __file__  # the caller's line, not the package's
+    err = cli("solve", instance_file(tmp_path, q.starts, q.goals), "-a", "cbs", "--time-limit", "5000").stderr
+    assert "--time-limit " + message.removeprefix("time_limit: ") in err, err
+    with pytest.warns(UserWarning, match="`7200.5` is a bare number"):
+        marrt.solve_many([q], "cbs", time_limit=7200.5)
+    # A unit, or an hour at most, is taken as written; a filter can make the warning an error.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for quiet in ["5000s", "5000ms", 3600, 1.5]:
+            marrt.solve(q, "cbs", time_limit=quiet)
+        with pytest.raises(UserWarning, match="read as seconds"):
+            marrt.solve(q, "cbs", time_limit=5000)
 
 
 def test_a_time_limit_may_be_written_as_the_cli_writes_it():
