@@ -199,6 +199,75 @@ fn same_seed_same_plan_under_an_iteration_cap_and_two_threads_buy_more() {
     );
 }
 
+/// Two threads under an iteration cap: the plan and every counter are the same run after
+/// run (what each thread takes from the other is fixed by the rounds, not by timing), each
+/// thread finds improvements of its own, and each keeps some of the other's: the threads
+/// work on one plan, not two. The plan is checked pair by pair against the rule.
+#[test]
+fn two_threads_are_deterministic_and_both_contribute_improvements() {
+    let problem = Problem::new(movingai("random-32-32-10", 200, 0.5));
+    let s = Settings {
+        threads: 2,
+        seed: 3,
+        // Counted per thread, in iterations and search expansions (pp's first plan too).
+        max_iterations: Some(300_000),
+        // Rounds short enough that the threads exchange changes many times.
+        ..settings(120_000, &[("sync_work", "5000")])
+    };
+    let runs: Vec<SolveResult> = (0..3)
+        .map(|_| solve_by_name(&problem, "lns", &s).unwrap())
+        .collect();
+    assert_eq!(runs[0].status, Status::Solved, "{:?}", runs[0].error);
+    let keys = [
+        "lns_iterations",
+        "lns_expansions",
+        "lns_merged",
+        "lns_accepted",
+    ];
+    for r in &runs[1..] {
+        assert_eq!(r.paths, runs[0].paths, "not deterministic");
+        assert_eq!(r.cost, runs[0].cost);
+        for key in keys {
+            assert_eq!(r.stats[key], runs[0].stats[key], "{key}");
+        }
+    }
+    let r = &runs[0];
+    assert!(r.cost.unwrap() < stat(r, "warm_start_cost"));
+    let accepted: Vec<u64> = serde_json::from_value(r.stats["lns_accepted"].clone()).unwrap();
+    assert_eq!(accepted.len(), 2);
+    assert!(
+        accepted.iter().all(|&a| a > 0),
+        "accepted per thread {accepted:?}"
+    );
+    assert!(
+        stat(r, "lns_merged") > 0,
+        "no change crossed between the threads"
+    );
+    // Independently of the library's validator: no two agents too close at any step.
+    let grid = problem.grid();
+    let paths: Vec<Vec<marrt::Cell>> = r
+        .paths
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            p.iter()
+                .map(|c| grid.cell_at(c[0], c[1]).unwrap())
+                .collect()
+        })
+        .collect();
+    let at = |p: &[marrt::Cell], t: usize| p[t.min(p.len() - 1)];
+    let horizon = paths.iter().map(Vec::len).max().unwrap();
+    for t in 0..horizon {
+        for (i, a) in paths.iter().enumerate() {
+            for b in &paths[i + 1..] {
+                let (a0, a1, b0, b1) = (at(a, t), at(a, t + 1), at(b, t), at(b, t + 1));
+                assert!(!common::too_close(grid, a0, a1, b0, b1, 0.5), "step {t}");
+            }
+        }
+    }
+}
+
 #[test]
 fn bad_parameters_are_errors_naming_the_parameter() {
     let problem = Problem::new(common::random_instance(3, 8, 8, 3, 0.1, 0.5));
@@ -206,7 +275,7 @@ fn bad_parameters_are_errors_naming_the_parameter() {
         ("size", "1", "size"),
         ("size", "many", "size"),
         ("neighbourhood", "nearby", "neighbourhood"),
-        ("sync_every", "0", "sync_every"),
+        ("sync_work", "0", "sync_work"),
         ("warm_start", "lns", "warm_start"),
         ("warm_start", "nosuch", "nosuch"),
     ] {

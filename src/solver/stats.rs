@@ -233,9 +233,16 @@ pub struct LnsStats {
     /// States the repairs' space-time searches expanded, over all threads.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lns_expansions: Option<u64>,
-    /// Other threads' changes replayed onto the common plan and kept.
+    /// Other threads' changes replayed onto a thread's plan and kept, over all threads.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lns_merged: Option<u64>,
+    /// Per thread, its own iterations that lowered its plan's cost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lns_accepted: Option<Vec<u64>>,
+    /// With several threads: wall time they spent waiting for each other's changes, summed
+    /// over the threads, in ms (a timing, not a result).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lns_wait_ms: Option<f64>,
     /// Iterations per neighbourhood kind (random, agent-based, map-based).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lns_neighbourhoods: Option<Vec<u64>>,

@@ -18,14 +18,21 @@
 //! `warm_start=lacam` (the first plan of LaCAM\*, run with `anytime=false`).
 //!
 //! **Parallel.** With `threads > 1` each thread runs its own copy of the plan with its own
-//! random stream (and its own share of the agents as agent-based centres). Every
-//! `sync_every` iterations the threads meet: all take the plan of the cheapest thread and
-//! replay on it, in thread order, the changes the others accepted in that round — each change
-//! whose paths all still fit, kept when cheaper than the plan's paths of those agents. Every
-//! thread does the same replays, so all continue from one merged plan. The meetings happen
-//! after fixed numbers of iterations, so with an iteration cap (`max_iterations`, counted per
-//! thread) the result depends only on the instance, the settings and the seed.
+//! random stream (and its own share of the agents as agent-based centres), in rounds of
+//! `sync_work` units of work (SIPP expansions plus path cells moved, [`Worker::work`]): a
+//! round ends at the first iteration boundary past the next multiple of `sync_work`. At the
+//! end of its round `r` a thread replays on its plan, in thread order, the changes every other
+//! thread accepted in its round `r − 1` ([`board`]) — each change whose paths all still fit,
+//! kept when cheaper than the plan's paths of those agents — and posts its own. Rounds by
+//! work rather than by iterations keep the threads level, as one iteration may cost a hundred
+//! times another (two agents against thirty-two); taking the round before the last lets them
+//! drift a round apart without waiting, so one slow repair does not stall the others. What a
+//! thread takes is fixed by the rounds, not by timing: with an iteration cap
+//! (`max_iterations`, counted per thread) the result depends only on the instance, the
+//! settings and the seed. Thread 0 offers its plan after each round; at the end the cheapest
+//! thread's plan is offered.
 
+mod board;
 pub mod neighbourhood;
 pub mod size;
 mod warm;
@@ -34,8 +41,7 @@ pub mod worker;
 use std::collections::BTreeMap;
 use std::sync::Barrier;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-use parking_lot::Mutex;
+use std::time::{Duration, Instant};
 
 use crate::model::{Objective, Plan, Problem, validate};
 use crate::rng::rng_for;
@@ -45,12 +51,13 @@ use crate::solver::{
     SolveError, StopCheck,
 };
 
+use board::Board;
 pub use neighbourhood::Kind;
 use neighbourhood::Picker;
 pub use size::Size;
 use size::Sizer;
 use warm::warm_start;
-use worker::{Change, Step, Worker};
+use worker::{Step, Worker};
 
 /// Large neighbourhood search, warm-started, parallel over threads.
 pub struct Lns;
@@ -85,12 +92,13 @@ const SIZE: Param = Param {
            or 32, drawn by the improvement each has bought per unit of search work)",
 };
 
-/// Iterations between two meetings of the threads.
-const SYNC_EVERY: Param = Param {
-    name: "sync_every",
-    default: "16",
+/// Work per round of the threads.
+const SYNC_WORK: Param = Param {
+    name: "sync_work",
+    default: "50000",
     kind: ParamKind::at_least(1),
-    help: "iterations each thread runs between two exchanges of improvements (threads > 1)",
+    help: "units of work (search expansions plus path cells moved) each thread spends per \
+           round between two exchanges of improvements (threads > 1)",
 };
 
 /// The random streams of LNS under the master seed, one per thread.
@@ -110,7 +118,7 @@ impl Algorithm for Lns {
             meant_for: (32, usize::MAX),
             ..Capabilities::DEFAULT
         },
-        params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_EVERY],
+        params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_WORK],
         objectives: &[Objective::Cost, Objective::Soc],
     };
 
@@ -118,7 +126,7 @@ impl Algorithm for Lns {
         let warm: String = WARM_START.read(settings)?;
         let kind: Kind = NEIGHBOURHOOD.read(settings)?;
         let size: Size = SIZE.read(settings)?;
-        let sync_every: u64 = SYNC_EVERY.read(settings)?;
+        let sync_work: u64 = SYNC_WORK.read(settings)?;
         let Some((plan, from_incumbent)) = warm_start(problem, settings, ctx, &warm)? else {
             return Ok(()); // no first plan before the run had to stop
         };
@@ -147,7 +155,7 @@ impl Algorithm for Lns {
             plan: &plan,
             kind,
             size,
-            sync_every,
+            sync_work,
             threads,
         };
         cfg.improve();
@@ -163,22 +171,9 @@ struct LnsConfig<'a> {
     plan: &'a Plan,
     kind: Kind,
     size: Size,
-    sync_every: u64,
+    sync_work: u64,
     threads: usize,
 }
-
-/// One thread's deposit at a meeting.
-#[derive(Default)]
-struct Deposit {
-    /// The changes it accepted this round, in order.
-    log: Vec<Change>,
-    /// Whether it must stop.
-    stopped: bool,
-    /// Its plan's objective value.
-    total: u64,
-}
-
-type Slot = Mutex<Deposit>;
 
 /// What a thread reports when it ends.
 struct ThreadOutcome {
@@ -188,11 +183,15 @@ struct ThreadOutcome {
     iterations: u64,
     expansions: u64,
     merged: u64,
+    /// Its own iterations that lowered the cost.
+    accepted: u64,
     used: [u64; 3],
     improved: [u64; 3],
     weights: [f64; 3],
     /// Iterations per size of [`Sizer::sizes`].
     sizes: Vec<(usize, u64)>,
+    /// Wall time spent waiting for the other threads' posts.
+    waited: Duration,
 }
 
 impl LnsConfig<'_> {
@@ -200,19 +199,16 @@ impl LnsConfig<'_> {
     fn improve(&self) {
         let n = self.threads;
         let barrier = Barrier::new(n);
-        // Two sets of slots, alternating by round: a thread may deposit its next round's
-        // changes while a slower one still reads this round's.
-        let slots: [Vec<Slot>; 2] =
-            std::array::from_fn(|_| (0..n).map(|_| Mutex::new(Deposit::default())).collect());
+        let board = Board::new(n);
         let abandoned = AtomicBool::new(false);
         let outcomes: Vec<Option<ThreadOutcome>> = if n == 1 {
-            vec![self.thread(0, &barrier, &slots, &abandoned)]
+            vec![self.thread(0, &barrier, &board, &abandoned)]
         } else {
             std::thread::scope(|scope| {
                 let handles: Vec<_> = (0..n)
                     .map(|w| {
-                        let (barrier, slots, abandoned) = (&barrier, &slots, &abandoned);
-                        scope.spawn(move || self.thread(w, barrier, slots, abandoned))
+                        let (barrier, board, abandoned) = (&barrier, &board, &abandoned);
+                        scope.spawn(move || self.thread(w, barrier, board, abandoned))
                     })
                     .collect();
                 handles
@@ -246,11 +242,13 @@ impl LnsConfig<'_> {
                 *sizes.entry(size.to_string()).or_insert(0) += n;
             }
         }
+        let waited: Duration = outcomes.iter().map(|o| o.waited).sum();
         self.ctx.record(&LnsStats {
             lns_iterations: Some(sum(&|o| o.iterations)),
             lns_expansions: Some(sum(&|o| o.expansions)),
-            // Every thread replays the same changes: thread 0's count is the number kept.
-            lns_merged: Some(outcomes[0].merged),
+            lns_merged: Some(sum(&|o| o.merged)),
+            lns_accepted: Some(outcomes.iter().map(|o| o.accepted).collect()),
+            lns_wait_ms: (n > 1).then(|| (waited.as_secs_f64() * 1e4).round() / 10.0),
             lns_neighbourhoods: Some(by(&|o| o.used)),
             lns_sizes: Some(sizes),
             lns_improving: Some(by(&|o| o.improved)),
@@ -265,56 +263,15 @@ impl LnsConfig<'_> {
         });
     }
 
-    /// The meeting of thread `w` with the others' deposits in `set`: its plan becomes the
-    /// cheapest thread's (ties to the lowest index) with every other thread's changes
-    /// replayed on it in thread order — the same plan on every thread. Returns whether any
-    /// thread must stop.
-    fn meet(
-        &self,
-        worker: &mut Worker<'_>,
-        w: usize,
-        set: &[Slot],
-        stop: &mut StopCheck<'_>,
-    ) -> bool {
-        let (mut best, mut best_total) = (0, u64::MAX);
-        let mut stopped = false;
-        for (v, slot) in set.iter().enumerate() {
-            let d = slot.lock();
-            stopped |= d.stopped;
-            if d.total < best_total {
-                (best, best_total) = (v, d.total);
-            }
-        }
-        if w != best {
-            // Every thread began the round on the same plan: back to it, then the best's.
-            for change in set[w].lock().log.iter().rev() {
-                worker.undo(change);
-            }
-            for change in &set[best].lock().log {
-                worker.redo(change);
-            }
-        }
-        if stopped {
-            return true; // the best plan is all that is left to give
-        }
-        for (v, slot) in set.iter().enumerate() {
-            if v != best {
-                for change in &slot.lock().log {
-                    worker.replay(change, stop);
-                }
-            }
-        }
-        false
-    }
-
-    /// Thread `w`: rounds of `sync_every` iterations, each ended by a meeting (when there
-    /// are other threads) and, on thread 0, an offer of any improvement. `None` when the
-    /// run stopped while a thread was still tabling the plan (`abandoned` tells the others).
+    /// Thread `w`: rounds of `sync_work` units of work, each ended (when there are other
+    /// threads) by replaying the others' posts of the round before and posting its own, and
+    /// on thread 0 by an offer of any improvement. `None` when the run stopped while a thread
+    /// was still tabling the plan (`abandoned` tells the others).
     fn thread(
         &self,
         w: usize,
         barrier: &Barrier,
-        slots: &[Vec<Slot>; 2],
+        board: &Board,
         abandoned: &AtomicBool,
     ) -> Option<ThreadOutcome> {
         let problem = self.problem;
@@ -346,31 +303,38 @@ impl LnsConfig<'_> {
             return None;
         };
         let lb = problem.lower_bound().unwrap_or(0);
-        let mut round = 0usize;
+        let (mut round, mut waited) = (0u64, Duration::ZERO);
+        let mut accepted = 0u64;
         loop {
             let mut stopped = false;
-            for _ in 0..self.sync_every {
+            let end = (round + 1).saturating_mul(self.sync_work);
+            while worker.work() < end {
                 // An iteration counts against the cap even when its repair is cut off before
                 // any search; a plan at the sum of distances cannot improve.
                 if stop.iteration() || stop.now() || worker.total() <= lb {
                     stopped = true;
                     break;
                 }
-                if worker.step(&mut stop) == Step::Stopped {
-                    stopped = true;
-                    break;
+                match worker.step(&mut stop) {
+                    Step::Stopped => {
+                        stopped = true;
+                        break;
+                    }
+                    Step::Improved(_) => accepted += 1,
+                    Step::Kept => {}
                 }
             }
-            let log = worker.take_log();
             if self.threads > 1 {
-                let set = &slots[round % 2];
-                *set[w].lock() = Deposit {
-                    log,
-                    stopped,
-                    total: worker.total(),
-                };
-                barrier.wait();
-                stopped |= self.meet(&mut worker, w, set, &mut stop);
+                let log = worker.take_log();
+                if round > 0 {
+                    let since = Instant::now();
+                    let posts = board.take(w, round - 1);
+                    waited += since.elapsed();
+                    for change in posts.iter().flat_map(|p| p.iter()) {
+                        worker.replay(change, &mut stop);
+                    }
+                }
+                board.post(w, round, log, stopped);
             }
             if w == 0 && self.ctx.best_cost().is_none_or(|b| worker.total() < b) {
                 self.ctx.offer_tagged(worker.plan(), "lns");
@@ -388,6 +352,7 @@ impl LnsConfig<'_> {
             iterations: worker.iterations,
             expansions: worker.expansions(),
             merged: worker.merged,
+            accepted,
             used: worker.picker.used,
             sizes: worker
                 .sizer
@@ -398,6 +363,7 @@ impl LnsConfig<'_> {
                 .collect(),
             improved: worker.picker.improved,
             weights: worker.picker.weights(),
+            waited,
         })
     }
 }

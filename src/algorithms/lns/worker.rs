@@ -62,8 +62,10 @@ pub struct Worker<'a> {
     placed: Vec<bool>,
     /// The changes accepted since the last [`Worker::take_log`].
     log: Vec<Change>,
-    /// Counters: iterations run, and changes of other workers replayed and kept.
+    /// Counters: iterations run, their work and the replays' (see [`Worker::work`]), and
+    /// changes of other workers replayed and kept.
     pub(super) iterations: u64,
+    work: u64,
     pub(super) merged: u64,
 }
 
@@ -99,6 +101,7 @@ impl<'a> Worker<'a> {
             placed: Vec::new(),
             log: Vec::new(),
             iterations: 0,
+            work: 0,
             merged: 0,
         };
         for (i, p) in plan.paths.iter().enumerate() {
@@ -116,6 +119,12 @@ impl<'a> Worker<'a> {
     /// SIPP expansions of every repair so far.
     pub fn expansions(&self) -> u64 {
         self.planner.expansions
+    }
+
+    /// The work of the iterations and replays so far: SIPP expansions plus twice the path
+    /// cells taken out of the table and put back, a deterministic measure of their time.
+    pub fn work(&self) -> u64 {
+        self.work
     }
 
     /// The plan's objective value.
@@ -165,26 +174,40 @@ impl<'a> Worker<'a> {
             &mut nb,
         );
         shuffle(&mut nb, &mut self.rng);
-        let before = self.planner.expansions;
-        let cells: usize = nb.iter().map(|&a| self.paths[a as usize].len()).sum();
-        let step = self.repair(&nb, None, true, stop);
+        let (step, work) = self.measured(&nb, None, stop);
         if step != Step::Stopped {
             let gain = match step {
                 Step::Improved(g) => g,
                 _ => 0,
             };
             self.picker.feedback(h, nb.len(), gain);
-            // Taking the paths out and putting paths back costs about a unit per cell.
-            let work = self.planner.expansions - before + 2 * cells as u64;
             self.sizer.feedback(k, gain, work);
         }
         self.neighbourhood = nb;
         step
     }
 
-    /// Replans the agents of `nb` in that order against everyone else, or, with `hints` (one
-    /// path per agent of `nb`), takes those paths if they all fit. A cheaper result is kept,
-    /// and logged when `log` says so.
+    /// [`Worker::repair`] of `nb` (logged unless it replays `hints`) and its work, added to
+    /// [`Worker::work`].
+    fn measured(
+        &mut self,
+        nb: &[u32],
+        hints: Option<&[Vec<Cell>]>,
+        stop: &mut StopCheck<'_>,
+    ) -> (Step, u64) {
+        let before = self.planner.expansions;
+        let cells: usize = nb.iter().map(|&a| self.paths[a as usize].len()).sum();
+        let step = self.repair(nb, hints, hints.is_none(), stop);
+        // Taking the paths out and putting paths back costs about a unit per cell.
+        let work = self.planner.expansions - before + 2 * cells as u64;
+        self.work += work;
+        (step, work)
+    }
+
+    /// Replans the agents of `nb` in that order against everyone else; with `hints` (one
+    /// path per agent of `nb`), first takes each hint that fits, in order, and replans only
+    /// the agents whose hint does not. A cheaper result is kept, and logged when `log` says
+    /// so.
     fn repair(
         &mut self,
         nb: &[u32],
@@ -217,11 +240,6 @@ impl<'a> Worker<'a> {
         for (j, &a) in nb.iter().enumerate() {
             if self.placed[j] {
                 continue;
-            }
-            if hints.is_some() {
-                // A replay searches nothing: a change that no longer fits is dropped.
-                outcome = Some(Step::Kept);
-                break;
             }
             let a = a as usize;
             let dist = p.distance(a);
@@ -311,13 +329,16 @@ impl<'a> Worker<'a> {
         }
     }
 
-    /// Applies another worker's `change` to this plan when its paths all still fit and cost
-    /// less than this plan's paths of those agents (unlogged: every worker replays the same
-    /// changes). Returns whether it was kept. Replanning the agents of a change that no
-    /// longer fits would cost each thread a search that every other thread repeats.
+    /// Applies another worker's `change` to this plan when it still makes this plan
+    /// cheaper: the change's paths that still fit are taken, in order, and its agents whose
+    /// paths no longer fit are replanned (unlogged). Returns whether it was kept. In a dense
+    /// plan a third of the paths of another thread's change collide with this thread's own
+    /// recent changes (warehouse, 1000 agents), so a change of four agents would mostly be
+    /// lost if it had to fit whole; replanning the few that collide costs a fraction of the
+    /// search that found the change.
     pub fn replay(&mut self, change: &Change, stop: &mut StopCheck<'_>) -> bool {
         let kept = matches!(
-            self.repair(&change.agents, Some(&change.paths), false, stop),
+            self.measured(&change.agents, Some(&change.paths), stop).0,
             Step::Improved(_)
         );
         self.merged += u64::from(kept);
