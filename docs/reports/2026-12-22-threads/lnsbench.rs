@@ -1,4 +1,8 @@
-//! LNS alone from a cached warm start: `lnsbench MAP SCEN AGENTS SEP THREADS TIME_S MAXIT [K=V..]`.
+//! LNS alone from a cached warm start (LaCAM's first plan, or lacam-retime's above 0.75,
+//! cached in /tmp/lt/): `lnsbench MAP SCEN AGENTS SEP THREADS TIME_S MAXIT [seed=S] [K=V..]`
+//! (MAXIT 0: no cap; the cap counts LNS iterations and SIPP expansions per thread). Prints the
+//! final cost, the lower bound, wall and process CPU seconds of the LNS phase and the `lns_*`
+//! stats. Build: copy to examples/ and `cargo build --release --example lnsbench`.
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
@@ -7,6 +11,7 @@ use marrt::solver::SubRun;
 use marrt::{Cell, Plan, Problem, Settings, solve_by_name};
 
 fn cpu() -> f64 {
+    // SAFETY: getrusage writes into the zeroed struct it is given and reads nothing else.
     let mut u: libc::rusage = unsafe { std::mem::zeroed() };
     unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
     u.ru_utime.tv_sec as f64 + u.ru_utime.tv_usec as f64 * 1e-6
@@ -44,7 +49,11 @@ fn main() {
     };
     for kv in &a[8..] {
         let (k, v) = kv.split_once('=').unwrap();
-        s.params.insert(k.into(), v.into());
+        if k == "seed" {
+            s.seed = v.parse().unwrap();
+        } else {
+            s.params.insert(k.into(), v.into());
+        }
     }
     let lb = problem.lower_bound().unwrap();
     let (c0, t0) = (cpu(), Instant::now());
