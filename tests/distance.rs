@@ -1,5 +1,6 @@
-//! Lazy distance tables read exactly what a whole BFS computes, in any order, from any
-//! number of threads, and a problem's tables grow only as far as they are read.
+//! Lazy distance tables, plain or aimed at a cell, read exactly what a whole BFS computes,
+//! in any order, from any number of threads, and a problem's tables grow only as far as they
+//! are read.
 
 use std::sync::Arc;
 
@@ -39,13 +40,80 @@ fn lazy_reads_agree_with_a_whole_bfs_on_random_grids_in_random_orders() {
             continue;
         };
         let whole = DistanceTable::new(&grid, target);
-        let lazy = DistanceTable::lazy(Arc::clone(&grid), target);
-        for c in query_order(&grid, seed) {
-            assert_eq!(lazy.get(c), whole.get(c), "seed {seed}, cell {c:?}");
-            assert_eq!(lazy.reaches(c), whole.reaches(c));
+        // Aimed nowhere, at a free cell, at a blocked one.
+        let free = grid.free_cells();
+        let blocked = (0..grid.len() as u32).map(Cell).find(|&c| !grid.is_free(c));
+        let aims = [
+            Some(Cell::NONE),
+            Some(free[(seed as usize * 7919) % free.len()]),
+            blocked,
+        ];
+        for toward in aims.into_iter().flatten() {
+            let lazy = DistanceTable::lazy_toward(Arc::clone(&grid), target, toward);
+            // The aim first, as the lower bound reads it, then anywhere.
+            if toward != Cell::NONE {
+                assert_eq!(lazy.get(toward), whole.get(toward), "seed {seed}");
+            }
+            for c in query_order(&grid, seed) {
+                assert_eq!(
+                    lazy.get(c),
+                    whole.get(c),
+                    "seed {seed}, {toward:?}, cell {c:?}"
+                );
+                assert_eq!(lazy.reaches(c), whole.reaches(c));
+            }
+            assert_eq!(lazy, whole, "seed {seed}, {toward:?}");
         }
-        assert_eq!(lazy, whole, "seed {seed}");
     }
+}
+
+#[test]
+fn aimed_tables_read_near_their_aim_agree_with_a_whole_bfs() {
+    // Reads around the aim and along the way to the target, as PIBT makes them, where an
+    // aimed search has stored the fewest cells: each read is exact when it is made.
+    for seed in 0..30 {
+        let grid = Arc::new(random_grid(40 + seed as u32, 30, seed % 35, seed));
+        let free = grid.free_cells();
+        let target = free[(seed as usize * 31) % free.len()];
+        let toward = free[(seed as usize * 7919 + 5) % free.len()];
+        let whole = DistanceTable::new(&grid, target);
+        let lazy = DistanceTable::lazy_toward(Arc::clone(&grid), target, toward);
+        let mut at = toward;
+        for _ in 0..200 {
+            for n in grid.steps(at).iter().filter(|&&n| n != Cell::NONE) {
+                assert_eq!(lazy.get(*n), whole.get(*n), "seed {seed}, cell {n:?}");
+            }
+            // Downhill when reachable, else anywhere next door.
+            at = grid
+                .neighbors(at)
+                .min_by_key(|&n| (lazy.get(n), n.0 % 3))
+                .unwrap_or(at);
+        }
+    }
+}
+
+#[test]
+fn a_problem_s_lower_bound_grows_its_tables_along_the_way_not_around_the_goal() {
+    // An empty 256×256 map, the goal near one corner, the start near the other: a BFS from
+    // the goal to the start reaches nearly every tile; a search aimed at the start stores
+    // little more than one way there.
+    let grid = Arc::new(Grid::new(256, 256, |_, _| true));
+    let c = |x, y| grid.cell_at(x, y).unwrap();
+    let agents = vec![Agent {
+        start: c(250, 240),
+        goal: c(5, 9),
+    }];
+    let p = Problem::new(Instance::new("open", Arc::clone(&grid), agents, 0.5).unwrap());
+    assert_eq!(p.lower_bound(), Some(245 + 231));
+    let whole = DistanceTable::new(&grid, c(5, 9));
+    let t = p.distance(0);
+    assert!(
+        t.bytes() * 8 < whole.bytes(),
+        "{} of {} bytes",
+        t.bytes(),
+        whole.bytes()
+    );
+    assert_eq!(t, &whole);
 }
 
 #[test]
@@ -56,7 +124,12 @@ fn a_lazy_table_shared_by_threads_reads_the_same_as_a_whole_bfs() {
         let grid = Arc::new(random_grid(w, h, 20, seed));
         let target = grid.free_cells()[grid.free_cells().len() / 2];
         let whole = DistanceTable::new(&grid, target);
-        let lazy = DistanceTable::lazy(Arc::clone(&grid), target);
+        let toward = if seed % 2 == 0 {
+            Cell::NONE
+        } else {
+            grid.free_cells()[seed as usize]
+        };
+        let lazy = DistanceTable::lazy_toward(Arc::clone(&grid), target, toward);
         std::thread::scope(|s| {
             for t in 0..4 {
                 let (grid, whole, lazy) = (&grid, &whole, &lazy);

@@ -79,11 +79,15 @@ impl Problem {
     }
 
     /// Agent `i`'s distance-to-goal table, allocated on the first call and grown by its reads
-    /// (a lazy BFS from the goal). Hot loops should hold on to the reference.
+    /// (a lazy search from the goal aimed at the agent's start, where the lower bound and the
+    /// solvers read first: [`DistanceTable::lazy_toward`]). Hot loops should hold on to the
+    /// reference.
     #[inline]
     pub fn distance(&self, i: usize) -> &DistanceTable {
-        self.distances[i]
-            .get_or_init(|| DistanceTable::lazy(self.instance.grid_arc().clone(), self.goal(i)))
+        self.distances[i].get_or_init(|| {
+            let grid = self.instance.grid_arc().clone();
+            DistanceTable::lazy_toward(grid, self.goal(i), self.start(i))
+        })
     }
 
     /// Whether agent `i`'s table has been asked for yet.

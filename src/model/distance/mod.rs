@@ -22,7 +22,6 @@
 
 mod store;
 
-use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering::*};
 
@@ -30,14 +29,199 @@ use parking_lot::Mutex;
 
 use super::grid::{Cell, Grid};
 pub use store::TILED_FROM_CELLS;
-use store::{Cells, Store, expand_tiled};
+use store::{Cells, Store};
 
-/// Where a lazy table's BFS stopped: the cells discovered but not yet expanded, and the grid
-/// to expand them on. Gone once the search has covered the target's component.
+/// Where a lazy table's search stopped: the cells found but not yet expanded, by f-value
+/// (see [`Frontier::expand`]). Gone once the search has covered the target's component.
 #[derive(Clone, Debug)]
 struct Frontier {
-    grid: Arc<Grid>,
-    queue: VecDeque<Cell>,
+    /// The cell the search is aimed at (the lower bound's and PIBT's first reads are an
+    /// agent's start), or [`Cell::NONE`] for a plain breadth-first search.
+    toward: Cell,
+    /// The f-value of `levels[0]`.
+    base: u32,
+    /// How f-values differ from level to level, as a power of two: a move changes the
+    /// Manhattan distance to `toward` by one either way, so f (steps + Manhattan distance)
+    /// moves by 0 or 2 (shift 1); without an aim f is the distance and moves by 1 (shift 0).
+    shift: u32,
+    /// The cells to expand, by f-value; `levels[head]` is the least non-empty one.
+    levels: Vec<Level>,
+    head: usize,
+}
+
+/// The cells of one f-value still to expand.
+#[derive(Clone, Debug, Default)]
+struct Level {
+    /// Cells whose distance is already stored: each is in exactly one level, once.
+    exact: Vec<Cell>,
+    /// Cells found at this f-value whose distance may still fall; one may be listed several
+    /// times (found from several cells), in a later level than its own, or be exact by now.
+    tentative: Vec<Cell>,
+}
+
+/// Manhattan distance from `c` to `toward`, or 0 when `toward` is [`Cell::NONE`].
+#[inline(always)]
+fn heuristic(grid: &Grid, toward: Cell, c: Cell) -> u32 {
+    if toward == Cell::NONE {
+        0
+    } else {
+        grid.manhattan(c, toward)
+    }
+}
+
+impl Frontier {
+    /// The search from `target` (stored by the caller when it is free) aimed at `toward`.
+    fn new(grid: &Grid, target: Cell, toward: Cell) -> Frontier {
+        let grid_free = grid.is_free(target);
+        let (base, shift) = if toward == Cell::NONE || !grid_free || !grid.is_free(toward) {
+            (0, 0)
+        } else {
+            (grid.manhattan(target, toward), 1)
+        };
+        let toward = if shift == 0 { Cell::NONE } else { toward };
+        Frontier {
+            toward,
+            base,
+            shift,
+            levels: vec![Level {
+                exact: if grid_free { vec![target] } else { Vec::new() },
+                tentative: Vec::new(),
+            }],
+            head: 0,
+        }
+    }
+
+    /// The heuristic: Manhattan distance to `toward`, a lower bound on the steps between two
+    /// cells that changes by at most one per step (consistent), or 0.
+    #[inline(always)]
+    fn h(&self, grid: &Grid, c: Cell) -> u32 {
+        heuristic(grid, self.toward, c)
+    }
+
+    /// The level of f-value `f` (at least the head's), created on first use.
+    #[inline(always)]
+    fn level(&mut self, f: u32) -> &mut Level {
+        let k = ((f - self.base) >> self.shift) as usize;
+        if k >= self.levels.len() {
+            self.levels.resize_with(k + 1, Level::default);
+        }
+        &mut self.levels[k]
+    }
+
+    /// The least f-value still to expand after moving the head past empty levels (freeing
+    /// them), or `None` when the search is done.
+    fn least(&mut self) -> Option<u32> {
+        while let Some(l) = self.levels.get_mut(self.head) {
+            if !l.exact.is_empty() || !l.tentative.is_empty() {
+                return Some(self.base + ((self.head as u32) << self.shift));
+            }
+            *l = Level::default();
+            self.head += 1;
+        }
+        None
+    }
+
+    /// Continues the search until `stop` has a distance, nothing is left to expand (with
+    /// `stop == Cell::NONE` that is the whole search) or `budget` cells are expanded. The
+    /// caller is the only writer of `store` (it holds the table's lock, or owns the table).
+    ///
+    /// Without an aim this is breadth first. With one it is A* from the target towards
+    /// `toward` with the Manhattan heuristic (Silver's reverse resumable A*): a cell's
+    /// distance is stored once it is exact, which holds for a cell popped at the least
+    /// f-value, and already when a cell is found from one at the least f-value with the same
+    /// f (any shorter way to it would pass through a cell still to expand with a smaller f;
+    /// a BFS's discovery is the case of no heuristic). A random start is reached after
+    /// expanding about a tenth of the cells a BFS to it expands on the three large Moving AI
+    /// maps (`docs/reports/2026-12-22-scale10k/`, round 2), and later reads of cells off the
+    /// way resume the search from there.
+    fn expand(&mut self, grid: &Grid, store: &Store, stop: Cell, mut budget: usize) -> Grown {
+        if stop != Cell::NONE && store.load(stop) != DistanceTable::UNREACHABLE {
+            return Grown::Reached;
+        }
+        // The least f-value when `stop` was last tried without expanding: trying again is
+        // worth it only once that has risen.
+        let mut tried = None;
+        loop {
+            let Some(f) = self.least() else {
+                return Grown::Done;
+            };
+            if stop != Cell::NONE && tried != Some(f) {
+                tried = Some(f);
+                if self.exact_now(grid, store, stop, f) {
+                    return Grown::Reached;
+                }
+            }
+            if budget == 0 {
+                return Grown::OutOfBudget;
+            }
+            budget -= 1;
+            let level = &mut self.levels[self.head];
+            let (c, d) = match level.exact.pop() {
+                Some(c) => (c, store.load(c)),
+                None => {
+                    let c = level.tentative.pop().expect("a non-empty level");
+                    if store.load(c) != DistanceTable::UNREACHABLE {
+                        continue; // exact already, expanded from its own level
+                    }
+                    let d = f - self.h(grid, c);
+                    store.store(c, d);
+                    if c == stop {
+                        // Expanded later: it is listed as exact.
+                        self.levels[self.head].exact.push(c);
+                        return Grown::Reached;
+                    }
+                    (c, d)
+                }
+            };
+            let mut found = false;
+            for &n in &grid.steps(c)[1..] {
+                if n == Cell::NONE || store.load(n) != DistanceTable::UNREACHABLE {
+                    continue;
+                }
+                let fn_ = d + 1 + self.h(grid, n);
+                if fn_ == f || self.toward == Cell::NONE {
+                    store.store(n, d + 1);
+                    self.level(fn_).exact.push(n);
+                    found |= n == stop;
+                } else {
+                    self.level(fn_).tentative.push(n);
+                }
+            }
+            if found {
+                return Grown::Reached;
+            }
+        }
+    }
+
+    /// Whether `c` (not reached yet) can be given its distance without expanding anything:
+    /// a neighbour with a stored distance gives it one, exact when its f-value is `least`,
+    /// the least still to expand (the argument of [`Frontier::expand`]). Then it is stored and
+    /// listed for expansion.
+    fn exact_now(&mut self, grid: &Grid, store: &Store, c: Cell, least: u32) -> bool {
+        if !grid.is_free(c) {
+            return false;
+        }
+        let Some(d) = grid.steps(c)[1..]
+            .iter()
+            .filter(|&&n| n != Cell::NONE)
+            .map(|&n| store.load(n))
+            .min()
+            .filter(|&d| d != DistanceTable::UNREACHABLE)
+            .map(|d| d + 1)
+        else {
+            return false;
+        };
+        let f = d + self.h(grid, c);
+        // Without an aim every cell at the least distance is stored already: one more step
+        // is exact too.
+        let slack = if self.toward == Cell::NONE { 1 } else { 0 };
+        if f > least + slack {
+            return false;
+        }
+        store.store(c, d);
+        self.level(f).exact.push(c);
+        true
+    }
 }
 
 /// Distances to one cell from every cell of a grid (the motion graph is undirected), either
@@ -49,7 +233,8 @@ pub struct DistanceTable {
     store: Store,
     /// Set (Release) once every reachable cell has its distance and the frontier is gone.
     complete: AtomicBool,
-    frontier: Mutex<Option<Frontier>>,
+    /// The search still to resume, with the grid it runs on.
+    frontier: Mutex<Option<(Arc<Grid>, Frontier)>>,
 }
 
 impl DistanceTable {
@@ -65,6 +250,14 @@ impl DistanceTable {
 
     /// A table that runs its BFS from `target` only as far as reads require.
     pub fn lazy(grid: Arc<Grid>, target: Cell) -> DistanceTable {
+        DistanceTable::lazy_toward(grid, target, Cell::NONE)
+    }
+
+    /// A lazy table whose search is aimed at `toward` (A* with the Manhattan heuristic; see
+    /// [`DistanceTable::lazy`] for the rest): reads near `toward` and near the shortest ways
+    /// from there to `target` cost far fewer cells than a BFS. The same distances as
+    /// [`DistanceTable::lazy`]; [`Cell::NONE`] (or a blocked cell) aims nowhere.
+    pub fn lazy_toward(grid: Arc<Grid>, target: Cell, toward: Cell) -> DistanceTable {
         // Tiles cost a lookup per read (whole-process, LaCAM's first plan for 1000 agents:
         // 1.3× the time on the warehouse for 6 % less memory, 1.2–1.4× on 256×256 for 45 %
         // less), so only large maps have them.
@@ -73,28 +266,27 @@ impl DistanceTable {
         } else {
             Store::Dense(Cells::new(grid.len(), grid.free_cells().len()))
         };
-        let mut queue = VecDeque::new();
         if grid.is_free(target) {
             store.store(target, 0);
-            queue.push_back(target);
         }
         DistanceTable {
             target,
             store,
             complete: AtomicBool::new(false),
-            frontier: Mutex::new(Some(Frontier { grid, queue })),
+            frontier: Mutex::new(Some((
+                Arc::clone(&grid),
+                Frontier::new(&grid, target, toward),
+            ))),
         }
     }
 
     /// The whole table: breadth-first search from `target` over every reachable free cell.
     pub fn new(grid: &Grid, target: Cell) -> DistanceTable {
         let store = Store::Dense(Cells::new(grid.len(), grid.free_cells().len()));
-        let mut queue = VecDeque::new();
         if grid.is_free(target) {
             store.store(target, 0);
-            queue.push_back(target);
         }
-        expand(&store, grid, &mut queue, Cell::NONE, usize::MAX);
+        Frontier::new(grid, target, Cell::NONE).expand(grid, &store, Cell::NONE, usize::MAX);
         DistanceTable {
             target,
             store,
@@ -153,14 +345,14 @@ impl DistanceTable {
     fn grow_some(&self, stop: Cell, budget: usize) -> Grown {
         let mut guard = self.frontier.lock();
         // Another thread may have grown the table, or finished it, while this one waited.
-        let Some(f) = guard.as_mut() else {
+        let Some((grid, f)) = guard.as_mut() else {
             return if stop != Cell::NONE && self.store.load(stop) != Self::UNREACHABLE {
                 Grown::Reached
             } else {
                 Grown::Done
             };
         };
-        let grown = expand(&self.store, &f.grid, &mut f.queue, stop, budget);
+        let grown = f.expand(grid, &self.store, stop, budget);
         if grown == Grown::Done {
             *guard = None;
             self.complete.store(true, Release);
@@ -239,51 +431,6 @@ enum Grown {
     Done,
     /// The budget ran out first.
     OutOfBudget,
-}
-
-/// Continues the BFS of `queue` on `grid` until `stop` has a distance, the queue runs dry
-/// (with `stop == Cell::NONE` that is the whole search) or `budget` cells are expanded. The
-/// caller is the only writer (it holds the table's lock, or owns the table).
-fn expand(
-    store: &Store,
-    grid: &Grid,
-    queue: &mut VecDeque<Cell>,
-    stop: Cell,
-    mut budget: usize,
-) -> Grown {
-    let reached = |c: Cell| c != Cell::NONE && store.load(c) != DistanceTable::UNREACHABLE;
-    if reached(stop) {
-        return Grown::Reached;
-    }
-    if let Store::Tiled {
-        across,
-        free,
-        tiles,
-        ..
-    } = store
-    {
-        return expand_tiled(tiles, *across, *free, grid, queue, stop, budget);
-    }
-    while budget > 0
-        && let Some(c) = queue.pop_front()
-    {
-        budget -= 1;
-        let d = store.load(c) + 1;
-        for &n in &grid.steps(c)[1..] {
-            if n != Cell::NONE && store.load(n) == DistanceTable::UNREACHABLE {
-                store.store(n, d);
-                queue.push_back(n);
-            }
-        }
-        if reached(stop) {
-            return Grown::Reached;
-        }
-    }
-    if queue.is_empty() {
-        Grown::Done
-    } else {
-        Grown::OutOfBudget
-    }
 }
 
 impl Clone for DistanceTable {

@@ -1,12 +1,11 @@
 //! A distance table's values: one flat array over the grid, or square tiles of the map
 //! allocated as the BFS reaches them, each in the narrowest integer type the grid allows.
 
-use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU16, AtomicU32, Ordering::*};
 use std::sync::{Arc, OnceLock};
 
 use super::DistanceTable;
-use crate::model::grid::{Cell, Grid, Move};
+use crate::model::grid::{Cell, Grid};
 
 /// The per-cell distances, in the narrowest type the grid allows. Every value equal to the
 /// type's maximum means "not reached (yet)".
@@ -148,7 +147,7 @@ impl Store {
     }
 
     /// Stores `d` at `c`, allocating its tile on the first store there. Only the table's one
-    /// writer calls it (see [`super::expand`]).
+    /// writer calls it (its search, under the table's lock).
     #[inline(always)]
     pub(super) fn store(&self, c: Cell, d: u32) {
         match self {
@@ -222,60 +221,5 @@ impl Clone for Store {
                     .collect(),
             },
         }
-    }
-}
-
-/// [`super::expand`] on tiles: a neighbour's tile and place come from the popped cell's coordinates
-/// and the move, and one tile lookup serves both the test and the store. This loop is most of
-/// the time of growing a thousand tables. It pops at most `budget` cells.
-pub(super) fn expand_tiled(
-    tiles: &[OnceLock<Cells>],
-    across: usize,
-    free: usize,
-    grid: &Grid,
-    queue: &mut VecDeque<Cell>,
-    stop: Cell,
-    mut budget: usize,
-) -> super::Grown {
-    let area = (TILE * TILE) as usize;
-    let deltas = Move::ALL.map(Move::delta);
-    while budget > 0
-        && let Some(c) = queue.pop_front()
-    {
-        budget -= 1;
-        // A popped cell's neighbours are all discovered before the search may stop.
-        let mut found = false;
-        let (x, y) = grid.xy(c);
-        let (own, o) = tile_of(x, y, across);
-        // A popped cell's tile exists: it was stored there.
-        let home = tiles[own].get_or_init(|| Cells::new(area, free));
-        let d = home.load(o) + 1;
-        for (k, &n) in grid.steps(c).iter().enumerate().skip(1) {
-            if n == Cell::NONE {
-                continue;
-            }
-            let (dx, dy) = deltas[k];
-            let (nx, ny) = (x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
-            let (t, o) = tile_of(nx, ny, across);
-            // Most neighbours share the popped cell's tile.
-            let tile = if t == own {
-                home
-            } else {
-                tiles[t].get_or_init(|| Cells::new(area, free))
-            };
-            if tile.load(o) == DistanceTable::UNREACHABLE {
-                tile.store(o, d);
-                queue.push_back(n);
-                found |= n == stop;
-            }
-        }
-        if found {
-            return super::Grown::Reached;
-        }
-    }
-    if queue.is_empty() {
-        super::Grown::Done
-    } else {
-        super::Grown::OutOfBudget
     }
 }
