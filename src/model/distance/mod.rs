@@ -10,7 +10,11 @@
 //! search near the goals reads only the cells a few steps around the agents. So a table made
 //! by [`DistanceTable::lazy`] keeps its BFS frontier and resumes it only when a cell not yet
 //! reached is read, stopping as soon as that cell has its distance (BFS assigns a cell its
-//! final distance the moment it is discovered). The array holds atomics so that a table
+//! final distance the moment it is discovered). A problem's tables are aimed at their agent's
+//! start ([`DistanceTable::lazy_toward`]): the first reads (the lower bound, PIBT's first
+//! steps) are there, and an A* from the goal towards the start, resumed on later reads
+//! (Silver's reverse resumable A*), reaches the start after about a tenth of the cells a BFS
+//! expands on the large Moving AI maps. The array holds atomics so that a table
 //! shared by every thread is read with plain loads; the frontier sits behind a mutex that
 //! only a read of an unreached cell takes. On maps of [`TILED_FROM_CELLS`] cells and more, a
 //! lazy table's array is cut into 16×16 tiles of the map, each allocated when the BFS first
