@@ -220,14 +220,20 @@ mod tests {
 
     #[test]
     fn the_lower_bound_polls_its_stop_inside_one_tables_growth() {
-        // One agent across a 512×512 map: its table's search to the start expands far more
-        // than one chunk, so `stop` is polled between chunks, not only between tables.
-        let grid = Grid::new(512, 512, |_, _| true);
+        // One agent at the two ends of a 512×512 serpentine (walls on the odd rows, each with
+        // one gap, at alternate ends): its table's search to the start expands every cell,
+        // far more than one chunk, so `stop` is polled between chunks, not only between
+        // tables (an open map no longer does: the search aimed at the start goes straight).
+        let grid = Grid::new(512, 512, |x, y| {
+            y % 2 == 0 || (y % 4 == 1 && x == 511) || (y % 4 == 3 && x == 0)
+        });
         let c = |x, y| grid.cell_at(x, y).unwrap();
         let agents = vec![Agent {
-            start: c(0, 0),
-            goal: c(511, 511),
+            start: c(0, 510),
+            goal: c(0, 0),
         }];
+        let bound = DistanceTable::new(&grid, c(0, 0)).get(c(0, 510));
+        assert!(bound as usize > 8 * crate::model::distance::GROW_CHUNK);
         let p = Problem::new(Instance::new("t", std::sync::Arc::new(grid), agents, 0.8).unwrap());
         let mut polls = 0;
         assert_eq!(
@@ -245,10 +251,10 @@ mod tests {
                 polls += 1;
                 false
             }),
-            Some(Some(1022))
+            Some(Some(u64::from(bound)))
         );
         assert!(
-            polls >= (512 * 512) / crate::model::distance::GROW_CHUNK - 3,
+            polls >= bound as usize / crate::model::distance::GROW_CHUNK - 3,
             "{polls}"
         );
     }
