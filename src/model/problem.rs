@@ -84,11 +84,15 @@ impl Problem {
     }
 
     /// Agent `i`'s distance-to-goal table, allocated on the first call and grown by its reads
-    /// (a lazy BFS from the goal). Hot loops should hold on to the reference.
+    /// (a lazy search from the goal aimed at the agent's start, where the lower bound and the
+    /// solvers read first: [`DistanceTable::lazy_toward`]). Hot loops should hold on to the
+    /// reference.
     #[inline]
     pub fn distance(&self, i: usize) -> &DistanceTable {
-        self.distances[i]
-            .get_or_init(|| DistanceTable::lazy(self.instance.grid_arc().clone(), self.goal(i)))
+        self.distances[i].get_or_init(|| {
+            let grid = self.instance.grid_arc().clone();
+            DistanceTable::lazy_toward(grid, self.goal(i), self.start(i))
+        })
     }
 
     /// Whether agent `i`'s table has been asked for yet.
@@ -221,14 +225,20 @@ mod tests {
 
     #[test]
     fn the_lower_bound_polls_its_stop_inside_one_tables_growth() {
-        // One agent across a 512×512 map: its table's search to the start expands far more
-        // than one chunk, so `stop` is polled between chunks, not only between tables.
-        let grid = Grid::new(512, 512, |_, _| true);
+        // One agent at the two ends of a 512×512 serpentine (walls on the odd rows, each with
+        // one gap, at alternate ends): its table's search to the start expands every cell,
+        // far more than one chunk, so `stop` is polled between chunks, not only between
+        // tables (an open map no longer does: the search aimed at the start goes straight).
+        let grid = Grid::new(512, 512, |x, y| {
+            y % 2 == 0 || (y % 4 == 1 && x == 511) || (y % 4 == 3 && x == 0)
+        });
         let c = |x, y| grid.cell_at(x, y).unwrap();
         let agents = vec![Agent {
-            start: c(0, 0),
-            goal: c(511, 511),
+            start: c(0, 510),
+            goal: c(0, 0),
         }];
+        let bound = DistanceTable::new(&grid, c(0, 0)).get(c(0, 510));
+        assert!(bound as usize > 8 * crate::model::distance::GROW_CHUNK);
         let p = Problem::new(Instance::new("t", std::sync::Arc::new(grid), agents, 0.8).unwrap());
         let mut polls = 0;
         assert_eq!(
@@ -246,10 +256,10 @@ mod tests {
                 polls += 1;
                 false
             }),
-            Some(Some(1022))
+            Some(Some(u64::from(bound)))
         );
         assert!(
-            polls >= (512 * 512) / crate::model::distance::GROW_CHUNK - 3,
+            polls >= bound as usize / crate::model::distance::GROW_CHUNK - 3,
             "{polls}"
         );
     }
