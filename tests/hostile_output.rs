@@ -283,3 +283,126 @@ fn a_missing_output_directory_is_created_and_said_so_and_a_file_named_twice_is_n
         "{err}"
     );
 }
+
+#[test]
+fn batch_and_run_write_their_results_to_stdout_with_out_dash() {
+    let dir = workdir();
+    let p = dir.path();
+    std::fs::copy(SWAP, p.join("inst/swap2.json")).unwrap();
+    let (code, out, err) = marrt(
+        &[
+            "batch",
+            "inst",
+            "-a",
+            "pp",
+            "--out",
+            "-",
+            "--progress",
+            "off",
+        ],
+        p,
+        Stdio::piped(),
+    );
+    assert_eq!(code, 0, "{err}");
+    let mut keys: Vec<String> = out
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["key"].to_string())
+        .collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        [
+            "\"inst/swap.json|pp|seed=1\"",
+            "\"inst/swap2.json|pp|seed=1\""
+        ],
+        "{out}"
+    );
+    assert!(
+        err.contains("2 solved"),
+        "the summary stays on stderr: {err}"
+    );
+    assert!(!p.join("-").exists(), "no file named `-`");
+
+    // CSV to stdout: the header, then one row per task.
+    let (code, out, err) = marrt(
+        &["batch", "inst", "-a", "pp", "--out", "-", "--format", "csv"],
+        p,
+        Stdio::piped(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 3, "{out}");
+    assert!(out.starts_with("map,scen,agents,"), "{out}");
+
+    // A job whose `out` is `-`.
+    std::fs::write(
+        p.join("job.json"),
+        r#"{"sources": [{"files": ["inst/swap.json"]}], "configs": [{"algorithm": "pp"}], "out": "-"}"#,
+    )
+    .unwrap();
+    let (code, out, err) = marrt(&["run", "job.json"], p, Stdio::piped());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 1, "{out}");
+    assert!(out.contains("\"status\":\"solved\""), "{out}");
+
+    // Nothing on stdout can be resumed from: a usage error before anything runs.
+    for args in [
+        &["batch", "inst", "-a", "pp", "--out", "-", "--resume"][..],
+        &["run", "job.json", "--resume"][..],
+    ] {
+        let (code, out, err) = marrt(args, p, Stdio::piped());
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}: {out}");
+        assert!(err.contains("--out -") && err.contains("resume"), "{err}");
+    }
+}
+
+#[test]
+fn a_batch_or_run_on_stdout_whose_reader_leaves_ends_quietly() {
+    let dir = workdir();
+    std::fs::write(
+        dir.path().join("job.json"),
+        r#"{"sources": [{"files": ["inst/swap.json"]}], "configs": [{"algorithm": "pp"}], "repetitions": 100000}"#,
+    )
+    .unwrap();
+    for args in [
+        &[
+            "batch",
+            "inst",
+            "-a",
+            "pp",
+            "--out",
+            "-",
+            "--progress",
+            "off",
+        ][..],
+        &[
+            "run",
+            "job.json",
+            "--out",
+            "-",
+            "--threads",
+            "1",
+            "--progress",
+            "off",
+        ][..],
+    ] {
+        let started = std::time::Instant::now();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
+            .args(args)
+            .current_dir(dir.path())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take()); // the reader is gone (`| head -0`)
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("error"), "{args:?}: {err}");
+        // It stopped at the closed pipe instead of solving the 100 000 tasks.
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(20),
+            "{args:?}"
+        );
+    }
+}

@@ -296,6 +296,20 @@ impl OutputArgs {
         }
         Ok(())
     }
+
+    /// Refuses `--resume` when the results go to standard output (`--out -`): nothing there
+    /// can be read back.
+    pub fn check_out(&self, out: &std::path::Path) -> anyhow::Result<()> {
+        if self.resume && out.as_os_str() == "-" {
+            return Err(UsageError(
+                "--resume reads the results back from their file: standard output (--out -) \
+                 cannot be resumed; write to a file to resume"
+                    .into(),
+            )
+            .into());
+        }
+        Ok(())
+    }
 }
 
 /// The format results are written in.

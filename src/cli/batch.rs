@@ -9,8 +9,8 @@ use clap::Args;
 use super::args::{OutputArgs, ParallelArgs, SolverArgs, parse_separation};
 use super::{UsageError, print_summary};
 use marrt::engine::{
-    AgentLadder, BatchOptions, Found, SourceOptions, Task, run_batch, scenario_sources,
-    sources_in_dir,
+    AgentLadder, BatchOptions, BatchSummary, EngineError, Found, SourceOptions, Task, run_batch,
+    scenario_sources, sources_in_dir,
 };
 
 /// Arguments of `marrt batch`.
@@ -19,7 +19,9 @@ pub struct BatchArgs {
     /// Directories (searched recursively) or instance files.
     #[arg(value_name = "DIR", required = true)]
     pub dirs: Vec<PathBuf>,
-    /// The results file (JSON lines, or CSV with `--format csv`), appended line by line.
+    /// The results file (JSON lines, or CSV with `--format csv`), appended line by line;
+    /// `-` writes them to standard output (progress and the summary stay on stderr; no
+    /// `--resume`).
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
     /// Agent counts for the `.scen` files found: `K`, a ladder `A..B:STEP` (B included) or a
@@ -55,6 +57,7 @@ pub struct BatchArgs {
 pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
     let settings = args.solver.settings()?;
     args.output.check()?;
+    args.output.check_out(&args.out)?;
     let separation = args.solver.separation(args.separation);
     let opts = SourceOptions {
         agents: args.agents.clone().unwrap_or_default(),
@@ -122,7 +125,9 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         stop_at_failure: args.output.stop_at_failure,
         format: args.output.format.format,
     };
-    let summary = run_batch(tasks, &opts)?;
+    let Some(summary) = unless_closed(run_batch(tasks, &opts))? else {
+        return Ok(ExitCode::SUCCESS);
+    };
     print_summary("batch", &args.out, &summary);
     if let Some(code) = super::interrupted_exit(
         "batch",
@@ -131,6 +136,19 @@ pub fn run(args: BatchArgs) -> anyhow::Result<ExitCode> {
         return Ok(code);
     }
     Ok(super::batch_exit("batch", &summary))
+}
+
+/// The summary of a batch, or `None` when its output was a pipe whose reader closed it
+/// (`--out - | head`): the reader has what it wanted, and the run ends quietly, as `stream`
+/// does.
+pub(super) fn unless_closed(
+    ran: Result<BatchSummary, EngineError>,
+) -> anyhow::Result<Option<BatchSummary>> {
+    match ran {
+        Ok(s) => Ok(Some(s)),
+        Err(EngineError::OutputClosed(_)) => Ok(None),
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// A directory's key prefix: its own name, however it was reached (`inst`, `./inst/`,

@@ -40,6 +40,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         .out
         .or(job.out)
         .context("the job names no `out` file: add one, or pass --out")?;
+    args.output.check_out(&out)?;
     let opts = BatchOptions {
         out: out.clone(),
         threads: args.threads.or(job.threads).unwrap_or(0),
@@ -51,7 +52,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         stop_at_failure: args.output.stop_at_failure || job.stop_at_failure,
         format: args.output.format.format,
     };
-    let summary = run_batch(job.tasks, &opts)?;
+    let Some(summary) = super::batch::unless_closed(run_batch(job.tasks, &opts))? else {
+        return Ok(ExitCode::SUCCESS);
+    };
     print_summary("run", &out, &summary);
     if let Some(code) = super::interrupted_exit(
         "run",

@@ -327,7 +327,14 @@ pub fn parse_job(text: &str, base: &Path) -> Result<Job, EngineError> {
     let tasks = Tasks::product(all, configs, seeds);
     Ok(Job {
         tasks,
-        out: job.out.map(|o| base.join(o)),
+        // `-` is standard output, not a file `-` beside the job.
+        out: job.out.map(|o| {
+            if o.as_os_str() == "-" {
+                o
+            } else {
+                base.join(o)
+            }
+        }),
         threads: job.threads,
         parallel,
         rungs_above_size,

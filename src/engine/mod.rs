@@ -157,7 +157,7 @@ pub fn resolve_threads(threads: usize) -> usize {
 /// How to run a batch.
 #[derive(Clone, Debug)]
 pub struct BatchOptions {
-    /// The results file (JSON lines), appended to.
+    /// The results file (JSON lines), appended to; `-` is standard output (not resumable).
     pub out: PathBuf,
     /// Threads (0 = all cores).
     pub threads: usize,
@@ -306,6 +306,10 @@ pub enum EngineError {
         .0.display()
     )]
     Locked(PathBuf),
+    /// The output is a pipe its reader closed (`--out -` into `head`): the run stops
+    /// starting tasks; the command line ends quietly, as a closed pipe ends `stream`.
+    #[error("{}: the reader closed the pipe", .0.display())]
+    OutputClosed(PathBuf),
     /// Invalid input to the engine (a bad job file, bad options).
     #[error("{0}")]
     Invalid(String),

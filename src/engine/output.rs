@@ -194,6 +194,34 @@ impl Sink for File {
     }
 }
 
+/// Standard output as the results (`--out -`): each write goes out at once. Nothing written
+/// to a pipe can be taken back, so a write that fails part-way is not cut.
+struct Stdout;
+
+impl Write for Stdout {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let mut out = std::io::stdout().lock();
+        let n = out.write(buf)?;
+        out.flush()?;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        std::io::stdout().lock().flush()
+    }
+}
+
+impl Sink for Stdout {
+    fn cut(&mut self, _len: u64) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Whether `path` names standard output (`--out -`).
+pub(crate) fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
 struct Open {
     sink: Box<dyn Sink>,
     /// Bytes of whole lines in the output.
@@ -259,6 +287,28 @@ fn open_locked(path: &Path, wait: bool) -> Result<File, EngineError> {
 /// stderr. The file stays locked while the writer lives (`wait`: wait for
 /// another run's lock instead of refusing).
 pub(crate) fn open_output(path: &Path, resume: bool, wait: bool) -> Result<Opened, EngineError> {
+    if is_stdout(path) {
+        if resume {
+            return Err(EngineError::Invalid(
+                "--resume reads the results back from their file: standard output (--out -) \
+                 cannot be resumed; write to a file to resume"
+                    .into(),
+            ));
+        }
+        return Ok(Opened {
+            writer: ResultWriter {
+                path: "standard output".into(),
+                open: Mutex::new(Open {
+                    sink: Box::new(Stdout),
+                    len: 0,
+                }),
+                format: ResultFormat::Jsonl,
+            },
+            done: KeySet::default(),
+            errors: KeySet::default(),
+            torn: false,
+        });
+    }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
         && !dir.exists()
     {
@@ -375,6 +425,9 @@ impl ResultWriter {
             Ok(()) => {
                 open.len += line.len() as u64;
                 Ok(())
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                Err(EngineError::OutputClosed(self.path.clone()))
             }
             Err(e) => {
                 let len = open.len;
