@@ -252,6 +252,12 @@ pub(crate) struct Opened {
 /// lock: refused when another run holds it, unless `wait`. A run that rewrote the file while
 /// this one waited has renamed another file into place: then that one is opened.
 fn open_locked(path: &Path, wait: bool) -> Result<File, EngineError> {
+    // A lock can be held for a moment by no other run at all: a process of this program that
+    // forks a child (a test harness, a Python script spawning a command) shares the locked
+    // file with the child until the child's exec closes it. So a lock is another run's only
+    // if it is still held after GRACE.
+    const GRACE: std::time::Duration = std::time::Duration::from_millis(200);
+    let since = std::time::Instant::now();
     loop {
         let file = OpenOptions::new()
             .read(true)
@@ -267,6 +273,10 @@ fn open_locked(path: &Path, wait: bool) -> Result<File, EngineError> {
                     path.display()
                 );
                 file.lock().map_err(|e| io_error(path, "lock", e))?;
+            }
+            Err(std::fs::TryLockError::WouldBlock) if since.elapsed() < GRACE => {
+                std::thread::sleep(std::time::Duration::from_millis(5));
+                continue;
             }
             Err(std::fs::TryLockError::WouldBlock) => return Err(EngineError::Locked(path.into())),
             Err(std::fs::TryLockError::Error(e)) => return Err(io_error(path, "lock", e)),
