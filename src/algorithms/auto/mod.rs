@@ -79,7 +79,12 @@
 //!   member that needs one long run (an optimal search proving, pp's order search finding
 //!   a plan) still gets it — at once, by iterative doubling, where no member pays, later
 //!   where another does. The optimal
-//!   searches take the first turns. A member that ends before its slice without being
+//!   searches take the first turns. A restart of a member that starts afresh (not
+//!   warm-started: LaCAM\*, pp) is judged by the incumbent it would have to beat: once
+//!   another member has beaten its best plan (or has one while it has none) its claim
+//!   counts one fruitless turn more, and
+//!   it gets no turn when the time left is shorter than its first plan took (module
+//!   `shares`). A member that ends before its slice without being
 //!   stopped has nothing left to give and is not run again; once the members left fit the
 //!   threads, they all run to the deadline without further turns
 //!   (`stats.concurrent_from_ms`). `stats.time_ms_by` and `stats.turns_by` give each

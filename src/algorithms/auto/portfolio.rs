@@ -10,7 +10,7 @@ use super::Member;
 use super::shares::Shares;
 use crate::model::Problem;
 use crate::solver::stats::AutoStats;
-use crate::solver::{Proof, Settings, SolveContext, SolveError, SubRun};
+use crate::solver::{Incumbent, Proof, Settings, SolveContext, SolveError, SubRun};
 use crate::units::round_ms;
 
 /// How often the coordinator forwards improvements between the members' runs.
@@ -58,6 +58,11 @@ pub(super) fn portfolio(
     let mut order: Vec<&Member> = members.iter().collect();
     order.sort_by_key(|m| !m.caps.proves_optimality);
     let mut shares = Shares::new(order.len(), first_slice, backoff);
+    for (k, m) in order.iter().enumerate() {
+        if !matches!(m.caps.incumbent, Incumbent::WarmStarts(_)) {
+            shares.starts_afresh(k);
+        }
+    }
     // The first plans' runs are the members' first turns when they take turns in slices.
     let mut first_turns: Vec<(usize, Duration, bool)> = Vec::new();
     let position = |m: &Member| {
@@ -80,6 +85,9 @@ pub(super) fn portfolio(
         if found == FirstPlan::Cheaper && p.stats.first_plan_at_scale.is_none() {
             p.stats.first_plan_at_scale = Some(m.solver.name());
         }
+        if found == FirstPlan::Cheaper {
+            shares.gave(position(m), ctx.best_cost().unwrap_or(u64::MAX), used);
+        }
         first_turns.push((position(m), used, found == FirstPlan::Cheaper));
     }
     for m in members.iter().filter(|m| m.caps.fast_first_plan) {
@@ -91,6 +99,9 @@ pub(super) fn portfolio(
         let found = p.first_plan(m, m.settings.clone(), first_slice);
         let used = start.elapsed();
         p.account(m, used);
+        if found == FirstPlan::Cheaper {
+            shares.gave(k, ctx.best_cost().unwrap_or(u64::MAX), used);
+        }
         first_turns.push((k, used, found == FirstPlan::Cheaper));
         // A one-shot member that has given its first plan has nothing more to give, nor
         // has one that searched everything it could (pp having tried every order).
@@ -232,7 +243,8 @@ impl<'a> Portfolio<'a> {
                 while !ctx.should_stop() {
                     let busy: usize = running.iter().map(|t| t.threads).sum();
                     let idle = |k: usize| running.iter().all(|t| t.k != k);
-                    let Some(k) = shares.next(idle).filter(|_| busy < workers) else {
+                    let left = ctx.deadline().saturating_duration_since(Instant::now());
+                    let Some(k) = shares.next(idle, left).filter(|_| busy < workers) else {
                         break;
                     };
                     // A parallel member takes the free threads only when no other member
@@ -288,7 +300,10 @@ impl<'a> Portfolio<'a> {
                 }
                 std::thread::sleep(POLL);
                 for t in &mut running {
-                    t.improved |= self.take_improvement(t.sub.ctx(), order[t.k]);
+                    if let Some(cost) = self.take_improvement(t.sub.ctx(), order[t.k]) {
+                        shares.gave(t.k, cost, t.started.elapsed());
+                        t.improved = true;
+                    }
                 }
                 self.pass_on(running.iter().map(|t| t.sub.ctx()));
                 let mut i = 0;
@@ -301,7 +316,11 @@ impl<'a> Portfolio<'a> {
                     let outcome = t.handle.join().unwrap_or_else(|_| {
                         Err(SolveError::Internal("member thread panicked".into()))
                     });
-                    let improved = t.improved | self.take_improvement(t.sub.ctx(), order[t.k]);
+                    let last_gift = self.take_improvement(t.sub.ctx(), order[t.k]);
+                    if let Some(cost) = last_gift {
+                        shares.gave(t.k, cost, t.started.elapsed());
+                    }
+                    let improved = t.improved || last_gift.is_some();
                     let done_early = self.collect(order[t.k], t.sub.ctx(), outcome);
                     let wall = t.started.elapsed();
                     self.account(order[t.k], wall * t.threads as u32);
@@ -315,17 +334,17 @@ impl<'a> Portfolio<'a> {
     }
 
     /// Offers `sub`'s plan to the portfolio when it is cheaper, tagged with `member`'s
-    /// name; returns whether it was.
-    fn take_improvement(&mut self, sub: &SolveContext, member: &Member) -> bool {
+    /// name; returns its cost when it was.
+    fn take_improvement(&mut self, sub: &SolveContext, member: &Member) -> Option<u64> {
         if let Some(c) = sub.best_cost()
             && self.ctx.best_cost().is_none_or(|b| c < b)
             && let Some(plan) = sub.best_plan()
             && self.ctx.offer_tagged(plan, member.solver.name())
         {
             self.stats.best_by = Some(member.solver.name());
-            return true;
+            return Some(c);
         }
-        false
+        None
     }
 
     /// Offers the portfolio's incumbent to every sub-run that lacks it.

@@ -17,6 +17,15 @@
 //!   long they take to give a plan), 1, 1, 2, 1, 1, 2, 4, 1, … — many short restarts and,
 //!   now and then, a long run.
 //!
+//! A restart is judged by the incumbent it would have to beat. A member whose turns start
+//! afresh (LaCAM\*, pp: they do not warm-start from the incumbent) pays only by making, from
+//! nothing, a plan cheaper than the incumbent; once another member has beaten the best plan
+//! it ever made (or has a plan while it has made none), that is less likely than it was when
+//! it last paid, so its claim counts one fruitless turn more (it is *behind*). And a restart cannot pay before it has a plan at
+//! all: such a member gets no turn when the time left is shorter than its first plan took.
+//! At 1000 agents on one thread these two take LaCAM\*'s restarts out of the time LNS,
+//! warm-started from LaCAM\*'s first plan, is still paying in.
+//!
 //! A turn that gives a cheaper plan resets the member's claim to its plain time used, so
 //! the members that pay on this instance share the time evenly, and when none pays they all
 //! back off alike and take turns in order. Beside a member that keeps paying, one that has
@@ -43,6 +52,12 @@ struct FairShare {
     restarted: u32,
     /// When its last turn ended, in turns recorded (0: it has not run).
     ended: u64,
+    /// Its turns start afresh, not from the incumbent (it is not warm-started).
+    afresh: bool,
+    /// The cost of the cheapest plan it has given the portfolio.
+    best: Option<u64>,
+    /// How far into a turn its first plan came, in the first turn that gave one.
+    first_plan: Option<Duration>,
     /// Its turns recorded.
     turns: u64,
     retired: bool,
@@ -54,6 +69,8 @@ pub(super) struct Shares {
     members: Vec<FairShare>,
     backoff: f64,
     recorded: u64,
+    /// The cost of the cheapest plan any member has given.
+    incumbent: Option<u64>,
 }
 
 impl Shares {
@@ -67,6 +84,9 @@ impl Shares {
             paid: None,
             restarted: 0,
             ended: 0,
+            afresh: false,
+            best: None,
+            first_plan: None,
             turns: 0,
             retired: false,
         };
@@ -74,7 +94,29 @@ impl Shares {
             members: vec![share; n],
             backoff,
             recorded: 0,
+            incumbent: None,
         }
+    }
+
+    /// Member `k`'s turns start afresh: it is judged by the incumbent it would have to beat
+    /// (see the module docs).
+    pub(super) fn starts_afresh(&mut self, k: usize) {
+        self.members[k].afresh = true;
+    }
+
+    /// Member `k` gave the portfolio a plan of `cost`, `after` the start of its turn.
+    pub(super) fn gave(&mut self, k: usize, cost: u64, after: Duration) {
+        let m = &mut self.members[k];
+        m.best = Some(m.best.map_or(cost, |b| b.min(cost)));
+        m.first_plan.get_or_insert(after);
+        self.incumbent = Some(self.incumbent.map_or(cost, |i| i.min(cost)));
+    }
+
+    /// Whether member `k` starts afresh and another member has a plan cheaper than its best
+    /// (any plan, when it has given none).
+    fn behind(&self, k: usize) -> bool {
+        let m = &self.members[k];
+        m.afresh && self.incumbent.is_some_and(|i| m.best.is_none_or(|b| i < b))
     }
 
     /// Records member `k`'s turn: it ran for `wall` on `threads` threads and gave a cheaper
@@ -128,15 +170,18 @@ impl Shares {
     /// Member `k`'s claim on the threads, in seconds (see the module docs).
     pub(super) fn claim(&self, k: usize) -> f64 {
         let m = &self.members[k];
+        let fruitless = m.fruitless.min(64) + u32::from(self.behind(k));
         // Capped so that the factor stays finite (`backoff` is at most 1000).
-        m.used.as_secs_f64() * self.backoff.powi(m.fruitless.min(64) as i32)
+        m.used.as_secs_f64() * self.backoff.powi(fruitless as i32)
     }
 
-    /// The member to run next among those not retired for which `idle` holds: the smallest
-    /// claim, then the earliest end of its last turn, then the order.
-    pub(super) fn next(&self, idle: impl Fn(usize) -> bool) -> Option<usize> {
+    /// The member to run next among those not retired for which `idle` holds and which can
+    /// give a plan in the time `left` (one starting afresh needs as long as its first plan
+    /// took): the smallest claim, then the earliest end of its last turn, then the order.
+    pub(super) fn next(&self, idle: impl Fn(usize) -> bool, left: Duration) -> Option<usize> {
+        let in_time = |m: &FairShare| !m.afresh || m.first_plan.is_none_or(|f| f <= left);
         (0..self.members.len())
-            .filter(|&k| !self.members[k].retired && idle(k))
+            .filter(|&k| !self.members[k].retired && idle(k) && in_time(&self.members[k]))
             .min_by(|&a, &b| {
                 self.claim(a)
                     .total_cmp(&self.claim(b))
@@ -184,7 +229,7 @@ mod tests {
         let mut clock = Duration::ZERO;
         let mut turns = Vec::new();
         while clock < horizon {
-            let Some(k) = shares.next(|_| true) else {
+            let Some(k) = shares.next(|_| true, Duration::MAX) else {
                 break;
             };
             let slice = shares.slice(k);
@@ -302,14 +347,14 @@ mod tests {
         shares.record(1, FIRST, 1, false);
         shares.record(1, FIRST, 1, false);
         // 2 slices used, two fruitless turns in a row: a claim of 2 · 2² = 8 against 3.
-        assert_eq!(shares.next(|_| true), Some(0));
+        assert_eq!(shares.next(|_| true, Duration::MAX), Some(0));
         shares.record(1, FIRST, 1, true);
         assert_eq!(
-            shares.next(|_| true),
+            shares.next(|_| true, Duration::MAX),
             Some(0),
             "3 slices used against 3: 0 ended first"
         );
-        assert_eq!(shares.next(|k| k != 0), Some(1));
+        assert_eq!(shares.next(|k| k != 0, Duration::MAX), Some(1));
         // With backoff 1 the claims are the time used: equal shares, gain or not.
         let turns = simulate(Shares::new(2, FIRST, 1.0), FIRST * 4096, |k, _| {
             (k == 0, false)
@@ -317,5 +362,44 @@ mod tests {
         let horizon = turns.last().unwrap().start;
         let (a, b) = (used_by(&turns, 0, horizon), used_by(&turns, 1, horizon));
         assert!(a.abs_diff(b) <= turns.last().unwrap().slice, "{a:?} {b:?}");
+    }
+
+    #[test]
+    fn a_member_starting_afresh_is_judged_by_the_incumbent_it_would_have_to_beat() {
+        let s = Duration::from_secs;
+        // Member 0 starts afresh (LaCAM*), member 1 is warm-started (LNS).
+        let mut shares = Shares::new(2, FIRST, 2.0);
+        shares.starts_afresh(0);
+        assert_eq!(shares.claim(0), 0.0);
+        // One with no plan is behind any incumbent (pp beside LaCAM* at 1000 agents).
+        let mut none = shares.clone();
+        none.record(0, s(1), 1, false);
+        assert_eq!(none.claim(0), 2.0);
+        none.gave(1, 90, s(1));
+        assert_eq!(none.claim(0), 4.0);
+        shares.gave(0, 100, s(2));
+        shares.record(0, s(2), 1, true);
+        shares.gave(1, 90, s(1));
+        shares.record(1, s(3), 1, true);
+        // 0 has used 2 s, 1 has used 3 s, both paid their last turn: by time used 0 would
+        // go next, but 1 has beaten 0's best plan, so 0's claim is 2 s · 2.
+        assert_eq!(shares.claim(0), 4.0);
+        assert_eq!(shares.next(|_| true, Duration::MAX), Some(1));
+        // A warm-started member is never behind: the incumbent is where it starts.
+        let mut warm = shares.clone();
+        warm.members[0].afresh = false;
+        assert_eq!(warm.next(|_| true, Duration::MAX), Some(0));
+        // Once 0 beats the incumbent again it is level.
+        shares.gave(0, 80, s(1));
+        shares.record(0, s(1), 1, true);
+        assert_eq!(shares.claim(0), 3.0);
+        // Its first plan took 2 s: with 1.5 s left a restart could not give one, and
+        // member 1 runs however large its claim.
+        for _ in 0..5 {
+            shares.record(1, s(1), 1, false);
+        }
+        assert_eq!(shares.next(|_| true, s(3)), Some(0));
+        assert_eq!(shares.next(|_| true, Duration::from_millis(1500)), Some(1));
+        assert_eq!(shares.next(|k| k == 0, Duration::from_millis(1500)), None);
     }
 }
