@@ -135,7 +135,7 @@ fn random_classic_plans_retime_to_valid_plans_with_the_same_routes_and_orders() 
         marrt::validate(&instance_of(&grid, &plan, 0.5), &plan).expect("the generator");
         let rotating = rotations(&plan);
         for sep in [0.75, 0.8, 0.95] {
-            match retime(&plan, &grid, &SeparationRule::new(sep)) {
+            match retime(&plan, &grid, &SeparationRule::new(sep), || false) {
                 Ok(r) => {
                     assert!(
                         rotating.is_empty(),
@@ -158,7 +158,7 @@ fn random_classic_plans_retime_to_valid_plans_with_the_same_routes_and_orders() 
             }
         }
         // Where every following is legal, the execution is never later than the plan.
-        let r = retime(&plan, &grid, &SeparationRule::new(0.5));
+        let r = retime(&plan, &grid, &SeparationRule::new(0.5), || false);
         if let Ok(r) = r {
             for (a, b) in r.paths.iter().zip(&plan.paths) {
                 assert!(a.len() <= b.len(), "seed {seed}: {} > {}", a.len(), b.len());
@@ -190,11 +190,11 @@ fn a_rotation_is_refused() {
         .collect();
     let plan = Plan::new(paths);
     assert_eq!(
-        retime(&plan, &grid, &SeparationRule::new(0.8)),
+        retime(&plan, &grid, &SeparationRule::new(0.8), || false),
         Err(RetimeError::Rotation(vec![0, 1, 2, 3]))
     );
     assert!(matches!(
-        retime(&plan, &grid, &SeparationRule::new(1.0)),
+        retime(&plan, &grid, &SeparationRule::new(1.0), || false),
         Err(RetimeError::Separation(_))
     ));
 }
@@ -212,7 +212,7 @@ fn a_straight_train_keeps_its_timing_and_a_turn_costs_a_follower_one_step() {
     let plan = Plan::new(train);
     for sep in [0.5, 0.75, 0.8, 0.95] {
         assert_eq!(
-            retime(&plan, &grid, &SeparationRule::new(sep)).unwrap(),
+            retime(&plan, &grid, &SeparationRule::new(sep), || false).unwrap(),
             plan
         );
     }
@@ -221,12 +221,41 @@ fn a_straight_train_keeps_its_timing_and_a_turn_costs_a_follower_one_step() {
     let follower = path(&grid, &[(2, 1), (3, 1), (4, 1)]);
     let plan = Plan::new(vec![leader.clone(), follower]);
     assert_eq!(
-        retime(&plan, &grid, &SeparationRule::new(0.5)).unwrap(),
+        retime(&plan, &grid, &SeparationRule::new(0.5), || false).unwrap(),
         plan
     );
-    let r = retime(&plan, &grid, &SeparationRule::new(0.8)).unwrap();
+    let r = retime(&plan, &grid, &SeparationRule::new(0.8), || false).unwrap();
     assert_eq!(r.paths[0], leader);
     assert_eq!(r.paths[1], path(&grid, &[(2, 1), (2, 1), (3, 1), (4, 1)]));
+}
+
+#[test]
+fn a_stop_ends_the_retiming_before_the_next_step() {
+    // The three-agent train moves for three steps: asked before each, a stop that holds
+    // from its third asking ends it after two.
+    let grid = Grid::new(8, 3, |_, _| true);
+    let plan = Plan::new(
+        (0..3)
+            .map(|k| path(&grid, &(0..4).map(|t| (2 - k + t, 1)).collect::<Vec<_>>()))
+            .collect(),
+    );
+    let mut asked = 0;
+    let stop = || {
+        asked += 1;
+        asked >= 3
+    };
+    assert_eq!(
+        retime(&plan, &grid, &SeparationRule::new(0.8), stop),
+        Err(RetimeError::Stopped { step: 2 })
+    );
+    assert_eq!(asked, 3);
+    let mut asked = 0;
+    let never = || {
+        asked += 1;
+        false
+    };
+    assert!(retime(&plan, &grid, &SeparationRule::new(0.8), never).is_ok());
+    assert_eq!(asked, 3, "asked once before each of the three steps");
 }
 
 fn settings(ms: u64) -> Settings {

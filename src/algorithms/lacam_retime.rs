@@ -77,7 +77,7 @@
 use std::time::Instant;
 
 use crate::model::{Objective, Problem, SeparationRule};
-use crate::search::retime::retime;
+use crate::search::retime::{RetimeError, retime};
 use crate::solver::stats::RetimeStats;
 use crate::solver::{
     Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
@@ -213,7 +213,7 @@ impl Algorithm for LacamRetimed {
             // PIBT fixes moves one agent at a time, so an agent may still enter a cell at a
             // right angle behind one decided after it; retiming makes that follower wait.
             search(problem, settings, ctx, &mode, |plan| {
-                tried.extend(retime(&plan, problem.grid(), rule).ok());
+                tried.extend(retime(&plan, problem.grid(), rule, || ctx.should_stop()).ok());
                 false
             })?;
         }
@@ -230,11 +230,12 @@ impl Algorithm for LacamRetimed {
                 classic_makespan: Some(plan.horizon() as u64),
                 retime_failures: None,
             });
-            match retime(&plan, problem.grid(), rule) {
+            match retime(&plan, problem.grid(), rule, || ctx.should_stop()) {
                 Ok(p) => {
                     tried.push(p);
                     offer_cheapest_first(ctx, &mut tried);
                 }
+                Err(RetimeError::Stopped { .. }) => return false,
                 // Rotations are forbidden, so only a broken classic plan lands here.
                 Err(_) => failures += 1,
             }

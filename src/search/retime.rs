@@ -46,6 +46,12 @@ pub enum RetimeError {
         /// The step at which no agent could move.
         step: usize,
     },
+    /// The caller's stop held before every agent had arrived.
+    #[error("retiming stopped at step {step}")]
+    Stopped {
+        /// The steps made before the stop.
+        step: usize,
+    },
 }
 
 const NONE: u32 = u32::MAX;
@@ -63,7 +69,16 @@ enum Verdict {
 /// `plan`'s routes on `grid`, retimed to `rule` (see the module docs). Every path must be a
 /// non-empty sequence of waits and unit moves on `grid`, and the plan valid under the
 /// classic rule (the result of any other may stall, or share a start).
-pub fn retime(plan: &Plan, grid: &Grid, rule: &SeparationRule) -> Result<Plan, RetimeError> {
+///
+/// `stop` is asked once before every step: where right-angle followings chain in a crowd the
+/// retimed plan can be tens of thousands of steps long (den520d with 8000 agents at 0.8:
+/// 55 083 steps, 20 s of retiming), so a run's deadline must be able to end it.
+pub fn retime(
+    plan: &Plan,
+    grid: &Grid,
+    rule: &SeparationRule,
+    mut stop: impl FnMut() -> bool,
+) -> Result<Plan, RetimeError> {
     if rule.separation() >= 1.0 {
         return Err(RetimeError::Separation(rule.separation()));
     }
@@ -115,6 +130,9 @@ pub fn retime(plan: &Plan, grid: &Grid, rule: &SeparationRule) -> Result<Plan, R
     let mut moving: Vec<u32> = Vec::new();
     let mut step = 0;
     while !active.is_empty() {
+        if stop() {
+            return Err(RetimeError::Stopped { step });
+        }
         for &i in &active {
             verdict[i as usize] = Verdict::Undecided;
         }

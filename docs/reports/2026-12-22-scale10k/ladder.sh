@@ -11,7 +11,7 @@ limit=${LIMIT:-30}
 new=${NEW:-/tmp/s10k/bin/marrt-new}
 old=${OLD:-/tmp/s10k/bin/marrt-old}
 mai=/work/shared/movingai
-jobs=$out/jobs.txt
+mkdir -p "$out"; jobs=$out/jobs.txt
 : > "$jobs"
 for m in $maps; do for s in $seeds; do for n in $sizes; do for c in $configs; do
   mkdir -p "$out/$c"

@@ -4,6 +4,22 @@ time (s; LaCAM's and lacam3's own comp_time, which excludes loading, and the pro
 time), final cost (sum of loss) and peak memory (MB)."""
 import json, os, sys, collections
 
+def result_line(path):
+    """A result line without its paths, read from its head and tail: at 8000 agents under
+    0.8 a line can be gigabytes, too many for Python's objects."""
+    size = os.path.getsize(path)
+    with open(path) as f:
+        if size < 1 << 20:
+            return json.load(f)
+        head = f.read(1 << 16)
+        f.seek(size - (1 << 20))
+        tail = f.read()
+    i, j = head.find('"paths":[['), tail.rfind("]]]")
+    if i < 0 or j < 0:
+        raise ValueError(path)
+    return json.loads(head[:i].rstrip(",") + tail[j + 3:])
+
+
 out = sys.argv[1]
 rows = collections.OrderedDict()
 configs = [c for c in ["new05", "fast05", "old05", "lacam", "lacam3", "new08"] if os.path.isdir(os.path.join(out, c))]
@@ -34,7 +50,7 @@ for c in configs:
             cell["first"] = int(kv["comp_time"]) / 1e3 if cell["solved"] and c == "lacam" else None
         else:
             try:
-                d = json.load(open(base + ".out"))
+                d = result_line(base + ".out")
             except (ValueError, FileNotFoundError):
                 continue
             cell["solved"] = d["status"] == "solved"
