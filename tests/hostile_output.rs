@@ -16,6 +16,24 @@ fn marrt(args: &[&str], dir: &Path, stdout: Stdio) -> (i32, String, String) {
     Marrt::new(args).dir(dir).stdout(stdout).run()
 }
 
+/// Runs marrt in `dir` with its standard output's reader gone at once (`| head -0`): the exit
+/// code and standard error.
+fn with_reader_gone(args: &[&str], dir: &Path) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 /// A directory holding `inst/swap.json`.
 fn workdir() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
@@ -87,17 +105,8 @@ fn a_closed_stdout_still_ends_quietly() {
             "--jsonl",
         ][..],
     ] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
-            .args(args)
-            .current_dir(dir.path())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        drop(child.stdout.take()); // the reader is gone (`| head -0`)
-        let out = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        let (code, err) = with_reader_gone(args, dir.path());
+        assert_eq!(code, Some(0), "{args:?}: {err}");
         assert!(!err.contains("error"), "{args:?}: {err}");
     }
 }
@@ -387,17 +396,8 @@ fn a_batch_or_run_on_stdout_whose_reader_leaves_ends_quietly() {
         ][..],
     ] {
         let started = std::time::Instant::now();
-        let mut child = Command::new(env!("CARGO_BIN_EXE_marrt"))
-            .args(args)
-            .current_dir(dir.path())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        drop(child.stdout.take()); // the reader is gone (`| head -0`)
-        let out = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        let (code, err) = with_reader_gone(args, dir.path());
+        assert_eq!(code, Some(0), "{args:?}: {err}");
         assert!(!err.contains("error"), "{args:?}: {err}");
         // It stopped at the closed pipe instead of solving the 100 000 tasks.
         assert!(

@@ -293,6 +293,22 @@ fn lacam_retime_and_auto_solve_a_crowded_room_at_0_8() {
     assert!(r.error.unwrap().contains("below 1"));
 }
 
+/// The cost of `lacam-retime`'s plan for `p` with `params`, under an iteration cap (so a
+/// function of its settings), checked to be solved and valid with the cost it reports.
+fn lacam_retime_cost(p: &Problem, params: &[(&str, &str)]) -> u64 {
+    let mut s = settings(120_000);
+    s.max_iterations = Some(20_000);
+    for &(k, v) in params {
+        s.params.insert(k.into(), v.into());
+    }
+    let r = marrt::solve_by_name(p, "lacam-retime", &s).unwrap();
+    assert_eq!(r.status, Status::Solved, "{params:?}: {:?}", r.error);
+    let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
+        .expect("a valid plan at 0.8");
+    assert_eq!(Some(metrics.cost), r.cost);
+    r.cost.unwrap()
+}
+
 #[test]
 fn lacam_retime_tries_the_rule_itself_first_and_keeps_the_cheaper_plan() {
     // 500 agents on empty-32-32 at 0.8: the quick search under the rule itself finds a plan
@@ -300,23 +316,9 @@ fn lacam_retime_tries_the_rule_itself_first_and_keeps_the_cheaper_plan() {
     // another, a step lost each time). Iteration caps make both runs functions of their
     // settings.
     let p: Problem = movingai_problem("empty-32-32", 500, 0.8);
-    let run = |native_try: &str| {
-        let mut s = settings(120_000);
-        s.max_iterations = Some(20_000);
-        s.params.insert("native_try".into(), native_try.into());
-        // The classic search that follows straight is another attempt: left out here.
-        s.params.insert("straight_try".into(), "false".into());
-        let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
-        assert_eq!(
-            r.status,
-            Status::Solved,
-            "native_try={native_try}: {:?}",
-            r.error
-        );
-        let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
-            .expect("a valid plan at 0.8");
-        assert_eq!(Some(metrics.cost), r.cost);
-        r.cost.unwrap()
+    // The classic search that follows straight is another attempt: left out here.
+    let run = |native_try| {
+        lacam_retime_cost(&p, &[("native_try", native_try), ("straight_try", "false")])
     };
     let (tried, retimed) = (run("true"), run("false"));
     assert!(
@@ -333,22 +335,7 @@ fn lacam_retime_tries_a_classic_search_that_follows_straight_and_keeps_the_cheap
     // following leaves retiming little to repair. Iteration caps make both runs functions
     // of their settings.
     let p: Problem = movingai_problem("maze-32-32-2", 200, 0.8);
-    let run = |straight_try: &str| {
-        let mut s = settings(120_000);
-        s.max_iterations = Some(20_000);
-        s.params.insert("straight_try".into(), straight_try.into());
-        let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
-        assert_eq!(
-            r.status,
-            Status::Solved,
-            "straight_try={straight_try}: {:?}",
-            r.error
-        );
-        let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
-            .expect("a valid plan at 0.8");
-        assert_eq!(Some(metrics.cost), r.cost);
-        r.cost.unwrap()
-    };
+    let run = |straight_try| lacam_retime_cost(&p, &[("straight_try", straight_try)]);
     let (tried, retimed) = (run("true"), run("false"));
     assert!(
         tried < retimed,

@@ -30,7 +30,7 @@
 //!
 //! **Then, classic with straight following.** Unless `straight_try=false`, a quick classic
 //! search (rotations forbidden, one draw, no guide paths) whose PIBT also refuses
-//! right-angle following (`pibt`, `following_straight`) runs next, given up after 1000
+//! right-angle following (`pibt`, `follow_straight`) runs next, given up after 1000
 //! expansions in a row without a configuration nearer the goal or after a third of the time
 //! left; its plan is retimed (PIBT fixes agents one at a time, so a follower fixed before
 //! its leader may still enter at a right angle; retiming makes it wait) and offered with
@@ -176,12 +176,7 @@ impl Algorithm for LacamRetimed {
         // (a run ending at its first plan takes that one).
         let mut tried = Vec::new();
         if native_first {
-            // A quarter of the time left at most, unless an iteration cap makes the run a
-            // function of its settings.
-            let until = settings.max_iterations.is_none().then(|| {
-                let now = Instant::now();
-                now + ctx.deadline().saturating_duration_since(now) / 4
-            });
+            let until = share_of_time_left(settings, ctx, 4);
             let mode = SearchMode {
                 stall_after: Some(STALL_AFTER),
                 until,
@@ -198,11 +193,7 @@ impl Algorithm for LacamRetimed {
         }
         let classic = SeparationRule::new(CLASSIC);
         if straight_first && !ctx.should_stop() {
-            // A third of the time left at most, as for the attempt under the rule.
-            let until = settings.max_iterations.is_none().then(|| {
-                let now = Instant::now();
-                now + ctx.deadline().saturating_duration_since(now) / 3
-            });
+            let until = share_of_time_left(settings, ctx, 3);
             let mode = SearchMode {
                 no_rotations: true,
                 follow_straight: true,
@@ -266,6 +257,15 @@ const STALL_AFTER: u64 = 100;
 /// refusing right-angle following gives up: on den312d with 500 agents it needs 532–688
 /// expansions in all, and gives up at 100.
 const STRAIGHT_STALL_AFTER: u64 = 1000;
+
+/// When a quick attempt must end: after `1 / parts` of the time left, unless an iteration
+/// cap makes the run a function of its settings (then only the cap and the run's deadline).
+fn share_of_time_left(settings: &Settings, ctx: &SolveContext, parts: u32) -> Option<Instant> {
+    settings.max_iterations.is_none().then(|| {
+        let now = Instant::now();
+        now + ctx.deadline().saturating_duration_since(now) / parts
+    })
+}
 
 /// Offers `plans` (emptying it), the cheapest first.
 fn offer_cheapest_first(ctx: &SolveContext, plans: &mut Vec<crate::model::Plan>) {

@@ -331,7 +331,7 @@ pub(super) fn search(
         None
     };
     let pibt = pibt::Pibt::new(problem.grid(), rule, dist.clone(), guide, mode.no_rotations)
-        .following_straight(mode.follow_straight);
+        .follow_straight(mode.follow_straight);
     let mut search = ConfigSearch::new(problem, dist, pibt, rng, restart_rate, attempts, draws);
     if let Some(expansions) = mode.stall_after {
         search = search.stalling_after(expansions);

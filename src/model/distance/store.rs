@@ -1,5 +1,5 @@
 //! A distance table's values: one flat array over the grid, or square tiles of the map
-//! allocated as the BFS reaches them, each in the narrowest integer type the grid allows.
+//! allocated as its search reaches them, each in the narrowest integer type the grid allows.
 
 use std::sync::atomic::{AtomicU16, AtomicU32, Ordering::*};
 use std::sync::{Arc, OnceLock};

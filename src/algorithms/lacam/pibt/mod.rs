@@ -31,7 +31,7 @@
 //! returned; a step that fails is no successor (LaCAM's constraints then try others), so
 //! every successor returned is a legal joint move.
 //!
-//! With [`Pibt::following_straight`], PIBT refuses right-angle following below √½ too: a
+//! With [`Pibt::follow_straight`], PIBT refuses right-angle following below √½ too: a
 //! move into a cell whose occupant has fixed a move out at a right angle to it is illegal,
 //! so a pushed agent leaves straight ahead of its pusher or the push fails, as from √½ on,
 //! but the clearing and the head-on case above stay off (they apply from √½ on). A classic
@@ -96,8 +96,8 @@ pub(super) struct Pibt<'a> {
     /// How many more clearings (see [`Pibt::wait_and_clear`]) this step may make.
     clears: usize,
     /// An agent may enter a cell whose occupant has already fixed its move out only
-    /// straight behind it, whatever the rule (see [`Pibt::following_straight`]).
-    straight_following: bool,
+    /// straight behind it, whatever the rule (see [`Pibt::follow_straight`]).
+    follow_straight: bool,
     /// Failed steps by cause: a constraint breaks the separation, an agent has no legal
     /// move, the finished step breaks it.
     pub fails: [u64; 3],
@@ -132,15 +132,15 @@ impl<'a> Pibt<'a> {
             near: Vec::new(),
             tie: vec![0; grid.len()],
             clears: 0,
-            straight_following: false,
+            follow_straight: false,
             fails: [0; 3],
         }
     }
 
     /// This PIBT, refusing moves into a cell whose occupant leaves it at a right angle to
     /// the move even where the rule allows them (below √½).
-    pub fn following_straight(mut self, on: bool) -> Self {
-        self.straight_following = on;
+    pub fn follow_straight(mut self, on: bool) -> Self {
+        self.follow_straight = on;
         self
     }
 
@@ -267,7 +267,7 @@ impl<'a> Pibt<'a> {
                 return false;
             }
         }
-        if self.straight_following && to != a && self.turns_behind(from, i, to) {
+        if self.follow_straight && to != a && self.turns_behind(from, i, to) {
             return false;
         }
         if self.local {

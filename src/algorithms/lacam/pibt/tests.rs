@@ -9,9 +9,9 @@ use crate::rng::rng_for;
 /// On an empty 3 × 3 grid, agent 0 on the centre heads down and agent 1, left of it, heads
 /// right through the centre. Agent 0 decides first and leaves downwards; under the classic
 /// rule agent 1 follows it into the centre at a right angle, which from √½ on is refused;
-/// with `following_straight` it is refused under the classic rule too.
+/// with `follow_straight` it is refused under the classic rule too.
 #[test]
-fn following_straight_refuses_to_enter_behind_an_agent_turning_away() {
+fn follow_straight_refuses_to_enter_behind_an_agent_turning_away() {
     let grid = Arc::new(Grid::new(3, 3, |_, _| true));
     let agents = [([1, 1], [1, 2]), ([0, 1], [2, 1])];
     let p = Problem::new(Instance::from_coords("turn", grid.clone(), &agents, 0.5).unwrap());
@@ -21,7 +21,7 @@ fn following_straight_refuses_to_enter_behind_an_agent_turning_away() {
     let from = [centre, cell(0, 1)];
     let step = |straight: bool| {
         let dist = (0..2).map(|i| p.distance(i)).collect();
-        let mut pibt = Pibt::new(&grid, &classic, dist, None, true).following_straight(straight);
+        let mut pibt = Pibt::new(&grid, &classic, dist, None, true).follow_straight(straight);
         let mut out = Vec::new();
         let mut rng = rng_for(1, &[0]);
         assert!(pibt.step(&from, &[0, 1], &[], &mut rng, &mut out));
