@@ -90,7 +90,6 @@ pub(super) struct ConfigSearch<'a> {
     grid: &'a Grid,
     n: usize,
     goals: Vec<Cell>,
-    dist: Vec<&'a DistanceTable>,
     table: ConfigTable,
     nodes: Vec<ConfigNode>,
     /// PIBT's dynamic priority of agent `i` in a node is `waited + frac[i]`: the steps
@@ -112,6 +111,8 @@ pub(super) struct ConfigSearch<'a> {
     /// Scratch: the order of the node `order_of` was last computed for.
     order: Vec<u32>,
     order_of: u32,
+    /// Scratch for [`ConfigSearch::compute_order`]: each agent's priority and index, packed.
+    keys: Vec<u64>,
     /// Scratch: the configuration of node `current_of`.
     current: Vec<Cell>,
     current_of: u32,
@@ -177,6 +178,7 @@ impl<'a> ConfigSearch<'a> {
             goal: None,
             order: Vec::with_capacity(n),
             order_of: NONE,
+            keys: Vec::with_capacity(n),
             fixed: Vec::new(),
             succ: Vec::with_capacity(n),
             drawn: Vec::with_capacity(n),
@@ -186,7 +188,6 @@ impl<'a> ConfigSearch<'a> {
             since_best: 0,
             stall_after: u64::MAX,
             goals,
-            dist,
         };
         s.table.find_or_insert(&starts);
         s.waited.push(&s.wait_row);
@@ -211,11 +212,12 @@ impl<'a> ConfigSearch<'a> {
         self
     }
 
+    /// The summed distance to go of `config`, read through PIBT's copies of the agents'
+    /// distances around the cells they last decided on: a successor's agents all stand on or
+    /// next to those cells.
     fn h(&self, config: &[Cell]) -> u64 {
-        config
-            .iter()
-            .zip(&self.dist)
-            .map(|(&c, d)| u64::from(d.get(c)))
+        (0..self.n)
+            .map(|i| u64::from(self.pibt.dist_to_go(i, config[i])))
             .sum()
     }
 
@@ -524,16 +526,61 @@ impl<'a> ConfigSearch<'a> {
     }
 
     /// Sorts the agents by node `k`'s priorities, highest first (ties by index).
+    ///
+    /// Each agent's priority and index are packed into one integer whose order is theirs,
+    /// so the sort compares integers instead of looking both priorities up per comparison
+    /// (at 10 000 agents the comparator's lookups made the sort a tenth of the search).
     fn compute_order(&mut self, k: u32) {
         if self.order_of == k {
             return;
         }
         let w = self.waited.row(k as usize);
-        let p = |i: u32| f32::from(w[i as usize]) + self.frac[i as usize];
+        self.keys.clear();
+        self.keys.extend((0..self.n).map(|i| {
+            let p = f32::from(w[i]) + self.frac[i];
+            (u64::from(!total_order_bits(p)) << 32) | i as u64
+        }));
+        self.keys.sort_unstable();
         self.order.clear();
-        self.order.extend(0..self.n as u32);
-        self.order
-            .sort_by(|&a, &b| p(b).total_cmp(&p(a)).then(a.cmp(&b)));
+        self.order.extend(self.keys.iter().map(|&key| key as u32));
         self.order_of = k;
+    }
+}
+
+/// `x`'s bits mapped so that unsigned comparison is [`f32::total_cmp`]'s order.
+fn total_order_bits(x: f32) -> u32 {
+    let b = x.to_bits();
+    if b >> 31 == 1 { !b } else { b | 1 << 31 }
+}
+
+#[cfg(test)]
+mod order_tests {
+    use super::total_order_bits;
+
+    /// The packed keys sort as `total_cmp` does, across signs, zeros and the extremes.
+    #[test]
+    fn total_order_bits_sorts_as_total_cmp() {
+        let xs = [
+            f32::NEG_INFINITY,
+            -3.5,
+            -1.0,
+            -0.0,
+            0.0,
+            1e-30,
+            0.25,
+            1.0,
+            2.0,
+            65535.9,
+            f32::INFINITY,
+        ];
+        for a in xs {
+            for b in xs {
+                assert_eq!(
+                    total_order_bits(a).cmp(&total_order_bits(b)),
+                    a.total_cmp(&b),
+                    "{a} against {b}"
+                );
+            }
+        }
     }
 }

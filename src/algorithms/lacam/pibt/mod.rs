@@ -98,9 +98,28 @@ pub(super) struct Pibt<'a> {
     /// An agent may enter a cell whose occupant has already fixed its move out only
     /// straight behind it, whatever the rule (see [`Pibt::follow_straight`]).
     follow_straight: bool,
+    /// Per agent, its distances to go from the cells of [`Grid::steps`] of the cell it last
+    /// decided on (see [`Pibt::around`]).
+    around: Vec<Around>,
     /// Failed steps by cause: a constraint breaks the separation, an agent has no legal
     /// move, the finished step breaks it.
     pub fails: [u64; 3],
+}
+
+/// An agent's distances to go from one cell and its four neighbours, in [`Grid::steps`]'
+/// order ([`DistanceTable::UNREACHABLE`] where there is no cell), read once and kept for as
+/// long as the agent stands there: every step decides every agent, most of whom, at scale,
+/// rest on or near their goals, and a read from an agent's own table is a cache miss or
+/// three (the agents' tables lie all over memory) while this array is a few hundred
+/// kilobytes at 10 000 agents. (Copying the cells too, to spare [`Pibt::dist_to_go`] its
+/// look at the grid, measured 7 % slower at 10 000 agents: a wider entry costs more than
+/// that look.) A table's stored values never change (a lazy table stores a cell's distance
+/// only once it is exact), so the copy is never stale.
+#[derive(Clone, Copy)]
+struct Around {
+    /// The cell, or [`Cell::NONE`] before the first read.
+    at: Cell,
+    dist: [u32; 5],
 }
 
 impl<'a> Pibt<'a> {
@@ -133,6 +152,13 @@ impl<'a> Pibt<'a> {
             tie: vec![0; grid.len()],
             clears: 0,
             follow_straight: false,
+            around: vec![
+                Around {
+                    at: Cell::NONE,
+                    dist: [0; 5],
+                };
+                n
+            ],
             fails: [0; 3],
         }
     }
@@ -300,26 +326,24 @@ impl<'a> Pibt<'a> {
         let end = self.near.len();
         // Candidates: the free targets of `a` its goal is reachable from, best first: the
         // next cell of its guide path, then by distance.
-        let dist = self.dist[i];
+        let around = self.around(i, a);
         let guided = self.guide.as_ref().map_or(Cell::NONE, |g| g.next(i, a));
-        let mut cand = [(0u64, Cell::NONE); 5];
+        let mut cand = [(0u64, Cell::NONE, 0u32); 5];
         let mut k = 0;
-        for &t in self.grid.steps(a) {
-            if t != Cell::NONE && dist.reaches(t) {
+        for (&t, &d) in self.grid.steps(a).iter().zip(&around) {
+            if t != Cell::NONE && d != DistanceTable::UNREACHABLE {
                 let taken = u64::from(self.occupied[t.index()] != NO_AGENT && t != a);
                 let key = if t == guided {
                     0
                 } else {
-                    1 + ((u64::from(dist.get(t)) << 16)
-                        | (taken << 12)
-                        | u64::from(self.tie[t.index()]))
+                    1 + ((u64::from(d) << 16) | (taken << 12) | u64::from(self.tie[t.index()]))
                 };
-                cand[k] = (key, t);
+                cand[k] = (key, t, d);
                 k += 1;
             }
         }
         let cand = &mut cand[..k];
-        cand.sort_unstable_by_key(|&(key, _)| key);
+        cand.sort_unstable_by_key(|&(key, _, _)| key);
         let swap = if self.local && k > 0 {
             self.swap_partner(from, i, cand[0].1)
         } else {
@@ -332,13 +356,14 @@ impl<'a> Pibt<'a> {
         self.deciding[i] = true;
         let mut decided = false;
         let mut first = true;
-        for (rank, &(_, u)) in cand.iter().enumerate() {
+        for (rank, &(_, u, d)) in cand.iter().enumerate() {
             if u == forbid || !self.legal(from, i, u, base) {
                 continue;
             }
             // Asked to vacate (`forbid` is its own cell), an agent whose way out is blocked
-            // may still clear that way for the next step.
-            let clear = first && swap == NO_AGENT && (forbid == a || !forbid_wait(dist, a, u));
+            // may still clear that way for the next step; waiting must be no better for it
+            // than the move, or clearing is not worth a wait.
+            let clear = first && swap == NO_AGENT && (forbid == a || d < around[0]);
             first = false;
             if clear && self.head_on(from, i, u) && self.wait_and_clear(from, i, u, base) {
                 decided = true;
@@ -405,13 +430,56 @@ impl<'a> Pibt<'a> {
     /// occupant is heading for `i`'s cell. Pushing it straight ahead would only move the pair
     /// along in the same order (from separation √½ on, a pushed agent can only go straight),
     /// so the occupant must step aside while `i` waits.
-    fn head_on(&self, from: &[Cell], i: usize, u: Cell) -> bool {
+    fn head_on(&mut self, from: &[Cell], i: usize, u: Cell) -> bool {
         let j = self.occupied[u.index()];
-        self.no_following_undecided
-            && j != NO_AGENT
-            && j as usize != i
-            && self.next[j as usize] == Cell::NONE
-            && self.dist[j as usize].get(from[i]) < self.dist[j as usize].get(u)
+        if !self.no_following_undecided
+            || j == NO_AGENT
+            || j as usize == i
+            || self.next[j as usize] != Cell::NONE
+        {
+            return false;
+        }
+        // `u` is the occupant's own cell and `from[i]` one of its neighbours.
+        let around = self.around(j as usize, u);
+        let back = self.grid.steps(u).iter().position(|&t| t == from[i]);
+        back.is_some_and(|k| around[k] < around[0])
+    }
+
+    /// Agent `i`'s distance to go from `c`: from the distances kept for it (see [`Around`])
+    /// when `c` is among them — after a step every agent stands on or next to the cell it
+    /// decided on — else from its table.
+    #[inline]
+    pub(super) fn dist_to_go(&self, i: usize, c: Cell) -> u32 {
+        let kept = &self.around[i];
+        if kept.at == c {
+            return kept.dist[0];
+        }
+        if kept.at != Cell::NONE {
+            let steps = self.grid.steps(kept.at);
+            if let Some(k) = (1..5).find(|&k| steps[k] == c) {
+                return kept.dist[k];
+            }
+        }
+        self.dist[i].get(c)
+    }
+
+    /// Agent `i`'s distances to go from `a` and its neighbours, in [`Grid::steps`]' order:
+    /// read from its table when it last decided elsewhere (see [`Around`]).
+    #[inline]
+    fn around(&mut self, i: usize, a: Cell) -> [u32; 5] {
+        let kept = &mut self.around[i];
+        if kept.at != a {
+            let dist = self.dist[i];
+            for (d, &t) in kept.dist.iter_mut().zip(self.grid.steps(a)) {
+                *d = if t == Cell::NONE {
+                    DistanceTable::UNREACHABLE
+                } else {
+                    dist.get(t)
+                };
+            }
+            kept.at = a;
+        }
+        kept.dist
     }
 
     /// Makes every unfixed neighbour (`near[base..end]`) whose wait agent `i`'s fixed move
@@ -488,10 +556,4 @@ impl<'a> Pibt<'a> {
         }
         true
     }
-}
-
-/// Whether waiting is no better for an agent than stepping from `a` to `u`: then clearing
-/// `u` is not worth a wait.
-fn forbid_wait(dist: &DistanceTable, a: Cell, u: Cell) -> bool {
-    dist.get(u) >= dist.get(a)
 }

@@ -49,7 +49,7 @@ impl Pibt<'_> {
             }
             let k = self.occupied[u.index()];
             let dead_end = self.grid.neighbors(u).count() == 1;
-            if !(dead_end && k != NO_AGENT && self.dist[k as usize].get(u) == 0) {
+            if !(dead_end && k != NO_AGENT && self.dist_to_go(k as usize, u) == 0) {
                 n += 1;
                 other = u;
             }
@@ -62,8 +62,8 @@ impl Pibt<'_> {
     /// and the puller's part.
     fn swap_required(&self, pusher: usize, puller: usize, v_pusher: Cell, v_puller: Cell) -> bool {
         let (mut v_pusher, mut v_puller) = (v_pusher, v_puller);
-        let d = self.dist[pusher];
-        while d.get(v_puller) < d.get(v_pusher) {
+        let d = |c| self.dist_to_go(pusher, c);
+        while d(v_puller) < d(v_pusher) {
             let (n, next) = self.exits(v_puller, v_pusher);
             if n >= 2 {
                 return false;
@@ -74,9 +74,8 @@ impl Pibt<'_> {
             v_pusher = v_puller;
             v_puller = next;
         }
-        let dl = self.dist[puller];
-        dl.get(v_pusher) < dl.get(v_puller)
-            && (d.get(v_pusher) == 0 || d.get(v_puller) < d.get(v_pusher))
+        let dl = |c| self.dist_to_go(puller, c);
+        dl(v_pusher) < dl(v_puller) && (d(v_pusher) == 0 || d(v_puller) < d(v_pusher))
     }
 
     /// Whether backing away from `v_puller` through `v_pusher` reaches a branch where two
