@@ -342,3 +342,44 @@ fn lacam_retime_tries_a_classic_search_that_follows_straight_and_keeps_the_cheap
         "with the straight-following search: {tried}, without: {retimed}"
     );
 }
+
+#[test]
+fn with_fallback_the_classic_search_runs_only_when_no_quick_attempt_found_a_plan() {
+    // maze-32-32-2 with 200 agents at 0.8: the attempt under the rule stalls, the
+    // straight-following one finds the cheapest plan (the test above). With `fallback` its
+    // plan is the result and the classic search never runs; without, the classic plan is
+    // made, retimed and found dearer, and the same plan is the result.
+    let p: Problem = movingai_problem("maze-32-32-2", 200, 0.8);
+    let run = |fallback: &str| {
+        let mut s = settings(120_000);
+        s.max_iterations = Some(20_000);
+        s.params.insert("fallback".into(), fallback.into());
+        let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
+        assert_eq!(
+            r.status,
+            Status::Solved,
+            "fallback={fallback}: {:?}",
+            r.error
+        );
+        let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
+            .expect("a valid plan at 0.8");
+        assert_eq!(Some(metrics.cost), r.cost);
+        r
+    };
+    let (only, always) = (run("true"), run("false"));
+    assert_eq!(
+        only.cost, always.cost,
+        "the straight-following plan both times"
+    );
+    assert_eq!(only.stats["straight_cost"], only.cost.unwrap());
+    assert!(
+        !only.stats.contains_key("classic_cost"),
+        "no classic search with a plan in hand: {:?}",
+        only.stats
+    );
+    assert!(
+        always.stats.contains_key("classic_cost"),
+        "without fallback the classic plan is made: {:?}",
+        always.stats
+    );
+}

@@ -31,7 +31,7 @@
 //! **Then, classic with straight following.** Unless `straight_try=false`, a quick classic
 //! search (rotations forbidden, one draw, no guide paths) whose PIBT also refuses
 //! right-angle following (`pibt`, `follow_straight`) runs next, given up after 1000
-//! expansions in a row without a configuration nearer the goal or after a third of the time
+//! expansions in a row without a configuration nearer the goal or after half of the time
 //! left; its plan is retimed (PIBT fixes agents one at a time, so a follower fixed before
 //! its leader may still enter at a right angle; retiming makes it wait) and offered with
 //! the others. Its plans keep the crowd from turning in trains, so retiming has little to
@@ -42,6 +42,11 @@
 //! 400: 29 847 against 24 249) the cheapest of the plans is offered first; where it stalls
 //! (maze-32-32-2 with 300, room-32-32-4 with 300, random-32-32-20 with 400) it costs a few
 //! hundred milliseconds. `docs/reports/2026-12-22-rule08/` ("Round 2") has the figures.
+//! It gets half of the time left, not less, because at scale its plan is the one kept: on
+//! the large Moving AI maps at 0.8 with 2000–10 000 agents it took 0.3–15.6 s and gave the
+//! cheapest of the three plans from 4000 agents on, while the classic plan retimed was dearer
+//! on every one (den520d with 8000: 15.5 million against 325 million, whose retiming alone
+//! took 21.6 s; `docs/reports/2026-12-22-pibt-scale/`).
 //!
 //! It is a solver of its own rather than a `lacam` parameter because a portfolio chooses by
 //! what solvers declare: it applies only in [√½, 1) (below √½ the classic plan needs no
@@ -80,8 +85,10 @@ use crate::model::{Objective, Problem, SeparationRule};
 use crate::search::retime::{RetimeError, retime};
 use crate::solver::stats::RetimeStats;
 use crate::solver::{
-    Algorithm, Capabilities, Declaration, Param, ParamKind, Settings, SolveContext, SolveError,
+    Algorithm, Capabilities, Declaration, FirstPlanAtScale, Param, ParamKind, Settings,
+    SolveContext, SolveError,
 };
+use crate::units::round_ms;
 
 use super::lacam::{Ended, SearchMode, search, with_anytime};
 
@@ -116,13 +123,23 @@ const STRAIGHT_TRY: Param = Param {
     kind: ParamKind::Bool,
     help: "then a quick classic search in which PIBT refuses right-angle following (one draw \
            per expansion, no guide paths, given up after 1000 expansions without progress or \
-           a third of the time left), its plan retimed and offered with the others, the \
+           half of the time left), its plan retimed and offered with the others, the \
            cheapest first",
 };
 
-/// `lacam-retime`'s parameters: the search's, with its own `anytime`, `native_try` and
-/// `straight_try`.
-const PARAMS: [Param; 9] = {
+/// Whether the classic search runs only when the quick attempts found no plan.
+const FALLBACK: Param = Param {
+    name: "fallback",
+    default: "false",
+    kind: ParamKind::Bool,
+    help: "run the classic search only when neither quick attempt found a plan, and offer an \
+           attempt's plan at once (the straight-following attempt then gets three quarters of \
+           the time left instead of half)",
+};
+
+/// `lacam-retime`'s parameters: the search's, with its own `anytime`, `native_try`,
+/// `straight_try` and `fallback`.
+const PARAMS: [Param; 10] = {
     let s = with_anytime(ANYTIME);
     [
         s[0],
@@ -134,11 +151,30 @@ const PARAMS: [Param; 9] = {
         s[6],
         NATIVE_TRY,
         STRAIGHT_TRY,
+        FALLBACK,
     ]
 };
 
 /// The separation the plans are made under: any below √½ is the classic vertex + swap rule.
 const CLASSIC: f64 = 0.5;
+
+/// Its cheap first plan at scale: `lacam`'s (its classic search pays for guide paths and ten
+/// draws first, as `lacam`'s does), without the attempt under the rule itself. From 4000
+/// agents on the three large Moving AI maps at 0.8 that attempt found no plan before its
+/// quarter of a 90 s run (2–22 s), while the straight-following attempt found the cheapest
+/// plan of the three in 2–10 s; at 2000 it found a plan 11–15 % cheaper on two of the maps
+/// (`docs/reports/2026-12-22-pibt-scale/`). In `auto` the attempt under the rule stays on
+/// offer all the same: `lacam`'s own cheap first plan, under the rule, follows this one.
+const FIRST_PLAN_AT_SCALE: FirstPlanAtScale = FirstPlanAtScale {
+    from_agents: super::lacam::FIRST_PLAN_AT_SCALE.from_agents,
+    params: &[
+        ("guide", "false"),
+        ("draws", "1"),
+        ("anytime", "false"),
+        ("native_try", "false"),
+        ("fallback", "true"),
+    ],
+};
 
 impl Algorithm for LacamRetimed {
     /// What `lacam-retime` is.
@@ -151,8 +187,7 @@ impl Algorithm for LacamRetimed {
             fast_first_plan: true,
             meant_for: (11, usize::MAX),
             separations: (std::f64::consts::FRAC_1_SQRT_2, 1.0),
-            // Its classic search pays for guide paths and ten draws first, as `lacam`'s does.
-            first_plan_at_scale: Some(super::lacam::FIRST_PLAN_AT_SCALE),
+            first_plan_at_scale: Some(FIRST_PLAN_AT_SCALE),
             ..Capabilities::DEFAULT
         },
         params: &PARAMS,
@@ -172,11 +207,13 @@ impl Algorithm for LacamRetimed {
         let anytime: bool = ANYTIME.read(settings)?;
         let native_first: bool = NATIVE_TRY.read(settings)?;
         let straight_first: bool = STRAIGHT_TRY.read(settings)?;
+        let fallback: bool = FALLBACK.read(settings)?;
         // The quick attempts' plans, offered with the first retimed one, the cheapest first
         // (a run ending at its first plan takes that one).
         let mut tried = Vec::new();
         if native_first {
-            let until = share_of_time_left(settings, ctx, 4);
+            let began = Instant::now();
+            let until = share_of_time_left(settings, ctx, (1, 4));
             let mode = SearchMode {
                 stall_after: Some(STALL_AFTER),
                 until,
@@ -186,14 +223,23 @@ impl Algorithm for LacamRetimed {
                 tried.push(plan);
                 false
             })?;
+            ctx.record(&RetimeStats {
+                native_ms: Some(round_ms(began.elapsed().as_secs_f64() * 1e3)),
+                native_cost: tried.first().map(|p| ctx.objective_of(p)),
+                ..RetimeStats::default()
+            });
             if let Ended::Exhausted { goal_cost: None } = ended {
                 ctx.prove_infeasible();
                 return Ok(());
             }
         }
         let classic = SeparationRule::new(CLASSIC);
-        if straight_first && !ctx.should_stop() {
-            let until = share_of_time_left(settings, ctx, 3);
+        // With `fallback`, a plan from the attempt under the rule is the result.
+        let planned = fallback && !tried.is_empty();
+        if straight_first && !planned && !ctx.should_stop() {
+            let began = Instant::now();
+            let before = tried.len();
+            let until = share_of_time_left(settings, ctx, if fallback { (3, 4) } else { (1, 2) });
             let mode = SearchMode {
                 no_rotations: true,
                 follow_straight: true,
@@ -207,6 +253,15 @@ impl Algorithm for LacamRetimed {
                 tried.extend(retime(&plan, problem.grid(), rule, || ctx.should_stop()).ok());
                 false
             })?;
+            ctx.record(&RetimeStats {
+                straight_ms: Some(round_ms(began.elapsed().as_secs_f64() * 1e3)),
+                straight_cost: tried.get(before).map(|p| ctx.objective_of(p)),
+                ..RetimeStats::default()
+            });
+        }
+        if fallback && !tried.is_empty() {
+            offer_cheapest_first(ctx, &mut tried);
+            return Ok(());
         }
         let mode = SearchMode {
             no_rotations: true,
@@ -219,9 +274,15 @@ impl Algorithm for LacamRetimed {
             ctx.record(&RetimeStats {
                 classic_cost: Some(plan.objective(settings.objective, &goals)),
                 classic_makespan: Some(plan.horizon() as u64),
-                retime_failures: None,
+                ..RetimeStats::default()
             });
-            match retime(&plan, problem.grid(), rule, || ctx.should_stop()) {
+            let began = Instant::now();
+            let retimed = retime(&plan, problem.grid(), rule, || ctx.should_stop());
+            ctx.record(&RetimeStats {
+                retime_ms: Some(round_ms(began.elapsed().as_secs_f64() * 1e3)),
+                ..RetimeStats::default()
+            });
+            match retimed {
                 Ok(p) => {
                     tried.push(p);
                     offer_cheapest_first(ctx, &mut tried);
@@ -258,12 +319,17 @@ const STALL_AFTER: u64 = 100;
 /// expansions in all, and gives up at 100.
 const STRAIGHT_STALL_AFTER: u64 = 1000;
 
-/// When a quick attempt must end: after `1 / parts` of the time left, unless an iteration
-/// cap makes the run a function of its settings (then only the cap and the run's deadline).
-fn share_of_time_left(settings: &Settings, ctx: &SolveContext, parts: u32) -> Option<Instant> {
+/// When a quick attempt must end: after the fraction `share` (numerator, denominator) of
+/// the time left, unless an iteration cap makes the run a function of its settings (then
+/// only the cap and the run's deadline).
+fn share_of_time_left(
+    settings: &Settings,
+    ctx: &SolveContext,
+    share: (u32, u32),
+) -> Option<Instant> {
     settings.max_iterations.is_none().then(|| {
         let now = Instant::now();
-        now + ctx.deadline().saturating_duration_since(now) / parts
+        now + ctx.deadline().saturating_duration_since(now) * share.0 / share.1
     })
 }
 

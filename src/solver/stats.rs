@@ -191,6 +191,22 @@ pub struct RetimeStats {
     /// Classic plans that could not be retimed, when some could not.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub retime_failures: Option<u64>,
+    /// How long the quick search under the rule itself ran (`native_try`), when it ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub native_ms: Option<f64>,
+    /// The objective value of its plan, when it found one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub native_cost: Option<u64>,
+    /// How long the quick classic search refusing right-angle following ran, its plan's
+    /// retiming included (`straight_try`), when it ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub straight_ms: Option<f64>,
+    /// The objective value of its retimed plan, when it found one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub straight_cost: Option<u64>,
+    /// How long the last retiming of a classic plan took.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub retime_ms: Option<f64>,
 }
 
 /// Prioritized planning (`pp`, and the warm start `pp` of `marrt`, `ismarrt` and `lns`).

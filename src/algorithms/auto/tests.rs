@@ -369,9 +369,12 @@ fn large_instances_start_with_the_cheap_lacam_configurations() {
             .into();
     assert_eq!(at(1499, 0.5, "declared"), []);
     assert_eq!(at(1500, 0.5, "declared"), [("lacam", cheap.clone())]);
+    let mut retimed = cheap.clone();
+    retimed.insert("native_try".to_owned(), "false".to_owned());
+    retimed.insert("fallback".to_owned(), "true".to_owned());
     assert_eq!(
         at(1500, 0.8, "declared"),
-        [("lacam-retime", cheap.clone()), ("lacam", cheap.clone())]
+        [("lacam-retime", retimed), ("lacam", cheap.clone())]
     );
     assert_eq!(at(100, 0.5, "always"), [("lacam", cheap)]);
     assert_eq!(at(5000, 0.5, "never"), []);
