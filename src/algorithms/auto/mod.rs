@@ -18,7 +18,9 @@
 //! ## How it runs
 //! 0. On a large instance, a member declaring a cheap configuration for its first plan at
 //!    that size ([`Capabilities::first_plan_at_scale`]: LaCAM\* without guide paths, one
-//!    PIBT draw, no anytime, from 1500 agents) runs it first, alone, until its first plan:
+//!    PIBT draw, no anytime, from 1500 agents; `lacam-retime`'s also skips its attempt under
+//!    the rule and makes its classic plan only when its straight-following attempt made none)
+//!    runs it first, alone, until its first plan:
 //!    the defaults' first plans below pay for guide paths and ten draws per expansion before
 //!    any plan exists, ten times as long at 2000 agents, and fail within 30 s from about
 //!    5000. Their runs then follow under the slice rule below (`at_scale`: `declared`, the
