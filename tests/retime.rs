@@ -12,7 +12,9 @@ use std::time::Duration;
 use common::bundled::movingai_problem;
 use marrt::rng::{below, rng_for};
 use marrt::search::retime::{RetimeError, retime};
-use marrt::{Agent, Cell, Grid, Instance, Plan, Problem, SeparationRule, Settings, Status};
+use marrt::{
+    Agent, Cell, Grid, Instance, Plan, Problem, SeparationRule, Settings, SolveResult, Status,
+};
 
 /// A random plan under the classic rule on a `w × h` grid: `n` agents walk at random for
 /// `steps` steps, moves that would break the classic rule turned into waits. Rotations
@@ -293,9 +295,9 @@ fn lacam_retime_and_auto_solve_a_crowded_room_at_0_8() {
     assert!(r.error.unwrap().contains("below 1"));
 }
 
-/// The cost of `lacam-retime`'s plan for `p` with `params`, under an iteration cap (so a
-/// function of its settings), checked to be solved and valid with the cost it reports.
-fn lacam_retime_cost(p: &Problem, params: &[(&str, &str)]) -> u64 {
+/// `lacam-retime`'s result for `p` with `params`, under an iteration cap (so a function of
+/// its settings), checked to be solved and valid with the cost it reports.
+fn lacam_retime_run(p: &Problem, params: &[(&str, &str)]) -> SolveResult {
     let mut s = settings(120_000);
     s.max_iterations = Some(20_000);
     for &(k, v) in params {
@@ -306,7 +308,12 @@ fn lacam_retime_cost(p: &Problem, params: &[(&str, &str)]) -> u64 {
     let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
         .expect("a valid plan at 0.8");
     assert_eq!(Some(metrics.cost), r.cost);
-    r.cost.unwrap()
+    r
+}
+
+/// The cost of [`lacam_retime_run`]'s plan.
+fn lacam_retime_cost(p: &Problem, params: &[(&str, &str)]) -> u64 {
+    lacam_retime_run(p, params).cost.unwrap()
 }
 
 #[test]
@@ -350,22 +357,7 @@ fn with_fallback_the_classic_search_runs_only_when_no_quick_attempt_found_a_plan
     // plan is the result and the classic search never runs; without, the classic plan is
     // made, retimed and found dearer, and the same plan is the result.
     let p: Problem = movingai_problem("maze-32-32-2", 200, 0.8);
-    let run = |fallback: &str| {
-        let mut s = settings(120_000);
-        s.max_iterations = Some(20_000);
-        s.params.insert("fallback".into(), fallback.into());
-        let r = marrt::solve_by_name(&p, "lacam-retime", &s).unwrap();
-        assert_eq!(
-            r.status,
-            Status::Solved,
-            "fallback={fallback}: {:?}",
-            r.error
-        );
-        let metrics = marrt::validate_coords(p.instance(), r.paths.as_ref().unwrap())
-            .expect("a valid plan at 0.8");
-        assert_eq!(Some(metrics.cost), r.cost);
-        r
-    };
+    let run = |fallback| lacam_retime_run(&p, &[("fallback", fallback)]);
     let (only, always) = (run("true"), run("false"));
     assert_eq!(
         only.cost, always.cost,

@@ -81,14 +81,14 @@
 
 use std::time::Instant;
 
-use crate::model::{Objective, Problem, SeparationRule};
+use crate::model::{Objective, Plan, Problem, SeparationRule};
 use crate::search::retime::{RetimeError, retime};
 use crate::solver::stats::RetimeStats;
 use crate::solver::{
     Algorithm, Capabilities, Declaration, FirstPlanAtScale, Param, ParamKind, Settings,
     SolveContext, SolveError,
 };
-use crate::units::round_ms;
+use crate::units::millis;
 
 use super::lacam::{Ended, SearchMode, search, with_anytime};
 
@@ -211,6 +211,14 @@ impl Algorithm for LacamRetimed {
         // The quick attempts' plans, offered with the first retimed one, the cheapest first
         // (a run ending at its first plan takes that one).
         let mut tried = Vec::new();
+        // With `fallback` an attempt's plan is the result: offered at once, nothing more run.
+        let settled = |tried: &mut Vec<Plan>| {
+            let done = fallback && !tried.is_empty();
+            if done {
+                offer_cheapest_first(ctx, tried);
+            }
+            done
+        };
         if native_first {
             let began = Instant::now();
             let until = share_of_time_left(settings, ctx, (1, 4));
@@ -224,7 +232,7 @@ impl Algorithm for LacamRetimed {
                 false
             })?;
             ctx.record(&RetimeStats {
-                native_ms: Some(round_ms(began.elapsed().as_secs_f64() * 1e3)),
+                native_ms: Some(millis(began.elapsed())),
                 native_cost: tried.first().map(|p| ctx.objective_of(p)),
                 ..RetimeStats::default()
             });
@@ -232,11 +240,12 @@ impl Algorithm for LacamRetimed {
                 ctx.prove_infeasible();
                 return Ok(());
             }
+            if settled(&mut tried) {
+                return Ok(());
+            }
         }
         let classic = SeparationRule::new(CLASSIC);
-        // With `fallback`, a plan from the attempt under the rule is the result.
-        let planned = fallback && !tried.is_empty();
-        if straight_first && !planned && !ctx.should_stop() {
+        if straight_first && !ctx.should_stop() {
             let began = Instant::now();
             let before = tried.len();
             let until = share_of_time_left(settings, ctx, if fallback { (3, 4) } else { (1, 2) });
@@ -254,13 +263,12 @@ impl Algorithm for LacamRetimed {
                 false
             })?;
             ctx.record(&RetimeStats {
-                straight_ms: Some(round_ms(began.elapsed().as_secs_f64() * 1e3)),
+                straight_ms: Some(millis(began.elapsed())),
                 straight_cost: tried.get(before).map(|p| ctx.objective_of(p)),
                 ..RetimeStats::default()
             });
         }
-        if fallback && !tried.is_empty() {
-            offer_cheapest_first(ctx, &mut tried);
+        if settled(&mut tried) {
             return Ok(());
         }
         let mode = SearchMode {
@@ -279,7 +287,7 @@ impl Algorithm for LacamRetimed {
             let began = Instant::now();
             let retimed = retime(&plan, problem.grid(), rule, || ctx.should_stop());
             ctx.record(&RetimeStats {
-                retime_ms: Some(round_ms(began.elapsed().as_secs_f64() * 1e3)),
+                retime_ms: Some(millis(began.elapsed())),
                 ..RetimeStats::default()
             });
             match retimed {
@@ -334,7 +342,7 @@ fn share_of_time_left(
 }
 
 /// Offers `plans` (emptying it), the cheapest first.
-fn offer_cheapest_first(ctx: &SolveContext, plans: &mut Vec<crate::model::Plan>) {
+fn offer_cheapest_first(ctx: &SolveContext, plans: &mut Vec<Plan>) {
     plans.sort_by_cached_key(|p| ctx.objective_of(p));
     for p in plans.drain(..) {
         ctx.offer(p);

@@ -439,10 +439,9 @@ impl<'a> Pibt<'a> {
         {
             return false;
         }
-        // `u` is the occupant's own cell and `from[i]` one of its neighbours.
-        let around = self.around(j as usize, u);
-        let back = self.grid.steps(u).iter().position(|&t| t == from[i]);
-        back.is_some_and(|k| around[k] < around[0])
+        // `u` is the occupant's own cell and `from[i]` one of its neighbours: both kept.
+        let here = self.around(j as usize, u)[0];
+        self.dist_to_go(j as usize, from[i]) < here
     }
 
     /// Agent `i`'s distance to go from `c`: from the distances kept for it (see [`Around`])
