@@ -200,9 +200,9 @@ fn same_seed_same_plan_under_an_iteration_cap_and_two_threads_buy_more() {
 }
 
 /// Two threads under an iteration cap: the plan and every counter are the same run after
-/// run (what each thread takes from the other is fixed by the rounds, not by timing), each
-/// thread finds improvements of its own, and each keeps some of the other's: the threads
-/// work on one plan, not two. The plan is checked pair by pair against the rule.
+/// run (what each thread takes from the other, changes and plans, is fixed by the rounds,
+/// not by timing), each thread finds improvements of its own, each keeps some of the
+/// other's, and the dearer takes the cheaper plan: the threads work on one plan, not two. The plan is checked pair by pair against the rule.
 #[test]
 fn two_threads_are_deterministic_and_both_contribute_improvements() {
     let problem = Problem::new(movingai("random-32-32-10", 200, 0.5));
@@ -211,8 +211,9 @@ fn two_threads_are_deterministic_and_both_contribute_improvements() {
         seed: 3,
         // Counted per thread, in iterations and search expansions (pp's first plan too).
         max_iterations: Some(300_000),
-        // Rounds short enough that the threads exchange changes many times.
-        ..settings(120_000, &[("sync_work", "5000")])
+        // Rounds short enough that the threads exchange changes many times, and converge
+        // on the cheaper plan every other round.
+        ..settings(120_000, &[("sync_work", "5000"), ("resync", "2")])
     };
     let runs: Vec<SolveResult> = (0..3)
         .map(|_| solve_by_name(&problem, "lns", &s).unwrap())
@@ -223,6 +224,8 @@ fn two_threads_are_deterministic_and_both_contribute_improvements() {
         "lns_expansions",
         "lns_merged",
         "lns_accepted",
+        "lns_adopted",
+        "lns_sync_work",
     ];
     for r in &runs[1..] {
         assert_eq!(r.paths, runs[0].paths, "not deterministic");
@@ -242,6 +245,10 @@ fn two_threads_are_deterministic_and_both_contribute_improvements() {
     assert!(
         stat(r, "lns_merged") > 0,
         "no change crossed between the threads"
+    );
+    assert!(
+        stat(r, "lns_adopted") > 0,
+        "no thread took the other's cheaper plan"
     );
     // Independently of the library's validator: no two agents too close at any step.
     let grid = problem.grid();
@@ -276,6 +283,7 @@ fn bad_parameters_are_errors_naming_the_parameter() {
         ("size", "many", "size"),
         ("neighbourhood", "nearby", "neighbourhood"),
         ("sync_work", "0", "sync_work"),
+        ("resync", "often", "resync"),
         ("warm_start", "lns", "warm_start"),
         ("warm_start", "nosuch", "nosuch"),
     ] {
@@ -322,4 +330,53 @@ fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
     assert_eq!(worker(&ctx), Some(cost));
     ctx.cancel();
     assert_eq!(worker(&ctx), None);
+}
+
+/// Parallel threads converge on the cheapest plan by adopting it: a worker that adopts
+/// another's plan holds exactly that plan, at its cost, and its table holds it too — the
+/// repairs that follow keep the plan valid and its reported total true.
+#[test]
+fn a_worker_that_adopts_another_plan_holds_that_plan_and_repairs_it_validly() {
+    use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
+    use marrt::algorithms::lns::size::{Size, Sizer};
+    use marrt::algorithms::lns::worker::Worker;
+    use marrt::rng::rng_for;
+    use marrt::solver::StopCheck;
+
+    let problem = Problem::new(movingai("random-32-32-10", 150, 0.5));
+    let s = settings(60_000, &[]);
+    let ctx = SolveContext::new(&problem, &s, Arc::new(AtomicBool::new(false)));
+    let plan = marrt::algorithms::pp::first_plan(&problem, &ctx, &s).expect("pp plans 150 agents");
+    let mut stop = StopCheck::new(&ctx, None);
+    let mut worker = |seed: u64| {
+        Worker::new(
+            &problem,
+            Objective::Cost,
+            &plan,
+            (
+                Picker::new(&problem, Kind::Adaptive, (0, 1)),
+                Sizer::new(Size::Fixed(4), 150),
+            ),
+            rng_for(seed, &[0]),
+            usize::MAX,
+            &mut stop,
+        )
+        .expect("a live run tables the plan")
+    };
+    let (mut a, mut b) = (worker(1), worker(2));
+    let mut stop = StopCheck::new(&ctx, None);
+    for _ in 0..40 {
+        b.step(&mut stop);
+    }
+    assert!(b.total() < a.total(), "b's repairs found nothing to adopt");
+    let moved = a.adopt(b.paths());
+    assert!(moved > 0 && moved < problem.num_agents(), "moved {moved}");
+    assert_eq!(a.paths(), b.paths());
+    assert_eq!(a.total(), b.total());
+    for _ in 0..40 {
+        a.step(&mut stop);
+    }
+    let after = a.plan();
+    marrt::validate(problem.instance(), &after).expect("a valid plan after adopting");
+    assert_eq!(ctx.objective_of(&after), a.total());
 }

@@ -252,6 +252,15 @@ pub struct LnsStats {
     /// Other threads' changes replayed onto a thread's plan and kept, over all threads.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lns_merged: Option<u64>,
+    /// With several threads: the work (search expansions plus path cells moved) of keeping
+    /// the threads' plans in step — replaying each other's changes, adopting the cheapest
+    /// plan — over all threads: work that no iteration of `lns_iterations` bought.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lns_sync_work: Option<u64>,
+    /// With several threads: how often a thread took another's cheaper plan, over all
+    /// threads (see the parameter `resync`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lns_adopted: Option<u64>,
     /// Per thread, its own iterations that lowered its plan's cost.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lns_accepted: Option<Vec<u64>>,

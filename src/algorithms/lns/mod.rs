@@ -31,6 +31,15 @@
 //! (`max_iterations`, counted per thread) the result depends only on the instance, the
 //! settings and the seed. Thread 0 offers its plan after each round; at the end the cheapest
 //! thread's plan is offered.
+//!
+//! A replayed path that no longer fits is replanned in the replaying thread's plan, so left
+//! alone the threads' plans drift apart round by round and ever fewer of the paths they
+//! exchange fit. So every `resync` rounds (8 by default) each thread posts a snapshot of its
+//! plan with its changes, and one round later every thread whose plan is dearer than the
+//! cheapest snapshot takes that plan (moving only the paths that differ) and replays onto
+//! it what the snapshot lacks, the round's changes of every other thread and its own since
+//! ([`LnsConfig::catch_up`]). `stats.lns_sync_work` is the work all this took,
+//! `lns_adopted` how often a thread took another's plan.
 
 mod board;
 pub mod neighbourhood;
@@ -39,8 +48,8 @@ mod warm;
 pub mod worker;
 
 use std::collections::BTreeMap;
-use std::sync::Barrier;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Barrier};
 use std::time::{Duration, Instant};
 
 use crate::model::{Objective, Plan, Problem, validate};
@@ -51,7 +60,7 @@ use crate::solver::{
     SolveError, StopCheck,
 };
 
-use board::Board;
+use board::{Board, Post, Round, Snapshot};
 pub use neighbourhood::Kind;
 use neighbourhood::Picker;
 pub use size::Size;
@@ -101,6 +110,16 @@ const SYNC_WORK: Param = Param {
            round between two exchanges of improvements (threads > 1)",
 };
 
+/// Rounds between two convergences of the threads' plans.
+const RESYNC: Param = Param {
+    name: "resync",
+    default: "8",
+    kind: ParamKind::at_least(0),
+    help: "every this many rounds the threads converge on the cheapest of their plans \
+           (threads > 1; 0: never): a thread whose plan is dearer takes it and replays onto \
+           it the changes it lacks",
+};
+
 /// The random streams of LNS under the master seed, one per thread.
 const STREAM: u64 = 0x1a5;
 
@@ -118,7 +137,7 @@ impl Algorithm for Lns {
             meant_for: (32, usize::MAX),
             ..Capabilities::DEFAULT
         },
-        params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_WORK],
+        params: &[WARM_START, NEIGHBOURHOOD, SIZE, SYNC_WORK, RESYNC],
         objectives: &[Objective::Cost, Objective::Soc],
     };
 
@@ -127,6 +146,7 @@ impl Algorithm for Lns {
         let kind: Kind = NEIGHBOURHOOD.read(settings)?;
         let size: Size = SIZE.read(settings)?;
         let sync_work: u64 = SYNC_WORK.read(settings)?;
+        let resync: u64 = RESYNC.read(settings)?;
         let Some((plan, from_incumbent)) = warm_start(problem, settings, ctx, &warm)? else {
             return Ok(()); // no first plan before the run had to stop
         };
@@ -156,6 +176,7 @@ impl Algorithm for Lns {
             kind,
             size,
             sync_work,
+            resync,
             threads,
         };
         cfg.improve();
@@ -172,6 +193,7 @@ struct LnsConfig<'a> {
     kind: Kind,
     size: Size,
     sync_work: u64,
+    resync: u64,
     threads: usize,
 }
 
@@ -183,6 +205,9 @@ struct ThreadOutcome {
     iterations: u64,
     expansions: u64,
     merged: u64,
+    replay_work: u64,
+    /// Times it took another thread's cheaper plan.
+    adopted: u64,
     /// Its own iterations that lowered the cost.
     accepted: u64,
     used: [u64; 3],
@@ -247,6 +272,8 @@ impl LnsConfig<'_> {
             lns_iterations: Some(sum(&|o| o.iterations)),
             lns_expansions: Some(sum(&|o| o.expansions)),
             lns_merged: Some(sum(&|o| o.merged)),
+            lns_sync_work: (n > 1).then(|| sum(&|o| o.replay_work)),
+            lns_adopted: (n > 1).then(|| sum(&|o| o.adopted)),
             lns_accepted: Some(outcomes.iter().map(|o| o.accepted).collect()),
             lns_wait_ms: (n > 1).then(|| (waited.as_secs_f64() * 1e4).round() / 10.0),
             lns_neighbourhoods: Some(by(&|o| o.used)),
@@ -261,6 +288,67 @@ impl LnsConfig<'_> {
             ),
             ..LnsStats::default()
         });
+    }
+
+    /// Brings thread `w`'s plan up to the others' round-before posts `posts`, given its own
+    /// post of that round, `own`, and its changes since, `changes` (already on its plan).
+    /// On a round of convergence, when another thread's snapshot is the cheapest (equal
+    /// totals go to the lower thread), the worker takes that plan and replays onto it what
+    /// it lacks: the round's posts of every other thread, its own included, and then
+    /// `changes`; otherwise it replays the others' posts. Returns whether it adopted a plan.
+    ///
+    /// Why converge: a change that another thread replays is replanned where its paths no
+    /// longer fit, so the threads' plans drift apart with every round, and ever fewer of the
+    /// paths they exchange fit (on the warehouse with 1000 agents, from three in four in the
+    /// first fifth of a 10 s run to one in four in the last; the replays then took 39 % of
+    /// the threads' work). Each thread decides from the same posts, so what it adopts is
+    /// fixed by the rounds, not by timing.
+    fn catch_up(
+        &self,
+        worker: &mut Worker<'_>,
+        w: usize,
+        own: &Round,
+        posts: &[(usize, Post)],
+        changes: &[worker::Change],
+        stop: &mut StopCheck<'_>,
+    ) -> bool {
+        let cheapest = own
+            .snapshot
+            .as_ref()
+            .map(|s| (s.total, w, s))
+            .into_iter()
+            .chain(
+                posts
+                    .iter()
+                    .filter_map(|(v, p)| p.snapshot.as_ref().map(|s| (s.total, *v, s))),
+            )
+            .min_by_key(|&(total, v, _)| (total, v));
+        match cheapest {
+            Some((_, c, snapshot)) if c != w && own.snapshot.is_some() => {
+                worker.adopt(&snapshot.paths);
+                let rounds = posts
+                    .iter()
+                    .map(|(v, p)| (*v, &**p))
+                    .chain(std::iter::once((w, own)));
+                let mut lacking: Vec<(usize, &Round)> = rounds.filter(|&(v, _)| v != c).collect();
+                lacking.sort_by_key(|&(v, _)| v);
+                for (_, round) in lacking {
+                    for change in &round.changes {
+                        worker.replay(change, stop);
+                    }
+                }
+                for change in changes {
+                    worker.replay(change, stop);
+                }
+                true
+            }
+            _ => {
+                for change in posts.iter().flat_map(|(_, p)| p.changes.iter()) {
+                    worker.replay(change, stop);
+                }
+                false
+            }
+        }
     }
 
     /// Thread `w`: rounds of `sync_work` units of work, each ended (when there are other
@@ -304,7 +392,10 @@ impl LnsConfig<'_> {
         };
         let lb = problem.lower_bound().unwrap_or(0);
         let (mut round, mut waited) = (0u64, Duration::ZERO);
-        let mut accepted = 0u64;
+        let (mut accepted, mut adopted) = (0u64, 0u64);
+        // This thread's post of the round before: the others take it one round late, and
+        // after adopting a plan this thread replays it too.
+        let mut own_last: Option<Post> = None;
         loop {
             let mut stopped = false;
             let end = (round + 1).saturating_mul(self.sync_work);
@@ -325,16 +416,24 @@ impl LnsConfig<'_> {
                 }
             }
             if self.threads > 1 {
-                let log = worker.take_log();
+                let changes = worker.take_log();
                 if round > 0 {
                     let since = Instant::now();
                     let posts = board.take(w, round - 1);
                     waited += since.elapsed();
-                    for change in posts.iter().flat_map(|p| p.iter()) {
-                        worker.replay(change, &mut stop);
+                    let own = own_last.take().expect("posted the round before");
+                    if self.catch_up(&mut worker, w, &own, &posts, &changes, &mut stop) {
+                        adopted += 1;
                     }
                 }
-                board.post(w, round, log, stopped);
+                let snapshot =
+                    (self.resync > 0 && round % self.resync == self.resync - 1).then(|| Snapshot {
+                        total: worker.total(),
+                        paths: worker.paths().to_vec(),
+                    });
+                let post = Arc::new(Round { changes, snapshot });
+                board.post(w, round, Arc::clone(&post), stopped);
+                own_last = Some(post);
             }
             if w == 0 && self.ctx.best_cost().is_none_or(|b| worker.total() < b) {
                 self.ctx.offer_tagged(worker.plan(), "lns");
@@ -352,6 +451,8 @@ impl LnsConfig<'_> {
             iterations: worker.iterations,
             expansions: worker.expansions(),
             merged: worker.merged,
+            replay_work: worker.replay_work,
+            adopted,
             accepted,
             used: worker.picker.used,
             sizes: worker

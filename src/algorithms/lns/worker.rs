@@ -67,6 +67,9 @@ pub struct Worker<'a> {
     pub(super) iterations: u64,
     work: u64,
     pub(super) merged: u64,
+    /// The part of [`Worker::work`] spent keeping in step with other workers: replaying
+    /// their changes, adopting their plans.
+    pub(super) replay_work: u64,
 }
 
 impl<'a> Worker<'a> {
@@ -103,6 +106,7 @@ impl<'a> Worker<'a> {
             iterations: 0,
             work: 0,
             merged: 0,
+            replay_work: 0,
         };
         for (i, p) in plan.paths.iter().enumerate() {
             if stop.now() {
@@ -135,6 +139,34 @@ impl<'a> Worker<'a> {
     /// The current plan.
     pub fn plan(&self) -> Plan {
         Plan::new(self.paths.clone())
+    }
+
+    /// The current plan's paths, final waits trimmed.
+    pub fn paths(&self) -> &[Vec<Cell>] {
+        &self.paths
+    }
+
+    /// Makes `paths` (another worker's plan of the same problem, final waits trimmed, valid)
+    /// this worker's plan, moving only the paths that differ; returns how many did. Its
+    /// work, two units per cell moved, counts as replaying.
+    pub fn adopt(&mut self, paths: &[Vec<Cell>]) -> usize {
+        let differ: Vec<usize> = (0..paths.len())
+            .filter(|&a| self.paths[a] != paths[a])
+            .collect();
+        // Every old path leaves the table before any new one enters: an agent's new path may
+        // cross another's old one, which is leaving too.
+        let mut cells = 0;
+        for &a in &differ {
+            cells += self.paths[a].len() + paths[a].len();
+            self.table.remove(a);
+        }
+        for &a in &differ {
+            self.table.insert(a, &paths[a]);
+            self.set_path(a, paths[a].clone());
+        }
+        self.work += cells as u64;
+        self.replay_work += cells as u64;
+        differ.len()
     }
 
     /// The changes accepted since the last call.
@@ -337,10 +369,9 @@ impl<'a> Worker<'a> {
     /// lost if it had to fit whole; replanning the few that collide costs a fraction of the
     /// search that found the change.
     pub fn replay(&mut self, change: &Change, stop: &mut StopCheck<'_>) -> bool {
-        let kept = matches!(
-            self.measured(&change.agents, Some(&change.paths), stop).0,
-            Step::Improved(_)
-        );
+        let (step, work) = self.measured(&change.agents, Some(&change.paths), stop);
+        self.replay_work += work;
+        let kept = matches!(step, Step::Improved(_));
         self.merged += u64::from(kept);
         kept
     }
