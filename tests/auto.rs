@@ -212,11 +212,13 @@ fn an_iteration_cap_makes_the_plan_independent_of_timing_and_threads() {
     }
 }
 
-/// On two threads a parallel member (LNS) takes both only when no other member waits for a
-/// thread: alone it does; beside lacam and pp taking turns it runs on one thread and they
-/// take theirs on the other.
+/// On two threads a parallel member (LNS) takes both when no other member waits for a
+/// thread, or when its claim on the threads is the least of all (fair sharing would give it
+/// each free thread in turn): alone it does; beside lacam and pp it does too, from its first
+/// turn, before which it has used no time at all while their first plans have; on one
+/// thread there is nothing to take.
 #[test]
-fn lns_takes_a_second_thread_only_when_no_member_waits_for_it() {
+fn lns_takes_every_thread_when_no_member_waits_or_its_claim_is_the_least() {
     // 100 agents: lns is a member, and with more members than threads they take turns.
     let problem = common::bundled::movingai_problem("random-32-32-10", 100, 0.5);
     let parallel = |r: &SolveResult| r.stats.get("parallel_turns").and_then(|v| v.as_u64());
@@ -235,7 +237,10 @@ fn lns_takes_a_second_thread_only_when_no_member_waits_for_it() {
             "{members:?}"
         );
         assert_eq!(r.stats["mode"], "sliced");
-        assert_eq!(parallel(&r), None, "{threads} threads: {:?}", r.stats);
+        match threads {
+            1 => assert_eq!(parallel(&r), None, "{:?}", r.stats),
+            _ => assert!(parallel(&r).is_some_and(|n| n >= 1), "{:?}", r.stats),
+        }
     }
 }
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# A/B of two option sets on the four dense instances of the threads measurement, 10 s, 0.5:
+# A/B of two option sets on the four dense instances of the threads measurement, 0.5, 10 s
+# unless the options give a --time-limit:
 # for each seed and instance, A then B, one solve at a time (each may use both cores).
 # Usage (from the repository's root): ab.sh MARRT OUT_DIR "A_OPTIONS" "B_OPTIONS" "SEEDS"
 # ALGARGS (default `-a lns -P warm_start=lacam`) picks the algorithm.
@@ -11,8 +12,9 @@ inst=("warehouse-10-20-10-2-1 random-1 1000" "warehouse-10-20-10-2-1 random-2 10
 for s in $seeds; do for i in "${inst[@]}"; do
   set -- $i; map=$D/$1/$1.map scen=$D/$1/$1-$2.scen n=$3 tag=$1-$2-$3
   for v in A B; do p=$pa; [ $v = B ] && p=$pb
+    tl=(--time-limit 10s); [[ "$p" == *--time-limit* ]] && tl=()
     # shellcheck disable=SC2086
-    "$m" solve --map "$map" --scen "$scen" --agents "$n" --separation 0.5 --time-limit 10s \
+    "$m" solve --map "$map" --scen "$scen" --agents "$n" --separation 0.5 "${tl[@]}" \
       --seed "$s" ${ALGARGS:--a lns -P warm_start=lacam} $p | python3 -c "
 import json, sys
 r = json.loads(sys.stdin.readline()); s = r['stats']

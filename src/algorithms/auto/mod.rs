@@ -49,11 +49,17 @@
 //! members would queue a member behind an anytime one that never yields, and the polling
 //! thread, asleep but for microseconds a millisecond, must not take a pool thread. Each
 //! member runs with `restarts = 1` and one thread, but a member declaring itself parallel
-//! ([`Capabilities::parallel`], LNS) when no other member waits for a thread: it then waits
-//! for the slices running to end and takes every free thread for its own
-//! (`stats.parallel_turns` counts those turns). While others wait
-//! their turns, their turns on the second thread buy more than LNS's second thread does (see
-//! `portfolio`). The portfolio owns the threads.
+//! ([`Capabilities::parallel`], LNS) takes every free thread for its turn when no other
+//! member waits for one (it then waits for the slices running to end), or when no other
+//! member's turn is running and its claim on the threads (module `shares`) is the least of
+//! all, so that fair sharing would give it each free thread in turn. And when a thread
+//! falls free while it runs on fewer, with its claim (its running turn counted) still the
+//! least, its turn is ended and the next one takes every thread (`stats.parallel_turns`
+//! counts those turns). Otherwise the second thread would always go to another member,
+//! whatever that member's claim: at 1000 agents on two threads LaCAM\*'s restarts and pp,
+//! which never paid there, took 8.2–11.8 s of the 20 s of thread time and LNS 7.0–9.7 s;
+//! with the rule they take their first plans' 3.4 s and LNS about 14 s
+//! (`docs/reports/2026-12-22-lns-resync/`). The portfolio owns the threads.
 //!
 //! - **With an iteration cap** (`Settings::max_iterations`; `stats.mode = sequential`) the
 //!   members run one after another on one thread, optimal searches first, each once until

@@ -247,15 +247,37 @@ impl<'a> Portfolio<'a> {
                     let Some(k) = shares.next(idle, left).filter(|_| busy < workers) else {
                         break;
                     };
-                    // A parallel member takes the free threads only when no other member
-                    // waits for one: another member's turn is worth more than a second
-                    // thread of LNS (on the warehouse with 1000 agents, `auto --threads 2`
-                    // cost 124 000 with two-thread LNS turns, 116 000 with one-thread ones
-                    // beside lacam's and pp's, 119 000 on one thread). It then waits for the
-                    // slices running to end and takes every free thread (those of members
-                    // running to the deadline stay theirs); the others take one.
+                    // A parallel member running on fewer threads than there are, and owed
+                    // them all, ends its turn to start the next on every thread: otherwise
+                    // the free thread would go to a member whose claim is far larger.
+                    if running.iter().any(|t| t.cut) {
+                        break; // its threads are kept for its next turn
+                    }
+                    let widen = running.iter().position(|t| {
+                        order[t.k].caps.parallel && !t.last && !t.cut && t.threads < workers
+                    });
+                    if let Some(i) = widen
+                        && shares.owed_every_thread(
+                            running[i].k,
+                            running[i].started.elapsed() * running[i].threads as u32,
+                            idle,
+                            left,
+                        )
+                    {
+                        running[i].sub.ctx().termination().end();
+                        running[i].cut = true;
+                        break;
+                    }
+                    // A parallel member takes every thread when no other member waits for
+                    // one, or when it is owed them all (see `Shares::owed_every_thread`)
+                    // and no other member's turn is running. Beside members that still pay
+                    // it takes one: their turns are then worth more than its second thread.
+                    // It waits for the slices running to end only when no other member
+                    // waits (those of members running to the deadline stay theirs).
                     let waiting = shares.left() - running.len() - 1;
-                    let spread = order[k].caps.parallel && waiting == 0;
+                    let others = running.iter().any(|t| !t.last);
+                    let owed = !others && shares.owed_every_thread(k, Duration::ZERO, idle, left);
+                    let spread = order[k].caps.parallel && (waiting == 0 || owed);
                     if spread && running.iter().any(|t| !t.last) {
                         break;
                     }
@@ -293,6 +315,7 @@ impl<'a> Portfolio<'a> {
                         handle,
                         improved: false,
                         last,
+                        cut: false,
                     });
                 }
                 if running.is_empty() {
@@ -324,7 +347,10 @@ impl<'a> Portfolio<'a> {
                     let done_early = self.collect(order[t.k], t.sub.ctx(), outcome);
                     let wall = t.started.elapsed();
                     self.account(order[t.k], wall * t.threads as u32);
-                    shares.record(t.k, wall, t.threads as u32, improved);
+                    match t.cut && !improved {
+                        true => shares.record_cut(t.k, wall, t.threads as u32),
+                        false => shares.record(t.k, wall, t.threads as u32, improved),
+                    }
                     if done_early || t.last {
                         shares.retire(t.k);
                     }
@@ -430,4 +456,6 @@ struct Turn<'s, 'p> {
     improved: bool,
     /// Whether this turn runs to the deadline (the member is not run again).
     last: bool,
+    /// Whether the portfolio ended this turn early to run the member on more threads.
+    cut: bool,
 }

@@ -146,6 +146,43 @@ impl Shares {
         }
     }
 
+    /// Records member `k`'s turn that the portfolio ended early, after `wall` on `threads`
+    /// threads, to give the member a turn on more threads: its time counts, but the turn is
+    /// neither fruitless nor fruitful, and its slice stays.
+    pub(super) fn record_cut(&mut self, k: usize, wall: Duration, threads: u32) {
+        self.recorded += 1;
+        let m = &mut self.members[k];
+        m.used += wall.saturating_mul(threads);
+        m.ended = self.recorded;
+        m.turns += 1;
+    }
+
+    /// Whether member `k`, having run `running` of thread time in a turn not recorded yet
+    /// (zero between turns), is owed every thread: its claim, with that time counted, is at
+    /// most the claim of every other member that `waits` and can give a plan in the time
+    /// `left`. A free thread takes the smallest claim, so such a member is the one a free
+    /// thread would take, were it not running already (see `portfolio`).
+    pub(super) fn owed_every_thread(
+        &self,
+        k: usize,
+        running: Duration,
+        waits: impl Fn(usize) -> bool,
+        left: Duration,
+    ) -> bool {
+        let after = self.claim(k) + running.as_secs_f64();
+        (0..self.members.len())
+            .filter(|&j| j != k && !self.members[j].retired && waits(j))
+            .filter(|&j| self.in_time(j, left))
+            .all(|j| self.claim(j) >= after)
+    }
+
+    /// Whether member `j` can give a plan in the time `left`: one starting afresh needs as
+    /// long as its first plan took.
+    fn in_time(&self, j: usize, left: Duration) -> bool {
+        let m = &self.members[j];
+        !m.afresh || m.first_plan.is_none_or(|f| f <= left)
+    }
+
     /// Member `k` has nothing more to give: it takes no more turns.
     pub(super) fn retire(&mut self, k: usize) {
         self.members[k].retired = true;
@@ -179,9 +216,8 @@ impl Shares {
     /// give a plan in the time `left` (one starting afresh needs as long as its first plan
     /// took): the smallest claim, then the earliest end of its last turn, then the order.
     pub(super) fn next(&self, idle: impl Fn(usize) -> bool, left: Duration) -> Option<usize> {
-        let in_time = |m: &FairShare| !m.afresh || m.first_plan.is_none_or(|f| f <= left);
         (0..self.members.len())
-            .filter(|&k| !self.members[k].retired && idle(k) && in_time(&self.members[k]))
+            .filter(|&k| !self.members[k].retired && idle(k) && self.in_time(k, left))
             .min_by(|&a, &b| {
                 self.claim(a)
                     .total_cmp(&self.claim(b))
@@ -401,5 +437,38 @@ mod tests {
         assert_eq!(shares.next(|_| true, s(3)), Some(0));
         assert_eq!(shares.next(|_| true, Duration::from_millis(1500)), Some(1));
         assert_eq!(shares.next(|k| k == 0, Duration::from_millis(1500)), None);
+    }
+
+    #[test]
+    fn a_member_is_owed_every_thread_while_its_claim_is_the_least_and_a_cut_turn_is_neutral() {
+        let s = Duration::from_secs;
+        // Member 0 pays (LNS), member 1 has backed off (pp, two fruitless turns: 1 s · 2²).
+        let mut shares = Shares::new(2, FIRST, 2.0);
+        shares.record(0, s(2), 1, true);
+        shares.record(1, s(1) / 2, 1, false);
+        shares.record(1, s(1) / 2, 1, false);
+        assert_eq!((shares.claim(0), shares.claim(1)), (2.0, 4.0));
+        assert!(shares.owed_every_thread(0, Duration::ZERO, |_| true, Duration::MAX));
+        // Its running turn counts: 2 s more on two threads puts it past member 1.
+        assert!(shares.owed_every_thread(0, s(2), |_| true, Duration::MAX));
+        assert!(!shares.owed_every_thread(0, s(2) + FIRST, |_| true, Duration::MAX));
+        // A member that does not wait (running, or retired) does not count.
+        assert!(shares.owed_every_thread(0, s(3), |k| k != 1, Duration::MAX));
+        // Member 1 is not owed them: member 0's claim is the smaller.
+        assert!(!shares.owed_every_thread(1, Duration::ZERO, |_| true, Duration::MAX));
+        // A turn cut short to widen it counts its time but neither pays nor backs off.
+        let (slice, fruitless) = (shares.slice(0), shares.members[0].fruitless);
+        shares.record_cut(0, s(1), 1);
+        assert_eq!(shares.claim(0), 3.0);
+        assert_eq!(
+            (shares.slice(0), shares.members[0].fruitless),
+            (slice, fruitless)
+        );
+        shares.record_cut(1, s(1), 2);
+        assert_eq!(
+            shares.claim(1),
+            12.0,
+            "3 s used, still two fruitless turns in a row"
+        );
     }
 }
