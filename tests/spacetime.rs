@@ -321,14 +321,16 @@ fn a_bound_prunes_and_a_node_cap_stops() {
     }
 }
 
-/// The reservation table's three answers — is a move allowed, how many agents does it meet,
-/// which waits are unsafe — against the rule applied to every reserved path, with enough paths
+/// The reservation table's answers — is a move allowed (also by the shorter check between two
+/// stays free of others), how many agents does it meet, which waits are unsafe — against the
+/// rule applied to every reserved path, with enough paths
 /// that the table's per-cell timelines (not its few-agents scan) answer, at separations on
 /// both sides of √½ and of 1.
 #[test]
 fn path_table_answers_match_the_rule_on_every_path() {
     let mut rng = Rng(5);
     let (mut blocked, mut dead_cells) = (0, 0);
+    let (mut between, mut between_blocked) = (0, 0);
     for sep in [0.5, 0.6, 0.75, 0.8, 1.0, 1.5] {
         for _ in 0..12 {
             let w = 4 + rng.below(4) as u32;
@@ -377,6 +379,18 @@ fn path_table_answers_match_the_rule_on_every_path() {
                         );
                         assert_eq!(SoftConstraints::count(&table, from, to, t), n, "{what}");
                         blocked += usize::from(n > 0);
+                        // Between two stays free of others (what SIPP asks about) the
+                        // shorter check gives the same answer.
+                        let on = |c: Cell, t: u32| reserved.iter().any(|p| at(p, t as usize) == c);
+                        if from != to && !on(from, t) && !on(to, t + 1) {
+                            assert_eq!(
+                                table.allows_between_safe(from, to, t),
+                                n == 0,
+                                "between safe stays: {what}"
+                            );
+                            between += 1;
+                            between_blocked += usize::from(n > 0);
+                        }
                     }
                 }
                 let mut waits = Vec::new();
@@ -401,4 +415,8 @@ fn path_table_answers_match_the_rule_on_every_path() {
         }
     }
     assert!(blocked > 1000 && dead_cells > 50, "{blocked} {dead_cells}");
+    assert!(
+        between > 1000 && between_blocked > 100,
+        "{between} {between_blocked}"
+    );
 }

@@ -51,6 +51,14 @@ pub trait HardConstraints {
     /// Whether the move `from → to` (a wait when equal) during step `t → t + 1` is allowed.
     fn allows(&self, from: Cell, to: Cell, t: u32) -> bool;
 
+    /// [`HardConstraints::allows`] for a move between two safe stays: the agent may be on
+    /// `from` at time `t` and on `to` at `t + 1` (both times lie in safe intervals of the
+    /// cells, so no other agent is on either then). What SIPP asks of every move it
+    /// makes; an implementation may skip the checks those stays answer already.
+    fn allows_between_safe(&self, from: Cell, to: Cell, t: u32) -> bool {
+        self.allows(from, to, t)
+    }
+
     /// The earliest time from which the agent may rest on `goal` for ever (`u32::MAX`:
     /// never).
     fn rest_from(&self, goal: Cell) -> u32 {

@@ -210,8 +210,18 @@ impl Sipp {
                     if lo > hi {
                         continue;
                     }
+                    // In an interval of more than one time no other agent is on the cell at
+                    // any of them (a wait during a step conflicts with an agent on the cell
+                    // before or after it), nor on `l.cell` at a departure time of `l`'s: the
+                    // checks of a move between two safe stays suffice. A one-time interval
+                    // may lie between two steps of an agent on the cell, so it gets them all.
+                    let between_safe = target.start < target.end;
                     for d in lo..=hi {
-                        if !hard.allows(l.cell, to, d) {
+                        let allowed = match between_safe {
+                            true => hard.allows_between_safe(l.cell, to, d),
+                            false => hard.allows(l.cell, to, d),
+                        };
+                        if !allowed {
                             continue;
                         }
                         let t = (d + 1).min(fold);

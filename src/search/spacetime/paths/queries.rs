@@ -171,6 +171,32 @@ impl HardConstraints for PathTable<'_> {
         !self.any_conflict(from, to, t, |_| true)
     }
 
+    /// Below separation 1 a move conflicts only with an agent on one of its two cells
+    /// before or after the step ([`PathTable::any_conflict`]); between two safe stays no
+    /// other agent is on `from` at `t` or on `to` at `t + 1`, so only the agent leaving `to`
+    /// and the one entering `from` are left to ask (under 0.8 about a third of SIPP's time
+    /// went to the two lookups that always find nobody).
+    #[inline]
+    fn allows_between_safe(&self, from: Cell, to: Cell, t: u32) -> bool {
+        if from == to || self.agents.len() <= SCAN_MAX {
+            return self.allows(from, to, t);
+        }
+        let next = |b: u32| cell_at(&self.paths[b as usize], t as usize + 1);
+        if self.classic_rule {
+            // Only a swap is left: whoever is on `to` and moves to `from`.
+            return !self.any_on(to, t, |b| next(b) == from);
+        }
+        if !self.sharing_rule {
+            return self.allows(from, to, t);
+        }
+        let conflicts = |b: u32| {
+            let p = &self.paths[b as usize];
+            self.rule
+                .conflict(self.grid, from, to, cell_at(p, t as usize), next(b))
+        };
+        !(self.any_on(to, t, conflicts) || self.any_on(from, t + 1, conflicts))
+    }
+
     fn rest_from(&self, goal: Cell) -> u32 {
         if !self.allows(goal, goal, self.horizon) {
             return u32::MAX;
