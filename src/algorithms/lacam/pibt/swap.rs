@@ -63,6 +63,16 @@ impl Pibt<'_> {
     fn swap_required(&self, pusher: usize, puller: usize, v_pusher: Cell, v_puller: Cell) -> bool {
         let (mut v_pusher, mut v_puller) = (v_pusher, v_puller);
         let d = |c| self.dist_to_go(pusher, c);
+        let dl = |c| self.dist_to_go(puller, c);
+        // Where `v_puller` branches at once (most cells off corridors) the walk below ends
+        // before it moves, and the answer needs no distance but to tell whether `v_pusher`
+        // is the pusher's goal: the same answer as the walk's, without two reads from the
+        // pusher's table — for a neighbour of the deciding agent the second is two cells
+        // from where it last decided, a cache miss and often a step of its lazy table (at
+        // 10 000 agents these reads were a fifth of the straight-following search).
+        if self.exits(v_puller, v_pusher).0 >= 2 {
+            return v_pusher == self.dist[pusher].target() && dl(v_pusher) < dl(v_puller);
+        }
         while d(v_puller) < d(v_pusher) {
             let (n, next) = self.exits(v_puller, v_pusher);
             if n >= 2 {
@@ -74,7 +84,6 @@ impl Pibt<'_> {
             v_pusher = v_puller;
             v_puller = next;
         }
-        let dl = |c| self.dist_to_go(puller, c);
         dl(v_pusher) < dl(v_puller) && (d(v_pusher) == 0 || d(v_puller) < d(v_pusher))
     }
 
