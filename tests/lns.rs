@@ -225,7 +225,7 @@ fn two_threads_are_deterministic_and_both_contribute_improvements() {
         "lns_merged",
         "lns_accepted",
         "lns_adopted",
-        "lns_sync_work",
+        "lns_catch_up_work",
     ];
     for r in &runs[1..] {
         assert_eq!(r.paths, runs[0].paths, "not deterministic");

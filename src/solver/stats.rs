@@ -256,7 +256,7 @@ pub struct LnsStats {
     /// the threads' plans in step — replaying each other's changes, adopting the cheapest
     /// plan — over all threads: work that no iteration of `lns_iterations` bought.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub lns_sync_work: Option<u64>,
+    pub lns_catch_up_work: Option<u64>,
     /// With several threads: how often a thread took another's cheaper plan, over all
     /// threads (see the parameter `resync`).
     #[serde(skip_serializing_if = "Option::is_none")]

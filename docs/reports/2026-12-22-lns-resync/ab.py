@@ -10,7 +10,7 @@ pairs = collections.defaultdict(dict)
 for r in rows:
     pairs[(r["tag"], r["seed"])][r["v"]] = r
 excess, iters = [], []
-print("| instance | seed | A cost | B cost | excess B / A | iterations A → B | sync work A → B |")
+print("| instance | seed | A cost | B cost | excess B / A | iterations A → B | catch-up work A → B |")
 print("|---|---:|---:|---:|---:|---:|---:|")
 for (tag, seed), d in sorted(pairs.items()):
     if "A" not in d or "B" not in d:

@@ -19,7 +19,7 @@ for s in $seeds; do for i in "${inst[@]}"; do
 import json, sys
 r = json.loads(sys.stdin.readline()); s = r['stats']
 print(json.dumps({'v': '$v', 'tag': '$tag', 'seed': $s, 'cost': r['cost'], 'lb': r['lower_bound'],
-    'it': s.get('lns_iterations', 0), 'exp': s.get('lns_expansions'), 'sync': s.get('lns_sync_work'),
+    'it': s.get('lns_iterations', 0), 'exp': s.get('lns_expansions'), 'sync': s.get('lns_catch_up_work'),
     'wait': s.get('lns_wait_ms'), 'adopted': s.get('lns_adopted'), 'merged': s.get('lns_merged'),
     'time_by': s.get('time_ms_by')}))" >> "$out/results.jsonl"
   done

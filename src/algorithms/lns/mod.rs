@@ -38,7 +38,7 @@
 //! plan with its changes, and one round later every thread whose plan is dearer than the
 //! cheapest snapshot takes that plan (moving only the paths that differ) and replays onto
 //! it what the snapshot lacks, the round's changes of every other thread and its own since
-//! ([`LnsConfig::catch_up`]). `stats.lns_sync_work` is the work all this took,
+//! ([`LnsConfig::catch_up`]). `stats.lns_catch_up_work` is the work all this took,
 //! `lns_adopted` how often a thread took another's plan.
 
 mod board;
@@ -205,7 +205,7 @@ struct ThreadOutcome {
     iterations: u64,
     expansions: u64,
     merged: u64,
-    replay_work: u64,
+    catch_up_work: u64,
     /// Times it took another thread's cheaper plan.
     adopted: u64,
     /// Its own iterations that lowered the cost.
@@ -272,7 +272,7 @@ impl LnsConfig<'_> {
             lns_iterations: Some(sum(&|o| o.iterations)),
             lns_expansions: Some(sum(&|o| o.expansions)),
             lns_merged: Some(sum(&|o| o.merged)),
-            lns_sync_work: (n > 1).then(|| sum(&|o| o.replay_work)),
+            lns_catch_up_work: (n > 1).then(|| sum(&|o| o.catch_up_work)),
             lns_adopted: (n > 1).then(|| sum(&|o| o.adopted)),
             lns_accepted: Some(outcomes.iter().map(|o| o.accepted).collect()),
             lns_wait_ms: (n > 1).then(|| (waited.as_secs_f64() * 1e4).round() / 10.0),
@@ -451,7 +451,7 @@ impl LnsConfig<'_> {
             iterations: worker.iterations,
             expansions: worker.expansions(),
             merged: worker.merged,
-            replay_work: worker.replay_work,
+            catch_up_work: worker.catch_up_work,
             adopted,
             accepted,
             used: worker.picker.used,

@@ -69,7 +69,7 @@ pub struct Worker<'a> {
     pub(super) merged: u64,
     /// The part of [`Worker::work`] spent keeping in step with other workers: replaying
     /// their changes, adopting their plans.
-    pub(super) replay_work: u64,
+    pub(super) catch_up_work: u64,
 }
 
 impl<'a> Worker<'a> {
@@ -106,7 +106,7 @@ impl<'a> Worker<'a> {
             iterations: 0,
             work: 0,
             merged: 0,
-            replay_work: 0,
+            catch_up_work: 0,
         };
         for (i, p) in plan.paths.iter().enumerate() {
             if stop.now() {
@@ -165,7 +165,7 @@ impl<'a> Worker<'a> {
             self.set_path(a, paths[a].clone());
         }
         self.work += cells as u64;
-        self.replay_work += cells as u64;
+        self.catch_up_work += cells as u64;
         differ.len()
     }
 
@@ -370,7 +370,7 @@ impl<'a> Worker<'a> {
     /// search that found the change.
     pub fn replay(&mut self, change: &Change, stop: &mut StopCheck<'_>) -> bool {
         let (step, work) = self.measured(&change.agents, Some(&change.paths), stop);
-        self.replay_work += work;
+        self.catch_up_work += work;
         let kept = matches!(step, Step::Improved(_));
         self.merged += u64::from(kept);
         kept
