@@ -17,11 +17,14 @@ use crate::model::{Cell, Objective, Plan, Problem};
 use crate::units::round_ms;
 
 /// The time the result line takes per cell of its plan once the search has stopped: trimming,
-/// validating and converting it to coordinates, then writing it out as JSON — about 90 ns a
-/// cell on a loaded two-core machine (`docs/reports/2026-12-16-time-limit-memory/`). It is
-/// reserved at the end of the time limit for the incumbent, so that a plan of millions of
-/// cells still ends on time.
-pub const FINISH_NS_PER_CELL: u64 = 100;
+/// validating and converting it to coordinates, then writing it out as JSON and the process
+/// ending. It is reserved at the end of the time limit for the incumbent, so that a plan of
+/// millions of cells still ends on time. Measured on the project's two-core machine with
+/// `/usr/bin/time`, the line written to a file: on Berlin_1_256 with 10 000 agents, 146 ns a
+/// cell at separation 0.5 (6.1 M cells: 105 ns to the line's `time_ms`, 41 ns more to write its
+/// 56 MB and exit) and 178 ns at 0.8 (19.5 M cells: 111 ns, then 67 ns for 180 MB; the rule's
+/// check of the plan costs more there); `docs/reports/2026-12-22-lns-resync/`.
+pub const FINISH_NS_PER_CELL: u64 = 180;
 
 /// What a solver has proved about the problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
