@@ -294,39 +294,44 @@ fn bad_parameters_are_errors_naming_the_parameter() {
     }
 }
 
+/// An LNS worker on `plan` (adaptive neighbourhoods, `size` agents an iteration, random
+/// stream `seed`), or `None` when `ctx` says stop while it tables the plan.
+fn lns_worker<'a>(
+    problem: &'a Problem,
+    plan: &marrt::Plan,
+    ctx: &SolveContext,
+    size: usize,
+    seed: u64,
+) -> Option<marrt::algorithms::lns::worker::Worker<'a>> {
+    use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
+    use marrt::algorithms::lns::size::{Size, Sizer};
+    let mut stop = marrt::solver::StopCheck::new(ctx, None);
+    marrt::algorithms::lns::worker::Worker::new(
+        problem,
+        Objective::Cost,
+        plan,
+        (
+            Picker::new(problem, Kind::Adaptive, (0, 1)),
+            Sizer::new(Size::Fixed(size), problem.num_agents()),
+        ),
+        marrt::rng::rng_for(seed, &[0]),
+        usize::MAX,
+        &mut stop,
+    )
+}
+
 /// A worker tables the whole plan before its first iteration; on a plan of millions of cells
 /// that takes a good part of a second, so it stops tabling when the run stops: a worker asked
 /// to start on a cancelled run gives up instead of building its table, and one on a live run
 /// starts from the plan's cost.
 #[test]
 fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
-    use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
-    use marrt::algorithms::lns::size::{Size, Sizer};
-    use marrt::algorithms::lns::worker::Worker;
-    use marrt::rng::rng_for;
-    use marrt::solver::StopCheck;
-
     let problem = Problem::new(movingai("random-32-32-10", 100, 0.5));
     let s = settings(10_000, &[]);
     let ctx = SolveContext::new(&problem, &s, Arc::new(AtomicBool::new(false)));
     let plan = marrt::algorithms::pp::first_plan(&problem, &ctx, &s).expect("pp plans 100 agents");
     let cost = ctx.objective_of(&plan);
-    let worker = |ctx: &SolveContext| {
-        let mut stop = StopCheck::new(ctx, None);
-        Worker::new(
-            &problem,
-            Objective::Cost,
-            &plan,
-            (
-                Picker::new(&problem, Kind::Adaptive, (0, 1)),
-                Sizer::new(Size::Fixed(8), 100),
-            ),
-            rng_for(1, &[0]),
-            usize::MAX,
-            &mut stop,
-        )
-        .map(|w| w.total())
-    };
+    let worker = |ctx: &SolveContext| lns_worker(&problem, &plan, ctx, 8, 1).map(|w| w.total());
     assert_eq!(worker(&ctx), Some(cost));
     ctx.cancel();
     assert_eq!(worker(&ctx), None);
@@ -337,32 +342,14 @@ fn a_worker_gives_up_tabling_a_plan_once_the_run_stops() {
 /// repairs that follow keep the plan valid and its reported total true.
 #[test]
 fn a_worker_that_adopts_another_plan_holds_that_plan_and_repairs_it_validly() {
-    use marrt::algorithms::lns::neighbourhood::{Kind, Picker};
-    use marrt::algorithms::lns::size::{Size, Sizer};
-    use marrt::algorithms::lns::worker::Worker;
-    use marrt::rng::rng_for;
     use marrt::solver::StopCheck;
 
     let problem = Problem::new(movingai("random-32-32-10", 150, 0.5));
     let s = settings(60_000, &[]);
     let ctx = SolveContext::new(&problem, &s, Arc::new(AtomicBool::new(false)));
     let plan = marrt::algorithms::pp::first_plan(&problem, &ctx, &s).expect("pp plans 150 agents");
-    let mut stop = StopCheck::new(&ctx, None);
-    let mut worker = |seed: u64| {
-        Worker::new(
-            &problem,
-            Objective::Cost,
-            &plan,
-            (
-                Picker::new(&problem, Kind::Adaptive, (0, 1)),
-                Sizer::new(Size::Fixed(4), 150),
-            ),
-            rng_for(seed, &[0]),
-            usize::MAX,
-            &mut stop,
-        )
-        .expect("a live run tables the plan")
-    };
+    let worker =
+        |seed| lns_worker(&problem, &plan, &ctx, 4, seed).expect("a live run tables the plan");
     let (mut a, mut b) = (worker(1), worker(2));
     let mut stop = StopCheck::new(&ctx, None);
     for _ in 0..40 {

@@ -70,11 +70,16 @@ impl Pibt<'_> {
         // pusher's table — for a neighbour of the deciding agent the second is two cells
         // from where it last decided, a cache miss and often a step of its lazy table (at
         // 10 000 agents these reads were a fifth of the straight-following search).
-        if self.exits(v_puller, v_pusher).0 >= 2 {
+        let first = self.exits(v_puller, v_pusher);
+        if first.0 >= 2 {
             return v_pusher == self.dist[pusher].target() && dl(v_pusher) < dl(v_puller);
         }
+        // The walk's first step reuses those exits.
+        let mut known = Some(first);
         while d(v_puller) < d(v_pusher) {
-            let (n, next) = self.exits(v_puller, v_pusher);
+            let (n, next) = known
+                .take()
+                .unwrap_or_else(|| self.exits(v_puller, v_pusher));
             if n >= 2 {
                 return false;
             }
@@ -120,5 +125,89 @@ impl Pibt<'_> {
         {
             self.fix(j, to);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::super::Pibt;
+    use crate::model::{Cell, Grid, Instance, Problem, SeparationRule};
+
+    /// `swap_required` as lacam3 defines it: walk down the corridor while the pusher gets
+    /// nearer its goal, giving up at a branch.
+    fn by_the_walk(p: &Pibt<'_>, pusher: usize, puller: usize, mut vp: Cell, mut vl: Cell) -> bool {
+        let d = |c| p.dist_to_go(pusher, c);
+        let dl = |c| p.dist_to_go(puller, c);
+        while d(vl) < d(vp) {
+            let (n, next) = p.exits(vl, vp);
+            if n >= 2 {
+                return false;
+            }
+            if n == 0 {
+                break;
+            }
+            vp = vl;
+            vl = next;
+        }
+        dl(vp) < dl(vl) && (d(vp) == 0 || d(vl) < d(vp))
+    }
+
+    /// The check that skips the walk where the puller's cell branches answers as the walk
+    /// does, for every pair of agents and every pair of neighbouring cells of a map with
+    /// open ground, corridors and dead ends, goals among them, with swaps required both at
+    /// branching cells and down corridors.
+    #[test]
+    fn the_swap_check_answers_as_the_corridor_walk() {
+        let rows = [
+            "......@.@.",
+            ".@@@@.@.@.",
+            ".@......@.",
+            ".@.@@@@.@.",
+            "...@..@...",
+            "@@.@..@@@.",
+            "...@......",
+        ];
+        let grid = Arc::new(Grid::new(10, 7, |x, y| {
+            rows[y as usize].as_bytes()[x as usize] == b'.'
+        }));
+        let agents = [
+            ([0, 0], [2, 2]),
+            ([9, 0], [7, 4]),
+            ([0, 6], [4, 4]),
+            ([9, 6], [0, 4]),
+            ([5, 2], [7, 0]),
+            ([2, 6], [9, 3]),
+            ([0, 2], [5, 4]),
+        ];
+        let p = Problem::new(Instance::from_coords("swaps", grid.clone(), &agents, 0.5).unwrap());
+        let rule = SeparationRule::new(0.5);
+        let dist = (0..agents.len()).map(|i| p.distance(i)).collect();
+        let pibt = Pibt::new(&grid, &rule, dist, None, false);
+        let (mut required, mut branching_swaps, mut corridor_swaps) = (0, 0, 0);
+        for pusher in 0..agents.len() {
+            for puller in (0..agents.len()).filter(|&j| j != pusher) {
+                for &vp in grid.free_cells() {
+                    for &vl in grid.steps(vp)[1..].iter().filter(|&&c| c != Cell::NONE) {
+                        let answer = pibt.swap_required(pusher, puller, vp, vl);
+                        assert_eq!(
+                            answer,
+                            by_the_walk(&pibt, pusher, puller, vp, vl),
+                            "pusher {pusher} on {vp:?}, puller {puller} on {vl:?}"
+                        );
+                        required += usize::from(answer);
+                        // The two ways to a swap: from a branching cell, or down a corridor.
+                        let branching = pibt.exits(vl, vp).0 >= 2;
+                        branching_swaps += usize::from(answer && branching);
+                        corridor_swaps += usize::from(answer && !branching && vp != p.goal(pusher));
+                    }
+                }
+            }
+        }
+        assert!(
+            required > 20 && branching_swaps > 0 && corridor_swaps > 0,
+            "{required} {branching_swaps} {corridor_swaps}"
+        );
     }
 }
